@@ -1,0 +1,83 @@
+/* rollcd laboratory: sample preparation (size distribution, geometric
+ * deposition). Builds the initial state that the engine then steps. */
+#ifndef ROLLCD_LAB_H
+#define ROLLCD_LAB_H
+
+#include <stdint.h>
+
+#include "rollcd/rollcd.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Draws count diameters in [d_min, d_max] whose number density is
+ * proportional to d^-2, so that every diameter interval holds the same solid
+ * area ("uniform by volume fraction" in 2D). Deterministic for a seed. */
+rcdStatus rcdSample_Diameters(uint64_t seed, int count, double d_min, double d_max,
+                              double *diameters);
+
+/* Sequential geometric deposition in a box periodic in x over [0, L) with a
+ * bottom wall at y = 0: the disks are placed one at a time, in the given
+ * order, each at the lowest position where it rests either on the bottom or
+ * on two disks already placed (its centre between theirs), without
+ * overlapping any placed disk. Writes centres into x (in [0, L)) and y.
+ * The rule is geometric: a hole left under earlier disks counts when a
+ * later disk fits it, reachable from above or not; in a box narrower than
+ * a disk's reach, the two supports may be periodic images of one disk.
+ * Ties in height go to the earliest-created candidate (the first disk is at
+ * x = 0, the bottom row then grows from it in both directions). On failure
+ * the contents of x and y are unspecified. */
+rcdStatus rcdDeposit_Disks(double box_width, int count, const double *radii, double *x,
+                           double *y);
+
+
+/* A dense polydisperse packing settled under a confining pressure: the
+ * starting point of shear tests and benchmarks. */
+typedef struct rcdPackingDef {
+    int disk_count;          /* N >= 1 */
+    uint64_t seed;           /* diameters and deposition order */
+    double d_min, d_max;     /* diameter range, default [0.6, 2.4] */
+    double box_width;        /* L; 0 picks 100 <d> sqrt(N / 7500), the article's aspect */
+    double pressure;         /* sigma: top wall force -sigma L, default 1 */
+    double top_wall_mass_per_width; /* wall mass = this * L, default 1 */
+    /* Settling runs the real dynamics with two interventions, since only its
+     * end state matters: all kinetic energy is removed every
+     * settle_quench_interval steps (rattlers would drift for ever in zero
+     * gravity), and velocities are scaled down whenever a disk moves faster
+     * than settle_speed_cap (in units of sqrt(sigma/rho)): an impact at
+     * relative speed u leaves an overlap up to dt u with rigid contacts.
+     * It is settled when the top wall moved less than settle_displacement
+     * over one interval. */
+    int settle_quench_interval;  /* default 300 steps */
+    double settle_speed_cap;     /* default 0.03 */
+    double settle_displacement;  /* default 1e-4 (units of d) */
+    int settle_max_steps;        /* default 30000 */
+} rcdPackingDef;
+
+rcdPackingDef rcdDefaultPackingDef(void);
+
+typedef struct rcdPackingReport {
+    int disk_count;
+    double mean_diameter;      /* measured <d> */
+    double box_width;
+    double deposited_height;   /* max(y + R) after deposition */
+    double initial_solid_fraction; /* disk area / (L * deposited height) */
+    double solid_fraction;     /* disk area / (L * (y_top - y_bottom)) after settling */
+    int settle_steps;
+    bool settled;              /* the speed criterion was met within the step limit */
+} rcdPackingReport;
+
+/* Draws the sizes, deposits the disks, puts the top wall on the packing and
+ * steps until the packing is at rest under the pressure. world_def supplies
+ * the solver settings and coefficients (time step, tolerance, mu_s, mu_r,
+ * wall coefficients, ...); the box, walls and drive are set from def. The
+ * world is the caller's to destroy. report may be NULL. */
+rcdStatus rcdPacking_Create(const rcdPackingDef *def, rcdWorldDef world_def, rcdWorld **out,
+                            rcdPackingReport *report);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,171 @@
+/* rollcd: contact dynamics of rigid disks with sliding friction and rolling
+ * resistance. Public engine API.
+ *
+ * A world holds disks in a box that is periodic in x, between a fixed bottom
+ * wall and a top wall whose horizontal velocity is imposed and whose vertical
+ * motion is free under an applied force. Every step solves the contact laws
+ * (Signorini, Coulomb, rolling resistance) exactly with non-linear
+ * Gauss-Seidel inside a Moreau-Jean theta time step.
+ *
+ * Conventions (see docs/MODEL.md): for a contact between bodies i and j the
+ * normal n points from i to j, t = (-n_y, n_x); the impulse r_n n + r_t t acts
+ * on j (its opposite on i) and the rolling torque impulse m acts on i (-m on
+ * j). For a wall contact the wall is i for the bottom wall and j for the top
+ * wall, so n = (0, 1) always. Forces reported are impulses divided by the
+ * time step. */
+#ifndef ROLLCD_ROLLCD_H
+#define ROLLCD_ROLLCD_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum rcdStatus {
+    RCD_OK = 0,
+    RCD_ERR_INVALID_ARGUMENT = 1,
+    RCD_ERR_OUT_OF_MEMORY = 2,
+    RCD_ERR_NUMERICAL = 3,
+    RCD_ERR_STATE = 4
+} rcdStatus;
+
+/* A static string naming the status. */
+const char *rcdStatus_String(rcdStatus status);
+
+/* Body identifiers used in contact queries: disks are 0..N-1. */
+enum { RCD_BOTTOM_WALL = -1, RCD_TOP_WALL = -2 };
+
+typedef struct rcdWorldDef {
+    double box_width;            /* L: the box is periodic in x over [0, L) */
+    double bottom_wall_y;        /* fixed bottom wall */
+    double top_wall_y;           /* initial top wall position */
+    bool top_wall_enabled;       /* false: no top wall (deposition, free tests) */
+    double top_wall_mass;        /* mass of the top wall's vertical motion, > 0 */
+    double top_wall_velocity_x;  /* imposed horizontal velocity */
+    double top_wall_force_y;     /* applied vertical force, e.g. -sigma * L */
+    double gravity_x, gravity_y; /* body acceleration on disks (0 in the lab) */
+    double time_step;            /* dt > 0 */
+    double theta;                /* Moreau-Jean theta in (0, 1], default 1/2 */
+    double mu_s, mu_r;           /* disk-disk sliding and rolling coefficients */
+    double wall_mu_s, wall_mu_r; /* wall coefficients; INFINITY = inhibited */
+    double alert_distance;       /* broad-phase margin on the gap, > 0 */
+    double tolerance;            /* NLGS stop: relative impulse change per sweep */
+    int max_sweeps;              /* NLGS sweep limit per step */
+} rcdWorldDef;
+
+/* Defaults: L = 10, walls at 0 and 10, top wall mass 1, no gravity,
+ * dt = 0.01, theta = 0.5, mu_s = mu_r = 0, wall coefficients INFINITY,
+ * alert 0.1, tolerance 1e-4, 1000 sweeps. */
+rcdWorldDef rcdDefaultWorldDef(void);
+
+typedef struct rcdDiskDef {
+    double x, y, angle;
+    double velocity_x, velocity_y, angular_velocity;
+    double radius;  /* > 0 */
+    double density; /* > 0; mass = density * pi R^2, inertia = m R^2 / 2 */
+} rcdDiskDef;
+
+rcdDiskDef rcdDefaultDiskDef(void);
+
+typedef struct rcdWorld rcdWorld;
+
+/* Creates a world; *out is NULL on failure. */
+rcdStatus rcdWorld_Create(const rcdWorldDef *def, rcdWorld **out);
+void rcdWorld_Destroy(rcdWorld *world);
+
+/* Appends a disk; its index is the current disk count. The disk must lie
+ * between the walls and fit in the periodic box (2R < L). */
+rcdStatus rcdWorld_AddDisk(rcdWorld *world, const rcdDiskDef *def, int *index);
+
+typedef struct rcdStepStats {
+    int sweeps;              /* NLGS sweeps done this step */
+    bool converged;          /* stopping tolerance reached within max_sweeps */
+    double change;           /* relative impulse change of the last sweep */
+    double residual;         /* complementarity residual of the final state */
+    int contact_count;       /* enforced contacts (walls included) */
+    int candidate_count;     /* disk pairs in the broad-phase list */
+    bool broad_phase_rebuilt;
+    double max_overlap;      /* largest overlap, over all candidates, after the step */
+    double broad_phase_seconds;
+    double solver_seconds;
+} rcdStepStats;
+
+/* Advances one time step. stats may be NULL. */
+rcdStatus rcdWorld_Step(rcdWorld *world, rcdStepStats *stats);
+
+typedef struct rcdCounters {
+    int64_t steps;
+    int64_t nonconverged_steps;
+    int64_t sweeps;
+    int64_t broad_phase_rebuilds;
+    int64_t contact_updates; /* local solves done by NLGS */
+} rcdCounters;
+
+rcdCounters rcdWorld_GetCounters(const rcdWorld *world);
+
+int rcdWorld_GetDiskCount(const rcdWorld *world);
+const rcdWorldDef *rcdWorld_GetDef(const rcdWorld *world);
+double rcdWorld_GetTime(const rcdWorld *world);
+
+typedef struct rcdDiskState {
+    double x, y, angle;
+    double velocity_x, velocity_y, angular_velocity;
+    double radius, mass, inertia;
+} rcdDiskState;
+
+/* Copies up to capacity disks starting at first into out; returns the count. */
+int rcdWorld_GetDisks(const rcdWorld *world, int first, int capacity, rcdDiskState *out);
+
+/* Overwrites a disk's velocities (for tests and protocols). */
+rcdStatus rcdWorld_SetDiskVelocity(rcdWorld *world, int index, double vx, double vy, double w);
+
+/* Changes the NLGS stopping tolerance and sweep limit. */
+rcdStatus rcdWorld_SetSolverSettings(rcdWorld *world, double tolerance, int max_sweeps);
+
+/* Multiplies every disk velocity and the top wall's vertical velocity by
+ * factor in [0, 1] (the imposed horizontal wall velocity stays). With 0 it is
+ * a quench that removes the kinetic energy: for preparing samples, never
+ * called by the engine itself. */
+rcdStatus rcdWorld_ScaleVelocities(rcdWorld *world, double factor);
+
+/* The largest disk speed |v| (translation only). */
+double rcdWorld_GetMaxDiskSpeed(const rcdWorld *world);
+
+typedef struct rcdWallState {
+    double top_y, top_velocity_y, top_x_displacement, top_velocity_x;
+    double bottom_y;
+    /* Contact forces of the last step exerted by the disks on the wall. */
+    double bottom_force_x, bottom_force_y, top_force_x, top_force_y;
+} rcdWallState;
+
+rcdWallState rcdWorld_GetWallState(const rcdWorld *world);
+
+/* Changes the imposed horizontal velocity and applied vertical force of the
+ * top wall, e.g. to switch from settling to shear. */
+rcdStatus rcdWorld_SetTopWallDrive(rcdWorld *world, double velocity_x, double force_y);
+
+typedef struct rcdContactData {
+    int body_i, body_j;       /* disk indices or RCD_BOTTOM_WALL / RCD_TOP_WALL */
+    double normal_x, normal_y;
+    double point_x, point_y;  /* x_i + (R_i + gap/2) n; may lie outside [0, L) */
+    double gap;               /* gap at the start of the step */
+    double normal_force, tangential_force, rolling_torque;
+    bool sliding;             /* |f_t| = mu_s f_n: tangential impulse at its bound */
+    bool rolling;             /* |M| = mu_r l f_n: rolling impulse at its bound */
+} rcdContactData;
+
+/* Enforced contacts of the last step. */
+int rcdWorld_GetContactCount(const rcdWorld *world);
+int rcdWorld_GetContacts(const rcdWorld *world, int first, int capacity, rcdContactData *out);
+
+/* Memory held by the world, in bytes (for benchmarks). */
+size_t rcdWorld_GetMemoryBytes(const rcdWorld *world);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,156 @@
+/* The rollcd command. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "rollcd/lab.h"
+#include "rollcd/rollcd.h"
+
+static double now_seconds(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void usage(FILE *out) {
+    fprintf(out,
+            "usage: rollcd demo [options]\n"
+            "  A settled polydisperse packing under confining pressure: prints the\n"
+            "  wall force balance and solver statistics.\n"
+            "options:\n"
+            "  --disks N        number of disks (default 1000)\n"
+            "  --seed S         random seed (default 1)\n"
+            "  --mu-s X         sliding friction coefficient (default 0.4)\n"
+            "  --mu-r X         rolling friction coefficient (default 0.1)\n"
+            "  --steps K        steps run after settling (default 200)\n"
+            "  --tolerance X    NLGS tolerance (default 1e-4)\n");
+}
+
+/* Parses a number option value; exits with status 2 and a one-line message
+ * naming the option when it is not one. */
+static double parse_number(const char *option, const char *text) {
+    char *end = NULL;
+    errno = 0;
+    const double value = strtod(text, &end);
+    if (errno != 0 || end == text || *end != '\0' || !isfinite(value)) {
+        fprintf(stderr, "rollcd: option %s: '%s' is not a finite number\n", option, text);
+        exit(2);
+    }
+    return value;
+}
+
+static int parse_int(const char *option, const char *text, int min) {
+    const double value = parse_number(option, text);
+    if (value != floor(value) || value < min || value > 1e9) {
+        fprintf(stderr, "rollcd: option %s: '%s' is not an integer >= %d\n", option, text, min);
+        exit(2);
+    }
+    return (int)value;
+}
+
+static int run_demo(int argc, char **argv) {
+    rcdPackingDef pdef = rcdDefaultPackingDef();
+    rcdWorldDef wdef = rcdDefaultWorldDef();
+    wdef.mu_s = 0.4;
+    wdef.mu_r = 0.1;
+    int extra_steps = 200;
+    for (int a = 0; a < argc; a++) {
+        const char *opt = argv[a];
+        if (strcmp(opt, "-h") == 0 || strcmp(opt, "--help") == 0) {
+            usage(stdout);
+            return 0;
+        }
+        if (a + 1 >= argc) {
+            fprintf(stderr, "rollcd demo: unknown option or missing value: %s\n", opt);
+            return 2;
+        }
+        const char *val = argv[++a];
+        if (strcmp(opt, "--disks") == 0) pdef.disk_count = parse_int(opt, val, 1);
+        else if (strcmp(opt, "--seed") == 0) pdef.seed = (uint64_t)parse_int(opt, val, 0);
+        else if (strcmp(opt, "--mu-s") == 0) wdef.mu_s = parse_number(opt, val);
+        else if (strcmp(opt, "--mu-r") == 0) wdef.mu_r = parse_number(opt, val);
+        else if (strcmp(opt, "--steps") == 0) extra_steps = parse_int(opt, val, 0);
+        else if (strcmp(opt, "--tolerance") == 0) wdef.tolerance = parse_number(opt, val);
+        else {
+            fprintf(stderr, "rollcd demo: unknown option: %s\n", opt);
+            return 2;
+        }
+    }
+    if (wdef.mu_s < 0.0 || wdef.mu_r < 0.0 || !(wdef.tolerance > 0.0)) {
+        fprintf(stderr, "rollcd demo: coefficients must be >= 0 and the tolerance > 0\n");
+        return 2;
+    }
+
+    const double t0 = now_seconds();
+    rcdWorld *world = NULL;
+    rcdPackingReport rep;
+    rcdStatus status = rcdPacking_Create(&pdef, wdef, &world, &rep);
+    if (status != RCD_OK) {
+        fprintf(stderr, "rollcd demo: packing failed: %s\n", rcdStatus_String(status));
+        return 1;
+    }
+    const double t1 = now_seconds();
+    printf("packing: N = %d, <d> = %.4f, L = %.3f (%.1f <d>), deposited solid fraction %.4f\n",
+           rep.disk_count, rep.mean_diameter, rep.box_width, rep.box_width / rep.mean_diameter,
+           rep.initial_solid_fraction);
+    printf("settling under sigma = %g: %d steps, %s, solid fraction %.4f (%.2f s)\n", pdef.pressure,
+           rep.settle_steps, rep.settled ? "at rest" : "NOT at rest (step limit)", rep.solid_fraction, t1 - t0);
+
+    const rcdCounters before = rcdWorld_GetCounters(world);
+    double residual_max = 0.0, overlap_max = 0.0, fx_bottom = 0.0, fy_bottom = 0.0, fy_top = 0.0;
+    rcdStepStats stats = {0};
+    for (int s = 0; s < extra_steps; s++) {
+        status = rcdWorld_Step(world, &stats);
+        if (status != RCD_OK) {
+            fprintf(stderr, "rollcd demo: step %d failed: %s\n", s, rcdStatus_String(status));
+            rcdWorld_Destroy(world);
+            return 1;
+        }
+        residual_max = fmax(residual_max, stats.residual);
+        overlap_max = fmax(overlap_max, stats.max_overlap);
+        const rcdWallState walls = rcdWorld_GetWallState(world);
+        fx_bottom += walls.bottom_force_x;
+        fy_bottom += walls.bottom_force_y;
+        fy_top += walls.top_force_y;
+    }
+    const double t2 = now_seconds();
+    const rcdCounters after = rcdWorld_GetCounters(world);
+    const int64_t steps = after.steps - before.steps;
+    const double applied = pdef.pressure * rep.box_width;
+    if (steps > 0) {
+        printf("over %lld steps at rest (mu_s = %g, mu_r = %g):\n", (long long)steps, wdef.mu_s, wdef.mu_r);
+        printf("  applied top force  sigma L = %.6f\n", applied);
+        printf("  top wall reaction          = %.6f   (relative misfit %.2e)\n", fy_top / steps,
+               fabs(fy_top / steps - applied) / applied);
+        printf("  bottom wall reaction       = %.6f   (relative misfit %.2e)\n", -fy_bottom / steps,
+               fabs(-fy_bottom / steps - applied) / applied);
+        printf("  bottom wall shear force    = %.3e\n", fx_bottom / steps);
+        printf("  contacts %d, mean sweeps %.1f, max residual %.2e, max overlap %.2e <d>\n",
+               stats.contact_count, (double)(after.sweeps - before.sweeps) / steps, residual_max,
+               overlap_max / rep.mean_diameter);
+        printf("  non-converged steps %lld (total over the run %lld), %.3f s, %.3g contact updates/s\n",
+               (long long)(after.nonconverged_steps - before.nonconverged_steps),
+               (long long)after.nonconverged_steps, t2 - t1,
+               (double)(after.contact_updates - before.contact_updates) / (t2 - t1));
+    }
+    rcdWorld_Destroy(world);
+    return 0;
+}
+
+int main(int argc, char **argv) {
+    if (argc < 2) {
+        usage(stderr);
+        return 2;
+    }
+    if (strcmp(argv[1], "demo") == 0) return run_demo(argc - 2, argv + 2);
+    if (strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {
+        usage(stdout);
+        return 0;
+    }
+    fprintf(stderr, "rollcd: unknown command '%s'\n", argv[1]);
+    usage(stderr);
+    return 2;
+}

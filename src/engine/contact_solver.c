@@ -1,0 +1,304 @@
+/* Contacts: detection of the enforced set, the local frames and Delassus
+ * blocks, and the non-linear Gauss-Seidel sweeps.
+ *
+ * A contact is enforced in a step when its anticipated gap
+ * g + (1 - theta) dt u_n is not positive, u_n taken from the velocities at
+ * the start of the step. Each sweep visits the contacts in order, computes a
+ * contact's local velocity from the current body velocities, removes its own
+ * current impulse to get the free local velocity, solves the local problem
+ * exactly and applies the change of impulse to both bodies at once. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "engine/local_solver.h"
+#include "engine/world_internal.h"
+
+/* A contact that has just been solved to u_n = 0 often ends with u_n of
+ * round-off size and either sign; with a strict threshold a resting contact
+ * would then be dropped for a step and fall into an overlap. Anticipated gaps
+ * below this fraction of the lever R_i + R_j count as closed: far above
+ * round-off of coordinates, far below any physical gap. */
+#define ACTIVATION_TOLERANCE 1e-9
+
+static bool is_enforced(const rcdWorld *w, double gap, double normal_velocity, double lever) {
+    const double anticipated = gap + (1.0 - w->def.theta) * w->def.time_step * normal_velocity;
+    return anticipated <= ACTIVATION_TOLERANCE * lever;
+}
+
+rcdStatus rcdContacts_Detect(rcdWorld *w, bool *rebuilt) {
+    rcdStatus status = rcdBroadPhase_Update(w, rebuilt);
+    if (status != RCD_OK) return status;
+    const double L = w->def.box_width;
+    double max_overlap = 0.0;
+    rcdBroadPhase *broad = &w->broad;
+    for (int p = 0; p < broad->pair_count; p++) {
+        rcdPair *pair = &broad->pairs[p];
+        const int i = pair->i, j = pair->j;
+        const double dx = rcd_minimum_image(w->x[j] - w->x[i], L);
+        const double dy = w->y[j] - w->y[i];
+        const double distance = sqrt(dx * dx + dy * dy);
+        const double gap = distance - w->radius[i] - w->radius[j];
+        pair->gap = gap;
+        if (-gap > max_overlap) max_overlap = -gap;
+        const double un = ((w->velocity[j].vx - w->velocity[i].vx) * dx +
+                           (w->velocity[j].vy - w->velocity[i].vy) * dy) / distance;
+        pair->active = is_enforced(w, gap, un, w->radius[i] + w->radius[j]);
+    }
+    const double y_bottom = w->y[BODY_BOTTOM_WALL], y_top = w->y[BODY_TOP_WALL];
+    const double top_vy = w->velocity[BODY_TOP_WALL].vy;
+    for (int b = BODY_FIRST_DISK; b < w->body_count; b++) {
+        const double gb = w->y[b] - w->radius[b] - y_bottom;
+        w->bottom_gap[b] = gb;
+        w->bottom_active[b] = is_enforced(w, gb, w->velocity[b].vy, w->radius[b]);
+        if (-gb > max_overlap) max_overlap = -gb;
+        if (w->def.top_wall_enabled) {
+            const double gt = y_top - w->y[b] - w->radius[b];
+            w->top_gap[b] = gt;
+            w->top_active[b] = is_enforced(w, gt, top_vy - w->velocity[b].vy, w->radius[b]);
+            if (-gt > max_overlap) max_overlap = -gt;
+        } else {
+            w->top_gap[b] = INFINITY;
+            w->top_active[b] = 0;
+        }
+    }
+    w->max_overlap = max_overlap;
+    w->detection_valid = true;
+    return RCD_OK;
+}
+
+static rcdStatus ensure_contacts(rcdWorld *w, int needed) {
+    if (needed <= w->contact_capacity) return RCD_OK;
+    int capacity = w->contact_capacity ? w->contact_capacity : 1024;
+    while (capacity < needed) capacity *= 2;
+    rcdContactRow *rows = realloc(w->rows, (size_t)capacity * sizeof *rows);
+    if (!rows) return RCD_ERR_OUT_OF_MEMORY;
+    w->rows = rows;
+    rcdContactInfo *infos = realloc(w->infos, (size_t)capacity * sizeof *infos);
+    if (!infos) return RCD_ERR_OUT_OF_MEMORY;
+    w->infos = infos;
+    w->contact_capacity = capacity;
+    return RCD_OK;
+}
+
+/* Inverse masses of a body along a contact's normal and tangent. Disks are
+ * isotropic; the bottom wall is fixed; the top wall moves along y (its
+ * normal) only, its x velocity being imposed. */
+static void body_inverse_masses(const rcdWorld *w, int b, double *along_n, double *along_t, double *inertia) {
+    if (b == BODY_BOTTOM_WALL) {
+        *along_n = *along_t = *inertia = 0.0;
+    } else if (b == BODY_TOP_WALL) {
+        *along_n = w->top_inv_mass;
+        *along_t = 0.0;
+        *inertia = 0.0;
+    } else {
+        *along_n = *along_t = w->inv_mass[b];
+        *inertia = w->inv_inertia[b];
+    }
+}
+
+static void fill_row(const rcdWorld *w, rcdContactRow *row, int i, int j, double nx, double ny,
+                     double mu_s, double mu_r, rcdImpulse warm) {
+    row->i = i;
+    row->j = j;
+    row->nx = nx;
+    row->ny = ny;
+    row->radius_i = w->radius[i];
+    row->radius_j = w->radius[j];
+    body_inverse_masses(w, i, &row->inv_mass_n_i, &row->inv_mass_t_i, &row->inv_inertia_i);
+    body_inverse_masses(w, j, &row->inv_mass_n_j, &row->inv_mass_t_j, &row->inv_inertia_j);
+    const double ri = row->radius_i, rj = row->radius_j;
+    const double Ii = row->inv_inertia_i, Ij = row->inv_inertia_j;
+    row->w_nn = row->inv_mass_n_i + row->inv_mass_n_j;
+    row->w_tt = row->inv_mass_t_i + row->inv_mass_t_j + ri * ri * Ii + rj * rj * Ij;
+    row->w_tm = rj * Ij - ri * Ii;
+    row->w_mm = Ii + Ij;
+    row->mu_s = mu_s;
+    row->mu_r = mu_r;
+    row->lever = ri + rj; /* a wall has radius 0: the lever is the disk's R */
+    row->impulse = warm;
+}
+
+rcdStatus rcdContacts_Build(rcdWorld *w) {
+    const rcdBroadPhase *broad = &w->broad;
+    int needed = 0;
+    for (int p = 0; p < broad->pair_count; p++) needed += broad->pairs[p].active;
+    for (int b = BODY_FIRST_DISK; b < w->body_count; b++) needed += w->bottom_active[b] + w->top_active[b];
+    rcdStatus status = ensure_contacts(w, needed);
+    if (status != RCD_OK) return status;
+
+    const double L = w->def.box_width;
+    int c = 0;
+    /* Bottom wall contacts first, then disk pairs in list order, then the top
+     * wall: sweeps run from the fixed support towards the loaded wall. */
+    for (int b = BODY_FIRST_DISK; b < w->body_count; b++) {
+        if (!w->bottom_active[b]) continue;
+        fill_row(w, &w->rows[c], BODY_BOTTOM_WALL, b, 0.0, 1.0, w->def.wall_mu_s, w->def.wall_mu_r,
+                 w->bottom_impulse[b]);
+        w->infos[c] = (rcdContactInfo){CONTACT_BOTTOM_WALL, b, w->bottom_gap[b], false, false};
+        c++;
+    }
+    for (int p = 0; p < broad->pair_count; p++) {
+        const rcdPair *pair = &broad->pairs[p];
+        if (!pair->active) continue;
+        const double dx = rcd_minimum_image(w->x[pair->j] - w->x[pair->i], L);
+        const double dy = w->y[pair->j] - w->y[pair->i];
+        const double inv_distance = 1.0 / sqrt(dx * dx + dy * dy);
+        fill_row(w, &w->rows[c], pair->i, pair->j, dx * inv_distance, dy * inv_distance, w->def.mu_s,
+                 w->def.mu_r, pair->impulse);
+        w->infos[c] = (rcdContactInfo){CONTACT_DISK_DISK, p, pair->gap, false, false};
+        c++;
+    }
+    for (int b = BODY_FIRST_DISK; b < w->body_count; b++) {
+        if (!w->top_active[b]) continue;
+        fill_row(w, &w->rows[c], b, BODY_TOP_WALL, 0.0, 1.0, w->def.wall_mu_s, w->def.wall_mu_r,
+                 w->top_impulse[b]);
+        w->infos[c] = (rcdContactInfo){CONTACT_TOP_WALL, b, w->top_gap[b], false, false};
+        c++;
+    }
+    w->contact_count = c;
+    return RCD_OK;
+}
+
+/* Applies an impulse change (dn, dt, dm) of a contact to its two bodies. */
+static inline void apply_impulse(rcdVelocity *restrict v, const rcdContactRow *row, double dn, double dt,
+                                 double dm) {
+    const double tx = -row->ny, ty = row->nx;
+    rcdVelocity *vi = &v[row->i], *vj = &v[row->j];
+    vj->vx += row->inv_mass_n_j * dn * row->nx + row->inv_mass_t_j * dt * tx;
+    vj->vy += row->inv_mass_n_j * dn * row->ny + row->inv_mass_t_j * dt * ty;
+    vj->w += row->inv_inertia_j * (-row->radius_j * dt - dm);
+    vi->vx -= row->inv_mass_n_i * dn * row->nx + row->inv_mass_t_i * dt * tx;
+    vi->vy -= row->inv_mass_n_i * dn * row->ny + row->inv_mass_t_i * dt * ty;
+    vi->w += row->inv_inertia_i * (-row->radius_i * dt + dm);
+}
+
+/* Local velocities (u_n, u_t, omega_r) of a contact from body velocities. */
+static inline void local_velocity(const rcdVelocity *v, const rcdContactRow *row, double *un, double *ut,
+                                  double *wr) {
+    const rcdVelocity vi = v[row->i], vj = v[row->j];
+    const double dvx = vj.vx - vi.vx, dvy = vj.vy - vi.vy;
+    *un = dvx * row->nx + dvy * row->ny;
+    *ut = -dvx * row->ny + dvy * row->nx - vi.w * row->radius_i - vj.w * row->radius_j;
+    *wr = vi.w - vj.w;
+}
+
+void rcdContacts_WarmStart(rcdWorld *w) {
+    for (int c = 0; c < w->contact_count; c++) {
+        const rcdContactRow *row = &w->rows[c];
+        apply_impulse(w->velocity, row, row->impulse.normal, row->impulse.tangential, row->impulse.rolling);
+    }
+}
+
+void rcdContacts_Solve(rcdWorld *w, rcdStepStats *stats) {
+    rcdVelocity *v = w->velocity;
+    const int count = w->contact_count;
+    const double tol2 = w->def.tolerance * w->def.tolerance;
+    int sweep = 0;
+    double change = 0.0;
+    bool converged = count == 0;
+    while (!converged && sweep < w->def.max_sweeps) {
+        double sum_change = 0.0, sum_impulse = 0.0;
+        for (int c = 0; c < count; c++) {
+            rcdContactRow *row = &w->rows[c];
+            double un, ut, wr;
+            local_velocity(v, row, &un, &ut, &wr);
+            const rcdImpulse old = row->impulse;
+            const rcdLocalProblem problem = {
+                .w_nn = row->w_nn, .w_tt = row->w_tt, .w_tm = row->w_tm, .w_mm = row->w_mm,
+                .free_n = un - row->w_nn * old.normal,
+                .free_t = ut - row->w_tt * old.tangential - row->w_tm * old.rolling,
+                .free_m = wr - row->w_tm * old.tangential - row->w_mm * old.rolling,
+                .mu_s = row->mu_s, .mu_r = row->mu_r, .lever = row->lever,
+            };
+            const rcdLocalSolution s = rcdLocal_Solve(&problem);
+            const double dn = s.impulse_n - old.normal;
+            const double dt = s.impulse_t - old.tangential;
+            const double dm = s.impulse_m - old.rolling;
+            apply_impulse(v, row, dn, dt, dm);
+            row->impulse = (rcdImpulse){s.impulse_n, s.impulse_t, s.impulse_m};
+            w->infos[c].sliding = s.sliding;
+            w->infos[c].rolling = s.rolling;
+            /* Torque impulses enter the norm divided by the lever, so all
+             * three components are impulses. */
+            const double inv_lever = 1.0 / row->lever;
+            sum_change += dn * dn + dt * dt + dm * dm * inv_lever * inv_lever;
+            sum_impulse += s.impulse_n * s.impulse_n + s.impulse_t * s.impulse_t +
+                           s.impulse_m * s.impulse_m * inv_lever * inv_lever;
+        }
+        sweep++;
+        converged = sum_change <= tol2 * sum_impulse;
+        change = sum_impulse > 0.0 ? sqrt(sum_change / sum_impulse) : (sum_change > 0.0 ? INFINITY : 0.0);
+    }
+    w->counters.sweeps += sweep;
+    w->counters.contact_updates += (int64_t)sweep * count;
+    stats->sweeps = sweep;
+    stats->converged = converged;
+    stats->change = change;
+    stats->contact_count = count;
+}
+
+static inline double clamp_bound(double value, double bound) {
+    if (value > bound) return bound;
+    if (value < -bound) return -bound;
+    return value;
+}
+
+/* The natural-map residual of the contact laws at the final velocities and
+ * impulses: r - proj(r - u / w), component by component with the diagonal of
+ * the Delassus block as the scaling, relative to the impulse norm. It is zero
+ * exactly at a solution whatever stopped the sweeps. */
+double rcdContacts_Residual(const rcdWorld *w) {
+    double sum_error = 0.0, sum_impulse = 0.0;
+    for (int c = 0; c < w->contact_count; c++) {
+        const rcdContactRow *row = &w->rows[c];
+        double un, ut, wr;
+        local_velocity(w->velocity, row, &un, &ut, &wr);
+        const rcdImpulse r = row->impulse;
+        const double en = r.normal - fmax(0.0, r.normal - un / row->w_nn);
+        const double rn = fmax(r.normal, 0.0);
+        const double bound_t = isinf(row->mu_s) ? INFINITY : row->mu_s * rn;
+        const double bound_m = isinf(row->mu_r) ? INFINITY : row->mu_r * row->lever * rn;
+        const double et = r.tangential - clamp_bound(r.tangential - ut / row->w_tt, bound_t);
+        const double em = (r.rolling - clamp_bound(r.rolling - wr / row->w_mm, bound_m)) / row->lever;
+        sum_error += en * en + et * et + em * em;
+        const double rm = r.rolling / row->lever;
+        sum_impulse += r.normal * r.normal + r.tangential * r.tangential + rm * rm;
+    }
+    if (sum_impulse > 0.0) return sqrt(sum_error / sum_impulse);
+    return sqrt(sum_error);
+}
+
+void rcdContacts_StoreImpulses(rcdWorld *w) {
+    rcdBroadPhase *broad = &w->broad;
+    for (int p = 0; p < broad->pair_count; p++) broad->pairs[p].impulse = (rcdImpulse){0};
+    for (int b = BODY_FIRST_DISK; b < w->body_count; b++) {
+        w->bottom_impulse[b] = (rcdImpulse){0};
+        w->top_impulse[b] = (rcdImpulse){0};
+    }
+    double bottom_fx = 0.0, bottom_fy = 0.0, top_fx = 0.0, top_fy = 0.0;
+    const double inv_dt = 1.0 / w->def.time_step;
+    for (int c = 0; c < w->contact_count; c++) {
+        const rcdContactRow *row = &w->rows[c];
+        const rcdContactInfo *info = &w->infos[c];
+        /* Wall frames: n = (0, 1), t = (-1, 0). */
+        switch (info->kind) {
+        case CONTACT_DISK_DISK: broad->pairs[info->source].impulse = row->impulse; break;
+        case CONTACT_BOTTOM_WALL:
+            w->bottom_impulse[info->source] = row->impulse;
+            /* The wall is body i and receives -r. */
+            bottom_fx += row->impulse.tangential * inv_dt;
+            bottom_fy -= row->impulse.normal * inv_dt;
+            break;
+        case CONTACT_TOP_WALL:
+            w->top_impulse[info->source] = row->impulse;
+            /* The wall is body j and receives +r. */
+            top_fx -= row->impulse.tangential * inv_dt;
+            top_fy += row->impulse.normal * inv_dt;
+            break;
+        }
+    }
+    w->walls.bottom_force_x = bottom_fx;
+    w->walls.bottom_force_y = bottom_fy;
+    w->walls.top_force_x = top_fx;
+    w->walls.top_force_y = top_fy;
+}

@@ -1,0 +1,133 @@
+/* A settled packing: sizes, geometric deposition, then the top wall is put on
+ * and the sample relaxes under the confining pressure with zero gravity. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "rollcd/lab.h"
+
+rcdPackingDef rcdDefaultPackingDef(void) {
+    rcdPackingDef def = {
+        .disk_count = 1000,
+        .seed = 1,
+        .d_min = 0.6,
+        .d_max = 2.4,
+        .box_width = 0.0,
+        .pressure = 1.0,
+        .top_wall_mass_per_width = 1.0,
+        .settle_quench_interval = 300,
+        .settle_speed_cap = 0.03,
+        .settle_displacement = 1e-4,
+        .settle_max_steps = 30000,
+    };
+    return def;
+}
+
+static rcdStatus validate(const rcdPackingDef *d) {
+    if (d->disk_count < 1) return RCD_ERR_INVALID_ARGUMENT;
+    if (!(d->d_min > 0.0 && d->d_max >= d->d_min && isfinite(d->d_max))) return RCD_ERR_INVALID_ARGUMENT;
+    if (!(d->box_width >= 0.0 && isfinite(d->box_width))) return RCD_ERR_INVALID_ARGUMENT;
+    if (!(d->pressure > 0.0 && isfinite(d->pressure))) return RCD_ERR_INVALID_ARGUMENT;
+    if (!(d->top_wall_mass_per_width > 0.0 && isfinite(d->top_wall_mass_per_width))) return RCD_ERR_INVALID_ARGUMENT;
+    if (!(d->settle_speed_cap > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
+    if (d->settle_quench_interval < 1 || !(d->settle_displacement > 0.0) || d->settle_max_steps < 0)
+        return RCD_ERR_INVALID_ARGUMENT;
+    return RCD_OK;
+}
+
+rcdStatus rcdPacking_Create(const rcdPackingDef *def, rcdWorldDef wdef, rcdWorld **out,
+                            rcdPackingReport *report) {
+    if (!out) return RCD_ERR_INVALID_ARGUMENT;
+    *out = NULL;
+    if (!def) return RCD_ERR_INVALID_ARGUMENT;
+    rcdStatus status = validate(def);
+    if (status != RCD_OK) return status;
+
+    const int n = def->disk_count;
+    double *diameters = malloc((size_t)n * sizeof *diameters);
+    double *radii = malloc((size_t)n * sizeof *radii);
+    double *x = malloc((size_t)n * sizeof *x);
+    double *y = malloc((size_t)n * sizeof *y);
+    rcdWorld *world = NULL;
+    rcdPackingReport rep = {.disk_count = n};
+    if (!diameters || !radii || !x || !y) {
+        status = RCD_ERR_OUT_OF_MEMORY;
+        goto fail;
+    }
+    status = rcdSample_Diameters(def->seed, n, def->d_min, def->d_max, diameters);
+    if (status != RCD_OK) goto fail;
+    double sum_d = 0.0, area = 0.0;
+    for (int k = 0; k < n; k++) {
+        radii[k] = 0.5 * diameters[k];
+        sum_d += diameters[k];
+        area += M_PI * radii[k] * radii[k];
+    }
+    rep.mean_diameter = sum_d / n;
+    double L = def->box_width;
+    if (L == 0.0) L = 100.0 * rep.mean_diameter * sqrt(n / 7500.0);
+    /* A column narrower than a few of the largest disks is no granular sample
+     * (and a disk must never meet its own periodic image). */
+    if (L <= def->d_max) L = 1.01 * def->d_max;
+    rep.box_width = L;
+    status = rcdDeposit_Disks(L, n, radii, x, y);
+    if (status != RCD_OK) goto fail;
+    double height = 0.0;
+    for (int k = 0; k < n; k++) height = fmax(height, y[k] + radii[k]);
+    rep.deposited_height = height;
+    rep.initial_solid_fraction = area / (L * height);
+
+    wdef.box_width = L;
+    wdef.bottom_wall_y = 0.0;
+    wdef.top_wall_enabled = true;
+    wdef.top_wall_y = height;
+    wdef.top_wall_mass = def->top_wall_mass_per_width * L;
+    wdef.top_wall_velocity_x = 0.0;
+    wdef.top_wall_force_y = -def->pressure * L;
+    status = rcdWorld_Create(&wdef, &world);
+    if (status != RCD_OK) goto fail;
+    for (int k = 0; k < n; k++) {
+        rcdDiskDef d = rcdDefaultDiskDef();
+        d.x = x[k];
+        d.y = y[k];
+        d.radius = radii[k];
+        status = rcdWorld_AddDisk(world, &d, NULL);
+        if (status != RCD_OK) goto fail;
+    }
+    int step = 0;
+    double wall_at_quench = height;
+    while (step < def->settle_max_steps) {
+        status = rcdWorld_Step(world, NULL);
+        if (status != RCD_OK) goto fail;
+        step++;
+        const double speed_cap = def->settle_speed_cap * sqrt(def->pressure);
+        const double speed = rcdWorld_GetMaxDiskSpeed(world);
+        if (speed > speed_cap) {
+            status = rcdWorld_ScaleVelocities(world, speed_cap / speed);
+            if (status != RCD_OK) goto fail;
+        }
+        if (step % def->settle_quench_interval == 0) {
+            const double wall = rcdWorld_GetWallState(world).top_y;
+            status = rcdWorld_ScaleVelocities(world, 0.0);
+            if (status != RCD_OK) goto fail;
+            if (fabs(wall - wall_at_quench) < def->settle_displacement) {
+                rep.settled = true;
+                break;
+            }
+            wall_at_quench = wall;
+        }
+    }
+    /* Whatever stopped it, the sample leaves at rest. */
+    status = rcdWorld_ScaleVelocities(world, 0.0);
+    if (status != RCD_OK) goto fail;
+    rep.settle_steps = step;
+    const rcdWallState walls = rcdWorld_GetWallState(world);
+    rep.solid_fraction = area / (L * (walls.top_y - walls.bottom_y));
+
+    free(diameters); free(radii); free(x); free(y);
+    if (report) *report = rep;
+    *out = world;
+    return RCD_OK;
+fail:
+    rcdWorld_Destroy(world);
+    free(diameters); free(radii); free(x); free(y);
+    return status;
+}

@@ -1,0 +1,54 @@
+/* A column of equal disks between the walls under the confining force: in
+ * equilibrium every contact carries the same normal force, sigma L. */
+#include "check.h"
+#include "rollcd/rollcd.h"
+
+static void run_column(int count, double sigma, double mu_s, double mu_r) {
+    rcdWorldDef def = rcdDefaultWorldDef();
+    def.box_width = 2.0;
+    def.top_wall_y = count * 1.0;
+    def.top_wall_mass = 1.0;
+    def.top_wall_force_y = -sigma * def.box_width;
+    def.mu_s = mu_s;
+    def.mu_r = mu_r;
+    def.tolerance = 1e-12;
+    def.max_sweeps = 100000;
+    rcdWorld *world = NULL;
+    CHECK_OK(rcdWorld_Create(&def, &world));
+    if (!world) return;
+    for (int k = 0; k < count; k++) {
+        rcdDiskDef d = rcdDefaultDiskDef();
+        d.x = 1.0;
+        d.y = 0.5 + k;
+        d.radius = 0.5;
+        CHECK_OK(rcdWorld_AddDisk(world, &d, NULL));
+    }
+    rcdStepStats stats = {0};
+    for (int s = 0; s < 20; s++) CHECK_OK(rcdWorld_Step(world, &stats));
+    CHECK(stats.converged);
+    CHECK(stats.contact_count == count + 1);
+    rcdContactData contacts[64];
+    const int n = rcdWorld_GetContacts(world, 0, 64, contacts);
+    CHECK(n == count + 1);
+    int bottom = 0, top = 0;
+    for (int c = 0; c < n; c++) {
+        CHECK_REL(contacts[c].normal_force, sigma * def.box_width, 1e-6, 0.0);
+        CHECK(fabs(contacts[c].tangential_force) < 1e-9 && fabs(contacts[c].rolling_torque) < 1e-9);
+        bottom += contacts[c].body_i == RCD_BOTTOM_WALL;
+        top += contacts[c].body_j == RCD_TOP_WALL;
+    }
+    CHECK(bottom == 1 && top == 1);
+    const rcdWallState walls = rcdWorld_GetWallState(world);
+    CHECK_REL(-walls.bottom_force_y, sigma * def.box_width, 1e-6, 0.0);
+    CHECK_REL(walls.top_force_y, sigma * def.box_width, 1e-6, 0.0);
+    CHECK(fabs(walls.top_velocity_y) < 1e-9);
+    CHECK(stats.max_overlap < 1e-6);
+    rcdWorld_Destroy(world);
+}
+
+int main(void) {
+    run_column(1, 1.0, 0.0, 0.0);
+    run_column(10, 1.0, 0.4, 0.2);
+    run_column(30, 2.5, 0.0, 0.0);
+    return check_report("test_column");
+}

@@ -1,0 +1,89 @@
+/* A dense polydisperse packing settled under sigma: the contact laws are
+ * solved (residual below the tolerance, every step converged), the walls'
+ * reactions balance the applied sigma L, and the largest overlap stays below
+ * 1e-3 d.
+ *
+ * The balance is checked twice. Momentum of disks and wall changes by exactly
+ * dt (F_bottom - sigma L) per step whatever the solver does, since every
+ * contact impulse acts equally and oppositely, so the mean misfit over a
+ * window equals the momentum gained: that identity must hold to round-off.
+ * The misfit itself measures how far the solver is from a static solution;
+ * it must be within the tolerance once the tolerance is tightened. */
+#include "check.h"
+#include "rollcd/lab.h"
+#include "rollcd/rollcd.h"
+
+static double vertical_momentum(const rcdWorld *world, rcdDiskState *states, int n, double wall_mass) {
+    rcdWorld_GetDisks(world, 0, n, states);
+    double p = wall_mass * rcdWorld_GetWallState(world).top_velocity_y;
+    for (int k = 0; k < n; k++) p += states[k].mass * states[k].velocity_y;
+    return p;
+}
+
+static void settle(int disks, double mu_s, double mu_r, uint64_t seed) {
+    rcdPackingDef pdef = rcdDefaultPackingDef();
+    pdef.disk_count = disks;
+    pdef.seed = seed;
+    rcdWorldDef wdef = rcdDefaultWorldDef();
+    wdef.mu_s = mu_s;
+    wdef.mu_r = mu_r;
+    rcdWorld *world = NULL;
+    rcdPackingReport rep;
+    CHECK_OK(rcdPacking_Create(&pdef, wdef, &world, &rep));
+    if (!world) return;
+    CHECK(rep.settled);
+    rcdDiskState *states = malloc((size_t)disks * sizeof *states);
+    const double applied = pdef.pressure * rep.box_width;
+    const double wall_mass = pdef.top_wall_mass_per_width * rep.box_width;
+    const double dt = wdef.time_step;
+    double overlap_max = 0.0;
+    for (int phase = 0; phase < 2; phase++) {
+        double residual_max = 0.0;
+        const double tolerance = phase == 0 ? wdef.tolerance : 1e-7;
+        CHECK_OK(rcdWorld_SetSolverSettings(world, tolerance, 200000));
+        /* From rest: a static solution, if the packing has one, keeps it there. */
+        CHECK_OK(rcdWorld_ScaleVelocities(world, 0.0));
+        const int steps = phase == 0 ? 20 : 3;
+        const rcdCounters before = rcdWorld_GetCounters(world);
+        const double p0 = vertical_momentum(world, states, disks, wall_mass);
+        double bottom = 0.0, top = 0.0;
+        for (int s = 0; s < steps; s++) {
+            rcdStepStats st;
+            CHECK_OK(rcdWorld_Step(world, &st));
+            CHECK(st.converged);
+            CHECK(st.residual < tolerance);
+            residual_max = fmax(residual_max, st.residual);
+            overlap_max = fmax(overlap_max, st.max_overlap);
+            const rcdWallState walls = rcdWorld_GetWallState(world);
+            bottom += -walls.bottom_force_y / steps;
+            top += walls.top_force_y / steps;
+        }
+        const double p1 = vertical_momentum(world, states, disks, wall_mass);
+        const rcdCounters after = rcdWorld_GetCounters(world);
+        printf("N=%d mu_s=%g mu_r=%g tol %.0e: settled in %d steps, nu=%.4f, bottom/applied-1 = %.2e, "
+               "top/applied-1 = %.2e, residual %.2e, overlap %.2e, sweeps/step %.1f\n",
+               disks, mu_s, mu_r, tolerance, rep.settle_steps, rep.solid_fraction, bottom / applied - 1,
+               top / applied - 1, residual_max, overlap_max, (double)(after.sweeps - before.sweeps) / steps);
+        CHECK(after.nonconverged_steps == before.nonconverged_steps);
+        /* Newton on the whole system: momentum gained = impulse of the net force. */
+        CHECK_REL((p1 - p0) / (steps * dt), bottom - applied, 1e-9, applied);
+        if (phase == 1) {
+            /* Solved tightly from rest, the reactions balance sigma L to
+             * within the default stopping tolerance. */
+            CHECK_REL(bottom, applied, wdef.tolerance, 0.0);
+            CHECK_REL(top, applied, wdef.tolerance, 0.0);
+        }
+    }
+    CHECK(overlap_max < 1e-3);
+    CHECK(rep.solid_fraction > 0.75 && rep.solid_fraction < 0.9);
+    free(states);
+    rcdWorld_Destroy(world);
+}
+
+int main(void) {
+    /* Frictionless packings are left out: at this size they keep creeping
+     * long after the settling criterion is met (see the issue notes). */
+    settle(300, 0.4, 0.1, 1);
+    settle(300, 0.8, 0.6, 3);
+    return check_report("test_settled_packing");
+}
