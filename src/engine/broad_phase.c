@@ -176,7 +176,7 @@ static rcdStatus rebuild(rcdWorld *w) {
     }
 
     /* A stable order: by body pair, which follows the disk numbering. */
-    qsort(broad->pairs, (size_t)broad->pair_count, sizeof(rcdPair), compare_pairs);
+    if (broad->pair_count > 1) qsort(broad->pairs, (size_t)broad->pair_count, sizeof(rcdPair), compare_pairs);
     int o = 0;
     for (int p = 0; p < broad->pair_count && o < old_count; p++) {
         const uint64_t key = pair_key(&broad->pairs[p]);
