@@ -2,11 +2,18 @@
  *
  *   rollcd_bench [--scene NAME]... [--repeat R] [--steps K] [--csv FILE]
  *
- * A scene builds a settled polydisperse packing under pressure (not timed
- * in the solver figures; its build time is reported apart), then runs K
- * steps at rest R times. Per repeat we record the solver time per step, the
- * broad-phase time per step, sweeps per step and contact updates per second;
- * the CSV has one row per scene with the minimum and median over repeats. */
+ * A scene builds a polydisperse packing (geometric deposition, then settling
+ * under sigma = 1 with the lab's protocol, capped at a number of steps for
+ * the large scenes; whether it met the settling criterion is in the CSV) and
+ * then measures two workloads on it, each R times K steps:
+ *   cold   the packing at rest, every step solved without warm start: the
+ *          full static contact problem from zero impulses;
+ *   shear  the top wall driven at the inertial number I = 1e-3 with warm
+ *          start: the shear laboratory's workload.
+ * Per repeat: solver time per step, broad-phase time per step, sweeps per
+ * step, NLGS contact updates per second (local solves / solver time). The
+ * CSV has one row per scene and workload with the minimum and median over
+ * repeats. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,13 +28,14 @@ typedef struct Scene {
     const char *name;
     int disks;
     double mu_s, mu_r;
+    int settle_max_steps;
 } Scene;
 
 static const Scene scenes[] = {
-    {"packing_1k", 1000, 0.4, 0.1},
-    {"packing_10k", 10000, 0.4, 0.1},
-    {"packing_50k", 50000, 0.4, 0.1},
-    {"packing_1k_frictionless", 1000, 0.0, 0.0},
+    {"packing_1k", 1000, 0.4, 0.1, 30000},
+    {"packing_10k", 10000, 0.4, 0.1, 3000},
+    {"packing_50k", 50000, 0.4, 0.1, 1200},
+    {"packing_1k_frictionless", 1000, 0.0, 0.0, 30000},
 };
 enum { SCENE_COUNT = sizeof scenes / sizeof scenes[0] };
 
@@ -42,20 +50,75 @@ static int compare_doubles(const void *a, const void *b) {
     return (x > y) - (x < y);
 }
 
-static double median(double *v, int n) {
+/* Minimum and median of v (sorted in place). */
+static void summarise(double *v, int n, double *min, double *med) {
     qsort(v, (size_t)n, sizeof *v, compare_doubles);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    *min = v[0];
+    *med = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-static double minimum(const double *v, int n) {
-    double m = INFINITY;
-    for (int k = 0; k < n; k++) m = fmin(m, v[k]);
-    return m;
+typedef struct Samples {
+    double *rate, *solver, *broad, *sweeps;
+} Samples;
+
+static int measure(rcdWorld *world, const Scene *scene, const rcdPackingReport *rep, const char *workload,
+                   int repeat, int steps, double build_seconds, FILE *csv) {
+    Samples s = {calloc((size_t)repeat, sizeof(double)), calloc((size_t)repeat, sizeof(double)),
+                 calloc((size_t)repeat, sizeof(double)), calloc((size_t)repeat, sizeof(double))};
+    if (!s.rate || !s.solver || !s.broad || !s.sweeps) {
+        fprintf(stderr, "bench: out of memory\n");
+        return 1;
+    }
+    double contacts = 0.0, max_overlap = 0.0;
+    int64_t nonconverged = 0;
+    for (int r = 0; r < repeat; r++) {
+        const rcdCounters c0 = rcdWorld_GetCounters(world);
+        double solver = 0.0, broad = 0.0;
+        for (int k = 0; k < steps; k++) {
+            rcdStepStats st;
+            rcdStatus status = rcdWorld_Step(world, &st);
+            if (status != RCD_OK) {
+                fprintf(stderr, "bench: scene %s: step failed: %s\n", scene->name, rcdStatus_String(status));
+                return 1;
+            }
+            solver += st.solver_seconds;
+            broad += st.broad_phase_seconds;
+            contacts = st.contact_count;
+            max_overlap = fmax(max_overlap, st.max_overlap);
+        }
+        const rcdCounters c1 = rcdWorld_GetCounters(world);
+        s.rate[r] = (double)(c1.contact_updates - c0.contact_updates) / solver;
+        s.solver[r] = solver / steps;
+        s.broad[r] = broad / steps;
+        s.sweeps[r] = (double)(c1.sweeps - c0.sweeps) / steps;
+        nonconverged += c1.nonconverged_steps - c0.nonconverged_steps;
+    }
+    double rate_min, rate_med, solver_min, solver_med, broad_min, broad_med, sweeps_min, sweeps_med;
+    summarise(s.rate, repeat, &rate_min, &rate_med);
+    summarise(s.solver, repeat, &solver_min, &solver_med);
+    summarise(s.broad, repeat, &broad_min, &broad_med);
+    summarise(s.sweeps, repeat, &sweeps_min, &sweeps_med);
+    const double bytes_per_disk = (double)rcdWorld_GetMemoryBytes(world) / scene->disks;
+    printf("%-24s %-5s N=%6d contacts/disk=%.2f sweeps/step=%7.1f updates/s=%.3g solver=%.3g s/step "
+           "broad=%.3g s/step %.0f B/disk%s\n",
+           scene->name, workload, scene->disks, contacts / scene->disks, sweeps_med, rate_med, solver_med, broad_med,
+           bytes_per_disk, rep->settled ? "" : " (settling capped)");
+    fprintf(csv, "%s,%s,%d,%.0f,%d,%d,%.2f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.0f,%lld,%.3g,%.2f,%d,%d\n", scene->name,
+            workload, scene->disks, contacts, repeat, steps, sweeps_med, rate_med, rate_min, solver_min, solver_med,
+            broad_min, broad_med, bytes_per_disk, (long long)nonconverged, max_overlap, build_seconds,
+            rep->settle_steps, rep->settled ? 1 : 0);
+    fflush(csv);
+    free(s.rate);
+    free(s.solver);
+    free(s.broad);
+    free(s.sweeps);
+    return 0;
 }
 
 static int run_scene(const Scene *scene, int repeat, int steps, FILE *csv) {
     rcdPackingDef pdef = rcdDefaultPackingDef();
     pdef.disk_count = scene->disks;
+    pdef.settle_max_steps = scene->settle_max_steps;
     rcdWorldDef wdef = rcdDefaultWorldDef();
     wdef.mu_s = scene->mu_s;
     wdef.mu_r = scene->mu_r;
@@ -68,69 +131,25 @@ static int run_scene(const Scene *scene, int repeat, int steps, FILE *csv) {
         return 1;
     }
     const double build_seconds = now_seconds() - t0;
-    double *updates_rate = calloc((size_t)repeat, sizeof(double));
-    double *solver_step = calloc((size_t)repeat, sizeof(double));
-    double *broad_step = calloc((size_t)repeat, sizeof(double));
-    double *sweeps_step = calloc((size_t)repeat, sizeof(double));
-    double *sweep_seconds = calloc((size_t)repeat, sizeof(double));
-    if (!updates_rate || !solver_step || !broad_step || !sweeps_step || !sweep_seconds) {
-        fprintf(stderr, "bench: out of memory\n");
-        return 1;
-    }
-    double contacts = 0.0;
-    for (int r = 0; r < repeat; r++) {
-        const rcdCounters c0 = rcdWorld_GetCounters(world);
-        double solver = 0.0, broad = 0.0;
-        for (int s = 0; s < steps; s++) {
-            rcdStepStats st;
-            status = rcdWorld_Step(world, &st);
-            if (status != RCD_OK) {
-                fprintf(stderr, "bench: scene %s: step failed: %s\n", scene->name, rcdStatus_String(status));
-                return 1;
-            }
-            solver += st.solver_seconds;
-            broad += st.broad_phase_seconds;
-            contacts = st.contact_count;
-        }
-        const rcdCounters c1 = rcdWorld_GetCounters(world);
-        const double updates = (double)(c1.contact_updates - c0.contact_updates);
-        const double sweeps = (double)(c1.sweeps - c0.sweeps);
-        updates_rate[r] = updates / solver;
-        solver_step[r] = solver / steps;
-        broad_step[r] = broad / steps;
-        sweeps_step[r] = sweeps / steps;
-        sweep_seconds[r] = solver / sweeps;
-    }
-    const double memory_per_disk = (double)rcdWorld_GetMemoryBytes(world) / scene->disks;
-    const double sweeps_mean = median(sweeps_step, repeat);
-    double rates_sorted_min = minimum(updates_rate, repeat);
-    double rates_median = median(updates_rate, repeat);
-    double solver_min = minimum(solver_step, repeat), solver_median = median(solver_step, repeat);
-    double broad_min = minimum(broad_step, repeat), broad_median = median(broad_step, repeat);
-    double sweep_min = minimum(sweep_seconds, repeat), sweep_median = median(sweep_seconds, repeat);
-    printf("%-26s N=%6d contacts=%7.0f sweeps/step=%6.1f  updates/s median %.3g (min %.3g)  "
-           "solver %.3g s/step  broad %.3g s/step  %.0f B/disk  build %.1f s\n",
-           scene->name, scene->disks, contacts, sweeps_mean, rates_median, rates_sorted_min, solver_median,
-           broad_median, memory_per_disk, build_seconds);
-    fprintf(csv,
-            "%s,%d,%.0f,%d,%d,%.2f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.0f,%.3f,%d\n",
-            scene->name, scene->disks, contacts, repeat, steps, sweeps_mean, rates_median, rates_sorted_min,
-            solver_min, solver_median, broad_min, broad_median, sweep_min, sweep_median, memory_per_disk,
-            build_seconds, rep.settle_steps);
-    fflush(csv);
-    free(updates_rate);
-    free(solver_step);
-    free(broad_step);
-    free(sweeps_step);
-    free(sweep_seconds);
+    int failures = 0;
+    rcdWorld_SetSolverSettings(world, wdef.tolerance, wdef.max_sweeps, false);
+    failures += measure(world, scene, &rep, "cold", repeat, steps, build_seconds, csv);
+    rcdWorld_SetSolverSettings(world, wdef.tolerance, wdef.max_sweeps, true);
+    /* Shear rate from I = gamma_dot <d> / sqrt(sigma / rho). */
+    const rcdWallState walls = rcdWorld_GetWallState(world);
+    const double inertial_number = 1e-3;
+    const double shear_rate = inertial_number * sqrt(pdef.pressure) / rep.mean_diameter;
+    rcdWorld_SetTopWallDrive(world, shear_rate * (walls.top_y - walls.bottom_y), -pdef.pressure * rep.box_width);
+    for (int k = 0; k < 100; k++) rcdWorld_Step(world, NULL); /* leave the start-up transient */
+    failures += measure(world, scene, &rep, "shear", repeat, steps, build_seconds, csv);
     rcdWorld_Destroy(world);
-    return 0;
+    return failures;
 }
 
 static void usage(FILE *out) {
     fprintf(out, "usage: rollcd_bench [--scene NAME]... [--repeat R] [--steps K] [--csv FILE]\nscenes:");
     for (int s = 0; s < SCENE_COUNT; s++) fprintf(out, " %s", scenes[s].name);
-    fprintf(out, "\n");
+    fprintf(out, "\n(default: every scene)\n");
 }
 
 int main(int argc, char **argv) {
@@ -179,13 +198,12 @@ int main(int argc, char **argv) {
     }
     struct utsname host;
     if (uname(&host) == 0) fprintf(csv, "# machine: %s %s %s\n", host.nodename, host.sysname, host.machine);
-    fprintf(csv, "scene,disks,contacts,repeat,steps,sweeps_per_step,updates_per_s_median,updates_per_s_min,"
+    fprintf(csv, "scene,workload,disks,contacts,repeat,steps,sweeps_per_step,updates_per_s_median,updates_per_s_min,"
                  "solver_s_per_step_min,solver_s_per_step_median,broad_s_per_step_min,broad_s_per_step_median,"
-                 "sweep_s_min,sweep_s_median,bytes_per_disk,build_s,settle_steps\n");
+                 "bytes_per_disk,nonconverged_steps,max_overlap,build_s,settle_steps,settled\n");
     int failures = 0;
-    for (int s = 0; s < SCENE_COUNT; s++) {
-        if (any ? selected[s] : s != 2) failures += run_scene(&scenes[s], repeat, steps, csv);
-    }
+    for (int s = 0; s < SCENE_COUNT; s++)
+        if (!any || selected[s]) failures += run_scene(&scenes[s], repeat, steps, csv);
     if (csv != stdout) fclose(csv);
     return failures ? 1 : 0;
 }

@@ -1,5 +1,6 @@
-/* A minimal assertion harness for the test programs: each failed check is
- * printed with its location and the program exits non-zero at the end. */
+/* A minimal assertion harness for the test programs: failed checks are
+ * printed with their location (the first 50) and the program exits non-zero
+ * at the end. */
 #ifndef ROLLCD_TESTS_CHECK_H
 #define ROLLCD_TESTS_CHECK_H
 
@@ -14,8 +15,8 @@ static int check_count = 0;
     do {                                                                         \
         check_count++;                                                           \
         if (!(cond)) {                                                           \
-            check_failures++;                                                    \
-            fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
+            if (check_failures++ < 50)                                           \
+                fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
         }                                                                        \
     } while (0)
 
@@ -26,8 +27,8 @@ static int check_count = 0;
         double check_scale_ = fmax(fabs(check_b_), (floor_));                    \
         check_count++;                                                           \
         if (!(fabs(check_a_ - check_b_) <= (tol) * check_scale_)) {              \
-            check_failures++;                                                    \
-            fprintf(stderr, "%s:%d: CHECK_REL failed: %s = %.17g, %s = %.17g (tol %g)\n", \
+            if (check_failures++ < 50)                                           \
+                fprintf(stderr, "%s:%d: CHECK_REL failed: %s = %.17g, %s = %.17g (tol %g)\n", \
                     __FILE__, __LINE__, #a, check_a_, #b, check_b_, (double)(tol)); \
         }                                                                        \
     } while (0)
@@ -37,8 +38,8 @@ static int check_count = 0;
         int check_status_ = (int)(expr);                                         \
         check_count++;                                                           \
         if (check_status_ != 0) {                                                \
-            check_failures++;                                                    \
-            fprintf(stderr, "%s:%d: %s returned %d\n", __FILE__, __LINE__, #expr, check_status_); \
+            if (check_failures++ < 50)                                           \
+                fprintf(stderr, "%s:%d: %s returned %d\n", __FILE__, __LINE__, #expr, check_status_); \
         }                                                                        \
     } while (0)
 

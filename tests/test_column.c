@@ -46,7 +46,49 @@ static void run_column(int count, double sigma, double mu_s, double mu_r) {
     rcdWorld_Destroy(world);
 }
 
+/* Warm start: once the column is in equilibrium, the impulses carried over
+ * from the last step solve the next one in a single sweep; from zero they
+ * take many. A sweep limit that is too small is reported, never hidden. */
+static void warm_start_and_nonconvergence(void) {
+    rcdWorldDef def = rcdDefaultWorldDef();
+    def.box_width = 2.0;
+    const int count = 30;
+    def.top_wall_y = count;
+    def.top_wall_force_y = -2.0;
+    def.tolerance = 1e-10;
+    def.max_sweeps = 100000;
+    rcdWorld *world = NULL;
+    CHECK_OK(rcdWorld_Create(&def, &world));
+    if (!world) return;
+    for (int k = 0; k < count; k++) {
+        rcdDiskDef d = rcdDefaultDiskDef();
+        d.x = 1.0;
+        d.y = 0.5 + k;
+        CHECK_OK(rcdWorld_AddDisk(world, &d, NULL));
+    }
+    rcdStepStats first, later;
+    CHECK_OK(rcdWorld_Step(world, &first));
+    for (int s = 0; s < 5; s++) CHECK_OK(rcdWorld_Step(world, &later));
+    CHECK(first.sweeps > 10);
+    CHECK(later.sweeps <= 2);
+    CHECK_OK(rcdWorld_SetSolverSettings(world, 1e-10, 100000, false));
+    rcdStepStats cold;
+    CHECK_OK(rcdWorld_Step(world, &cold));
+    CHECK(cold.sweeps > 10 * later.sweeps);
+    printf("column of %d: first step %d sweeps, warm %d, cold %d\n", count, first.sweeps, later.sweeps, cold.sweeps);
+    CHECK_OK(rcdWorld_SetSolverSettings(world, 1e-10, 3, false));
+    const rcdCounters before = rcdWorld_GetCounters(world);
+    rcdStepStats capped;
+    CHECK_OK(rcdWorld_Step(world, &capped));
+    CHECK(!capped.converged);
+    CHECK(capped.sweeps == 3);
+    CHECK(capped.residual > 1e-6);
+    CHECK(rcdWorld_GetCounters(world).nonconverged_steps == before.nonconverged_steps + 1);
+    rcdWorld_Destroy(world);
+}
+
 int main(void) {
+    warm_start_and_nonconvergence();
     run_column(1, 1.0, 0.0, 0.0);
     run_column(10, 1.0, 0.4, 0.2);
     run_column(30, 2.5, 0.0, 0.0);

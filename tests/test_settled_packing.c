@@ -40,7 +40,7 @@ static void settle(int disks, double mu_s, double mu_r, uint64_t seed) {
     for (int phase = 0; phase < 2; phase++) {
         double residual_max = 0.0;
         const double tolerance = phase == 0 ? wdef.tolerance : 1e-7;
-        CHECK_OK(rcdWorld_SetSolverSettings(world, tolerance, 200000));
+        CHECK_OK(rcdWorld_SetSolverSettings(world, tolerance, 200000, true));
         /* From rest: a static solution, if the packing has one, keeps it there. */
         CHECK_OK(rcdWorld_ScaleVelocities(world, 0.0));
         const int steps = phase == 0 ? 20 : 3;

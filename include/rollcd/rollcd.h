@@ -54,11 +54,12 @@ typedef struct rcdWorldDef {
     double alert_distance;       /* broad-phase margin on the gap, > 0 */
     double tolerance;            /* NLGS stop: relative impulse change per sweep */
     int max_sweeps;              /* NLGS sweep limit per step */
+    bool warm_start;             /* start each step from the last impulses (default) */
 } rcdWorldDef;
 
 /* Defaults: L = 10, walls at 0 and 10, top wall mass 1, no gravity,
  * dt = 0.01, theta = 0.5, mu_s = mu_r = 0, wall coefficients INFINITY,
- * alert 0.1, tolerance 1e-4, 1000 sweeps. */
+ * alert 0.1, tolerance 1e-4, 1000 sweeps, warm start. */
 rcdWorldDef rcdDefaultWorldDef(void);
 
 typedef struct rcdDiskDef {
@@ -122,8 +123,8 @@ int rcdWorld_GetDisks(const rcdWorld *world, int first, int capacity, rcdDiskSta
 /* Overwrites a disk's velocities (for tests and protocols). */
 rcdStatus rcdWorld_SetDiskVelocity(rcdWorld *world, int index, double vx, double vy, double w);
 
-/* Changes the NLGS stopping tolerance and sweep limit. */
-rcdStatus rcdWorld_SetSolverSettings(rcdWorld *world, double tolerance, int max_sweeps);
+/* Changes the NLGS stopping tolerance, sweep limit and warm start. */
+rcdStatus rcdWorld_SetSolverSettings(rcdWorld *world, double tolerance, int max_sweeps, bool warm_start);
 
 /* Multiplies every disk velocity and the top wall's vertical velocity by
  * factor in [0, 1] (the imposed horizontal wall velocity stays). With 0 it is

@@ -21,7 +21,7 @@ static void usage(FILE *out) {
             "  A settled polydisperse packing under confining pressure: prints the\n"
             "  wall force balance and solver statistics.\n"
             "options:\n"
-            "  --disks N        number of disks (default 1000)\n"
+            "  --disks N        number of disks (default 500)\n"
             "  --seed S         random seed (default 1)\n"
             "  --mu-s X         sliding friction coefficient (default 0.4)\n"
             "  --mu-r X         rolling friction coefficient (default 0.1)\n"
@@ -53,6 +53,7 @@ static int parse_int(const char *option, const char *text, int min) {
 
 static int run_demo(int argc, char **argv) {
     rcdPackingDef pdef = rcdDefaultPackingDef();
+    pdef.disk_count = 500;
     rcdWorldDef wdef = rcdDefaultWorldDef();
     wdef.mu_s = 0.4;
     wdef.mu_r = 0.1;

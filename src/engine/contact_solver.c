@@ -183,6 +183,10 @@ static inline void local_velocity(const rcdVelocity *v, const rcdContactRow *row
 }
 
 void rcdContacts_WarmStart(rcdWorld *w) {
+    if (!w->def.warm_start) {
+        for (int c = 0; c < w->contact_count; c++) w->rows[c].impulse = (rcdImpulse){0};
+        return;
+    }
     for (int c = 0; c < w->contact_count; c++) {
         const rcdContactRow *row = &w->rows[c];
         apply_impulse(w->velocity, row, row->impulse.normal, row->impulse.tangential, row->impulse.rolling);

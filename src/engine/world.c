@@ -35,6 +35,7 @@ rcdWorldDef rcdDefaultWorldDef(void) {
         .alert_distance = 0.1,
         .tolerance = 1e-4,
         .max_sweeps = 1000,
+        .warm_start = true,
     };
     return def;
 }
@@ -195,10 +196,11 @@ rcdStatus rcdWorld_SetDiskVelocity(rcdWorld *w, int index, double vx, double vy,
     return RCD_OK;
 }
 
-rcdStatus rcdWorld_SetSolverSettings(rcdWorld *w, double tolerance, int max_sweeps) {
+rcdStatus rcdWorld_SetSolverSettings(rcdWorld *w, double tolerance, int max_sweeps, bool warm_start) {
     if (!w || !(isfinite(tolerance) && tolerance > 0.0) || max_sweeps < 1) return RCD_ERR_INVALID_ARGUMENT;
     w->def.tolerance = tolerance;
     w->def.max_sweeps = max_sweeps;
+    w->def.warm_start = warm_start;
     return RCD_OK;
 }
 
