@@ -22,7 +22,8 @@ endif()
 
 file(GLOB ROLLCD_LIB_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/src/engine/*.c
-  ${PROJECT_SOURCE_DIR}/src/lab/*.c)
+  ${PROJECT_SOURCE_DIR}/src/lab/*.c
+  ${PROJECT_SOURCE_DIR}/src/analysis/*.c)
 add_library(rollcd STATIC ${ROLLCD_LIB_SOURCES})
 target_include_directories(rollcd
   PUBLIC ${PROJECT_SOURCE_DIR}/include

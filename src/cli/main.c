@@ -101,7 +101,7 @@ static int run_demo(int argc, char **argv) {
            rep.settle_steps, rep.settled ? "at rest" : "NOT at rest (step limit)", rep.solid_fraction, t1 - t0);
 
     const rcdCounters before = rcdWorld_GetCounters(world);
-    double residual_max = 0.0, overlap_max = 0.0, fx_bottom = 0.0, fy_bottom = 0.0, fy_top = 0.0;
+    double residual_max = 0.0, overlap_max = 0.0, fx_bottom = 0.0, fy_bottom = 0.0, fx_top = 0.0, fy_top = 0.0;
     rcdStepStats stats = {0};
     for (int s = 0; s < extra_steps; s++) {
         status = rcdWorld_Step(world, &stats);
@@ -116,6 +116,7 @@ static int run_demo(int argc, char **argv) {
         fx_bottom += walls.bottom_force_x;
         fy_bottom += walls.bottom_force_y;
         fy_top += walls.top_force_y;
+        fx_top += walls.top_force_x;
     }
     const double t2 = now_seconds();
     const rcdCounters after = rcdWorld_GetCounters(world);
@@ -128,11 +129,12 @@ static int run_demo(int argc, char **argv) {
                fabs(fy_top / steps - applied) / applied);
         printf("  bottom wall reaction       = %.6f   (relative misfit %.2e)\n", -fy_bottom / steps,
                fabs(-fy_bottom / steps - applied) / applied);
-        printf("  bottom wall shear force    = %.3e\n", fx_bottom / steps);
+        printf("  shear force on the walls   = %.3e (bottom), %.3e (top): a locked-in stress of the packing\n",
+               fx_bottom / steps, fx_top / steps);
         printf("  contacts %d, mean sweeps %.1f, max residual %.2e, max overlap %.2e <d>\n",
                stats.contact_count, (double)(after.sweeps - before.sweeps) / steps, residual_max,
                overlap_max / rep.mean_diameter);
-        printf("  non-converged steps %lld (total over the run %lld), %.3f s, %.3g contact updates/s\n",
+        printf("  non-converged steps %lld (over the whole run, settling included: %lld), %.3f s, %.3g contact updates/s\n",
                (long long)(after.nonconverged_steps - before.nonconverged_steps),
                (long long)after.nonconverged_steps, t2 - t1,
                (double)(after.contact_updates - before.contact_updates) / (t2 - t1));

@@ -29,6 +29,7 @@ static rcdStatus validate(const rcdPackingDef *d) {
     if (!(d->pressure > 0.0 && isfinite(d->pressure))) return RCD_ERR_INVALID_ARGUMENT;
     if (!(d->top_wall_mass_per_width > 0.0 && isfinite(d->top_wall_mass_per_width))) return RCD_ERR_INVALID_ARGUMENT;
     if (!(d->settle_speed_cap > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
+    if (!(d->settle_tolerance >= 0.0 && isfinite(d->settle_tolerance))) return RCD_ERR_INVALID_ARGUMENT;
     if (d->settle_quench_interval < 1 || !(d->settle_displacement > 0.0) || d->settle_max_steps < 0)
         return RCD_ERR_INVALID_ARGUMENT;
     return RCD_OK;
@@ -92,6 +93,10 @@ rcdStatus rcdPacking_Create(const rcdPackingDef *def, rcdWorldDef wdef, rcdWorld
         status = rcdWorld_AddDisk(world, &d, NULL);
         if (status != RCD_OK) goto fail;
     }
+    if (def->settle_tolerance > 0.0) {
+        status = rcdWorld_SetSolverSettings(world, def->settle_tolerance, wdef.max_sweeps, wdef.warm_start);
+        if (status != RCD_OK) goto fail;
+    }
     int step = 0;
     double wall_at_quench = height;
     while (step < def->settle_max_steps) {
@@ -115,6 +120,8 @@ rcdStatus rcdPacking_Create(const rcdPackingDef *def, rcdWorldDef wdef, rcdWorld
             wall_at_quench = wall;
         }
     }
+    status = rcdWorld_SetSolverSettings(world, wdef.tolerance, wdef.max_sweeps, wdef.warm_start);
+    if (status != RCD_OK) goto fail;
     /* Whatever stopped it, the sample leaves at rest. */
     status = rcdWorld_ScaleVelocities(world, 0.0);
     if (status != RCD_OK) goto fail;
