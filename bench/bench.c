@@ -3,9 +3,8 @@
  *   rollcd_bench [--scene NAME]... [--repeat R] [--steps K] [--csv FILE]
  *
  * A scene builds a polydisperse packing (geometric deposition, then settling
- * under sigma = 1 with the lab's protocol, capped at a number of steps and
- * with a loose tolerance for the large scenes; whether it met the settling
- * criterion is in the CSV) and
+ * under sigma = 1 with the lab's protocol, capped at a number of steps for
+ * the large scenes; whether it met the settling criterion is in the CSV) and
  * then measures two workloads on it, each R times K steps:
  *   cold   the packing at rest, every step solved without warm start: the
  *          full static contact problem from zero impulses;
@@ -25,22 +24,22 @@
 #include "rollcd/lab.h"
 #include "rollcd/rollcd.h"
 
-/* Large packings settle with a loose NLGS tolerance and a step cap: the
- * preparation only has to produce a jammed geometry, and the measured
- * workloads run at the default tolerance. */
+/* Settling a large packing to rest takes far more steps than a benchmark
+ * can afford (NLGS needs many sweeps on tall packings), so the large scenes
+ * cap it: they measure a loaded, nearly settled packing, flagged settled=0
+ * in the CSV. A loose tolerance would be faster but lets overlaps drift. */
 typedef struct Scene {
     const char *name;
     int disks;
     double mu_s, mu_r;
     int settle_max_steps;
-    double settle_tolerance;
 } Scene;
 
 static const Scene scenes[] = {
-    {"packing_1k", 1000, 0.4, 0.1, 30000, 0.0},
-    {"packing_10k", 10000, 0.4, 0.1, 3000, 1e-2},
-    {"packing_50k", 50000, 0.4, 0.1, 1500, 1e-2},
-    {"packing_1k_frictionless", 1000, 0.0, 0.0, 30000, 0.0},
+    {"packing_1k", 1000, 0.4, 0.1, 30000},
+    {"packing_10k", 10000, 0.4, 0.1, 300},
+    {"packing_50k", 50000, 0.4, 0.1, 150},
+    {"packing_1k_frictionless", 1000, 0.0, 0.0, 30000},
 };
 enum { SCENE_COUNT = sizeof scenes / sizeof scenes[0] };
 
@@ -124,7 +123,6 @@ static int run_scene(const Scene *scene, int repeat, int steps, FILE *csv) {
     rcdPackingDef pdef = rcdDefaultPackingDef();
     pdef.disk_count = scene->disks;
     pdef.settle_max_steps = scene->settle_max_steps;
-    pdef.settle_tolerance = scene->settle_tolerance;
     rcdWorldDef wdef = rcdDefaultWorldDef();
     wdef.mu_s = scene->mu_s;
     wdef.mu_r = scene->mu_r;

@@ -5,7 +5,7 @@
 
 static void run_column(int count, double sigma, double mu_s, double mu_r) {
     rcdWorldDef def = rcdDefaultWorldDef();
-    def.box_width = 2.0;
+    def.box_width = 4.5;
     def.top_wall_y = count * 1.0;
     def.top_wall_mass = 1.0;
     def.top_wall_force_y = -sigma * def.box_width;
@@ -18,7 +18,7 @@ static void run_column(int count, double sigma, double mu_s, double mu_r) {
     if (!world) return;
     for (int k = 0; k < count; k++) {
         rcdDiskDef d = rcdDefaultDiskDef();
-        d.x = 1.0;
+        d.x = 2.0;
         d.y = 0.5 + k;
         d.radius = 0.5;
         CHECK_OK(rcdWorld_AddDisk(world, &d, NULL));
@@ -51,10 +51,10 @@ static void run_column(int count, double sigma, double mu_s, double mu_r) {
  * take many. A sweep limit that is too small is reported, never hidden. */
 static void warm_start_and_nonconvergence(void) {
     rcdWorldDef def = rcdDefaultWorldDef();
-    def.box_width = 2.0;
+    def.box_width = 4.5;
     const int count = 30;
     def.top_wall_y = count;
-    def.top_wall_force_y = -2.0;
+    def.top_wall_force_y = -4.5;
     def.tolerance = 1e-10;
     def.max_sweeps = 100000;
     rcdWorld *world = NULL;

@@ -38,7 +38,8 @@ typedef struct rcdPackingDef {
     int disk_count;          /* N >= 1 */
     uint64_t seed;           /* diameters and deposition order */
     double d_min, d_max;     /* diameter range, default [0.6, 2.4] */
-    double box_width;        /* L; 0 picks 100 <d> sqrt(N / 7500), the article's aspect */
+    double box_width;        /* L; 0 picks 100 <d> sqrt(N / 7500), the article's aspect, or
+                              * the narrowest box the engine allows if wider */
     double pressure;         /* sigma: top wall force -sigma L, default 1 */
     double top_wall_mass_per_width; /* wall mass = this * L, default 1 */
     /* Settling runs the real dynamics with two interventions, since only its
@@ -66,7 +67,8 @@ typedef struct rcdPackingReport {
     double initial_solid_fraction; /* disk area / (L * deposited height) */
     double solid_fraction;     /* disk area / (L * (y_top - y_bottom)) after settling */
     int settle_steps;
-    bool settled;              /* the speed criterion was met within the step limit */
+    int64_t settle_nonconverged_steps; /* NLGS steps that hit the sweep limit while settling */
+    bool settled;              /* the wall criterion was met within the step limit */
 } rcdPackingReport;
 
 /* Draws the sizes, deposits the disks, puts the top wall on the packing and
@@ -76,6 +78,54 @@ typedef struct rcdPackingReport {
  * world is the caller's to destroy. report may be NULL. */
 rcdStatus rcdPacking_Create(const rcdPackingDef *def, rcdWorldDef world_def, rcdWorld **out,
                             rcdPackingReport *report);
+
+
+/* Simple shear under constant confining pressure: the top wall moves at a
+ * constant horizontal velocity v = I sqrt(sigma/rho) h0 / <d>, h0 the sample
+ * height at the start, so that the shear rate v/h follows the target
+ * inertial number I = gamma_dot <d> / sqrt(sigma/rho); its vertical motion
+ * stays free under -sigma L. The cumulative strain adds v dt / h each step. */
+typedef struct rcdShearDef {
+    double inertial_number;  /* target I, default 1e-3 */
+    double strain;           /* cumulative strain to reach, default 2 */
+    double pressure;         /* sigma, default 1 (must match the packing's) */
+    double mean_diameter;    /* <d> of the sample, > 0 (from rcdPackingReport) */
+    double steady_fraction;  /* averages over the last fraction of the strain, default 0.6 */
+    int observe_interval;    /* steps between observer calls, default 100 */
+} rcdShearDef;
+
+rcdShearDef rcdDefaultShearDef(void);
+
+typedef struct rcdShearProgress {
+    int64_t step;
+    double strain;
+    double shear_rate;       /* v / h now */
+    double wall_ratio;       /* tau_wall / sigma_wall from the top wall's contact forces */
+    double height;           /* y_top - y_bottom */
+    rcdStepStats stats;      /* of the last step */
+} rcdShearProgress;
+
+/* Called every observe_interval steps and after the last step; a non-zero
+ * return stops the run (reported as RCD_ERR_STATE). */
+typedef int (*rcdShearObserver)(const rcdWorld *world, const rcdShearProgress *progress, void *user);
+
+typedef struct rcdShearSummary {
+    int64_t steps;
+    double strain;
+    double initial_height;       /* h0, which set the wall velocity */
+    double wall_ratio_mean;      /* over the steady-state window */
+    double inertial_number_mean; /* achieved, over the steady-state window */
+    double height_mean;          /* over the steady-state window */
+    double sweeps_mean;
+    int64_t nonconverged_steps;
+    double max_overlap;          /* over the whole run */
+    double max_residual;
+} rcdShearSummary;
+
+/* Shears a world built by rcdPacking_Create (or any world with a top wall)
+ * to the target strain. observer may be NULL; summary may be NULL. */
+rcdStatus rcdShear_Run(rcdWorld *world, const rcdShearDef *def, rcdShearObserver observer, void *user,
+                       rcdShearSummary *summary);
 
 #ifdef __cplusplus
 }

@@ -78,7 +78,8 @@ rcdStatus rcdWorld_Create(const rcdWorldDef *def, rcdWorld **out);
 void rcdWorld_Destroy(rcdWorld *world);
 
 /* Appends a disk; its index is the current disk count. The disk must lie
- * between the walls and fit in the periodic box (2R < L). */
+ * between the walls, and the box must be wide enough that no two disks can
+ * reach each other through two periodic images: L >= 2 (2 R_max + alert). */
 rcdStatus rcdWorld_AddDisk(rcdWorld *world, const rcdDiskDef *def, int *index);
 
 typedef struct rcdStepStats {
@@ -154,6 +155,8 @@ typedef struct rcdContactData {
     double point_x, point_y;  /* x_i + (R_i + gap/2) n; may lie outside [0, L) */
     double gap;               /* gap at the start of the step */
     double normal_force, tangential_force, rolling_torque;
+    /* Statuses of the final local solve: only for f_n > 0 and a finite
+     * coefficient (mu = 0 included); enforced contacts may carry f_n = 0. */
     bool sliding;             /* |f_t| = mu_s f_n: tangential impulse at its bound */
     bool rolling;             /* |M| = mu_r l f_n: rolling impulse at its bound */
 } rcdContactData;

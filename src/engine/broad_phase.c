@@ -82,6 +82,8 @@ static rcdStatus rebuild(rcdWorld *w) {
     const double L = w->def.box_width;
     const int first = BODY_FIRST_DISK, last = w->body_count;
     const int disk_count = last - first;
+    /* Until the rebuild completes the list is not to be trusted. */
+    broad->valid = false;
 
     /* Keep the old list to carry its impulses over. */
     if (broad->scratch_capacity < broad->pair_count) {
@@ -98,15 +100,29 @@ static rcdStatus rebuild(rcdWorld *w) {
         /* Cells at least as wide as the largest possible interaction range, so
          * that the 3x3 neighbourhood sees every candidate even for the largest
          * disks of a polydisperse sample. */
-        const double cell = 2.0 * w->max_radius + w->def.alert_distance;
-        int ncx = (int)floor(L / cell);
-        if (ncx < 3) ncx = 1; /* with 2 columns a neighbour would be seen twice */
+        double cell = 2.0 * w->max_radius + w->def.alert_distance;
         double ymin = INFINITY, ymax = -INFINITY;
         for (int b = first; b < last; b++) {
             if (w->y[b] < ymin) ymin = w->y[b];
             if (w->y[b] > ymax) ymax = w->y[b];
         }
-        const int ncy = (int)floor((ymax - ymin) / cell) + 1;
+        if (!isfinite(ymin) || !isfinite(ymax)) return RCD_ERR_NUMERICAL;
+        /* A sparse gas spread over a huge height would need more cells than
+         * disks: widen the cells so that the grid never exceeds a few cells
+         * per disk (and never overflows an int). */
+        const double max_cells = 4.0 * disk_count + 16.0;
+        const double rows_at_cell = floor((ymax - ymin) / cell) + 1.0;
+        const double cols_at_cell = fmax(1.0, floor(L / cell));
+        if (rows_at_cell * cols_at_cell > max_cells) cell = fmax(cell, sqrt(L * (ymax - ymin) / max_cells) * 1.01);
+        int ncx = (int)fmin(floor(L / cell), max_cells);
+        if (ncx < 3) ncx = 1; /* with 2 columns a neighbour would be seen twice */
+        int ncy = (int)fmin(floor((ymax - ymin) / cell) + 1.0, max_cells);
+        while ((double)ncx * ncy > max_cells) {
+            cell *= 1.5;
+            ncx = (int)floor(L / cell);
+            if (ncx < 3) ncx = 1;
+            ncy = (int)floor((ymax - ymin) / cell) + 1;
+        }
         const double inv_cell_x = ncx / L, inv_cell_y = 1.0 / cell;
         const int cell_count = ncx * ncy;
         if (broad->cell_capacity < cell_count) {

@@ -22,7 +22,7 @@ rcdBoxSolution rcdLocal_SolveBox(const rcdBoxBlock *block) {
     if (fabs(xt_free) <= Bt && fabs(xm_free) <= Bm) {
         sol.impulse_t = xt_free;
         sol.impulse_m = xm_free;
-        return sol;
+        goto done;
     }
 
     /* Otherwise at least one bound is active at the solution. With one
@@ -67,9 +67,8 @@ rcdLocalSolution rcdLocal_Solve(const rcdLocalProblem *p) {
     rcdLocalSolution sol = {0.0, 0.0, 0.0, false, false};
     const double rn = -p->free_n / p->w_nn;
     if (!(rn > 0.0)) {
-        /* Opening contact: no impulse at all; the box collapses to zero. */
-        sol.sliding = true;
-        sol.rolling = true;
+        /* Opening contact: no impulse at all, and no sliding or rolling
+         * status either (it carries no force to be at a threshold). */
         return sol;
     }
     sol.impulse_n = rn;

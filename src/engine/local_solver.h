@@ -24,7 +24,7 @@ typedef struct rcdBoxBlock {
 
 typedef struct rcdBoxSolution {
     double impulse_t, impulse_m;
-    bool at_bound_t, at_bound_m; /* sliding, rolling */
+    bool at_bound_t, at_bound_m; /* sliding, rolling: at a finite bound (0 included) */
 } rcdBoxSolution;
 
 /* The exact solution of the 2x2 box problem, by its active sets. */
@@ -36,6 +36,8 @@ typedef struct rcdLocalProblem {
     double mu_s, mu_r, lever;               /* coefficients (INFINITY allowed), l = R_i + R_j */
 } rcdLocalProblem;
 
+/* sliding / rolling: r_n > 0 and the impulse at its (finite) threshold; an
+ * opening contact is neither. */
 typedef struct rcdLocalSolution {
     double impulse_n, impulse_t, impulse_m;
     bool sliding, rolling;

@@ -73,9 +73,14 @@ rcdStatus rcdWorld_Step(rcdWorld *w, rcdStepStats *stats_out) {
     double t2 = now_seconds();
 
     const bool finite = integrate_positions(w);
+    w->detection_valid = false;
     w->time += w->def.time_step;
     w->counters.steps++;
     if (!stats.converged) w->counters.nonconverged_steps++;
+    if (!finite || !isfinite(stats.residual)) {
+        if (stats_out) *stats_out = stats;
+        return RCD_ERR_NUMERICAL;
+    }
 
     bool rebuilt = false;
     status = rcdContacts_Detect(w, &rebuilt);
@@ -88,6 +93,5 @@ rcdStatus rcdWorld_Step(rcdWorld *w, rcdStepStats *stats_out) {
     stats.broad_phase_seconds = (t1 - t0) + (t3 - t2);
     stats.solver_seconds = t2 - t1;
     if (stats_out) *stats_out = stats;
-    if (!finite || !isfinite(stats.residual)) return RCD_ERR_NUMERICAL;
     return RCD_OK;
 }

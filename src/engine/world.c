@@ -136,12 +136,17 @@ void rcdWorld_Destroy(rcdWorld *w) {
 rcdStatus rcdWorld_AddDisk(rcdWorld *w, const rcdDiskDef *d, int *index) {
     if (!w || !d) return RCD_ERR_INVALID_ARGUMENT;
     const double L = w->def.box_width;
-    if (!(isfinite(d->radius) && d->radius > 0.0 && 2.0 * d->radius < L)) return RCD_ERR_INVALID_ARGUMENT;
+    /* Two disks may touch through one periodic image only: a pair within
+     * reach of both images of each other would need two contacts, which the
+     * minimum image cannot represent. */
+    const double reach = 2.0 * fmax(d->radius, w->max_radius) + w->def.alert_distance;
+    if (!(isfinite(d->radius) && d->radius > 0.0 && 2.0 * reach <= L)) return RCD_ERR_INVALID_ARGUMENT;
     if (!(isfinite(d->density) && d->density > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (!isfinite(d->x) || !isfinite(d->y) || !isfinite(d->angle)) return RCD_ERR_INVALID_ARGUMENT;
     if (!isfinite(d->velocity_x) || !isfinite(d->velocity_y) || !isfinite(d->angular_velocity))
         return RCD_ERR_INVALID_ARGUMENT;
-    if (d->y < w->y[BODY_BOTTOM_WALL] || d->y > w->y[BODY_TOP_WALL]) return RCD_ERR_INVALID_ARGUMENT;
+    if (d->y - d->radius < w->y[BODY_BOTTOM_WALL] - 1e-9 * d->radius) return RCD_ERR_INVALID_ARGUMENT;
+    if (d->y + d->radius > w->y[BODY_TOP_WALL] + 1e-9 * d->radius) return RCD_ERR_INVALID_ARGUMENT;
     if (w->body_count == w->body_capacity) {
         rcdStatus status = grow_bodies(w, 2 * w->body_capacity);
         if (status != RCD_OK) return status;

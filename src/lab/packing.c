@@ -63,11 +63,17 @@ rcdStatus rcdPacking_Create(const rcdPackingDef *def, rcdWorldDef wdef, rcdWorld
         area += M_PI * radii[k] * radii[k];
     }
     rep.mean_diameter = sum_d / n;
+    /* The engine needs L >= 2 (2 R_max + alert) (no pair in reach through
+     * two periodic images). */
+    double d_largest = 0.0;
+    for (int k = 0; k < n; k++) d_largest = fmax(d_largest, diameters[k]);
+    const double narrowest = 2.0 * (d_largest + wdef.alert_distance);
     double L = def->box_width;
-    if (L == 0.0) L = 100.0 * rep.mean_diameter * sqrt(n / 7500.0);
-    /* A column narrower than a few of the largest disks is no granular sample
-     * (and a disk must never meet its own periodic image). */
-    if (L <= def->d_max) L = 1.01 * def->d_max;
+    if (L == 0.0) L = fmax(100.0 * rep.mean_diameter * sqrt(n / 7500.0), narrowest);
+    if (L < narrowest) {
+        status = RCD_ERR_INVALID_ARGUMENT;
+        goto fail;
+    }
     rep.box_width = L;
     status = rcdDeposit_Disks(L, n, radii, x, y);
     if (status != RCD_OK) goto fail;
@@ -126,6 +132,7 @@ rcdStatus rcdPacking_Create(const rcdPackingDef *def, rcdWorldDef wdef, rcdWorld
     status = rcdWorld_ScaleVelocities(world, 0.0);
     if (status != RCD_OK) goto fail;
     rep.settle_steps = step;
+    rep.settle_nonconverged_steps = rcdWorld_GetCounters(world).nonconverged_steps;
     const rcdWallState walls = rcdWorld_GetWallState(world);
     rep.solid_fraction = area / (L * (walls.top_y - walls.bottom_y));
 
