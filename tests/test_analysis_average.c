@@ -1,17 +1,21 @@
 /* Running means with batch-means standard errors, and the averaging of
  * snapshot measures. */
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "check.h"
+#include "lab/random.h"
 #include "rollcd/analysis.h"
 
-static uint64_t rng_state = 4242;
+/* The project's generator, one stream per test program. */
 static double uniform(void) {
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * 0x1.0p-53;
+    static rcdRandom rng;
+    static bool seeded = false;
+    if (!seeded) {
+        rcdRandom_Seed(&rng, 4242);
+        seeded = true;
+    }
+    return rcdRandom_Uniform(&rng);
 }
 
 /* Fewer values than the batch capacity: every batch is one value and the

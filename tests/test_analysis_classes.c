@@ -1,16 +1,20 @@
 /* Sliding / rolling classes, partial friction coefficients and k. */
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "check.h"
+#include "lab/random.h"
 #include "rollcd/analysis.h"
 
-static uint64_t rng_state = 12345;
+/* The project's generator, one stream per test program. */
 static double uniform(void) {
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * 0x1.0p-53;
+    static rcdRandom rng;
+    static bool seeded = false;
+    if (!seeded) {
+        rcdRandom_Seed(&rng, 12345);
+        seeded = true;
+    }
+    return rcdRandom_Uniform(&rng);
 }
 
 static rcdDiskState disk_at(double x, double y, double radius) {

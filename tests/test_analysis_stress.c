@@ -1,9 +1,11 @@
 /* The stress tensor, mu* and the wall ratio on hand-built configurations
  * whose forces are known, against hand computations and against an
  * independent per-particle sum over contact points. */
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "check.h"
+#include "lab/random.h"
 #include "rollcd/analysis.h"
 
 static double wrap(double dx, double L) { return dx - L * floor(dx / L + 0.5); }
@@ -216,13 +218,15 @@ static void tilted_chain_across_the_boundary(double x0) {
  * by minimum image, with the contact point the engine reports, summed as in
  * Eq. (7)-(8) of the article and negated. Random disks, gaps, forces,
  * walls, and pairs placed across x = L. */
-static uint64_t rng_state = 0x9e3779b97f4a7c15ull;
+/* The project's generator, one stream per test program. */
 static double uniform(void) {
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * 0x1.0p-53;
+    static rcdRandom rng;
+    static bool seeded = false;
+    if (!seeded) {
+        rcdRandom_Seed(&rng, 0x9e3779b97f4a7c15ull);
+        seeded = true;
+    }
+    return rcdRandom_Uniform(&rng);
 }
 
 static void against_per_particle_sum(void) {
