@@ -23,12 +23,16 @@ endif()
 file(GLOB ROLLCD_LIB_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/src/engine/*.c
   ${PROJECT_SOURCE_DIR}/src/lab/*.c
-  ${PROJECT_SOURCE_DIR}/src/analysis/*.c)
+  ${PROJECT_SOURCE_DIR}/src/analysis/*.c
+  ${PROJECT_SOURCE_DIR}/src/io/*.c)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 add_library(rollcd STATIC ${ROLLCD_LIB_SOURCES})
 target_include_directories(rollcd
   PUBLIC ${PROJECT_SOURCE_DIR}/include
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(rollcd PUBLIC m)
+target_link_libraries(rollcd PUBLIC m PkgConfig::HDF5 PkgConfig::INIH)
 
 file(GLOB ROLLCD_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.c)
 add_executable(rollcd_cli ${ROLLCD_CLI_SOURCES})
@@ -52,5 +56,8 @@ foreach(test_source ${ROLLCD_TEST_SOURCES})
   target_include_directories(${test_name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(${test_name} PRIVATE rollcd)
   add_test(NAME ${test_name} COMMAND ${test_name})
+  # Tests that exercise the command or external readers find them here.
+  set_tests_properties(${test_name} PROPERTIES ENVIRONMENT
+    "ROLLCD_BIN=$<TARGET_FILE:rollcd_cli>;ROLLCD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   set_tests_properties(${test_name} PROPERTIES TIMEOUT 600)
 endforeach()

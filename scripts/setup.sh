@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian packages rollcd needs, when any is missing.
 set -euo pipefail
-packages=(build-essential cmake)
+# Build: compiler, CMake, pkg-config; libraries: HDF5 (snapshots), libinih
+# (config files); tools the program and its tests call: gnuplot (figures),
+# h5dump, and Python readers (h5py, VTK) that check the files written.
+packages=(build-essential cmake pkg-config libhdf5-dev hdf5-tools libinih-dev gnuplot-nox
+          python3 python3-h5py python3-vtk9)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
