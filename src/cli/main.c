@@ -6,6 +6,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "cli/commands.h"
+#include "rollcd/config.h"
 #include "rollcd/lab.h"
 #include "rollcd/rollcd.h"
 
@@ -17,6 +19,13 @@ static double now_seconds(void) {
 
 static void usage(FILE *out) {
     fprintf(out,
+            "usage: rollcd COMMAND [options]\n"
+            "commands:\n"
+            "  shear [CONFIG.ini] [--preset NAME] [--set section.key=value]... [-o DIR]\n"
+            "                   one simple-shear test (rollcd shear --help)\n"
+            "  config-reference print every configuration key with its default (Markdown)\n"
+            "  demo [options]   a settled packing and its force balance (below)\n"
+            "\n"
             "usage: rollcd demo [options]\n"
             "  A settled polydisperse packing under confining pressure: prints the\n"
             "  wall force balance and solver statistics.\n"
@@ -149,6 +158,11 @@ int main(int argc, char **argv) {
         return 2;
     }
     if (strcmp(argv[1], "demo") == 0) return run_demo(argc - 2, argv + 2);
+    if (strcmp(argv[1], "shear") == 0) return rcdCommand_Shear(argc - 2, argv + 2);
+    if (strcmp(argv[1], "config-reference") == 0) {
+        rcdConfig_PrintReference(stdout);
+        return 0;
+    }
     if (strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {
         usage(stdout);
         return 0;

@@ -1,0 +1,435 @@
+/* rollcd shear: one simple-shear test, from the configuration to the run
+ * folder (resolved config, time series, steady-state summary). */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli/commands.h"
+#include "rollcd/analysis.h"
+#include "rollcd/config.h"
+#include "rollcd/lab.h"
+
+enum { LEVEL_COUNT = 17 }; /* force levels xi = 0, 0.25, ..., 4 */
+
+typedef struct ShearRun {
+    const rcdConfig *config;
+    rcdAnalysisDef analysis;
+    double mean_diameter;
+    double steady_start;
+    double next_pdf_strain;
+    FILE *series;
+    rcdMeasureAverages averages;
+    rcdForcePool pool;
+    int64_t pooled_frames;
+    rcdDiskState *disks;
+    double *previous_x, *displacement_x;
+    rcdContactData *contacts;
+    int contact_capacity;
+    double level_xi_sum[LEVEL_COUNT], level_ap_sum[LEVEL_COUNT], level_mu_sum[LEVEL_COUNT];
+    int level_samples[LEVEL_COUNT];
+    int64_t sweeps_at_last, steps_at_last;
+    double wall_started;
+    bool tty;
+    char message[512];
+} ShearRun;
+
+static double now_seconds(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int make_directories(const char *path) {
+    char buffer[4096];
+    if (snprintf(buffer, sizeof buffer, "%s", path) >= (int)sizeof buffer) return ENAMETOOLONG;
+    for (char *p = buffer + 1; *p; p++) {
+        if (*p != '/') continue;
+        *p = '\0';
+        if (mkdir(buffer, 0777) != 0 && errno != EEXIST) return errno;
+        *p = '/';
+    }
+    if (mkdir(buffer, 0777) != 0 && errno != EEXIST) return errno;
+    return 0;
+}
+
+/* Files are written to a temporary name and renamed when complete, so a
+ * killed run never leaves a truncated file under the final name. */
+static FILE *open_temporary(const char *dir, const char *name, char *temporary, size_t capacity) {
+    snprintf(temporary, capacity, "%s/.%s.tmp.%ld", dir, name, (long)getpid());
+    return fopen(temporary, "w");
+}
+
+static int commit_temporary(FILE *file, const char *temporary, const char *dir, const char *name) {
+    char final_path[4096];
+    snprintf(final_path, sizeof final_path, "%s/%s", dir, name);
+    const bool ok = fflush(file) == 0 && !ferror(file) && fsync(fileno(file)) == 0;
+    if (fclose(file) != 0 || !ok || rename(temporary, final_path) != 0) {
+        remove(temporary);
+        return -1;
+    }
+    return 0;
+}
+
+static rcdStatus read_frame(ShearRun *run, const rcdWorld *world, rcdFrame *frame) {
+    const int n = rcdWorld_GetDiskCount(world);
+    rcdWorld_GetDisks(world, 0, n, run->disks);
+    const int count = rcdWorld_GetContactCount(world);
+    if (count > run->contact_capacity) {
+        rcdContactData *c = realloc(run->contacts, (size_t)count * 2 * sizeof *c);
+        if (!c) return RCD_ERR_OUT_OF_MEMORY;
+        run->contacts = c;
+        run->contact_capacity = count * 2;
+    }
+    rcdWorld_GetContacts(world, 0, run->contact_capacity, run->contacts);
+    const rcdWallState walls = rcdWorld_GetWallState(world);
+    *frame = (rcdFrame){run->disks, n, run->contacts, count, rcdWorld_GetDef(world)->box_width, walls.bottom_y,
+                        walls.top_y};
+    /* Unwrapped horizontal displacements: between two observations a disk
+     * moves far less than L / 2, so the minimum image is the true step. */
+    const double L = frame->box_width;
+    for (int k = 0; k < n; k++) {
+        double dx = run->disks[k].x - run->previous_x[k];
+        dx -= L * nearbyint(dx / L);
+        run->displacement_x[k] += dx;
+        run->previous_x[k] = run->disks[k].x;
+    }
+    return RCD_OK;
+}
+
+static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user) {
+    ShearRun *run = user;
+    rcdFrame frame;
+    if (read_frame(run, world, &frame) != RCD_OK) {
+        snprintf(run->message, sizeof run->message, "out of memory reading contacts");
+        return 1;
+    }
+    rcdSnapshotMeasures m;
+    rcdStatus status = rcdAnalysis_MeasureSnapshot(&frame, &run->analysis, &m);
+    if (status != RCD_OK) {
+        snprintf(run->message, sizeof run->message, "measurement failed at strain %.4f: %s", p->strain,
+                 rcdStatus_String(status));
+        return 1;
+    }
+    const rcdCounters counters = rcdWorld_GetCounters(world);
+    const int64_t steps = counters.steps - run->steps_at_last;
+    const double sweeps = steps > 0 ? (double)(counters.sweeps - run->sweeps_at_last) / (double)steps : 0.0;
+    run->steps_at_last = counters.steps;
+    run->sweeps_at_last = counters.sweeps;
+    const double d2 = run->mean_diameter * run->mean_diameter;
+    fprintf(run->series, "%.6f,%.6f,%.6f,%.4f,%.6f,%.4f,%.4f,%.4f,%.2f,%.3e,%.3e\n", p->strain, p->wall_ratio,
+            m.mu_star, m.volume / d2, p->height, m.network.coordination, m.sliding_fraction, m.rolling_fraction,
+            sweeps, p->stats.residual, p->stats.max_overlap);
+    if (p->strain >= run->steady_start) {
+        if (rcdMeasureAverages_Add(&run->averages, &m) != RCD_OK) {
+            snprintf(run->message, sizeof run->message, "non-finite measure at strain %.4f", p->strain);
+            return 1;
+        }
+        double thresholds[LEVEL_COUNT];
+        for (int k = 0; k < LEVEL_COUNT; k++) thresholds[k] = 0.25 * k;
+        rcdForceLevel levels[LEVEL_COUNT];
+        if (rcdAnalysis_ForceLevels(&frame, thresholds, LEVEL_COUNT, RCD_FORCE_LEVEL_BANDS,
+                                    m.principal.major_direction, levels, NULL) == RCD_OK) {
+            for (int k = 0; k < LEVEL_COUNT; k++) {
+                if (levels[k].contact_count == 0) continue;
+                run->level_xi_sum[k] += levels[k].xi;
+                run->level_ap_sum[k] += levels[k].signed_anisotropy;
+                run->level_mu_sum[k] += levels[k].mu_star;
+                run->level_samples[k]++;
+            }
+        }
+        if (p->strain >= run->next_pdf_strain) {
+            if (rcdForcePool_AddFrame(&run->pool, &frame) != RCD_OK) {
+                snprintf(run->message, sizeof run->message, "out of memory pooling forces");
+                return 1;
+            }
+            run->pooled_frames++;
+            run->next_pdf_strain = p->strain + run->config->pdf_strain;
+        }
+    }
+    if (run->tty) {
+        const double elapsed = now_seconds() - run->wall_started;
+        const double rate = p->strain / fmax(elapsed, 1e-9);
+        const double left = (run->config->shear.strain - p->strain) / fmax(rate, 1e-12);
+        fprintf(stderr, "\rstrain %.4f / %.4f  mu* %+.3f  %.3g strain/s  %lld steps  time left %.0f s   ",
+                p->strain, run->config->shear.strain, m.mu_star, rate, (long long)p->step, left);
+        fflush(stderr);
+    }
+    return 0;
+}
+
+static void json_number(FILE *f, const char *key, double value, bool comma) {
+    if (isfinite(value)) fprintf(f, "  \"%s\": %.10g%s\n", key, value, comma ? "," : "");
+    else fprintf(f, "  \"%s\": null%s\n", key, comma ? "," : "");
+}
+
+static void json_measure(FILE *f, const rcdMeasureAverages *a, rcdMeasureId id, const char *key) {
+    const rcdMeanEstimate e = rcdRunningMean_Estimate(&a->series[id]);
+    json_number(f, key, e.count > 0 ? e.mean : NAN, true);
+    char error_key[96];
+    snprintf(error_key, sizeof error_key, "%s_error", key);
+    json_number(f, error_key, e.error_defined ? e.standard_error : NAN, true);
+}
+
+static double estimate(const rcdMeasureAverages *a, rcdMeasureId id) {
+    const rcdMeanEstimate e = rcdRunningMean_Estimate(&a->series[id]);
+    return e.count > 0 ? e.mean : NAN;
+}
+
+static void usage(FILE *out) {
+    fprintf(out,
+            "usage: rollcd shear [CONFIG.ini] [--preset NAME] [--set section.key=value]... [-o DIR]\n"
+            "  One simple-shear test under constant pressure. Writes DIR/config.ini (the resolved\n"
+            "  configuration), DIR/timeseries.csv and DIR/summary.json (steady-state averages).\n"
+            "  Keys: docs/CONFIG.md or 'rollcd config-reference'. Default DIR: rollcd-shear.\n");
+}
+
+int rcdCommand_Shear(int argc, char **argv) {
+    rcdConfig config = rcdDefaultConfig();
+    char message[768] = "";
+    const char *dir = "rollcd-shear";
+    const char *config_path = NULL;
+    /* Order of precedence: preset, then the file, then each --set in turn. */
+    const char *preset = NULL;
+    for (int a = 0; a < argc; a++) {
+        if (strcmp(argv[a], "--preset") == 0 && a + 1 < argc) preset = argv[++a];
+        else if (strcmp(argv[a], "-h") == 0 || strcmp(argv[a], "--help") == 0) {
+            usage(stdout);
+            return 0;
+        }
+    }
+    if (preset && rcdConfig_ApplyPreset(&config, preset, message, sizeof message) != RCD_OK) {
+        fprintf(stderr, "rollcd shear: --preset: %s\n", message);
+        return 2;
+    }
+    for (int a = 0; a < argc; a++) {
+        const char *arg = argv[a];
+        if (strcmp(arg, "--preset") == 0) {
+            a++;
+        } else if (strcmp(arg, "--set") == 0 || strcmp(arg, "-o") == 0) {
+            if (a + 1 >= argc) {
+                fprintf(stderr, "rollcd shear: %s needs a value\n", arg);
+                return 2;
+            }
+            a++;
+            if (strcmp(arg, "-o") == 0) dir = argv[a];
+        } else if (arg[0] == '-') {
+            fprintf(stderr, "rollcd shear: unknown option '%s'\n", arg);
+            return 2;
+        } else if (config_path) {
+            fprintf(stderr, "rollcd shear: more than one configuration file ('%s', '%s')\n", config_path, arg);
+            return 2;
+        } else {
+            config_path = arg;
+        }
+    }
+    if (config_path && rcdConfig_LoadFile(&config, config_path, message, sizeof message) != RCD_OK) {
+        fprintf(stderr, "rollcd shear: %s\n", message);
+        return 2;
+    }
+    for (int a = 0; a < argc; a++) {
+        if (strcmp(argv[a], "--set") != 0) continue;
+        if (rcdConfig_Set(&config, argv[++a], message, sizeof message) != RCD_OK) {
+            fprintf(stderr, "rollcd shear: %s\n", message);
+            return 2;
+        }
+    }
+    config.packing.pressure = config.shear.pressure;
+    if (rcdConfig_Validate(&config, message, sizeof message) != RCD_OK) {
+        fprintf(stderr, "rollcd shear: %s%s\n", config_path ? config_path : "configuration", message[0] ? ": " : "");
+        fprintf(stderr, "  %s\n", message);
+        return 2;
+    }
+
+    /* Everything is checked: only now is the output folder touched. */
+    const int mkdir_error = make_directories(dir);
+    if (mkdir_error != 0) {
+        fprintf(stderr, "rollcd shear: cannot create output folder '%s': %s\n", dir, strerror(mkdir_error));
+        return 2;
+    }
+    char temporary[4200];
+    FILE *resolved = open_temporary(dir, "config.ini", temporary, sizeof temporary);
+    if (!resolved || rcdConfig_Print(&config, resolved) != RCD_OK ||
+        commit_temporary(resolved, temporary, dir, "config.ini") != 0) {
+        fprintf(stderr, "rollcd shear: cannot write %s/config.ini: %s\n", dir, strerror(errno));
+        return 1;
+    }
+
+    const double wall_start = now_seconds();
+    rcdWorld *world = NULL;
+    rcdPackingReport rep;
+    rcdStatus status = rcdPacking_Create(&config.packing, config.world, &world, &rep);
+    if (status != RCD_OK) {
+        fprintf(stderr, "rollcd shear: building the packing failed: %s\n", rcdStatus_String(status));
+        return 1;
+    }
+    printf("sample: N = %d, <d> = %.4f, L = %.3f (%.1f <d>), deposited solid fraction %.4f, settled in %d steps%s\n",
+           rep.disk_count, rep.mean_diameter, rep.box_width, rep.box_width / rep.mean_diameter,
+           rep.initial_solid_fraction, rep.settle_steps, rep.settled ? "" : " (step limit: NOT at rest)");
+
+    ShearRun run;
+    memset(&run, 0, sizeof run);
+    run.config = &config;
+    run.analysis = rcdAnalysisDef_FromWorldDef(&config.world);
+    run.mean_diameter = rep.mean_diameter;
+    run.steady_start = (1.0 - config.shear.steady_fraction) * config.shear.strain;
+    run.next_pdf_strain = run.steady_start;
+    run.tty = isatty(fileno(stderr));
+    rcdMeasureAverages_Init(&run.averages);
+    const rcdForcePoolDef pool_def = rcdDefaultForcePoolDef();
+    rcdForcePool_Init(&run.pool, &pool_def);
+    const int n = rep.disk_count;
+    run.disks = malloc((size_t)n * sizeof *run.disks);
+    run.previous_x = malloc((size_t)n * sizeof(double));
+    run.displacement_x = calloc((size_t)n, sizeof(double));
+    char series_temporary[4200];
+    run.series = open_temporary(dir, "timeseries.csv", series_temporary, sizeof series_temporary);
+    int exit_code = 1;
+    if (!run.disks || !run.previous_x || !run.displacement_x || !run.series) {
+        fprintf(stderr, "rollcd shear: cannot start the run (memory or %s not writable)\n", dir);
+        goto done;
+    }
+    rcdWorld_GetDisks(world, 0, n, run.disks);
+    for (int k = 0; k < n; k++) run.previous_x[k] = run.disks[k].x;
+    fprintf(run.series, "strain,wall_ratio,mu_star,volume_over_d2,y_wall,z,sliding_fraction,rolling_fraction,"
+                        "sweeps,residual,max_overlap\n");
+
+    rcdShearDef sdef = config.shear;
+    sdef.mean_diameter = rep.mean_diameter;
+    const double strain_per_step = sdef.inertial_number * sqrt(sdef.pressure) / rep.mean_diameter *
+                                   config.world.time_step;
+    sdef.observe_interval = (int)fmax(1.0, nearbyint(config.sample_strain / strain_per_step));
+    const rcdCounters start = rcdWorld_GetCounters(world);
+    run.steps_at_last = start.steps;
+    run.sweeps_at_last = start.sweeps;
+    run.wall_started = now_seconds();
+    rcdShearSummary sum;
+    status = rcdShear_Run(world, &sdef, observe, &run, &sum);
+    if (run.tty) fprintf(stderr, "\n");
+    if (status != RCD_OK) {
+        fprintf(stderr, "rollcd shear: the run failed: %s%s%s\n", rcdStatus_String(status),
+                run.message[0] ? ": " : "", run.message);
+        goto done;
+    }
+    if (commit_temporary(run.series, series_temporary, dir, "timeseries.csv") != 0) {
+        run.series = NULL;
+        fprintf(stderr, "rollcd shear: cannot write %s/timeseries.csv\n", dir);
+        goto done;
+    }
+    run.series = NULL;
+
+    /* xi0 from a'(xi) averaged over the steady-state snapshots. */
+    double xi[LEVEL_COUNT], ap[LEVEL_COUNT];
+    int levels = 0;
+    for (int k = 0; k < LEVEL_COUNT; k++) {
+        if (run.level_samples[k] == 0) continue;
+        xi[levels] = run.level_xi_sum[k] / run.level_samples[k];
+        ap[levels] = run.level_ap_sum[k] / run.level_samples[k];
+        if (levels > 0 && xi[levels] <= xi[levels - 1]) continue;
+        levels++;
+    }
+    double xi0 = NAN;
+    bool crossed = false;
+    if (levels > 0) rcdForceLevels_SignChange(xi, ap, levels, &xi0, &crossed);
+
+    double pdf_alpha[RCD_QUANTITY_COUNT], pdf_beta[RCD_QUANTITY_COUNT];
+    const rcdPdfDef pdf_def = rcdDefaultPdfDef();
+    const int bins = rcdPdfDef_BinCount(&pdf_def);
+    double *edges = malloc((size_t)(bins + 1) * sizeof(double)), *density = malloc((size_t)bins * sizeof(double));
+    for (int q = 0; q < RCD_QUANTITY_COUNT; q++) {
+        rcdPdf pdf;
+        pdf_alpha[q] = pdf_beta[q] = NAN;
+        if (edges && density && rcdForcePool_Pdf(&run.pool, (rcdForceQuantity)q, &pdf_def, edges, density, NULL,
+                                                 &pdf) == RCD_OK) {
+            if (pdf.alpha_defined) pdf_alpha[q] = pdf.alpha;
+            if (pdf.beta_defined) pdf_beta[q] = pdf.beta;
+        }
+    }
+    free(edges);
+    free(density);
+
+    const double mu_star = estimate(&run.averages, RCD_MEASURE_MU_STAR);
+    const double wall_time = now_seconds() - wall_start;
+    char summary_temporary[4200];
+    FILE *js = open_temporary(dir, "summary.json", summary_temporary, sizeof summary_temporary);
+    if (!js) {
+        fprintf(stderr, "rollcd shear: cannot write %s/summary.json\n", dir);
+        goto done;
+    }
+    fprintf(js, "{\n");
+    json_number(js, "mu_s", config.world.mu_s, true);
+    json_number(js, "mu_r", config.world.mu_r, true);
+    json_measure(js, &run.averages, RCD_MEASURE_MU_STAR, "mu_star");
+    json_measure(js, &run.averages, RCD_MEASURE_WALL_RATIO, "mu_star_wall");
+    fprintf(js, "  \"mu_partial\": {\"s_nr\": %.10g, \"ns_r\": %.10g, \"s_r\": %.10g, \"ns_nr\": %.10g},\n",
+            estimate(&run.averages, RCD_MEASURE_MU_S_NR), estimate(&run.averages, RCD_MEASURE_MU_NS_R),
+            estimate(&run.averages, RCD_MEASURE_MU_S_R), estimate(&run.averages, RCD_MEASURE_MU_NS_NR));
+    json_measure(js, &run.averages, RCD_MEASURE_MU_S_NR, "mu_s_nr");
+    json_measure(js, &run.averages, RCD_MEASURE_MU_NS_R, "mu_ns_r");
+    json_measure(js, &run.averages, RCD_MEASURE_MU_S_R, "mu_s_r");
+    json_measure(js, &run.averages, RCD_MEASURE_MU_NS_NR, "mu_ns_nr");
+    json_measure(js, &run.averages, RCD_MEASURE_K, "k");
+    json_measure(js, &run.averages, RCD_MEASURE_SOLID_FRACTION, "nu");
+    json_measure(js, &run.averages, RCD_MEASURE_LOAD_SOLID_FRACTION, "nu_star");
+    json_measure(js, &run.averages, RCD_MEASURE_COORDINATION, "z");
+    json_measure(js, &run.averages, RCD_MEASURE_LOAD_COORDINATION, "z_load");
+    json_measure(js, &run.averages, RCD_MEASURE_SLIDING_FRACTION, "sliding_fraction");
+    json_measure(js, &run.averages, RCD_MEASURE_ROLLING_FRACTION, "rolling_fraction");
+    json_measure(js, &run.averages, RCD_MEASURE_ANISOTROPY, "anisotropy");
+    json_measure(js, &run.averages, RCD_MEASURE_SIGNED_ANISOTROPY, "signed_anisotropy");
+    json_number(js, "alpha_n", pdf_alpha[RCD_QUANTITY_NORMAL], true);
+    json_number(js, "beta_n", pdf_beta[RCD_QUANTITY_NORMAL], true);
+    json_number(js, "alpha_t", pdf_alpha[RCD_QUANTITY_TANGENTIAL], true);
+    json_number(js, "beta_t", pdf_beta[RCD_QUANTITY_TANGENTIAL], true);
+    json_number(js, "alpha_m", pdf_alpha[RCD_QUANTITY_TORQUE], true);
+    json_number(js, "beta_m", pdf_beta[RCD_QUANTITY_TORQUE], true);
+    json_number(js, "xi0", xi0, true);
+    fprintf(js, "  \"xi0_crossed\": %s,\n", crossed ? "true" : "false");
+    json_number(js, "inertial_number", sum.inertial_number_mean, true);
+    json_number(js, "dissipation_rate", mu_star * sum.inertial_number_mean / rep.mean_diameter *
+                                             sqrt(config.shear.pressure) *
+                                             estimate(&run.averages, RCD_MEASURE_PRESSURE), true);
+    json_number(js, "mean_diameter", rep.mean_diameter, true);
+    json_number(js, "box_width", rep.box_width, true);
+    fprintf(js, "  \"n_particles\": %d,\n", rep.disk_count);
+    json_number(js, "strain", sum.strain, true);
+    fprintf(js, "  \"steady_snapshots\": %lld,\n", (long long)run.averages.snapshot_count);
+    fprintf(js, "  \"pdf_frames\": %lld,\n", (long long)run.pooled_frames);
+    json_number(js, "max_overlap", sum.max_overlap / rep.mean_diameter, true);
+    json_number(js, "sweeps_mean", sum.sweeps_mean, true);
+    fprintf(js, "  \"steps\": %lld,\n", (long long)sum.steps);
+    fprintf(js, "  \"nonconverged_steps\": %lld,\n", (long long)sum.nonconverged_steps);
+    fprintf(js, "  \"settled\": %s,\n", rep.settled ? "true" : "false");
+    json_number(js, "wall_time_s", wall_time, false);
+    fprintf(js, "}\n");
+    if (commit_temporary(js, summary_temporary, dir, "summary.json") != 0) {
+        fprintf(stderr, "rollcd shear: cannot write %s/summary.json\n", dir);
+        goto done;
+    }
+    printf("steady state (last %.0f%% of gamma = %.3g, %lld snapshots): mu* = %.4f (wall %.4f), nu = %.4f, "
+           "nu* = %.4f, k = %.3f, xi0 = %.3f\n",
+           100.0 * config.shear.steady_fraction, sum.strain, (long long)run.averages.snapshot_count, mu_star,
+           estimate(&run.averages, RCD_MEASURE_WALL_RATIO), estimate(&run.averages, RCD_MEASURE_SOLID_FRACTION),
+           estimate(&run.averages, RCD_MEASURE_LOAD_SOLID_FRACTION), estimate(&run.averages, RCD_MEASURE_K), xi0);
+    printf("solver: %lld steps, %.1f sweeps/step, %lld not converged, largest overlap %.2e <d>; %.1f s\n",
+           (long long)sum.steps, sum.sweeps_mean, (long long)sum.nonconverged_steps,
+           sum.max_overlap / rep.mean_diameter, wall_time);
+    printf("results in %s/ (config.ini, timeseries.csv, summary.json)\n", dir);
+    exit_code = 0;
+done:
+    if (run.series) {
+        fclose(run.series);
+        remove(series_temporary);
+    }
+    rcdForcePool_Destroy(&run.pool);
+    free(run.disks);
+    free(run.previous_x);
+    free(run.displacement_x);
+    free(run.contacts);
+    rcdWorld_Destroy(world);
+    return exit_code;
+}
