@@ -211,7 +211,7 @@ int rcdCommand_Shear(int argc, char **argv) {
         if (strcmp(arg, "--preset") == 0) {
             a++;
         } else if (strcmp(arg, "--set") == 0 || strcmp(arg, "-o") == 0) {
-            if (a + 1 >= argc) {
+            if (a + 1 >= argc || argv[a + 1][0] == '-') {
                 fprintf(stderr, "rollcd shear: %s needs a value\n", arg);
                 return 2;
             }
@@ -240,8 +240,7 @@ int rcdCommand_Shear(int argc, char **argv) {
     }
     config.packing.pressure = config.shear.pressure;
     if (rcdConfig_Validate(&config, message, sizeof message) != RCD_OK) {
-        fprintf(stderr, "rollcd shear: %s%s\n", config_path ? config_path : "configuration", message[0] ? ": " : "");
-        fprintf(stderr, "  %s\n", message);
+        fprintf(stderr, "rollcd shear: %s: %s\n", config_path ? config_path : "configuration", message);
         return 2;
     }
 

@@ -165,7 +165,8 @@ typedef struct LoadState {
     size_t capacity;
     rcdStatus status;
     FILE *file;
-    int line; /* of the line read last */
+    int line;       /* of the line read last */
+    int error_line; /* of the first entry refused by the handler */
 } LoadState;
 
 /* Debian's libinih calls handlers without line numbers, so the reader counts
@@ -186,6 +187,7 @@ static int on_entry(void *user, const char *section, const char *name, const cha
     if (strcmp(section, "") == 0 && strcmp(name, "preset") == 0) {
         s->status = rcdConfig_ApplyPreset(s->config, value, s->message, s->capacity);
         if (s->status != RCD_OK) {
+            s->error_line = line;
             char inner[256];
             snprintf(inner, sizeof inner, "%s", s->message);
             say(s->message, s->capacity, "%s: key 'preset': %s", where, inner);
@@ -196,9 +198,10 @@ static int on_entry(void *user, const char *section, const char *name, const cha
     if (!key) {
         say(s->message, s->capacity, "%s: unknown key '%s%s%s'", where, section, section[0] ? "." : "", name);
         s->status = RCD_ERR_INVALID_ARGUMENT;
-        return 0;
+    } else {
+        s->status = set_value(s->config, key, value, where, s->message, s->capacity);
     }
-    s->status = set_value(s->config, key, value, where, s->message, s->capacity);
+    if (s->status != RCD_OK) s->error_line = line;
     return s->status == RCD_OK;
 }
 
@@ -208,10 +211,11 @@ rcdStatus rcdConfig_LoadFile(rcdConfig *c, const char *path, char *message, size
         say(message, capacity, "%s: cannot open: %s", path, strerror(errno));
         return RCD_ERR_INVALID_ARGUMENT;
     }
-    LoadState state = {c, path, message, capacity, RCD_OK, file, 0};
+    LoadState state = {c, path, message, capacity, RCD_OK, file, 0, 0};
     const int result = ini_parse_stream(read_line, &state, on_entry, &state);
     fclose(file);
-    if (state.status != RCD_OK) return state.status;
+    /* inih goes on after a syntax error; whichever error came first wins. */
+    if (state.status != RCD_OK && (result <= 0 || state.error_line <= result)) return state.status;
     if (result != 0) {
         /* A syntax error (no '=' or an unclosed section) at that line. */
         say(message, capacity, "%s:%d: malformed line (expected 'key = value' or '[section]')", path, result);
@@ -271,14 +275,22 @@ rcdStatus rcdConfig_Validate(const rcdConfig *c, char *message, size_t capacity)
     return RCD_OK;
 }
 
+/* The shortest of %.15g and %.17g that reads back to the same double. */
+static void print_double(double v, FILE *out) {
+    char text[40];
+    snprintf(text, sizeof text, "%.15g", v);
+    if (strtod(text, NULL) != v) snprintf(text, sizeof text, "%.17g", v);
+    fputs(text, out);
+}
+
 static void print_value(const rcdConfig *c, const KeySpec *key, FILE *out) {
     const char *field = (const char *)c + key->offset;
     switch (key->type) {
-    case KEY_DOUBLE: fprintf(out, "%.17g", *(const double *)field); break;
+    case KEY_DOUBLE: print_double(*(const double *)field, out); break;
     case KEY_COEFFICIENT: {
         const double v = *(const double *)field;
         if (isinf(v)) fprintf(out, "inf");
-        else fprintf(out, "%.17g", v);
+        else print_double(v, out);
         break;
     }
     case KEY_INT: fprintf(out, "%d", *(const int *)field); break;

@@ -1,0 +1,35 @@
+"""Reads a shear run folder with real parsers: summary.json by json, the
+time series by csv, the resolved config by configparser; checks the keys
+the issue names and the consistency of the values."""
+import configparser
+import csv
+import json
+import math
+import sys
+
+run = sys.argv[1]
+summary = json.load(open(f"{run}/summary.json"))
+required = ["mu_star", "mu_star_wall", "mu_partial", "k", "nu", "nu_star", "z", "z_load", "alpha_n", "beta_n",
+            "alpha_t", "beta_t", "alpha_m", "beta_m", "anisotropy", "xi0", "inertial_number", "mean_diameter",
+            "n_particles", "strain", "max_overlap", "sweeps_mean", "nonconverged_steps", "wall_time_s", "mu_s",
+            "mu_r"]
+missing = [k for k in required if k not in summary]
+assert not missing, f"missing keys {missing}"
+assert set(summary["mu_partial"]) == {"s_nr", "ns_r", "s_r", "ns_nr"}
+# The partial coefficients add up to mu* snapshot by snapshot, hence on average.
+partial = sum(summary["mu_partial"].values())
+assert math.isclose(partial, summary["mu_star"], rel_tol=1e-6, abs_tol=1e-9), (partial, summary["mu_star"])
+assert summary["n_particles"] == int(sys.argv[2])
+assert summary["strain"] >= float(sys.argv[3])
+assert 0.5 < summary["nu"] < 0.95 and 0 < summary["nu_star"] <= summary["nu"]
+rows = list(csv.DictReader(open(f"{run}/timeseries.csv")))
+assert len(rows) >= 10, len(rows)
+for column in ["strain", "wall_ratio", "mu_star", "volume_over_d2", "y_wall", "z", "sliding_fraction",
+               "rolling_fraction", "sweeps", "residual", "max_overlap"]:
+    assert column in rows[0], column
+strains = [float(r["strain"]) for r in rows]
+assert strains == sorted(strains)
+config = configparser.ConfigParser()
+config.read(f"{run}/config.ini")
+assert config["sample"]["n_particles"] == sys.argv[2]
+print("summary, time series and config read back:", len(summary), "keys,", len(rows), "rows")
