@@ -12,9 +12,11 @@
 #include "cli/commands.h"
 #include "rollcd/analysis.h"
 #include "rollcd/config.h"
+#include "rollcd/figures.h"
 #include "rollcd/lab.h"
 
-enum { LEVEL_COUNT = 17 }; /* force levels xi = 0, 0.25, ..., 4 */
+enum { LEVEL_COUNT = 17 };      /* force levels xi = 0, 0.25, ..., 4 */
+enum { ORIENTATION_BINS = 18 }; /* 10 degree bins over [0, pi) */
 
 typedef struct ShearRun {
     const rcdConfig *config;
@@ -33,6 +35,11 @@ typedef struct ShearRun {
     double level_xi_sum[LEVEL_COUNT], level_ap_sum[LEVEL_COUNT], level_mu_sum[LEVEL_COUNT];
     int level_samples[LEVEL_COUNT];
     int64_t sweeps_at_last, steps_at_last;
+    /* The time series kept for the figures. */
+    double *series_strain, *series_wall_ratio, *series_mu_star, *series_volume;
+    int series_count, series_capacity;
+    double strong_sum[ORIENTATION_BINS], weak_sum[ORIENTATION_BINS];
+    int orientation_samples;
     double wall_started;
     bool tty;
     char message[512];
@@ -121,6 +128,28 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
     run->steps_at_last = counters.steps;
     run->sweeps_at_last = counters.sweeps;
     const double d2 = run->mean_diameter * run->mean_diameter;
+    if (run->series_count == run->series_capacity) {
+        const int capacity = run->series_capacity ? 2 * run->series_capacity : 256;
+        double *arrays[4] = {run->series_strain, run->series_wall_ratio, run->series_mu_star, run->series_volume};
+        for (int a = 0; a < 4; a++) {
+            double *grown = realloc(arrays[a], (size_t)capacity * sizeof(double));
+            if (!grown) {
+                snprintf(run->message, sizeof run->message, "out of memory keeping the time series");
+                return 1;
+            }
+            arrays[a] = grown;
+        }
+        run->series_strain = arrays[0];
+        run->series_wall_ratio = arrays[1];
+        run->series_mu_star = arrays[2];
+        run->series_volume = arrays[3];
+        run->series_capacity = capacity;
+    }
+    run->series_strain[run->series_count] = p->strain;
+    run->series_wall_ratio[run->series_count] = p->wall_ratio;
+    run->series_mu_star[run->series_count] = m.mu_star;
+    run->series_volume[run->series_count] = m.volume / d2;
+    run->series_count++;
     fprintf(run->series, "%.6f,%.6f,%.6f,%.4f,%.6f,%.4f,%.4f,%.4f,%.2f,%.3e,%.3e\n", p->strain, p->wall_ratio,
             m.mu_star, m.volume / d2, p->height, m.network.coordination, m.sliding_fraction, m.rolling_fraction,
             sweeps, p->stats.residual, p->stats.max_overlap);
@@ -141,6 +170,14 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
                 run->level_mu_sum[k] += levels[k].mu_star;
                 run->level_samples[k]++;
             }
+        }
+        double strong[ORIENTATION_BINS], weak[ORIENTATION_BINS];
+        if (rcdAnalysis_OrientationDistribution(&frame, ORIENTATION_BINS, strong, weak, NULL, NULL) == RCD_OK) {
+            for (int k = 0; k < ORIENTATION_BINS; k++) {
+                run->strong_sum[k] += strong[k];
+                run->weak_sum[k] += weak[k];
+            }
+            run->orientation_samples++;
         }
         if (p->strain >= run->next_pdf_strain) {
             if (rcdForcePool_AddFrame(&run->pool, &frame) != RCD_OK) {
@@ -288,6 +325,9 @@ int rcdCommand_Shear(int argc, char **argv) {
     char series_temporary[4200];
     run.series = open_temporary(dir, "timeseries.csv", series_temporary, sizeof series_temporary);
     int exit_code = 1;
+    double *pdf_edges[RCD_QUANTITY_COUNT] = {NULL}, *pdf_density[RCD_QUANTITY_COUNT] = {NULL};
+    bool *load_carrying = NULL;
+    double *segment_buffer = NULL;
     if (!run.disks || !run.previous_x || !run.displacement_x || !run.series) {
         fprintf(stderr, "rollcd shear: cannot start the run (memory or %s not writable)\n", dir);
         goto done;
@@ -322,12 +362,13 @@ int rcdCommand_Shear(int argc, char **argv) {
     run.series = NULL;
 
     /* xi0 from a'(xi) averaged over the steady-state snapshots. */
-    double xi[LEVEL_COUNT], ap[LEVEL_COUNT];
+    double xi[LEVEL_COUNT], ap[LEVEL_COUNT], mu_xi[LEVEL_COUNT];
     int levels = 0;
     for (int k = 0; k < LEVEL_COUNT; k++) {
         if (run.level_samples[k] == 0) continue;
         xi[levels] = run.level_xi_sum[k] / run.level_samples[k];
         ap[levels] = run.level_ap_sum[k] / run.level_samples[k];
+        mu_xi[levels] = run.level_mu_sum[k] / run.level_samples[k];
         if (levels > 0 && xi[levels] <= xi[levels - 1]) continue;
         levels++;
     }
@@ -338,18 +379,18 @@ int rcdCommand_Shear(int argc, char **argv) {
     double pdf_alpha[RCD_QUANTITY_COUNT], pdf_beta[RCD_QUANTITY_COUNT];
     const rcdPdfDef pdf_def = rcdDefaultPdfDef();
     const int bins = rcdPdfDef_BinCount(&pdf_def);
-    double *edges = malloc((size_t)(bins + 1) * sizeof(double)), *density = malloc((size_t)bins * sizeof(double));
+    rcdPdf pdfs[RCD_QUANTITY_COUNT];
+    bool pdf_ok[RCD_QUANTITY_COUNT];
     for (int q = 0; q < RCD_QUANTITY_COUNT; q++) {
-        rcdPdf pdf;
+        pdf_edges[q] = malloc((size_t)(bins + 1) * sizeof(double));
+        pdf_density[q] = malloc((size_t)bins * sizeof(double));
         pdf_alpha[q] = pdf_beta[q] = NAN;
-        if (edges && density && rcdForcePool_Pdf(&run.pool, (rcdForceQuantity)q, &pdf_def, edges, density, NULL,
-                                                 &pdf) == RCD_OK) {
-            if (pdf.alpha_defined) pdf_alpha[q] = pdf.alpha;
-            if (pdf.beta_defined) pdf_beta[q] = pdf.beta;
-        }
+        pdf_ok[q] = pdf_edges[q] && pdf_density[q] &&
+                    rcdForcePool_Pdf(&run.pool, (rcdForceQuantity)q, &pdf_def, pdf_edges[q], pdf_density[q], NULL,
+                                     &pdfs[q]) == RCD_OK;
+        if (pdf_ok[q] && pdfs[q].alpha_defined) pdf_alpha[q] = pdfs[q].alpha;
+        if (pdf_ok[q] && pdfs[q].beta_defined) pdf_beta[q] = pdfs[q].beta;
     }
-    free(edges);
-    free(density);
 
     const double mu_star = estimate(&run.averages, RCD_MEASURE_MU_STAR);
     const double wall_time = now_seconds() - wall_start;
@@ -417,9 +458,89 @@ int rcdCommand_Shear(int argc, char **argv) {
     printf("solver: %lld steps, %.1f sweeps/step, %lld not converged, largest overlap %.2e <d>; %.1f s\n",
            (long long)sum.steps, sum.sweeps_mean, (long long)sum.nonconverged_steps,
            sum.max_overlap / rep.mean_diameter, wall_time);
-    printf("results in %s/ (config.ini, timeseries.csv, summary.json)\n", dir);
+
+    /* Figures of the final state and of the steady-state statistics. */
+    {
+        rcdFrame frame;
+        if (read_frame(&run, world, &frame) != RCD_OK) goto done;
+        load_carrying = calloc((size_t)n, sizeof(bool));
+        rcdNetwork network;
+        int segment_count = 0;
+        if (!load_carrying || rcdAnalysis_Network(&frame, load_carrying, &network) != RCD_OK) goto done;
+        rcdFigure_ContactSegments(&frame, NULL, 0, NULL, NULL, NULL, NULL, NULL, &segment_count);
+        segment_buffer = malloc((size_t)(5 * (segment_count + 1)) * sizeof(double));
+        if (!segment_buffer) goto done;
+        double *sx1 = segment_buffer, *sy1 = sx1 + segment_count + 1, *sx2 = sy1 + segment_count + 1,
+               *sy2 = sx2 + segment_count + 1, *sfn = sy2 + segment_count + 1;
+        rcdFigure_ContactSegments(&frame, NULL, segment_count, sx1, sy1, sx2, sy2, sfn, &segment_count);
+        double mean_fn = 0.0;
+        int fn_count = 0;
+        rcdAnalysis_MeanNormalForce(&frame, &mean_fn, &fn_count);
+        const rcdWallState walls = rcdWorld_GetWallState(world);
+        rcdProfileBin profile[20];
+        const bool profile_ok =
+            rcdAnalysis_DisplacementProfile(&frame, run.displacement_x, walls.top_x_displacement, 20, profile) ==
+            RCD_OK;
+        const rcdPackingFigure packing = {n, run.disks, NULL, NULL, NULL, frame.box_width, frame.bottom_wall_y,
+                                          frame.top_wall_y, rep.mean_diameter};
+        const rcdNetworkFigure net_figure = {packing, load_carrying, {segment_count, sx1, sy1, sx2, sy2, sfn},
+                                             mean_fn};
+        char label[96];
+        snprintf(label, sizeof label, "μ_s = %g, μ_r = %g", config.world.mu_s, config.world.mu_r);
+        const rcdStrainSeries series = {label, run.series_count, run.series_strain, run.series_wall_ratio,
+                                        run.series_mu_star, run.series_volume};
+        const rcdProfileCurve profile_curve = {label, profile, NULL, NULL, 20};
+        rcdPdfCurve pdf_curves[RCD_QUANTITY_COUNT];
+        rcdFigureSet set;
+        memset(&set, 0, sizeof set);
+        set.packing = &packing;
+        set.strain_series = run.series_count > 0 ? &series : NULL;
+        set.strain_series_count = run.series_count > 0 ? 1 : 0;
+        set.profiles = profile_ok ? &profile_curve : NULL;
+        set.profile_count = profile_ok ? 1 : 0;
+        set.network = &net_figure;
+        for (int q = 0; q < RCD_QUANTITY_COUNT; q++) {
+            pdf_curves[q] = (rcdPdfCurve){label, bins, pdf_edges[q], pdf_density[q], &pdfs[q]};
+            set.pdfs[q] = pdf_ok[q] ? &pdf_curves[q] : NULL;
+            set.pdf_counts[q] = pdf_ok[q] ? 1 : 0;
+        }
+        double strong[ORIENTATION_BINS], weak[ORIENTATION_BINS];
+        for (int k = 0; k < ORIENTATION_BINS; k++) {
+            strong[k] = run.orientation_samples ? run.strong_sum[k] / run.orientation_samples : 0.0;
+            weak[k] = run.orientation_samples ? run.weak_sum[k] / run.orientation_samples : 0.0;
+        }
+        const rcdOrientationFigure orientation = {label, ORIENTATION_BINS, strong, weak};
+        set.orientation = run.orientation_samples ? &orientation : NULL;
+        const rcdForceLevelCurve level_curve = {label, NULL, xi, ap, mu_xi, levels, xi0, levels > 0 && crossed};
+        set.force_levels = levels > 0 ? &level_curve : NULL;
+        set.force_level_count = levels > 0 ? 1 : 0;
+        char figures_dir[4200];
+        snprintf(figures_dir, sizeof figures_dir, "%s/figures", dir);
+        rcdFigureDef fdef = rcdDefaultFigureDef();
+        fdef.directory = figures_dir;
+        int figure_count = 0;
+        char figure_message[1024] = "";
+        if (rcdFigure_RenderAll(&fdef, &set, &figure_count, figure_message, sizeof figure_message) != RCD_OK) {
+            fprintf(stderr, "rollcd shear: figures: %s (the data and scripts are in %s/)\n", figure_message,
+                    figures_dir);
+            goto done;
+        }
+        printf("figures: %d in %s/ (PNG and SVG, with their gnuplot scripts and data)\n", figure_count,
+               figures_dir);
+    }
+    printf("results in %s/ (config.ini, timeseries.csv, summary.json, figures/)\n", dir);
     exit_code = 0;
 done:
+    for (int q = 0; q < RCD_QUANTITY_COUNT; q++) {
+        free(pdf_edges[q]);
+        free(pdf_density[q]);
+    }
+    free(load_carrying);
+    free(segment_buffer);
+    free(run.series_strain);
+    free(run.series_wall_ratio);
+    free(run.series_mu_star);
+    free(run.series_volume);
     if (run.series) {
         fclose(run.series);
         remove(series_temporary);
