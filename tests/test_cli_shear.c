@@ -102,7 +102,7 @@ int main(void) {
     /* A small run, read back by real parsers. */
     snprintf(command, sizeof command,
              "%s shear --set sample.n_particles=120 --set shear.strain=0.1 --set shear.inertial_number=1e-2 "
-             "--set output.sample_strain=0.005 -o %s/run > %s/run.log 2>&1",
+             "--set output.sample_strain=0.005 --set output.snapshot_strain=0.05 -o %s/run > %s/run.log 2>&1",
              bin, work, work);
     CHECK(system(command) == 0);
     snprintf(command, sizeof command, "/usr/bin/python3 %s/tests/cli/check_summary.py %s/run 120 0.1 2>&1", source,

@@ -14,6 +14,8 @@
 #include "rollcd/config.h"
 #include "rollcd/figures.h"
 #include "rollcd/lab.h"
+#include "rollcd/snapshot.h"
+#include "rollcd/vtk.h"
 
 enum { LEVEL_COUNT = 17 };      /* force levels xi = 0, 0.25, ..., 4 */
 enum { ORIENTATION_BINS = 18 }; /* 10 degree bins over [0, pi) */
@@ -40,6 +42,13 @@ typedef struct ShearRun {
     int series_count, series_capacity;
     double strong_sum[ORIENTATION_BINS], weak_sum[ORIENTATION_BINS];
     int orientation_samples;
+    /* Stored snapshots: HDF5 and VTK, with the ParaView time index. */
+    const char *dir;
+    double next_snapshot_strain;
+    int snapshot_count;
+    char (*particle_files)[48], (*contact_files)[48];
+    double *snapshot_times;
+    int snapshot_capacity;
     double wall_started;
     bool tty;
     char message[512];
@@ -108,6 +117,79 @@ static rcdStatus read_frame(ShearRun *run, const rcdWorld *world, rcdFrame *fram
     return RCD_OK;
 }
 
+/* Writes snapshot k of the frame: snapshots/snapshot_K.h5, vtk/particles_K.vtp,
+ * vtk/contacts_K.vtp, and rewrites particles.pvd and contacts.pvd. */
+static rcdStatus write_snapshot(ShearRun *run, const rcdWorld *world, const rcdFrame *frame, double strain) {
+    if (run->snapshot_count == run->snapshot_capacity) {
+        const int capacity = run->snapshot_capacity ? 2 * run->snapshot_capacity : 64;
+        void *a = realloc(run->particle_files, (size_t)capacity * sizeof *run->particle_files);
+        if (a) run->particle_files = a;
+        void *b = realloc(run->contact_files, (size_t)capacity * sizeof *run->contact_files);
+        if (b) run->contact_files = b;
+        void *c = realloc(run->snapshot_times, (size_t)capacity * sizeof *run->snapshot_times);
+        if (c) run->snapshot_times = c;
+        if (!a || !b || !c) {
+            snprintf(run->message, sizeof run->message, "out of memory indexing snapshots");
+            return RCD_ERR_OUT_OF_MEMORY;
+        }
+        run->snapshot_capacity = capacity;
+    }
+    const int k = run->snapshot_count;
+    const rcdWorldDef *wdef = rcdWorld_GetDef(world);
+    const rcdWallState walls = rcdWorld_GetWallState(world);
+    const rcdSnapshotMeta meta = {rcdWorld_GetCounters(world).steps, rcdWorld_GetTime(world), strain,
+                                  wdef->box_width, wdef->mu_s, wdef->mu_r, wdef->wall_mu_s, wdef->wall_mu_r};
+    rcdSnapshot snapshot = {0};
+    rcdStatus status = rcdSnapshot_FromState(&meta, &walls, frame->disks, frame->disk_count, frame->contacts,
+                                             frame->contact_count, run->displacement_x, &snapshot);
+    char path[4300];
+    if (status == RCD_OK) {
+        snprintf(path, sizeof path, "%s/snapshots/snapshot_%05d.h5", run->dir, k);
+        status = rcdSnapshot_Write(path, &snapshot, run->message, sizeof run->message);
+    }
+    rcdSnapshot_Free(&snapshot);
+    if (status != RCD_OK) return status;
+    int *classes = malloc((size_t)(frame->contact_count + 1) * sizeof *classes);
+    rcdContactClass *analysed = malloc((size_t)(frame->contact_count + 1) * sizeof *analysed);
+    if (!classes || !analysed) {
+        free(classes);
+        free(analysed);
+        return RCD_ERR_OUT_OF_MEMORY;
+    }
+    status = rcdAnalysis_ClassifyContacts(frame, &run->analysis, analysed);
+    for (int c = 0; c < frame->contact_count; c++) classes[c] = (int)analysed[c];
+    free(analysed);
+    snprintf(run->particle_files[k], sizeof run->particle_files[k], "vtk/particles_%05d.vtp", k);
+    snprintf(run->contact_files[k], sizeof run->contact_files[k], "vtk/contacts_%05d.vtp", k);
+    run->snapshot_times[k] = strain;
+    if (status == RCD_OK) {
+        snprintf(path, sizeof path, "%s/%s", run->dir, run->particle_files[k]);
+        status = rcdVtk_WriteParticles(path, frame->disks, frame->disk_count, NULL, run->displacement_x,
+                                       run->message, sizeof run->message);
+    }
+    if (status == RCD_OK) {
+        snprintf(path, sizeof path, "%s/%s", run->dir, run->contact_files[k]);
+        status = rcdVtk_WriteContacts(path, frame->disks, frame->disk_count, frame->contacts,
+                                      frame->contact_count, frame->box_width, classes, run->message,
+                                      sizeof run->message);
+    }
+    free(classes);
+    if (status != RCD_OK) return status;
+    run->snapshot_count++;
+    rcdPvdEntry *entries = malloc((size_t)run->snapshot_count * sizeof *entries);
+    if (!entries) return RCD_ERR_OUT_OF_MEMORY;
+    /* The .pvd time axis is the strain, what a user scrubs through. */
+    for (int pass = 0; pass < 2 && status == RCD_OK; pass++) {
+        for (int e = 0; e < run->snapshot_count; e++)
+            entries[e] = (rcdPvdEntry){run->snapshot_times[e], pass == 0 ? run->particle_files[e]
+                                                                          : run->contact_files[e]};
+        snprintf(path, sizeof path, "%s/%s", run->dir, pass == 0 ? "particles.pvd" : "contacts.pvd");
+        status = rcdPvd_Write(path, entries, run->snapshot_count, run->message, sizeof run->message);
+    }
+    free(entries);
+    return status;
+}
+
 static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user) {
     ShearRun *run = user;
     rcdFrame frame;
@@ -153,6 +235,10 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
     fprintf(run->series, "%.6f,%.6f,%.6f,%.4f,%.6f,%.4f,%.4f,%.4f,%.2f,%.3e,%.3e\n", p->strain, p->wall_ratio,
             m.mu_star, m.volume / d2, p->height, m.network.coordination, m.sliding_fraction, m.rolling_fraction,
             sweeps, p->stats.residual, p->stats.max_overlap);
+    if (p->strain >= run->next_snapshot_strain) {
+        if (write_snapshot(run, world, &frame, p->strain) != RCD_OK) return 1;
+        run->next_snapshot_strain += run->config->snapshot_strain;
+    }
     if (p->strain >= run->steady_start) {
         if (rcdMeasureAverages_Add(&run->averages, &m) != RCD_OK) {
             snprintf(run->message, sizeof run->message, "non-finite measure at strain %.4f", p->strain);
@@ -282,7 +368,12 @@ int rcdCommand_Shear(int argc, char **argv) {
     }
 
     /* Everything is checked: only now is the output folder touched. */
-    const int mkdir_error = make_directories(dir);
+    int mkdir_error = make_directories(dir);
+    char subdir[4200];
+    snprintf(subdir, sizeof subdir, "%s/snapshots", dir);
+    if (mkdir_error == 0) mkdir_error = make_directories(subdir);
+    snprintf(subdir, sizeof subdir, "%s/vtk", dir);
+    if (mkdir_error == 0) mkdir_error = make_directories(subdir);
     if (mkdir_error != 0) {
         fprintf(stderr, "rollcd shear: cannot create output folder '%s': %s\n", dir, strerror(mkdir_error));
         return 2;
@@ -315,6 +406,8 @@ int rcdCommand_Shear(int argc, char **argv) {
     run.steady_start = (1.0 - config.shear.steady_fraction) * config.shear.strain;
     run.next_pdf_strain = run.steady_start;
     run.tty = isatty(fileno(stderr));
+    run.dir = dir;
+    run.next_snapshot_strain = config.snapshot_strain > 0.0 ? config.snapshot_strain : INFINITY;
     rcdMeasureAverages_Init(&run.averages);
     const rcdForcePoolDef pool_def = rcdDefaultForcePoolDef();
     rcdForcePool_Init(&run.pool, &pool_def);
@@ -463,6 +556,12 @@ int rcdCommand_Shear(int argc, char **argv) {
     {
         rcdFrame frame;
         if (read_frame(&run, world, &frame) != RCD_OK) goto done;
+        if (run.snapshot_count == 0 || run.snapshot_times[run.snapshot_count - 1] < sum.strain) {
+            if (write_snapshot(&run, world, &frame, sum.strain) != RCD_OK) {
+                fprintf(stderr, "rollcd shear: snapshot: %s\n", run.message);
+                goto done;
+            }
+        }
         load_carrying = calloc((size_t)n, sizeof(bool));
         rcdNetwork network;
         int segment_count = 0;
@@ -528,7 +627,8 @@ int rcdCommand_Shear(int argc, char **argv) {
         printf("figures: %d in %s/ (PNG and SVG, with their gnuplot scripts and data)\n", figure_count,
                figures_dir);
     }
-    printf("results in %s/ (config.ini, timeseries.csv, summary.json, figures/)\n", dir);
+    printf("results in %s/ (config.ini, timeseries.csv, summary.json, figures/, %d snapshots in snapshots/ "
+           "and vtk/ with particles.pvd and contacts.pvd)\n", dir, run.snapshot_count);
     exit_code = 0;
 done:
     for (int q = 0; q < RCD_QUANTITY_COUNT; q++) {
@@ -537,6 +637,9 @@ done:
     }
     free(load_carrying);
     free(segment_buffer);
+    free(run.particle_files);
+    free(run.contact_files);
+    free(run.snapshot_times);
     free(run.series_strain);
     free(run.series_wall_ratio);
     free(run.series_mu_star);

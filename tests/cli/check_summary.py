@@ -33,3 +33,27 @@ config = configparser.ConfigParser()
 config.read(f"{run}/config.ini")
 assert config["sample"]["n_particles"] == sys.argv[2]
 print("summary, time series and config read back:", len(summary), "keys,", len(rows), "rows")
+
+# Snapshots (h5py), their VTK twins and the ParaView index, and the figures.
+import glob
+import os
+import xml.etree.ElementTree as ET
+
+import h5py
+
+snapshots = sorted(glob.glob(f"{run}/snapshots/snapshot_*.h5"))
+assert snapshots, "no snapshot"
+with h5py.File(snapshots[-1], "r") as f:
+    assert f["disks/x"].shape == (int(sys.argv[2]),)
+    assert math.isclose(float(f.attrs["strain"]), summary["strain"], rel_tol=1e-9)
+for index in ("particles.pvd", "contacts.pvd"):
+    files = [d.get("file") for d in ET.parse(f"{run}/{index}").getroot().iter("DataSet")]
+    assert len(files) == len(snapshots), (index, files)
+    assert all(os.path.getsize(f"{run}/{name}") > 0 for name in files)
+for figure in ["strain_series", "displacement_profile", "packing", "load_network", "force_network", "pdf_normal",
+               "pdf_tangential", "pdf_torque", "orientation", "force_levels"]:
+    for extension in ("png", "svg", "gp", "dat"):
+        path = f"{run}/figures/{figure}.{extension}"
+        assert os.path.getsize(path) > 0, path
+    assert open(f"{run}/figures/{figure}.png", "rb").read(8) == b"\x89PNG\r\n\x1a\n"
+print("snapshots, VTK index and figures present:", len(snapshots), "snapshots")
