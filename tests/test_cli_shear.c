@@ -110,6 +110,19 @@ int main(void) {
     const int status = run_command(command, output, sizeof output);
     printf("%s", output);
     CHECK(status == 0);
+    /* analyze recomputes the averages from the snapshots alone: with one
+     * snapshot per measurement it must find the run's own numbers. */
+    snprintf(command, sizeof command,
+             "%s shear --set sample.n_particles=100 --set shear.strain=0.05 --set shear.inertial_number=1e-2 "
+             "--set output.sample_strain=0.005 --set output.snapshot_strain=1e-9 -o %s/every > /dev/null 2>&1 && "
+             "%s analyze %s/every > /dev/null 2>&1 && /usr/bin/python3 %s/tests/cli/compare_analysis.py %s/every 2>&1",
+             bin, work, bin, work, source, work);
+    const int analyze_status = run_command(command, output, sizeof output);
+    printf("%s", output);
+    CHECK(analyze_status == 0);
+    snprintf(command, sizeof command, "%s analyze %s/nowhere 2>&1", bin, work);
+    CHECK(run_command(command, output, sizeof output) == 2);
+    CHECK(strstr(output, "nowhere/config.ini") != NULL);
     /* The resolved config is itself a valid configuration. */
     snprintf(command, sizeof command, "%s shear %s/run/config.ini --set shear.strain=0.01 -o %s/rerun > /dev/null 2>&1",
              bin, work, work);

@@ -2,6 +2,19 @@
 #ifndef ROLLCD_CLI_COMMANDS_H
 #define ROLLCD_CLI_COMMANDS_H
 
+#include <stdbool.h>
+#include <stdio.h>
+
+#include "rollcd/analysis.h"
+
 int rcdCommand_Shear(int argc, char **argv);
+int rcdCommand_Analyze(int argc, char **argv);
+
+/* One "key": value line of a flat JSON object (null when not finite). */
+void rcdJson_Number(FILE *f, const char *key, double value, bool comma);
+/* "key" (mean) and "key_error" (standard error) of a running average. */
+void rcdJson_Measure(FILE *f, const rcdMeasureAverages *a, rcdMeasureId id, const char *key);
+/* The mean of a running average, NaN when it has no value. */
+double rcdMeasure_Mean(const rcdMeasureAverages *a, rcdMeasureId id);
 
 #endif

@@ -285,24 +285,6 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
     return 0;
 }
 
-static void json_number(FILE *f, const char *key, double value, bool comma) {
-    if (isfinite(value)) fprintf(f, "  \"%s\": %.10g%s\n", key, value, comma ? "," : "");
-    else fprintf(f, "  \"%s\": null%s\n", key, comma ? "," : "");
-}
-
-static void json_measure(FILE *f, const rcdMeasureAverages *a, rcdMeasureId id, const char *key) {
-    const rcdMeanEstimate e = rcdRunningMean_Estimate(&a->series[id]);
-    json_number(f, key, e.count > 0 ? e.mean : NAN, true);
-    char error_key[96];
-    snprintf(error_key, sizeof error_key, "%s_error", key);
-    json_number(f, error_key, e.error_defined ? e.standard_error : NAN, true);
-}
-
-static double estimate(const rcdMeasureAverages *a, rcdMeasureId id) {
-    const rcdMeanEstimate e = rcdRunningMean_Estimate(&a->series[id]);
-    return e.count > 0 ? e.mean : NAN;
-}
-
 static void usage(FILE *out) {
     fprintf(out,
             "usage: rollcd shear [CONFIG.ini] [--preset NAME] [--set section.key=value]... [-o DIR]\n"
@@ -485,7 +467,7 @@ int rcdCommand_Shear(int argc, char **argv) {
         if (pdf_ok[q] && pdfs[q].beta_defined) pdf_beta[q] = pdfs[q].beta;
     }
 
-    const double mu_star = estimate(&run.averages, RCD_MEASURE_MU_STAR);
+    const double mu_star = rcdMeasure_Mean(&run.averages, RCD_MEASURE_MU_STAR);
     const double wall_time = now_seconds() - wall_start;
     char summary_temporary[4200];
     FILE *js = open_temporary(dir, "summary.json", summary_temporary, sizeof summary_temporary);
@@ -494,50 +476,50 @@ int rcdCommand_Shear(int argc, char **argv) {
         goto done;
     }
     fprintf(js, "{\n");
-    json_number(js, "mu_s", config.world.mu_s, true);
-    json_number(js, "mu_r", config.world.mu_r, true);
-    json_measure(js, &run.averages, RCD_MEASURE_MU_STAR, "mu_star");
-    json_measure(js, &run.averages, RCD_MEASURE_WALL_RATIO, "mu_star_wall");
+    rcdJson_Number(js, "mu_s", config.world.mu_s, true);
+    rcdJson_Number(js, "mu_r", config.world.mu_r, true);
+    rcdJson_Measure(js, &run.averages, RCD_MEASURE_MU_STAR, "mu_star");
+    rcdJson_Measure(js, &run.averages, RCD_MEASURE_WALL_RATIO, "mu_star_wall");
     fprintf(js, "  \"mu_partial\": {\"s_nr\": %.10g, \"ns_r\": %.10g, \"s_r\": %.10g, \"ns_nr\": %.10g},\n",
-            estimate(&run.averages, RCD_MEASURE_MU_S_NR), estimate(&run.averages, RCD_MEASURE_MU_NS_R),
-            estimate(&run.averages, RCD_MEASURE_MU_S_R), estimate(&run.averages, RCD_MEASURE_MU_NS_NR));
-    json_measure(js, &run.averages, RCD_MEASURE_MU_S_NR, "mu_s_nr");
-    json_measure(js, &run.averages, RCD_MEASURE_MU_NS_R, "mu_ns_r");
-    json_measure(js, &run.averages, RCD_MEASURE_MU_S_R, "mu_s_r");
-    json_measure(js, &run.averages, RCD_MEASURE_MU_NS_NR, "mu_ns_nr");
-    json_measure(js, &run.averages, RCD_MEASURE_K, "k");
-    json_measure(js, &run.averages, RCD_MEASURE_SOLID_FRACTION, "nu");
-    json_measure(js, &run.averages, RCD_MEASURE_LOAD_SOLID_FRACTION, "nu_star");
-    json_measure(js, &run.averages, RCD_MEASURE_COORDINATION, "z");
-    json_measure(js, &run.averages, RCD_MEASURE_LOAD_COORDINATION, "z_load");
-    json_measure(js, &run.averages, RCD_MEASURE_SLIDING_FRACTION, "sliding_fraction");
-    json_measure(js, &run.averages, RCD_MEASURE_ROLLING_FRACTION, "rolling_fraction");
-    json_measure(js, &run.averages, RCD_MEASURE_ANISOTROPY, "anisotropy");
-    json_measure(js, &run.averages, RCD_MEASURE_SIGNED_ANISOTROPY, "signed_anisotropy");
-    json_number(js, "alpha_n", pdf_alpha[RCD_QUANTITY_NORMAL], true);
-    json_number(js, "beta_n", pdf_beta[RCD_QUANTITY_NORMAL], true);
-    json_number(js, "alpha_t", pdf_alpha[RCD_QUANTITY_TANGENTIAL], true);
-    json_number(js, "beta_t", pdf_beta[RCD_QUANTITY_TANGENTIAL], true);
-    json_number(js, "alpha_m", pdf_alpha[RCD_QUANTITY_TORQUE], true);
-    json_number(js, "beta_m", pdf_beta[RCD_QUANTITY_TORQUE], true);
-    json_number(js, "xi0", xi0, true);
+            rcdMeasure_Mean(&run.averages, RCD_MEASURE_MU_S_NR), rcdMeasure_Mean(&run.averages, RCD_MEASURE_MU_NS_R),
+            rcdMeasure_Mean(&run.averages, RCD_MEASURE_MU_S_R), rcdMeasure_Mean(&run.averages, RCD_MEASURE_MU_NS_NR));
+    rcdJson_Measure(js, &run.averages, RCD_MEASURE_MU_S_NR, "mu_s_nr");
+    rcdJson_Measure(js, &run.averages, RCD_MEASURE_MU_NS_R, "mu_ns_r");
+    rcdJson_Measure(js, &run.averages, RCD_MEASURE_MU_S_R, "mu_s_r");
+    rcdJson_Measure(js, &run.averages, RCD_MEASURE_MU_NS_NR, "mu_ns_nr");
+    rcdJson_Measure(js, &run.averages, RCD_MEASURE_K, "k");
+    rcdJson_Measure(js, &run.averages, RCD_MEASURE_SOLID_FRACTION, "nu");
+    rcdJson_Measure(js, &run.averages, RCD_MEASURE_LOAD_SOLID_FRACTION, "nu_star");
+    rcdJson_Measure(js, &run.averages, RCD_MEASURE_COORDINATION, "z");
+    rcdJson_Measure(js, &run.averages, RCD_MEASURE_LOAD_COORDINATION, "z_load");
+    rcdJson_Measure(js, &run.averages, RCD_MEASURE_SLIDING_FRACTION, "sliding_fraction");
+    rcdJson_Measure(js, &run.averages, RCD_MEASURE_ROLLING_FRACTION, "rolling_fraction");
+    rcdJson_Measure(js, &run.averages, RCD_MEASURE_ANISOTROPY, "anisotropy");
+    rcdJson_Measure(js, &run.averages, RCD_MEASURE_SIGNED_ANISOTROPY, "signed_anisotropy");
+    rcdJson_Number(js, "alpha_n", pdf_alpha[RCD_QUANTITY_NORMAL], true);
+    rcdJson_Number(js, "beta_n", pdf_beta[RCD_QUANTITY_NORMAL], true);
+    rcdJson_Number(js, "alpha_t", pdf_alpha[RCD_QUANTITY_TANGENTIAL], true);
+    rcdJson_Number(js, "beta_t", pdf_beta[RCD_QUANTITY_TANGENTIAL], true);
+    rcdJson_Number(js, "alpha_m", pdf_alpha[RCD_QUANTITY_TORQUE], true);
+    rcdJson_Number(js, "beta_m", pdf_beta[RCD_QUANTITY_TORQUE], true);
+    rcdJson_Number(js, "xi0", xi0, true);
     fprintf(js, "  \"xi0_crossed\": %s,\n", crossed ? "true" : "false");
-    json_number(js, "inertial_number", sum.inertial_number_mean, true);
-    json_number(js, "dissipation_rate", mu_star * sum.inertial_number_mean / rep.mean_diameter *
+    rcdJson_Number(js, "inertial_number", sum.inertial_number_mean, true);
+    rcdJson_Number(js, "dissipation_rate", mu_star * sum.inertial_number_mean / rep.mean_diameter *
                                              sqrt(config.shear.pressure) *
-                                             estimate(&run.averages, RCD_MEASURE_PRESSURE), true);
-    json_number(js, "mean_diameter", rep.mean_diameter, true);
-    json_number(js, "box_width", rep.box_width, true);
+                                             rcdMeasure_Mean(&run.averages, RCD_MEASURE_PRESSURE), true);
+    rcdJson_Number(js, "mean_diameter", rep.mean_diameter, true);
+    rcdJson_Number(js, "box_width", rep.box_width, true);
     fprintf(js, "  \"n_particles\": %d,\n", rep.disk_count);
-    json_number(js, "strain", sum.strain, true);
+    rcdJson_Number(js, "strain", sum.strain, true);
     fprintf(js, "  \"steady_snapshots\": %lld,\n", (long long)run.averages.snapshot_count);
     fprintf(js, "  \"pdf_frames\": %lld,\n", (long long)run.pooled_frames);
-    json_number(js, "max_overlap", sum.max_overlap / rep.mean_diameter, true);
-    json_number(js, "sweeps_mean", sum.sweeps_mean, true);
+    rcdJson_Number(js, "max_overlap", sum.max_overlap / rep.mean_diameter, true);
+    rcdJson_Number(js, "sweeps_mean", sum.sweeps_mean, true);
     fprintf(js, "  \"steps\": %lld,\n", (long long)sum.steps);
     fprintf(js, "  \"nonconverged_steps\": %lld,\n", (long long)sum.nonconverged_steps);
     fprintf(js, "  \"settled\": %s,\n", rep.settled ? "true" : "false");
-    json_number(js, "wall_time_s", wall_time, false);
+    rcdJson_Number(js, "wall_time_s", wall_time, false);
     fprintf(js, "}\n");
     if (commit_temporary(js, summary_temporary, dir, "summary.json") != 0) {
         fprintf(stderr, "rollcd shear: cannot write %s/summary.json\n", dir);
@@ -546,8 +528,8 @@ int rcdCommand_Shear(int argc, char **argv) {
     printf("steady state (last %.0f%% of gamma = %.3g, %lld snapshots): mu* = %.4f (wall %.4f), nu = %.4f, "
            "nu* = %.4f, k = %.3f, xi0 = %.3f\n",
            100.0 * config.shear.steady_fraction, sum.strain, (long long)run.averages.snapshot_count, mu_star,
-           estimate(&run.averages, RCD_MEASURE_WALL_RATIO), estimate(&run.averages, RCD_MEASURE_SOLID_FRACTION),
-           estimate(&run.averages, RCD_MEASURE_LOAD_SOLID_FRACTION), estimate(&run.averages, RCD_MEASURE_K), xi0);
+           rcdMeasure_Mean(&run.averages, RCD_MEASURE_WALL_RATIO), rcdMeasure_Mean(&run.averages, RCD_MEASURE_SOLID_FRACTION),
+           rcdMeasure_Mean(&run.averages, RCD_MEASURE_LOAD_SOLID_FRACTION), rcdMeasure_Mean(&run.averages, RCD_MEASURE_K), xi0);
     printf("solver: %lld steps, %.1f sweeps/step, %lld not converged, largest overlap %.2e <d>; %.1f s\n",
            (long long)sum.steps, sum.sweeps_mean, (long long)sum.nonconverged_steps,
            sum.max_overlap / rep.mean_diameter, wall_time);

@@ -1,0 +1,175 @@
+/* rollcd analyze DIR: recomputes the measurements of a shear run from its
+ * stored snapshots, without rerunning it, into DIR/analysis.json. */
+#include <dirent.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli/commands.h"
+#include "rollcd/analysis.h"
+#include "rollcd/config.h"
+#include "rollcd/snapshot.h"
+
+static int compare_names(const void *a, const void *b) {
+    return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+/* The snapshot files of DIR/snapshots, sorted (their names carry the index). */
+static int list_snapshots(const char *dir, char ***names_out) {
+    char path[4200];
+    snprintf(path, sizeof path, "%s/snapshots", dir);
+    DIR *d = opendir(path);
+    if (!d) return -1;
+    char **names = NULL;
+    int count = 0, capacity = 0;
+    struct dirent *entry;
+    while ((entry = readdir(d)) != NULL) {
+        const size_t length = strlen(entry->d_name);
+        if (strncmp(entry->d_name, "snapshot_", 9) != 0 || length < 4 || strcmp(entry->d_name + length - 3, ".h5"))
+            continue;
+        if (count == capacity) {
+            capacity = capacity ? 2 * capacity : 64;
+            char **grown = realloc(names, (size_t)capacity * sizeof *names);
+            if (!grown) break;
+            names = grown;
+        }
+        names[count] = malloc(length + 1);
+        if (!names[count]) break;
+        memcpy(names[count], entry->d_name, length + 1);
+        count++;
+    }
+    closedir(d);
+    qsort(names, (size_t)count, sizeof *names, compare_names);
+    *names_out = names;
+    return count;
+}
+
+int rcdCommand_Analyze(int argc, char **argv) {
+    if (argc != 1 || argv[0][0] == '-') {
+        fprintf(stderr, argc == 1 && (strcmp(argv[0], "-h") == 0 || strcmp(argv[0], "--help") == 0)
+                            ? "usage: rollcd analyze DIR\n  recomputes the measurements from DIR/snapshots into "
+                              "DIR/analysis.json\n"
+                            : "usage: rollcd analyze DIR\n");
+        return argc == 1 && argv[0][0] == '-' && (strcmp(argv[0], "-h") == 0 || strcmp(argv[0], "--help") == 0) ? 0 : 2;
+    }
+    const char *dir = argv[0];
+    char path[4300], message[768] = "";
+    rcdConfig config = rcdDefaultConfig();
+    snprintf(path, sizeof path, "%s/config.ini", dir);
+    if (rcdConfig_LoadFile(&config, path, message, sizeof message) != RCD_OK) {
+        fprintf(stderr, "rollcd analyze: %s\n", message);
+        return 2;
+    }
+    char **names = NULL;
+    const int count = list_snapshots(dir, &names);
+    if (count <= 0) {
+        fprintf(stderr, "rollcd analyze: %s/snapshots: no snapshot to analyse\n", dir);
+        free(names);
+        return 2;
+    }
+    const double steady_start = (1.0 - config.shear.steady_fraction) * config.shear.strain;
+    const rcdAnalysisDef adef = rcdAnalysisDef_FromWorldDef(&config.world);
+    rcdMeasureAverages averages;
+    rcdMeasureAverages_Init(&averages);
+    const rcdForcePoolDef pool_def = rcdDefaultForcePoolDef();
+    rcdForcePool pool;
+    rcdForcePool_Init(&pool, &pool_def);
+    int exit_code = 2, used = 0;
+    rcdDiskState *disks = NULL;
+    rcdContactData *contacts = NULL;
+    for (int k = 0; k < count; k++) {
+        snprintf(path, sizeof path, "%s/snapshots/%s", dir, names[k]);
+        rcdSnapshot snapshot = {0};
+        if (rcdSnapshot_Read(path, &snapshot, message, sizeof message) != RCD_OK) {
+            fprintf(stderr, "rollcd analyze: %s\n", message);
+            goto done;
+        }
+        free(disks);
+        free(contacts);
+        disks = malloc((size_t)(snapshot.disk_count + 1) * sizeof *disks);
+        contacts = malloc((size_t)(snapshot.contact_count + 1) * sizeof *contacts);
+        rcdStatus status = RCD_ERR_OUT_OF_MEMORY;
+        if (disks && contacts && rcdSnapshot_GetDisks(&snapshot, disks) == RCD_OK &&
+            rcdSnapshot_GetContacts(&snapshot, contacts) == RCD_OK) {
+            const rcdFrame frame = {disks, snapshot.disk_count, contacts, snapshot.contact_count,
+                                    snapshot.meta.box_width, snapshot.wall.bottom_y, snapshot.wall.top_y};
+            rcdSnapshotMeasures m;
+            status = rcdAnalysis_MeasureSnapshot(&frame, &adef, &m);
+            if (status == RCD_OK && snapshot.meta.strain >= steady_start) {
+                status = rcdMeasureAverages_Add(&averages, &m);
+                if (status == RCD_OK) status = rcdForcePool_AddFrame(&pool, &frame);
+                used++;
+            }
+        }
+        rcdSnapshot_Free(&snapshot);
+        if (status != RCD_OK) {
+            fprintf(stderr, "rollcd analyze: %s: measurement failed: %s\n", path, rcdStatus_String(status));
+            goto done;
+        }
+    }
+    const rcdPdfDef pdf_def = rcdDefaultPdfDef();
+    const int bins = rcdPdfDef_BinCount(&pdf_def);
+    double *edges = malloc((size_t)(bins + 1) * sizeof(double)), *density = malloc((size_t)bins * sizeof(double));
+    double alpha[RCD_QUANTITY_COUNT], beta[RCD_QUANTITY_COUNT];
+    for (int q = 0; q < RCD_QUANTITY_COUNT; q++) {
+        rcdPdf pdf;
+        alpha[q] = beta[q] = NAN;
+        if (edges && density && used > 0 &&
+            rcdForcePool_Pdf(&pool, (rcdForceQuantity)q, &pdf_def, edges, density, NULL, &pdf) == RCD_OK) {
+            if (pdf.alpha_defined) alpha[q] = pdf.alpha;
+            if (pdf.beta_defined) beta[q] = pdf.beta;
+        }
+    }
+    free(edges);
+    free(density);
+    char temporary[4300];
+    snprintf(temporary, sizeof temporary, "%s/.analysis.json.tmp.%ld", dir, (long)getpid());
+    FILE *js = fopen(temporary, "w");
+    if (!js) {
+        fprintf(stderr, "rollcd analyze: cannot write %s/analysis.json\n", dir);
+        exit_code = 1;
+        goto done;
+    }
+    fprintf(js, "{\n  \"snapshots\": %d,\n  \"steady_snapshots\": %d,\n", count, used);
+    rcdJson_Number(js, "steady_from_strain", steady_start, true);
+    rcdJson_Measure(js, &averages, RCD_MEASURE_MU_STAR, "mu_star");
+    rcdJson_Measure(js, &averages, RCD_MEASURE_WALL_RATIO, "mu_star_wall");
+    fprintf(js, "  \"mu_partial\": {\"s_nr\": %.10g, \"ns_r\": %.10g, \"s_r\": %.10g, \"ns_nr\": %.10g},\n",
+            rcdMeasure_Mean(&averages, RCD_MEASURE_MU_S_NR), rcdMeasure_Mean(&averages, RCD_MEASURE_MU_NS_R),
+            rcdMeasure_Mean(&averages, RCD_MEASURE_MU_S_R), rcdMeasure_Mean(&averages, RCD_MEASURE_MU_NS_NR));
+    rcdJson_Measure(js, &averages, RCD_MEASURE_K, "k");
+    rcdJson_Measure(js, &averages, RCD_MEASURE_SOLID_FRACTION, "nu");
+    rcdJson_Measure(js, &averages, RCD_MEASURE_LOAD_SOLID_FRACTION, "nu_star");
+    rcdJson_Measure(js, &averages, RCD_MEASURE_COORDINATION, "z");
+    rcdJson_Measure(js, &averages, RCD_MEASURE_LOAD_COORDINATION, "z_load");
+    rcdJson_Measure(js, &averages, RCD_MEASURE_ANISOTROPY, "anisotropy");
+    rcdJson_Number(js, "alpha_n", alpha[0], true);
+    rcdJson_Number(js, "beta_n", beta[0], true);
+    rcdJson_Number(js, "alpha_t", alpha[1], true);
+    rcdJson_Number(js, "beta_t", beta[1], true);
+    rcdJson_Number(js, "alpha_m", alpha[2], true);
+    rcdJson_Number(js, "beta_m", beta[2], false);
+    fprintf(js, "}\n");
+    snprintf(path, sizeof path, "%s/analysis.json", dir);
+    if (fflush(js) != 0 || ferror(js) || fclose(js) != 0 || rename(temporary, path) != 0) {
+        remove(temporary);
+        fprintf(stderr, "rollcd analyze: cannot write %s\n", path);
+        exit_code = 1;
+        goto done;
+    }
+    printf("%d snapshots (%d in the steady state from strain %.3g): mu* = %.4f, nu = %.4f, nu* = %.4f, k = %.3f\n",
+           count, used, steady_start, rcdMeasure_Mean(&averages, RCD_MEASURE_MU_STAR),
+           rcdMeasure_Mean(&averages, RCD_MEASURE_SOLID_FRACTION),
+           rcdMeasure_Mean(&averages, RCD_MEASURE_LOAD_SOLID_FRACTION), rcdMeasure_Mean(&averages, RCD_MEASURE_K));
+    printf("written: %s\n", path);
+    exit_code = 0;
+done:
+    for (int k = 0; k < count; k++) free(names[k]);
+    free(names);
+    free(disks);
+    free(contacts);
+    rcdForcePool_Destroy(&pool);
+    return exit_code;
+}
