@@ -487,6 +487,9 @@ int rcdCommand_Shear(int argc, char **argv) {
     rcdJson_Measure(js, &run.averages, RCD_MEASURE_MU_NS_R, "mu_ns_r");
     rcdJson_Measure(js, &run.averages, RCD_MEASURE_MU_S_R, "mu_s_r");
     rcdJson_Measure(js, &run.averages, RCD_MEASURE_MU_NS_NR, "mu_ns_nr");
+    rcdJson_Measure(js, &run.averages, RCD_MEASURE_PRESSURE, "sigma_yy");
+    rcdJson_Measure(js, &run.averages, RCD_MEASURE_SHEAR_STRESS, "tau");
+    rcdJson_Number(js, "pressure", config.shear.pressure, true);
     rcdJson_Measure(js, &run.averages, RCD_MEASURE_K, "k");
     rcdJson_Measure(js, &run.averages, RCD_MEASURE_SOLID_FRACTION, "nu");
     rcdJson_Measure(js, &run.averages, RCD_MEASURE_LOAD_SOLID_FRACTION, "nu_star");

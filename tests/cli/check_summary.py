@@ -57,3 +57,16 @@ for figure in ["strain_series", "displacement_profile", "packing", "load_network
         assert os.path.getsize(path) > 0, path
     assert open(f"{run}/figures/{figure}.png", "rb").read(8) == b"\x89PNG\r\n\x1a\n"
 print("snapshots, VTK index and figures present:", len(snapshots), "snapshots")
+
+# In the sheared sample the bulk stress tensor agrees with the walls within
+# the fluctuations: sigma_yy with the applied pressure, mu* = tau/sigma_yy
+# with tau_wall/sigma_wall (three standard errors of each mean).
+def agree(a, a_error, b, b_error):
+    return abs(a - b) <= 3.0 * math.hypot(a_error, b_error)
+assert agree(summary["sigma_yy"], summary["sigma_yy_error"], summary["pressure"], 0.0), \
+    (summary["sigma_yy"], summary["sigma_yy_error"])
+assert agree(summary["mu_star"], summary["mu_star_error"], summary["mu_star_wall"], summary["mu_star_wall_error"]), \
+    (summary["mu_star"], summary["mu_star_wall"])
+print("sigma_yy = %.4f +- %.4f (sigma = %g), mu* = %.4f +- %.4f, wall %.4f +- %.4f" % (
+    summary["sigma_yy"], summary["sigma_yy_error"], summary["pressure"], summary["mu_star"],
+    summary["mu_star_error"], summary["mu_star_wall"], summary["mu_star_wall_error"]))
