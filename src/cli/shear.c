@@ -232,9 +232,15 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
     run->series_mu_star[run->series_count] = m.mu_star;
     run->series_volume[run->series_count] = m.volume / d2;
     run->series_count++;
-    fprintf(run->series, "%.6f,%.6f,%.6f,%.4f,%.6f,%.4f,%.4f,%.4f,%.2f,%.3e,%.3e\n", p->strain, p->wall_ratio,
+    fprintf(run->series, "%.6f,%.6f,%.6f,%.4f,%.6f,%.4f,%.4f,%.4f,%.2f,%.3e,%.3e", p->strain, p->wall_ratio,
             m.mu_star, m.volume / d2, p->height, m.network.coordination, m.sliding_fraction, m.rolling_fraction,
             sweeps, p->stats.residual, p->stats.max_overlap);
+    /* Every other scalar of the snapshot, for plots against strain. */
+    fprintf(run->series, ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", m.pressure,
+            m.partial_mu[RCD_CLASS_S_NR], m.partial_mu[RCD_CLASS_NS_R], m.partial_mu[RCD_CLASS_S_R],
+            m.partial_mu[RCD_CLASS_NS_NR], m.k, m.network.solid_fraction, m.network.load_solid_fraction,
+            m.network.load_coordination, m.fabric.anisotropy, m.signed_anisotropy,
+            (double)m.network.load_carrying_count / (double)(m.network.disk_count > 0 ? m.network.disk_count : 1));
     if (p->strain >= run->next_snapshot_strain) {
         if (write_snapshot(run, world, &frame, p->strain) != RCD_OK) return 1;
         run->next_snapshot_strain += run->config->snapshot_strain;
@@ -410,7 +416,8 @@ int rcdCommand_Shear(int argc, char **argv) {
     rcdWorld_GetDisks(world, 0, n, run.disks);
     for (int k = 0; k < n; k++) run.previous_x[k] = run.disks[k].x;
     fprintf(run.series, "strain,wall_ratio,mu_star,volume_over_d2,y_wall,z,sliding_fraction,rolling_fraction,"
-                        "sweeps,residual,max_overlap\n");
+                        "sweeps,residual,max_overlap,sigma_yy,mu_s_nr,mu_ns_r,mu_s_r,mu_ns_nr,k,nu,nu_star,z_load,"
+                        "anisotropy,signed_anisotropy,load_carrying_fraction\n");
 
     rcdShearDef sdef = config.shear;
     sdef.mean_diameter = rep.mean_diameter;

@@ -25,9 +25,15 @@ assert 0.5 < summary["nu"] < 0.95 and 0 < summary["nu_star"] <= summary["nu"]
 rows = list(csv.DictReader(open(f"{run}/timeseries.csv")))
 assert len(rows) >= 10, len(rows)
 for column in ["strain", "wall_ratio", "mu_star", "volume_over_d2", "y_wall", "z", "sliding_fraction",
-               "rolling_fraction", "sweeps", "residual", "max_overlap"]:
+               "rolling_fraction", "sweeps", "residual", "max_overlap", "sigma_yy", "mu_s_nr", "mu_ns_r", "mu_s_r",
+               "mu_ns_nr", "k", "nu", "nu_star", "z_load", "anisotropy", "signed_anisotropy",
+               "load_carrying_fraction"]:
     assert column in rows[0], column
 strains = [float(r["strain"]) for r in rows]
+# Partial coefficients add up to mu* in every snapshot.
+for r in rows:
+    parts = sum(float(r[c]) for c in ("mu_s_nr", "mu_ns_r", "mu_s_r", "mu_ns_nr"))
+    assert abs(parts - float(r["mu_star"])) < 1e-5, (parts, r["mu_star"])
 assert strains == sorted(strains)
 config = configparser.ConfigParser()
 config.read(f"{run}/config.ini")
