@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Preliminary physics checks on small, fast shear tests (not the default
+# test suite): one shear test per (mu_s, mu_r) pair, then a table of the
+# steady-state values. Usage: scripts/validate-quick.sh [OUT_DIR]
+# Settings: 300 disks, I = 5e-3, strain 1 (examples/quick.ini), pairs below.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-out/validate-quick}
+pairs=("0 0" "0.4 0" "0.4 0.1" "0.4 0.3")
+bash scripts/build.sh build -DCMAKE_BUILD_TYPE=Release > /dev/null
+mkdir -p "$out"
+for pair in "${pairs[@]}"; do
+  set -- $pair
+  dir="$out/mus_$1-mur_$2"
+  [ -f "$dir/summary.json" ] || ./build/rollcd shear examples/quick.ini --set material.mu_s="$1" \
+      --set material.mu_r="$2" -o "$dir" > "$dir.log" 2>&1
+done
+/usr/bin/python3 - "$out" <<'PY'
+import glob, json, sys
+print("| mu_s | mu_r | mu* | mu*_wall | nu | nu* | k | z | largest overlap/<d> | steps at sweep limit |")
+print("|---|---|---|---|---|---|---|---|---|---|")
+for path in sorted(glob.glob(sys.argv[1] + "/*/summary.json")):
+    s = json.load(open(path))
+    print(f"| {s['mu_s']:g} | {s['mu_r']:g} | {s['mu_star']:.3f} ± {s['mu_star_error']:.3f} | "
+          f"{s['mu_star_wall']:.3f} | {s['nu']:.3f} | {s['nu_star']:.3f} | {s['k']:.2f} | {s['z']:.2f} | "
+          f"{s['max_overlap']:.2g} | {s['nonconverged_steps']}/{s['steps']} |")
+PY
