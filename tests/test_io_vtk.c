@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "io_helpers.h"
 #include "rollcd/vtk.h"
 
 #define MESSAGE_SIZE 512
@@ -91,38 +92,10 @@ static void make_lattice(Lattice *lat) {
     lat->contact_count = k;
 }
 
-static bool file_exists(const char *path) {
-    struct stat st;
-    return stat(path, &st) == 0;
-}
 
-static bool no_temporaries(const char *dir) {
-    DIR *d = opendir(dir);
-    if (!d) return false;
-    bool clean = true;
-    for (struct dirent *e; (e = readdir(d)) != NULL;)
-        if (strstr(e->d_name, ".tmp.")) clean = false;
-    closedir(d);
-    return clean;
-}
 
-static bool good_message(const char *message, const char *path) {
-    return message[0] != '\0' && strchr(message, '\n') == NULL && strstr(message, path) != NULL;
-}
 
-static int run_command(const char *command) {
-    int status = system(command);
-    if (status == -1 || !WIFEXITED(status)) return -1;
-    return WEXITSTATUS(status);
-}
 
-static void join(char *out, size_t size, const char *dir, const char *name) {
-    const int length = snprintf(out, size, "%s/%s", dir, name);
-    if (length < 0 || (size_t)length >= size) {
-        fprintf(stderr, "path too long: %s/%s\n", dir, name);
-        exit(EXIT_FAILURE);
-    }
-}
 
 /* The jobs for tests/io/check_vtk.py, run in one Python process at the end
  * (VTK's import dominates the cost of each). */
