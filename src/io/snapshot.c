@@ -12,6 +12,7 @@
 
 #include <hdf5.h>
 
+#include "io/message.h"
 #include "rollcd/snapshot.h"
 
 #define FORMAT_NAME "rollcd-snapshot"
@@ -149,31 +150,11 @@ typedef struct Report {
     size_t capacity;
 } Report;
 
-/* One line: file names and HDF5 descriptions may hold control characters. */
-static void flatten(char *text) {
-    for (char *p = text; *p; p++)
-        if (*p == '\n' || *p == '\r' || *p == '\t') *p = ' ';
-}
-
 static void report(const Report *r, const char *format, ...) {
-    if (!r->message || r->capacity == 0) return;
-    size_t used = 0;
-    r->message[0] = '\0';
-    if (r->path) {
-        int n = snprintf(r->message, r->capacity, "%s: ", r->path);
-        used = n < 0 ? 0 : (size_t)n;
-    }
-    if (r->action && used < r->capacity) {
-        int n = snprintf(r->message + used, r->capacity - used, "%s: ", r->action);
-        used += n < 0 ? 0 : (size_t)n;
-    }
-    if (used < r->capacity) {
-        va_list args;
-        va_start(args, format);
-        vsnprintf(r->message + used, r->capacity - used, format, args);
-        va_end(args);
-    }
-    flatten(r->message);
+    va_list args;
+    va_start(args, format);
+    rcdMessage_Format(r->message, r->capacity, r->path, r->action, format, args);
+    va_end(args);
 }
 
 typedef struct ErrorWalk {

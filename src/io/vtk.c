@@ -10,6 +10,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "io/message.h"
 #include "rollcd/vtk.h"
 
 /* Value of analysis.h's RCD_CLASS_NO_FORCE, accepted as an input class. */
@@ -27,22 +28,10 @@ typedef struct Report {
 } Report;
 
 static void report(const Report *r, const char *format, ...) {
-    if (!r->message || r->capacity == 0) return;
-    size_t used = 0;
-    r->message[0] = '\0';
-    if (r->path) {
-        int n = snprintf(r->message, r->capacity, "%s: ", r->path);
-        used = n < 0 ? 0 : (size_t)n;
-    }
-    if (used < r->capacity) {
-        va_list args;
-        va_start(args, format);
-        vsnprintf(r->message + used, r->capacity - used, format, args);
-        va_end(args);
-    }
-    /* One line, whatever the file name holds. */
-    for (char *p = r->message; *p; p++)
-        if (*p == '\n' || *p == '\r' || *p == '\t') *p = ' ';
+    va_list args;
+    va_start(args, format);
+    rcdMessage_Format(r->message, r->capacity, r->path, NULL, format, args);
+    va_end(args);
 }
 
 static void clear_message(const Report *r) {
