@@ -134,17 +134,7 @@ int rcdCommand_Analyze(int argc, char **argv) {
     }
     fprintf(js, "{\n  \"snapshots\": %d,\n  \"steady_snapshots\": %d,\n", count, used);
     rcdJson_Number(js, "steady_from_strain", steady_start, true);
-    rcdJson_Measure(js, &averages, RCD_MEASURE_MU_STAR, "mu_star");
-    rcdJson_Measure(js, &averages, RCD_MEASURE_WALL_RATIO, "mu_star_wall");
-    fprintf(js, "  \"mu_partial\": {\"s_nr\": %.10g, \"ns_r\": %.10g, \"s_r\": %.10g, \"ns_nr\": %.10g},\n",
-            rcdMeasure_Mean(&averages, RCD_MEASURE_MU_S_NR), rcdMeasure_Mean(&averages, RCD_MEASURE_MU_NS_R),
-            rcdMeasure_Mean(&averages, RCD_MEASURE_MU_S_R), rcdMeasure_Mean(&averages, RCD_MEASURE_MU_NS_NR));
-    rcdJson_Measure(js, &averages, RCD_MEASURE_K, "k");
-    rcdJson_Measure(js, &averages, RCD_MEASURE_SOLID_FRACTION, "nu");
-    rcdJson_Measure(js, &averages, RCD_MEASURE_LOAD_SOLID_FRACTION, "nu_star");
-    rcdJson_Measure(js, &averages, RCD_MEASURE_COORDINATION, "z");
-    rcdJson_Measure(js, &averages, RCD_MEASURE_LOAD_COORDINATION, "z_load");
-    rcdJson_Measure(js, &averages, RCD_MEASURE_ANISOTROPY, "anisotropy");
+    rcdJson_Averages(js, &averages);
     rcdJson_Number(js, "alpha_n", alpha[0], true);
     rcdJson_Number(js, "beta_n", beta[0], true);
     rcdJson_Number(js, "alpha_t", alpha[1], true);

@@ -14,6 +14,10 @@ int rcdCommand_Analyze(int argc, char **argv);
 void rcdJson_Number(FILE *f, const char *key, double value, bool comma);
 /* "key" (mean) and "key_error" (standard error) of a running average. */
 void rcdJson_Measure(FILE *f, const rcdMeasureAverages *a, rcdMeasureId id, const char *key);
+/* The steady-state averages both summary.json and analysis.json carry:
+ * mu*, the wall ratio, partial coefficients, stresses, k, nu, nu*, z, z*,
+ * fractions and anisotropies, each with its error. */
+void rcdJson_Averages(FILE *f, const rcdMeasureAverages *a);
 /* The mean of a running average, NaN when it has no value. */
 double rcdMeasure_Mean(const rcdMeasureAverages *a, rcdMeasureId id);
 

@@ -485,27 +485,8 @@ int rcdCommand_Shear(int argc, char **argv) {
     fprintf(js, "{\n");
     rcdJson_Number(js, "mu_s", config.world.mu_s, true);
     rcdJson_Number(js, "mu_r", config.world.mu_r, true);
-    rcdJson_Measure(js, &run.averages, RCD_MEASURE_MU_STAR, "mu_star");
-    rcdJson_Measure(js, &run.averages, RCD_MEASURE_WALL_RATIO, "mu_star_wall");
-    fprintf(js, "  \"mu_partial\": {\"s_nr\": %.10g, \"ns_r\": %.10g, \"s_r\": %.10g, \"ns_nr\": %.10g},\n",
-            rcdMeasure_Mean(&run.averages, RCD_MEASURE_MU_S_NR), rcdMeasure_Mean(&run.averages, RCD_MEASURE_MU_NS_R),
-            rcdMeasure_Mean(&run.averages, RCD_MEASURE_MU_S_R), rcdMeasure_Mean(&run.averages, RCD_MEASURE_MU_NS_NR));
-    rcdJson_Measure(js, &run.averages, RCD_MEASURE_MU_S_NR, "mu_s_nr");
-    rcdJson_Measure(js, &run.averages, RCD_MEASURE_MU_NS_R, "mu_ns_r");
-    rcdJson_Measure(js, &run.averages, RCD_MEASURE_MU_S_R, "mu_s_r");
-    rcdJson_Measure(js, &run.averages, RCD_MEASURE_MU_NS_NR, "mu_ns_nr");
-    rcdJson_Measure(js, &run.averages, RCD_MEASURE_PRESSURE, "sigma_yy");
-    rcdJson_Measure(js, &run.averages, RCD_MEASURE_SHEAR_STRESS, "tau");
+    rcdJson_Averages(js, &run.averages);
     rcdJson_Number(js, "pressure", config.shear.pressure, true);
-    rcdJson_Measure(js, &run.averages, RCD_MEASURE_K, "k");
-    rcdJson_Measure(js, &run.averages, RCD_MEASURE_SOLID_FRACTION, "nu");
-    rcdJson_Measure(js, &run.averages, RCD_MEASURE_LOAD_SOLID_FRACTION, "nu_star");
-    rcdJson_Measure(js, &run.averages, RCD_MEASURE_COORDINATION, "z");
-    rcdJson_Measure(js, &run.averages, RCD_MEASURE_LOAD_COORDINATION, "z_load");
-    rcdJson_Measure(js, &run.averages, RCD_MEASURE_SLIDING_FRACTION, "sliding_fraction");
-    rcdJson_Measure(js, &run.averages, RCD_MEASURE_ROLLING_FRACTION, "rolling_fraction");
-    rcdJson_Measure(js, &run.averages, RCD_MEASURE_ANISOTROPY, "anisotropy");
-    rcdJson_Measure(js, &run.averages, RCD_MEASURE_SIGNED_ANISOTROPY, "signed_anisotropy");
     rcdJson_Number(js, "alpha_n", pdf_alpha[RCD_QUANTITY_NORMAL], true);
     rcdJson_Number(js, "beta_n", pdf_beta[RCD_QUANTITY_NORMAL], true);
     rcdJson_Number(js, "alpha_t", pdf_alpha[RCD_QUANTITY_TANGENTIAL], true);
