@@ -127,6 +127,28 @@ typedef struct rcdShearSummary {
 rcdStatus rcdShear_Run(rcdWorld *world, const rcdShearDef *def, rcdShearObserver observer, void *user,
                        rcdShearSummary *summary);
 
+/* Everything the protocol carries from step to step, so that a run can be
+ * checkpointed and continued: rcdShear_Run is rcdShear_Start followed by
+ * rcdShear_Continue. The state is plain data (saved by checkpoints); when
+ * the observer is called it is up to date with the step just taken. */
+typedef struct rcdShearState {
+    double wall_velocity;   /* imposed, from h0 */
+    double initial_height;  /* h0 */
+    double strain;
+    int64_t steps;
+    int64_t steady_steps;
+    double ratio_sum, rate_sum, height_sum; /* over the steady-state window */
+    double max_overlap, max_residual;
+    int64_t sweeps_at_start, nonconverged_at_start; /* world counters when the shear began */
+} rcdShearState;
+
+/* Sets the wall drive and the starting state. */
+rcdStatus rcdShear_Start(rcdWorld *world, const rcdShearDef *def, rcdShearState *state);
+/* Steps from state until the target strain. The world must be the one the
+ * state belongs to (or its restored copy). */
+rcdStatus rcdShear_Continue(rcdWorld *world, const rcdShearDef *def, rcdShearState *state,
+                            rcdShearObserver observer, void *user, rcdShearSummary *summary);
+
 #ifdef __cplusplus
 }
 #endif

@@ -168,6 +168,16 @@ int rcdWorld_GetContacts(const rcdWorld *world, int first, int capacity, rcdCont
 /* Memory held by the world, in bytes (for benchmarks). */
 size_t rcdWorld_GetMemoryBytes(const rcdWorld *world);
 
+/* The complete dynamic state of a world (definition, bodies, walls,
+ * warm-start impulses, broad-phase list, counters, time) as a byte image
+ * that ends with a checksum: a world created from it steps bit for bit as
+ * the original would have, the basis of checkpoints. Native byte order.
+ * *image is allocated; release it with free(). */
+rcdStatus rcdWorld_SaveState(const rcdWorld *world, uint8_t **image, size_t *size);
+/* Rebuilds a world from rcdWorld_SaveState's image. A truncated, corrupted
+ * or inconsistent image gives RCD_ERR_INVALID_ARGUMENT and *out = NULL. */
+rcdStatus rcdWorld_CreateFromState(const uint8_t *image, size_t size, rcdWorld **out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -66,7 +66,7 @@ static rcdStatus validate_def(const rcdWorldDef *d) {
     return RCD_OK;
 }
 
-static rcdStatus grow_bodies(rcdWorld *w, int capacity) {
+rcdStatus rcdBodies_Grow(rcdWorld *w, int capacity) {
     void *p;
 #define GROW(field, type)                                                        \
     p = realloc(w->field, (size_t)capacity * sizeof(type));                     \
@@ -93,7 +93,7 @@ rcdStatus rcdWorld_Create(const rcdWorldDef *def, rcdWorld **out) {
     rcdWorld *w = calloc(1, sizeof *w);
     if (!w) return RCD_ERR_OUT_OF_MEMORY;
     w->def = *def;
-    status = grow_bodies(w, 64);
+    status = rcdBodies_Grow(w, 64);
     if (status != RCD_OK) {
         rcdWorld_Destroy(w);
         return status;
@@ -148,7 +148,7 @@ rcdStatus rcdWorld_AddDisk(rcdWorld *w, const rcdDiskDef *d, int *index) {
     if (d->y - d->radius < w->y[BODY_BOTTOM_WALL] - 1e-9 * d->radius) return RCD_ERR_INVALID_ARGUMENT;
     if (d->y + d->radius > w->y[BODY_TOP_WALL] + 1e-9 * d->radius) return RCD_ERR_INVALID_ARGUMENT;
     if (w->body_count == w->body_capacity) {
-        rcdStatus status = grow_bodies(w, 2 * w->body_capacity);
+        rcdStatus status = rcdBodies_Grow(w, 2 * w->body_capacity);
         if (status != RCD_OK) return status;
     }
     const int b = w->body_count++;

@@ -99,6 +99,10 @@ struct rcdWorld {
     rcdCounters counters;
 };
 
+/* world.c */
+/* Grows every per-body array to capacity bodies. */
+rcdStatus rcdBodies_Grow(rcdWorld *world, int capacity);
+
 /* broad_phase.c */
 rcdStatus rcdBroadPhase_Update(rcdWorld *world, bool *rebuilt);
 void rcdBroadPhase_Free(rcdBroadPhase *broad);

@@ -28,64 +28,82 @@ static rcdStatus validate(const rcdShearDef *d) {
     return RCD_OK;
 }
 
-rcdStatus rcdShear_Run(rcdWorld *world, const rcdShearDef *def, rcdShearObserver observer, void *user,
-                       rcdShearSummary *summary_out) {
-    if (!world || !def) return RCD_ERR_INVALID_ARGUMENT;
+rcdStatus rcdShear_Start(rcdWorld *world, const rcdShearDef *def, rcdShearState *state) {
+    if (!world || !def || !state) return RCD_ERR_INVALID_ARGUMENT;
     rcdStatus status = validate(def);
     if (status != RCD_OK) return status;
     const rcdWorldDef *wdef = rcdWorld_GetDef(world);
     if (!wdef->top_wall_enabled) return RCD_ERR_INVALID_ARGUMENT;
-    const double L = wdef->box_width, dt = wdef->time_step;
     const rcdWallState start = rcdWorld_GetWallState(world);
     const double h0 = start.top_y - start.bottom_y;
-    const double sqrt_pressure = sqrt(def->pressure);
-    const double velocity = def->inertial_number * sqrt_pressure * h0 / def->mean_diameter;
-    status = rcdWorld_SetTopWallDrive(world, velocity, -def->pressure * L);
+    const double velocity = def->inertial_number * sqrt(def->pressure) * h0 / def->mean_diameter;
+    status = rcdWorld_SetTopWallDrive(world, velocity, -def->pressure * wdef->box_width);
     if (status != RCD_OK) return status;
+    const rcdCounters counters = rcdWorld_GetCounters(world);
+    *state = (rcdShearState){
+        .wall_velocity = velocity,
+        .initial_height = h0,
+        .sweeps_at_start = counters.sweeps,
+        .nonconverged_at_start = counters.nonconverged_steps,
+    };
+    return RCD_OK;
+}
 
-    const rcdCounters counters0 = rcdWorld_GetCounters(world);
+rcdStatus rcdShear_Continue(rcdWorld *world, const rcdShearDef *def, rcdShearState *state,
+                            rcdShearObserver observer, void *user, rcdShearSummary *summary_out) {
+    if (!world || !def || !state) return RCD_ERR_INVALID_ARGUMENT;
+    rcdStatus status = validate(def);
+    if (status != RCD_OK) return status;
+    const double dt = rcdWorld_GetDef(world)->time_step;
     const double steady_start = (1.0 - def->steady_fraction) * def->strain;
-    rcdShearSummary sum = {0};
-    double ratio_sum = 0.0, rate_sum = 0.0, height_sum = 0.0;
-    int64_t steady_steps = 0;
-    double strain = 0.0;
-    rcdShearProgress progress = {0};
-    while (strain < def->strain) {
+    while (state->strain < def->strain) {
         rcdStepStats stats;
         status = rcdWorld_Step(world, &stats);
         if (status != RCD_OK) return status;
         const rcdWallState walls = rcdWorld_GetWallState(world);
         const double height = walls.top_y - walls.bottom_y;
-        const double rate = velocity / height;
-        strain += rate * dt;
+        const double rate = state->wall_velocity / height;
+        state->strain += rate * dt;
         /* The disks push the wall back against its motion: the force on the
          * wall is along -x when the sample resists the shear. */
         const double ratio = walls.top_force_y != 0.0 ? -walls.top_force_x / walls.top_force_y : 0.0;
-        sum.steps++;
-        sum.max_overlap = fmax(sum.max_overlap, stats.max_overlap);
-        sum.max_residual = fmax(sum.max_residual, stats.residual);
-        if (strain > steady_start) {
-            ratio_sum += ratio;
-            rate_sum += rate;
-            height_sum += height;
-            steady_steps++;
+        state->steps++;
+        state->max_overlap = fmax(state->max_overlap, stats.max_overlap);
+        state->max_residual = fmax(state->max_residual, stats.residual);
+        if (state->strain > steady_start) {
+            state->ratio_sum += ratio;
+            state->rate_sum += rate;
+            state->height_sum += height;
+            state->steady_steps++;
         }
-        progress = (rcdShearProgress){sum.steps, strain, rate, ratio, height, stats};
-        const bool last = strain >= def->strain;
-        if (observer && (last || sum.steps % def->observe_interval == 0)) {
+        const rcdShearProgress progress = {state->steps, state->strain, rate, ratio, height, stats};
+        const bool last = state->strain >= def->strain;
+        if (observer && (last || state->steps % def->observe_interval == 0)) {
             if (observer(world, &progress, user) != 0) return RCD_ERR_STATE;
         }
     }
-    const rcdCounters counters1 = rcdWorld_GetCounters(world);
-    sum.strain = strain;
-    sum.initial_height = h0;
-    if (steady_steps > 0) {
-        sum.wall_ratio_mean = ratio_sum / steady_steps;
-        sum.inertial_number_mean = rate_sum / steady_steps * def->mean_diameter / sqrt_pressure;
-        sum.height_mean = height_sum / steady_steps;
+    const rcdCounters counters = rcdWorld_GetCounters(world);
+    rcdShearSummary sum = {0};
+    sum.steps = state->steps;
+    sum.strain = state->strain;
+    sum.initial_height = state->initial_height;
+    sum.max_overlap = state->max_overlap;
+    sum.max_residual = state->max_residual;
+    if (state->steady_steps > 0) {
+        sum.wall_ratio_mean = state->ratio_sum / state->steady_steps;
+        sum.inertial_number_mean = state->rate_sum / state->steady_steps * def->mean_diameter / sqrt(def->pressure);
+        sum.height_mean = state->height_sum / state->steady_steps;
     }
-    sum.sweeps_mean = (double)(counters1.sweeps - counters0.sweeps) / (double)sum.steps;
-    sum.nonconverged_steps = counters1.nonconverged_steps - counters0.nonconverged_steps;
+    if (state->steps > 0) sum.sweeps_mean = (double)(counters.sweeps - state->sweeps_at_start) / (double)state->steps;
+    sum.nonconverged_steps = counters.nonconverged_steps - state->nonconverged_at_start;
     if (summary_out) *summary_out = sum;
     return RCD_OK;
+}
+
+rcdStatus rcdShear_Run(rcdWorld *world, const rcdShearDef *def, rcdShearObserver observer, void *user,
+                       rcdShearSummary *summary_out) {
+    rcdShearState state;
+    const rcdStatus status = rcdShear_Start(world, def, &state);
+    if (status != RCD_OK) return status;
+    return rcdShear_Continue(world, def, &state, observer, user, summary_out);
 }

@@ -1,0 +1,149 @@
+/* Checkpoint state: a sheared world saved mid-run and restored from its
+ * byte image, with the shear protocol's state, ends bit for bit where the
+ * uninterrupted run ends; truncated, corrupted and tampered images are
+ * refused. */
+#include <string.h>
+
+#include "check.h"
+#include "rollcd/lab.h"
+#include "util/byte_image.h"
+
+typedef struct Saver {
+    int calls, save_at;
+    const rcdShearState *state;
+    rcdShearState saved_state;
+    uint8_t *image;
+    size_t size;
+} Saver;
+
+static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user) {
+    (void)p;
+    Saver *s = user;
+    if (++s->calls == s->save_at) {
+        CHECK_OK(rcdWorld_SaveState(world, &s->image, &s->size));
+        s->saved_state = *s->state;
+    }
+    return 0;
+}
+
+static bool same_disks(const rcdWorld *a, const rcdWorld *b) {
+    const int n = rcdWorld_GetDiskCount(a);
+    if (n != rcdWorld_GetDiskCount(b)) return false;
+    rcdDiskState *da = malloc((size_t)n * sizeof *da), *db = malloc((size_t)n * sizeof *db);
+    bool same = da && db;
+    if (same) {
+        rcdWorld_GetDisks(a, 0, n, da);
+        rcdWorld_GetDisks(b, 0, n, db);
+        same = memcmp(da, db, (size_t)n * sizeof *da) == 0;
+    }
+    free(da);
+    free(db);
+    return same;
+}
+
+static bool same_summary(const rcdShearSummary *a, const rcdShearSummary *b) {
+    return a->steps == b->steps && a->strain == b->strain && a->wall_ratio_mean == b->wall_ratio_mean &&
+           a->inertial_number_mean == b->inertial_number_mean && a->height_mean == b->height_mean &&
+           a->sweeps_mean == b->sweeps_mean && a->nonconverged_steps == b->nonconverged_steps &&
+           a->max_overlap == b->max_overlap && a->max_residual == b->max_residual;
+}
+
+static void test_resume_is_exact(void) {
+    rcdPackingDef pdef = rcdDefaultPackingDef();
+    pdef.disk_count = 80;
+    pdef.seed = 3;
+    rcdWorldDef wdef = rcdDefaultWorldDef();
+    wdef.mu_s = 0.4;
+    wdef.mu_r = 0.1;
+    rcdWorld *world = NULL;
+    rcdPackingReport rep;
+    CHECK_OK(rcdPacking_Create(&pdef, wdef, &world, &rep));
+    if (!world) return;
+    rcdShearDef sdef = rcdDefaultShearDef();
+    sdef.inertial_number = 1e-2;
+    sdef.strain = 0.1;
+    sdef.mean_diameter = rep.mean_diameter;
+    sdef.observe_interval = 50;
+    rcdShearState state;
+    CHECK_OK(rcdShear_Start(world, &sdef, &state));
+    /* Saved inside the steady-state window, so its sums are carried too. */
+    Saver saver = {.save_at = 9, .state = &state};
+    rcdShearSummary full;
+    CHECK_OK(rcdShear_Continue(world, &sdef, &state, observe, &saver, &full));
+    CHECK(saver.image != NULL);
+    CHECK(saver.saved_state.strain > (1.0 - sdef.steady_fraction) * sdef.strain);
+    CHECK(saver.saved_state.strain < sdef.strain);
+
+    rcdWorld *restored = NULL;
+    CHECK_OK(rcdWorld_CreateFromState(saver.image, saver.size, &restored));
+    if (restored) {
+        rcdShearState resumed_state = saver.saved_state;
+        rcdShearSummary resumed;
+        CHECK_OK(rcdShear_Continue(restored, &sdef, &resumed_state, NULL, NULL, &resumed));
+        CHECK(same_disks(world, restored));
+        const rcdWallState wa = rcdWorld_GetWallState(world), wb = rcdWorld_GetWallState(restored);
+        CHECK(memcmp(&wa, &wb, sizeof wa) == 0);
+        const rcdCounters ca = rcdWorld_GetCounters(world), cb = rcdWorld_GetCounters(restored);
+        CHECK(memcmp(&ca, &cb, sizeof ca) == 0);
+        CHECK(same_summary(&full, &resumed));
+        CHECK(rcdWorld_GetTime(world) == rcdWorld_GetTime(restored));
+        printf("resumed at strain %.4f of %.4f: %lld steps, identical end state\n", saver.saved_state.strain,
+               full.strain, (long long)full.steps);
+        rcdWorld_Destroy(restored);
+    }
+
+    /* The image of a restored world is the image it came from. */
+    rcdWorld *again = NULL;
+    CHECK_OK(rcdWorld_CreateFromState(saver.image, saver.size, &again));
+    if (again) {
+        uint8_t *image = NULL;
+        size_t size = 0;
+        CHECK_OK(rcdWorld_SaveState(again, &image, &size));
+        CHECK(size == saver.size && image && memcmp(image, saver.image, size) == 0);
+        free(image);
+        rcdWorld_Destroy(again);
+    }
+
+    /* Every truncation and a flipped byte at many offsets are refused. */
+    int accepted = 0;
+    for (size_t cut = 0; cut < saver.size; cut += 1 + cut / 64) {
+        rcdWorld *w = NULL;
+        if (rcdWorld_CreateFromState(saver.image, cut, &w) == RCD_OK) accepted++;
+        CHECK(w == NULL);
+        rcdWorld_Destroy(w);
+    }
+    CHECK(accepted == 0);
+    uint8_t *copy = malloc(saver.size);
+    if (copy) {
+        for (size_t offset = 0; offset < saver.size; offset += 1 + offset / 32) {
+            memcpy(copy, saver.image, saver.size);
+            copy[offset] ^= 0x5a;
+            rcdWorld *w = NULL;
+            CHECK(rcdWorld_CreateFromState(copy, saver.size, &w) == RCD_ERR_INVALID_ARGUMENT);
+            CHECK(w == NULL);
+        }
+        /* Tampered but re-sealed: a negative radius of the first disk (its
+         * fourth value, after the header, definition, time, counters, walls,
+         * flags and disk count) is caught by the content checks. */
+        const size_t radius_offset = 8 + 8 + 19 * 8 + 8 + 5 * 8 + 10 * 8 + 2 * 8 + 8 + 3 * 8;
+        memcpy(copy, saver.image, saver.size);
+        double radius;
+        memcpy(&radius, copy + radius_offset, sizeof radius);
+        CHECK(radius > 0.1 && radius < 2.0);
+        radius = -radius;
+        memcpy(copy + radius_offset, &radius, sizeof radius);
+        const uint64_t sum = rcdBytes_Checksum(copy, saver.size - 8);
+        memcpy(copy + saver.size - 8, &sum, 8);
+        rcdWorld *w = NULL;
+        CHECK(rcdWorld_CreateFromState(copy, saver.size, &w) == RCD_ERR_INVALID_ARGUMENT);
+        CHECK(w == NULL);
+        free(copy);
+    }
+    free(saver.image);
+    rcdWorld_Destroy(world);
+}
+
+int main(void) {
+    test_resume_is_exact();
+    return check_report("test_world_state");
+}
