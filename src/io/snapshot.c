@@ -12,6 +12,7 @@
 
 #include <hdf5.h>
 
+#include "io/hdf5_common.h"
 #include "io/message.h"
 #include "rollcd/snapshot.h"
 
@@ -142,55 +143,6 @@ static double scalar_get(const rcdSnapshot *s, const ScalarField *f) {
 }
 
 /* ---------------------------------------------------------------- messages */
-
-typedef struct Report {
-    const char *path;   /* prefixed to the message when not NULL */
-    const char *action; /* e.g. "cannot write snapshot", after the path */
-    char *message;
-    size_t capacity;
-} Report;
-
-static void report(const Report *r, const char *format, ...) {
-    va_list args;
-    va_start(args, format);
-    rcdMessage_Format(r->message, r->capacity, r->path, r->action, format, args);
-    va_end(args);
-}
-
-typedef struct ErrorWalk {
-    char *text;
-    size_t capacity;
-} ErrorWalk;
-
-static herr_t take_innermost(unsigned n, const H5E_error2_t *error, void *data) {
-    ErrorWalk *walk = data;
-    if (n == 0 && error->desc) snprintf(walk->text, walk->capacity, "%s", error->desc);
-    return 0;
-}
-
-/* The most specific entry of HDF5's error stack ("truncated file: ...",
- * "incorrect metadata checksum ..."), then the stack is cleared. */
-static void hdf5_detail(char *text, size_t capacity) {
-    ErrorWalk walk = {text, capacity};
-    text[0] = '\0';
-    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, take_innermost, &walk);
-    H5Eclear2(H5E_DEFAULT);
-    if (!text[0]) snprintf(text, capacity, "no detail");
-}
-
-/* Reports a failed HDF5 call with HDF5's own description appended. */
-static void report_hdf5(const Report *r, const char *what) {
-    char detail[256];
-    hdf5_detail(detail, sizeof detail);
-    report(r, "%s (HDF5: %s)", what, detail);
-}
-
-/* HDF5 failures reach the caller as our one-line message, never as HDF5's
- * own stack dump, so automatic printing is switched off and left off: with
- * it on, HDF5 1.10 also prints "infinite loop closing library" at exit after
- * a metadata checksum failure (HDFGroup/hdf5#3790, fixed in 1.14.5), long
- * after the call that could have restored the caller's setting. */
-static void hdf5_silence(void) { H5Eset_auto2(H5E_DEFAULT, NULL, NULL); }
 
 /* ----------------------------------------------------- allocation, builder */
 
@@ -349,9 +301,9 @@ static bool is_coefficient(const ScalarField *f) {
     return strncmp(f->name, "mu_", 3) == 0 || is_wall_coefficient(f);
 }
 
-static rcdStatus validate(const rcdSnapshot *s, const Report *r) {
+static rcdStatus validate(const rcdSnapshot *s, const rcdIoReport *r) {
     if (s->meta.step < 0) {
-        report(r, "step %lld is negative", (long long)s->meta.step);
+        rcdIo_Report(r, "step %lld is negative", (long long)s->meta.step);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     for (size_t k = 0; k < COUNT_OF(scalar_fields); k++) {
@@ -360,25 +312,25 @@ static rcdStatus validate(const rcdSnapshot *s, const Report *r) {
         if (is_coefficient(f)) {
             const bool ok = is_wall_coefficient(f) ? (v >= 0.0 && !isnan(v)) : (isfinite(v) && v >= 0.0);
             if (!ok) {
-                report(r, "%s = %g is not a valid coefficient (>= 0%s)", f->name, v,
+                rcdIo_Report(r, "%s = %g is not a valid coefficient (>= 0%s)", f->name, v,
                        is_wall_coefficient(f) ? ", or inf" : ", finite");
                 return RCD_ERR_INVALID_ARGUMENT;
             }
         } else if (!isfinite(v)) {
-            report(r, "%s = %g is not finite", f->name, v);
+            rcdIo_Report(r, "%s = %g is not finite", f->name, v);
             return RCD_ERR_INVALID_ARGUMENT;
         }
     }
     if (!(s->meta.box_width > 0.0)) {
-        report(r, "box_width = %g is not positive", s->meta.box_width);
+        rcdIo_Report(r, "box_width = %g is not positive", s->meta.box_width);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     if (s->disk_count < 0 || s->contact_count < 0) {
-        report(r, "negative disk or contact count");
+        rcdIo_Report(r, "negative disk or contact count");
         return RCD_ERR_INVALID_ARGUMENT;
     }
     if (!has_disk_arrays(s) || !has_contact_arrays(s)) {
-        report(r, "an array is missing (NULL)");
+        rcdIo_Report(r, "an array is missing (NULL)");
         return RCD_ERR_INVALID_ARGUMENT;
     }
     const int n = s->disk_count;
@@ -387,17 +339,17 @@ static rcdStatus validate(const rcdSnapshot *s, const Report *r) {
                                  s->angular_velocity[p], s->radius[p], s->mass[p], s->inertia[p]};
         for (size_t k = 0; k < COUNT_OF(values); k++) {
             if (!isfinite(values[k])) {
-                report(r, "disk %d: %s = %g is not finite", p, disk_fields[k].name, values[k]);
+                rcdIo_Report(r, "disk %d: %s = %g is not finite", p, disk_fields[k].name, values[k]);
                 return RCD_ERR_INVALID_ARGUMENT;
             }
         }
         if (!(s->radius[p] > 0.0) || !(s->mass[p] > 0.0) || !(s->inertia[p] > 0.0)) {
-            report(r, "disk %d: radius, mass and inertia must be positive (%g, %g, %g)", p, s->radius[p],
+            rcdIo_Report(r, "disk %d: radius, mass and inertia must be positive (%g, %g, %g)", p, s->radius[p],
                    s->mass[p], s->inertia[p]);
             return RCD_ERR_INVALID_ARGUMENT;
         }
         if (s->displacement_x && !isfinite(s->displacement_x[p])) {
-            report(r, "disk %d: displacement_x = %g is not finite", p, s->displacement_x[p]);
+            rcdIo_Report(r, "disk %d: displacement_x = %g is not finite", p, s->displacement_x[p]);
             return RCD_ERR_INVALID_ARGUMENT;
         }
     }
@@ -405,42 +357,42 @@ static rcdStatus validate(const rcdSnapshot *s, const Report *r) {
         const int32_t i = s->body_i[c], j = s->body_j[c];
         const bool bottom = i == RCD_BOTTOM_WALL, top = j == RCD_TOP_WALL;
         if (!bottom && (i < 0 || i >= n)) {
-            report(r, "contact %d: body_i = %d is neither a disk (0..%d) nor the bottom wall (%d)", c, (int)i,
+            rcdIo_Report(r, "contact %d: body_i = %d is neither a disk (0..%d) nor the bottom wall (%d)", c, (int)i,
                    n - 1, RCD_BOTTOM_WALL);
             return RCD_ERR_INVALID_ARGUMENT;
         }
         if (!top && (j < 0 || j >= n)) {
-            report(r, "contact %d: body_j = %d is neither a disk (0..%d) nor the top wall (%d)", c, (int)j, n - 1,
+            rcdIo_Report(r, "contact %d: body_j = %d is neither a disk (0..%d) nor the top wall (%d)", c, (int)j, n - 1,
                    RCD_TOP_WALL);
             return RCD_ERR_INVALID_ARGUMENT;
         }
         if (bottom && top) {
-            report(r, "contact %d: joins the two walls", c);
+            rcdIo_Report(r, "contact %d: joins the two walls", c);
             return RCD_ERR_INVALID_ARGUMENT;
         }
         if (!bottom && !top && i == j) {
-            report(r, "contact %d: joins disk %d to itself", c, (int)i);
+            rcdIo_Report(r, "contact %d: joins disk %d to itself", c, (int)i);
             return RCD_ERR_INVALID_ARGUMENT;
         }
         const double values[] = {s->normal_x[c], s->normal_y[c], s->point_x[c], s->point_y[c], s->gap[c],
                                  s->normal_force[c], s->tangential_force[c], s->rolling_torque[c]};
         for (size_t k = 0; k < COUNT_OF(values); k++) {
             if (!isfinite(values[k])) {
-                report(r, "contact %d: %s = %g is not finite", c, contact_fields[k + 2].name, values[k]);
+                rcdIo_Report(r, "contact %d: %s = %g is not finite", c, contact_fields[k + 2].name, values[k]);
                 return RCD_ERR_INVALID_ARGUMENT;
             }
         }
         const double nx = s->normal_x[c], ny = s->normal_y[c];
         if (fabs(nx * nx + ny * ny - 1.0) > NORMAL_TOLERANCE) {
-            report(r, "contact %d: normal (%g, %g) is not a unit vector", c, nx, ny);
+            rcdIo_Report(r, "contact %d: normal (%g, %g) is not a unit vector", c, nx, ny);
             return RCD_ERR_INVALID_ARGUMENT;
         }
         if ((bottom || top) && (fabs(nx) > NORMAL_TOLERANCE || ny < 0.0)) {
-            report(r, "contact %d: wall contact normal (%g, %g) is not (0, 1)", c, nx, ny);
+            rcdIo_Report(r, "contact %d: wall contact normal (%g, %g) is not (0, 1)", c, nx, ny);
             return RCD_ERR_INVALID_ARGUMENT;
         }
         if (s->sliding[c] > 1 || s->rolling[c] > 1) {
-            report(r, "contact %d: sliding/rolling flags (%u, %u) are not 0 or 1", c, (unsigned)s->sliding[c],
+            rcdIo_Report(r, "contact %d: sliding/rolling flags (%u, %u) are not 0 or 1", c, (unsigned)s->sliding[c],
                    (unsigned)s->rolling[c]);
             return RCD_ERR_INVALID_ARGUMENT;
         }
@@ -449,9 +401,9 @@ static rcdStatus validate(const rcdSnapshot *s, const Report *r) {
 }
 
 rcdStatus rcdSnapshot_Validate(const rcdSnapshot *s, char *message, size_t capacity) {
-    const Report r = {NULL, NULL, message, capacity};
+    const rcdIoReport r = {NULL, NULL, message, capacity};
     if (!s) {
-        report(&r, "no snapshot");
+        rcdIo_Report(&r, "no snapshot");
         return RCD_ERR_INVALID_ARGUMENT;
     }
     rcdStatus status = validate(s, &r);
@@ -495,7 +447,7 @@ static bool type_matches(hid_t type, FieldKind kind) {
 
 /* ----------------------------------------------------------------- writer */
 
-static bool write_attribute(const Report *r, hid_t object, const char *name, FieldKind kind, const void *value) {
+static bool write_attribute(const rcdIoReport *r, hid_t object, const char *name, FieldKind kind, const void *value) {
     hid_t space = H5Screate(H5S_SCALAR);
     hid_t attribute = space < 0 ? -1 : H5Acreate2(object, name, file_type(kind), space, H5P_DEFAULT, H5P_DEFAULT);
     bool ok = attribute >= 0 && H5Awrite(attribute, memory_type(kind), value) >= 0;
@@ -504,12 +456,12 @@ static bool write_attribute(const Report *r, hid_t object, const char *name, Fie
     if (!ok) {
         char what[128];
         snprintf(what, sizeof what, "cannot write attribute '%s'", name);
-        report_hdf5(r, what);
+        rcdIo_ReportHdf5(r, what);
     }
     return ok;
 }
 
-static bool write_format(const Report *r, hid_t object) {
+static bool write_format(const rcdIoReport *r, hid_t object) {
     hid_t type = H5Tcopy(H5T_C_S1);
     bool ok = type >= 0 && H5Tset_size(type, sizeof FORMAT_NAME) >= 0 && H5Tset_strpad(type, H5T_STR_NULLTERM) >= 0;
     hid_t space = ok ? H5Screate(H5S_SCALAR) : -1;
@@ -518,11 +470,11 @@ static bool write_format(const Report *r, hid_t object) {
     if (attribute >= 0 && H5Aclose(attribute) < 0) ok = false;
     if (space >= 0) H5Sclose(space);
     if (type >= 0) H5Tclose(type);
-    if (!ok) report_hdf5(r, "cannot write attribute 'format'");
+    if (!ok) rcdIo_ReportHdf5(r, "cannot write attribute 'format'");
     return ok;
 }
 
-static bool write_array(const Report *r, hid_t group, const char *group_name, const ArrayField *f, size_t count,
+static bool write_array(const rcdIoReport *r, hid_t group, const char *group_name, const ArrayField *f, size_t count,
                         const void *data) {
     const hsize_t dims[1] = {(hsize_t)count};
     hid_t space = H5Screate_simple(1, dims, NULL);
@@ -546,12 +498,12 @@ static bool write_array(const Report *r, hid_t group, const char *group_name, co
     if (!ok) {
         char what[160];
         snprintf(what, sizeof what, "cannot write dataset '/%s/%s'", group_name, f->name);
-        report_hdf5(r, what);
+        rcdIo_ReportHdf5(r, what);
     }
     return ok;
 }
 
-static bool write_group(const Report *r, hid_t file, const char *name, const ArrayField *fields, size_t field_count,
+static bool write_group(const rcdIoReport *r, hid_t file, const char *name, const ArrayField *fields, size_t field_count,
                         size_t count, const rcdSnapshot *s) {
     /* Compact link storage keeps every link inside the checksummed object
      * header (dense storage would add heaps of its own). */
@@ -562,7 +514,7 @@ static bool write_group(const Report *r, hid_t file, const char *name, const Arr
     if (group < 0) {
         char what[96];
         snprintf(what, sizeof what, "cannot create group '/%s'", name);
-        report_hdf5(r, what);
+        rcdIo_ReportHdf5(r, what);
         return false;
     }
     ok = true;
@@ -572,13 +524,13 @@ static bool write_group(const Report *r, hid_t file, const char *name, const Arr
         ok = write_array(r, group, name, &fields[k], count, data);
     }
     if (H5Gclose(group) < 0 && ok) {
-        report_hdf5(r, "cannot close group");
+        rcdIo_ReportHdf5(r, "cannot close group");
         ok = false;
     }
     return ok;
 }
 
-static bool write_content(const Report *r, hid_t file, const rcdSnapshot *s) {
+static bool write_content(const rcdIoReport *r, hid_t file, const rcdSnapshot *s) {
     const int32_t version = RCD_SNAPSHOT_VERSION;
     const int64_t disk_count = s->disk_count, contact_count = s->contact_count;
     if (!write_format(r, file) || !write_attribute(r, file, "version", KIND_I32, &version) ||
@@ -594,38 +546,12 @@ static bool write_content(const Report *r, hid_t file, const rcdSnapshot *s) {
            write_group(r, file, "contacts", contact_fields, COUNT_OF(contact_fields), (size_t)s->contact_count, s);
 }
 
-/* Makes the file's data durable before the rename publishes it: a crash
- * must leave either the old file or the complete new one. */
-static bool sync_file(const char *path) {
-    int fd = open(path, O_RDONLY);
-    if (fd < 0) return false;
-    bool ok = fsync(fd) == 0;
-    if (close(fd) != 0) ok = false;
-    return ok;
-}
-
-/* Best effort: persists the rename itself. */
-static void sync_parent_directory(const char *path) {
-    const char *slash = strrchr(path, '/');
-    char *dir = NULL;
-    if (!slash) dir = strdup(".");
-    else if (slash == path) dir = strdup("/");
-    else dir = strndup(path, (size_t)(slash - path));
-    if (!dir) return;
-    int fd = open(dir, O_RDONLY | O_DIRECTORY);
-    if (fd >= 0) {
-        (void)fsync(fd);
-        close(fd);
-    }
-    free(dir);
-}
-
-static rcdStatus write_snapshot(const char *path, const rcdSnapshot *s, const Report *r) {
+static rcdStatus write_snapshot(const char *path, const rcdSnapshot *s, const rcdIoReport *r) {
     if (validate(s, r) != RCD_OK) return RCD_ERR_INVALID_ARGUMENT;
     const size_t tmp_size = strlen(path) + 32;
     char *tmp = malloc(tmp_size);
     if (!tmp) {
-        report(r, "out of memory");
+        rcdIo_Report(r, "out of memory");
         return RCD_ERR_OUT_OF_MEMORY;
     }
     snprintf(tmp, tmp_size, "%s.tmp.%ld", path, (long)getpid());
@@ -634,7 +560,7 @@ static rcdStatus write_snapshot(const char *path, const rcdSnapshot *s, const Re
      * directory", "Permission denied") rather than HDF5's driver text. */
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
     if (fd < 0) {
-        report(r, "cannot create temporary file '%s': %s", tmp, strerror(errno));
+        rcdIo_Report(r, "cannot create temporary file '%s': %s", tmp, strerror(errno));
         free(tmp);
         return RCD_ERR_INVALID_ARGUMENT;
     }
@@ -647,31 +573,31 @@ static rcdStatus write_snapshot(const char *path, const rcdSnapshot *s, const Re
      * storage keeps the root's attributes in its checksummed header. */
     if (fapl < 0 || fcpl < 0 || H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110) < 0 ||
         H5Pset_attr_phase_change(fcpl, 64, 32) < 0 || H5Pset_link_phase_change(fcpl, 64, 32) < 0) {
-        report_hdf5(r, "cannot set up HDF5 file properties");
+        rcdIo_ReportHdf5(r, "cannot set up HDF5 file properties");
         ok = false;
     }
     hid_t file = ok ? H5Fcreate(tmp, H5F_ACC_TRUNC, fcpl, fapl) : -1;
     if (ok && file < 0) {
-        report_hdf5(r, "cannot create HDF5 file");
+        rcdIo_ReportHdf5(r, "cannot create HDF5 file");
         ok = false;
     }
     if (fcpl >= 0) H5Pclose(fcpl);
     if (fapl >= 0) H5Pclose(fapl);
     if (ok) ok = write_content(r, file, s);
     if (ok && H5Fflush(file, H5F_SCOPE_LOCAL) < 0) {
-        report_hdf5(r, "cannot flush");
+        rcdIo_ReportHdf5(r, "cannot flush");
         ok = false;
     }
     if (file >= 0 && H5Fclose(file) < 0 && ok) {
-        report_hdf5(r, "cannot close");
+        rcdIo_ReportHdf5(r, "cannot close");
         ok = false;
     }
-    if (ok && !sync_file(tmp)) {
-        report(r, "cannot sync '%s': %s", tmp, strerror(errno));
+    if (ok && !rcdIo_SyncFile(tmp)) {
+        rcdIo_Report(r, "cannot sync '%s': %s", tmp, strerror(errno));
         ok = false;
     }
     if (ok && rename(tmp, path) != 0) {
-        report(r, "cannot rename '%s' onto it: %s", tmp, strerror(errno));
+        rcdIo_Report(r, "cannot rename '%s' onto it: %s", tmp, strerror(errno));
         ok = false;
     }
     if (!ok) {
@@ -679,19 +605,19 @@ static rcdStatus write_snapshot(const char *path, const rcdSnapshot *s, const Re
         free(tmp);
         return RCD_ERR_INVALID_ARGUMENT;
     }
-    sync_parent_directory(path);
+    rcdIo_SyncParentDirectory(path);
     free(tmp);
     return RCD_OK;
 }
 
 rcdStatus rcdSnapshot_Write(const char *path, const rcdSnapshot *s, char *message, size_t capacity) {
-    const Report r = {path, "cannot write snapshot", message, capacity};
+    const rcdIoReport r = {path, "cannot write snapshot", message, capacity};
     if (!path || !path[0] || !s) {
-        const Report bare = {NULL, "cannot write snapshot", message, capacity};
-        report(&bare, !s ? "no snapshot given" : "no file name given");
+        const rcdIoReport bare = {NULL, "cannot write snapshot", message, capacity};
+        rcdIo_Report(&bare, !s ? "no snapshot given" : "no file name given");
         return RCD_ERR_INVALID_ARGUMENT;
     }
-    hdf5_silence();
+    rcdIo_Hdf5Silence();
     rcdStatus status = write_snapshot(path, s, &r);
     H5Eclear2(H5E_DEFAULT);
     if (status == RCD_OK && message && capacity > 0) message[0] = '\0';
@@ -700,54 +626,37 @@ rcdStatus rcdSnapshot_Write(const char *path, const rcdSnapshot *s, char *messag
 
 /* ----------------------------------------------------------------- reader */
 
-/* HDF5 looks for its signature at offset 0 and at every power of two from
- * 512 on (a user block may precede the file proper). */
-static bool has_hdf5_signature(const char *path) {
-    static const unsigned char signature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
-    FILE *f = fopen(path, "rb");
-    if (!f) return false;
-    bool found = false;
-    for (long offset = 0; !found; offset = offset == 0 ? 512 : offset * 2) {
-        unsigned char head[8];
-        if (fseek(f, offset, SEEK_SET) != 0 || fread(head, 1, sizeof head, f) != sizeof head) break;
-        found = memcmp(head, signature, sizeof head) == 0;
-        if (offset > (LONG_MAX / 4)) break;
-    }
-    fclose(f);
-    return found;
-}
-
-static bool check_scalar_space(const Report *r, hid_t attribute, const char *name) {
+static bool check_scalar_space(const rcdIoReport *r, hid_t attribute, const char *name) {
     hid_t space = H5Aget_space(attribute);
     const bool ok = space >= 0 && H5Sget_simple_extent_type(space) == H5S_SCALAR;
     if (space >= 0) H5Sclose(space);
-    if (!ok) report(r, "attribute '%s' is not a scalar", name);
+    if (!ok) rcdIo_Report(r, "attribute '%s' is not a scalar", name);
     return ok;
 }
 
 /* Opens attribute name of object; false (reported) when it is missing. */
-static hid_t open_attribute(const Report *r, hid_t object, const char *name) {
+static hid_t open_attribute(const rcdIoReport *r, hid_t object, const char *name) {
     const htri_t exists = H5Aexists(object, name);
     if (exists < 0) {
         char what[96];
         snprintf(what, sizeof what, "cannot look up attribute '%s'", name);
-        report_hdf5(r, what);
+        rcdIo_ReportHdf5(r, what);
         return -1;
     }
     if (exists == 0) {
-        report(r, "missing attribute '%s'", name);
+        rcdIo_Report(r, "missing attribute '%s'", name);
         return -1;
     }
     hid_t attribute = H5Aopen(object, name, H5P_DEFAULT);
     if (attribute < 0) {
         char what[96];
         snprintf(what, sizeof what, "cannot open attribute '%s'", name);
-        report_hdf5(r, what);
+        rcdIo_ReportHdf5(r, what);
     }
     return attribute;
 }
 
-static bool read_attribute(const Report *r, hid_t object, const char *name, FieldKind kind, void *value) {
+static bool read_attribute(const rcdIoReport *r, hid_t object, const char *name, FieldKind kind, void *value) {
     hid_t attribute = open_attribute(r, object, name);
     if (attribute < 0) return false;
     bool ok = check_scalar_space(r, attribute, name);
@@ -755,12 +664,12 @@ static bool read_attribute(const Report *r, hid_t object, const char *name, Fiel
         hid_t type = H5Aget_type(attribute);
         ok = type >= 0 && type_matches(type, kind);
         if (type >= 0) H5Tclose(type);
-        if (!ok) report(r, "attribute '%s' is not of type %s", name, kind_name(kind));
+        if (!ok) rcdIo_Report(r, "attribute '%s' is not of type %s", name, kind_name(kind));
     }
     if (ok && H5Aread(attribute, memory_type(kind), value) < 0) {
         char what[96];
         snprintf(what, sizeof what, "cannot read attribute '%s'", name);
-        report_hdf5(r, what);
+        rcdIo_ReportHdf5(r, what);
         ok = false;
     }
     H5Aclose(attribute);
@@ -769,13 +678,13 @@ static bool read_attribute(const Report *r, hid_t object, const char *name, Fiel
 
 /* Reads the string attribute 'format', fixed-length or variable-length,
  * and compares it with FORMAT_NAME. */
-static bool check_format(const Report *r, hid_t file) {
+static bool check_format(const rcdIoReport *r, hid_t file) {
     hid_t attribute = open_attribute(r, file, "format");
     if (attribute < 0) return false;
     bool ok = check_scalar_space(r, attribute, "format");
     hid_t type = ok ? H5Aget_type(attribute) : -1;
     if (ok && (type < 0 || H5Tget_class(type) != H5T_STRING)) {
-        report(r, "attribute 'format' is not a string");
+        rcdIo_Report(r, "attribute 'format' is not a string");
         ok = false;
     }
     char text[64] = "";
@@ -806,14 +715,14 @@ static bool check_format(const Report *r, hid_t file) {
         } else {
             ok = false;
         }
-        if (!ok) report_hdf5(r, "cannot read attribute 'format'");
+        if (!ok) rcdIo_ReportHdf5(r, "cannot read attribute 'format'");
     }
     if (type >= 0) H5Tclose(type);
     H5Aclose(attribute);
     if (ok && strcmp(text, FORMAT_NAME) != 0) {
         for (char *p = text; *p; p++)
             if ((unsigned char)*p < 0x20 || (unsigned char)*p > 0x7e) *p = '?';
-        report(r, "format is '%s', not '" FORMAT_NAME "'", text);
+        rcdIo_Report(r, "format is '%s', not '" FORMAT_NAME "'", text);
         ok = false;
     }
     return ok;
@@ -830,35 +739,35 @@ static bool is_hard_link(hid_t location, const char *name) {
     return info.type == H5L_TYPE_HARD;
 }
 
-static rcdStatus read_array(const Report *r, hid_t group, const char *group_name, const ArrayField *f,
+static rcdStatus read_array(const rcdIoReport *r, hid_t group, const char *group_name, const ArrayField *f,
                             int64_t count, rcdSnapshot *s) {
     const htri_t exists = H5Lexists(group, f->name, H5P_DEFAULT);
     if (exists < 0) {
         char what[128];
         snprintf(what, sizeof what, "cannot look up dataset '/%s/%s'", group_name, f->name);
-        report_hdf5(r, what);
+        rcdIo_ReportHdf5(r, what);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     if (exists == 0) {
         if (f->optional) return RCD_OK;
-        report(r, "missing dataset '/%s/%s'", group_name, f->name);
+        rcdIo_Report(r, "missing dataset '/%s/%s'", group_name, f->name);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     if (!is_hard_link(group, f->name)) {
-        report(r, "'/%s/%s' is a soft or external link, not a dataset of this file", group_name, f->name);
+        rcdIo_Report(r, "'/%s/%s' is a soft or external link, not a dataset of this file", group_name, f->name);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     hid_t dataset = H5Dopen2(group, f->name, H5P_DEFAULT);
     if (dataset < 0) {
         char what[128];
         snprintf(what, sizeof what, "cannot open dataset '/%s/%s'", group_name, f->name);
-        report_hdf5(r, what);
+        rcdIo_ReportHdf5(r, what);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     bool ok = true;
     hid_t type = H5Dget_type(dataset);
     if (type < 0 || !type_matches(type, f->kind)) {
-        report(r, "dataset '/%s/%s' is not of type %s", group_name, f->name, kind_name(f->kind));
+        rcdIo_Report(r, "dataset '/%s/%s' is not of type %s", group_name, f->name, kind_name(f->kind));
         ok = false;
     }
     if (type >= 0) H5Tclose(type);
@@ -866,10 +775,10 @@ static rcdStatus read_array(const Report *r, hid_t group, const char *group_name
     if (ok) {
         hsize_t dims[1] = {0};
         if (space < 0 || H5Sget_simple_extent_type(space) != H5S_SIMPLE || H5Sget_simple_extent_ndims(space) != 1) {
-            report(r, "dataset '/%s/%s' is not one-dimensional", group_name, f->name);
+            rcdIo_Report(r, "dataset '/%s/%s' is not one-dimensional", group_name, f->name);
             ok = false;
         } else if (H5Sget_simple_extent_dims(space, dims, NULL) != 1 || dims[0] != (hsize_t)count) {
-            report(r, "dataset '/%s/%s' has %llu elements, expected %lld (%s_count)", group_name, f->name,
+            rcdIo_Report(r, "dataset '/%s/%s' has %llu elements, expected %lld (%s_count)", group_name, f->name,
                    (unsigned long long)dims[0], (long long)count, strcmp(group_name, "disks") == 0 ? "disk" : "contact");
             ok = false;
         }
@@ -878,14 +787,14 @@ static rcdStatus read_array(const Report *r, hid_t group, const char *group_name
     /* An unallocated dataset would read back as fill values: data that
      * was never written is missing, not zero. */
     if (ok && count > 0 && H5Dget_storage_size(dataset) == 0) {
-        report(r, "dataset '/%s/%s' has no stored data", group_name, f->name);
+        rcdIo_Report(r, "dataset '/%s/%s' has no stored data", group_name, f->name);
         ok = false;
     }
     void *data = NULL;
     if (ok) {
         data = calloc((size_t)count + 1, kind_size(f->kind));
         if (!data) {
-            report(r, "out of memory for dataset '/%s/%s'", group_name, f->name);
+            rcdIo_Report(r, "out of memory for dataset '/%s/%s'", group_name, f->name);
             H5Dclose(dataset);
             return RCD_ERR_OUT_OF_MEMORY;
         }
@@ -893,7 +802,7 @@ static rcdStatus read_array(const Report *r, hid_t group, const char *group_name
     if (ok && count > 0 && H5Dread(dataset, memory_type(f->kind), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
         char what[160];
         snprintf(what, sizeof what, "cannot read dataset '/%s/%s' (corrupt or truncated)", group_name, f->name);
-        report_hdf5(r, what);
+        rcdIo_ReportHdf5(r, what);
         ok = false;
     }
     H5Dclose(dataset);
@@ -905,28 +814,28 @@ static rcdStatus read_array(const Report *r, hid_t group, const char *group_name
     return RCD_OK;
 }
 
-static rcdStatus read_group(const Report *r, hid_t file, const char *name, const ArrayField *fields,
+static rcdStatus read_group(const rcdIoReport *r, hid_t file, const char *name, const ArrayField *fields,
                             size_t field_count, int64_t count, rcdSnapshot *s) {
     const htri_t exists = H5Lexists(file, name, H5P_DEFAULT);
     if (exists <= 0) {
         if (exists < 0) {
             char what[96];
             snprintf(what, sizeof what, "cannot look up group '/%s'", name);
-            report_hdf5(r, what);
+            rcdIo_ReportHdf5(r, what);
         } else {
-            report(r, "missing group '/%s'", name);
+            rcdIo_Report(r, "missing group '/%s'", name);
         }
         return RCD_ERR_INVALID_ARGUMENT;
     }
     if (!is_hard_link(file, name)) {
-        report(r, "'/%s' is a soft or external link, not a group of this file", name);
+        rcdIo_Report(r, "'/%s' is a soft or external link, not a group of this file", name);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     hid_t group = H5Gopen2(file, name, H5P_DEFAULT);
     if (group < 0) {
         char what[96];
         snprintf(what, sizeof what, "cannot open group '/%s'", name);
-        report_hdf5(r, what);
+        rcdIo_ReportHdf5(r, what);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     rcdStatus status = RCD_OK;
@@ -936,13 +845,13 @@ static rcdStatus read_group(const Report *r, hid_t file, const char *name, const
     return status;
 }
 
-static rcdStatus read_content(const Report *r, hid_t file, rcdSnapshot *s) {
+static rcdStatus read_content(const rcdIoReport *r, hid_t file, rcdSnapshot *s) {
     int32_t version = 0;
     int64_t disk_count = 0, contact_count = 0;
     if (!check_format(r, file) || !read_attribute(r, file, "version", KIND_I32, &version))
         return RCD_ERR_INVALID_ARGUMENT;
     if (version != RCD_SNAPSHOT_VERSION) {
-        report(r, "unsupported snapshot version %d (this build reads version %d)", (int)version,
+        rcdIo_Report(r, "unsupported snapshot version %d (this build reads version %d)", (int)version,
                RCD_SNAPSHOT_VERSION);
         return RCD_ERR_INVALID_ARGUMENT;
     }
@@ -951,7 +860,7 @@ static rcdStatus read_content(const Report *r, hid_t file, rcdSnapshot *s) {
         !read_attribute(r, file, "contact_count", KIND_I64, &contact_count))
         return RCD_ERR_INVALID_ARGUMENT;
     if (disk_count < 0 || disk_count > INT_MAX || contact_count < 0 || contact_count > INT_MAX) {
-        report(r, "disk_count %lld or contact_count %lld is out of range", (long long)disk_count,
+        rcdIo_Report(r, "disk_count %lld or contact_count %lld is out of range", (long long)disk_count,
                (long long)contact_count);
         return RCD_ERR_INVALID_ARGUMENT;
     }
@@ -966,33 +875,33 @@ static rcdStatus read_content(const Report *r, hid_t file, rcdSnapshot *s) {
     return status == RCD_OK ? validate(s, r) : status;
 }
 
-static rcdStatus read_snapshot(const char *path, rcdSnapshot *s, const Report *r) {
+static rcdStatus read_snapshot(const char *path, rcdSnapshot *s, const rcdIoReport *r) {
     /* Plain open first: "No such file or directory" beats HDF5's text. */
     int fd = open(path, O_RDONLY);
     if (fd < 0) {
-        report(r, "cannot open: %s", strerror(errno));
+        rcdIo_Report(r, "cannot open: %s", strerror(errno));
         return RCD_ERR_INVALID_ARGUMENT;
     }
     struct stat st;
     const bool regular = fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
     close(fd);
     if (!regular) {
-        report(r, "not a regular file");
+        rcdIo_Report(r, "not a regular file");
         return RCD_ERR_INVALID_ARGUMENT;
     }
     hid_t file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (file < 0) {
-        if (!has_hdf5_signature(path)) {
+        if (!rcdIo_HasHdf5Signature(path)) {
             H5Eclear2(H5E_DEFAULT);
-            report(r, "not an HDF5 file");
+            rcdIo_Report(r, "not an HDF5 file");
         } else {
-            report_hdf5(r, "cannot open HDF5 file: truncated or corrupt");
+            rcdIo_ReportHdf5(r, "cannot open HDF5 file: truncated or corrupt");
         }
         return RCD_ERR_INVALID_ARGUMENT;
     }
     rcdStatus status = read_content(r, file, s);
     if (H5Fclose(file) < 0 && status == RCD_OK) {
-        report_hdf5(r, "cannot close HDF5 file");
+        rcdIo_ReportHdf5(r, "cannot close HDF5 file");
         status = RCD_ERR_INVALID_ARGUMENT;
     }
     return status;
@@ -1000,15 +909,15 @@ static rcdStatus read_snapshot(const char *path, rcdSnapshot *s, const Report *r
 
 rcdStatus rcdSnapshot_Read(const char *path, rcdSnapshot *out, char *message, size_t capacity) {
     if (!path || !path[0] || !out) {
-        const Report bare = {NULL, "cannot read snapshot", message, capacity};
-        report(&bare, !out ? "no output snapshot given" : "no file name given");
+        const rcdIoReport bare = {NULL, "cannot read snapshot", message, capacity};
+        rcdIo_Report(&bare, !out ? "no output snapshot given" : "no file name given");
         return RCD_ERR_INVALID_ARGUMENT;
     }
-    const Report r = {path, NULL, message, capacity};
+    const rcdIoReport r = {path, NULL, message, capacity};
     rcdSnapshot s;
     memset(&s, 0, sizeof s);
     memset(out, 0, sizeof *out);
-    hdf5_silence();
+    rcdIo_Hdf5Silence();
     rcdStatus status = read_snapshot(path, &s, &r);
     H5Eclear2(H5E_DEFAULT);
     if (status != RCD_OK) {

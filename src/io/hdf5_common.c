@@ -1,0 +1,87 @@
+/* Shared HDF5 helpers of src/io (declared in hdf5_common.h). */
+#include <fcntl.h>
+#include <limits.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <hdf5.h>
+
+#include "io/hdf5_common.h"
+#include "io/message.h"
+
+void rcdIo_Report(const rcdIoReport *r, const char *format, ...) {
+    va_list args;
+    va_start(args, format);
+    rcdMessage_Format(r->message, r->capacity, r->path, r->action, format, args);
+    va_end(args);
+}
+
+typedef struct ErrorWalk {
+    char *text;
+    size_t capacity;
+} ErrorWalk;
+
+static herr_t take_innermost(unsigned n, const H5E_error2_t *error, void *data) {
+    ErrorWalk *walk = data;
+    if (n == 0 && error->desc) snprintf(walk->text, walk->capacity, "%s", error->desc);
+    return 0;
+}
+
+/* The most specific entry of HDF5's error stack ("truncated file: ...",
+ * "incorrect metadata checksum ..."), then the stack is cleared. */
+static void hdf5_detail(char *text, size_t capacity) {
+    ErrorWalk walk = {text, capacity};
+    text[0] = '\0';
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, take_innermost, &walk);
+    H5Eclear2(H5E_DEFAULT);
+    if (!text[0]) snprintf(text, capacity, "no detail");
+}
+
+void rcdIo_ReportHdf5(const rcdIoReport *r, const char *what) {
+    char detail[256];
+    hdf5_detail(detail, sizeof detail);
+    rcdIo_Report(r, "%s (HDF5: %s)", what, detail);
+}
+
+void rcdIo_Hdf5Silence(void) { H5Eset_auto2(H5E_DEFAULT, NULL, NULL); }
+
+bool rcdIo_SyncFile(const char *path) {
+    int fd = open(path, O_RDONLY);
+    if (fd < 0) return false;
+    bool ok = fsync(fd) == 0;
+    if (close(fd) != 0) ok = false;
+    return ok;
+}
+
+void rcdIo_SyncParentDirectory(const char *path) {
+    const char *slash = strrchr(path, '/');
+    char *dir = NULL;
+    if (!slash) dir = strdup(".");
+    else if (slash == path) dir = strdup("/");
+    else dir = strndup(path, (size_t)(slash - path));
+    if (!dir) return;
+    int fd = open(dir, O_RDONLY | O_DIRECTORY);
+    if (fd >= 0) {
+        (void)fsync(fd);
+        close(fd);
+    }
+    free(dir);
+}
+
+bool rcdIo_HasHdf5Signature(const char *path) {
+    static const unsigned char signature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+    FILE *f = fopen(path, "rb");
+    if (!f) return false;
+    bool found = false;
+    for (long offset = 0; !found; offset = offset == 0 ? 512 : offset * 2) {
+        unsigned char head[8];
+        if (fseek(f, offset, SEEK_SET) != 0 || fread(head, 1, sizeof head, f) != sizeof head) break;
+        found = memcmp(head, signature, sizeof head) == 0;
+        if (offset > (LONG_MAX / 4)) break;
+    }
+    fclose(f);
+    return found;
+}
