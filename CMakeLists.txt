@@ -19,6 +19,18 @@ if(ROLLCD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer harnesses (fuzz/fuzz_*.c, scripts/fuzz.sh): everything is built
+# with coverage instrumentation and the sanitizers, the harnesses also with
+# libFuzzer's main.
+option(ROLLCD_FUZZ "Build the libFuzzer harnesses fuzz/fuzz_*.c (clang only)" OFF)
+if(ROLLCD_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ROLLCD_FUZZ needs clang: cmake -DCMAKE_C_COMPILER=clang -DROLLCD_FUZZ=ON")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 file(GLOB ROLLCD_LIB_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/src/engine/*.c
@@ -39,12 +51,36 @@ add_executable(rollcd_cli ${ROLLCD_CLI_SOURCES})
 set_target_properties(rollcd_cli PROPERTIES OUTPUT_NAME rollcd)
 target_include_directories(rollcd_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rollcd_cli PRIVATE rollcd)
+# MPI is optional: without it `rollcd sweep` runs its local pool and Slurm
+# arrays, and only `mpirun ... rollcd sweep` is refused (src/cli/sweep_mpi.c).
+find_package(MPI COMPONENTS C)
+if(MPI_C_FOUND)
+  target_compile_definitions(rollcd_cli PRIVATE ROLLCD_HAVE_MPI)
+  target_link_libraries(rollcd_cli PRIVATE MPI::MPI_C)
+endif()
 
-file(GLOB ROLLCD_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.c)
-if(ROLLCD_BENCH_SOURCES)
-  add_executable(rollcd_bench ${ROLLCD_BENCH_SOURCES})
-  target_include_directories(rollcd_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(rollcd_bench PRIVATE rollcd)
+add_executable(rollcd_bench ${PROJECT_SOURCE_DIR}/bench/bench.c)
+target_include_directories(rollcd_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(rollcd_bench PRIVATE rollcd)
+
+# Optional: rollcd's NLGS against Siconos numerics' 2D NSGS on the same
+# stored problems (bench/siconos_compare.c), built only where Siconos is
+# installed (Debian: libsiconos-numerics-dev; not required by setup.sh).
+find_path(SICONOS_NUMERICS_INCLUDE_DIR FrictionContactProblem.h PATH_SUFFIXES siconos/numerics)
+find_path(SICONOS_CONFIG_INCLUDE_DIR SiconosConfig.h PATH_SUFFIXES siconos)
+find_path(SICONOS_CSPARSE_INCLUDE_DIR cs.h PATH_SUFFIXES suitesparse)
+find_library(SICONOS_NUMERICS_LIBRARY siconos_numerics)
+if(SICONOS_NUMERICS_INCLUDE_DIR AND SICONOS_CONFIG_INCLUDE_DIR AND SICONOS_CSPARSE_INCLUDE_DIR
+   AND SICONOS_NUMERICS_LIBRARY)
+  message(STATUS "Siconos numerics found: building siconos_compare")
+  add_executable(siconos_compare ${PROJECT_SOURCE_DIR}/bench/siconos_compare.c)
+  target_include_directories(siconos_compare PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  # SYSTEM: Siconos's headers do not build warning-free with -Wextra -Werror.
+  target_include_directories(siconos_compare SYSTEM PRIVATE
+    ${SICONOS_NUMERICS_INCLUDE_DIR} ${SICONOS_CONFIG_INCLUDE_DIR} ${SICONOS_CSPARSE_INCLUDE_DIR})
+  target_link_libraries(siconos_compare PRIVATE rollcd ${SICONOS_NUMERICS_LIBRARY})
+else()
+  message(STATUS "Siconos numerics not found: siconos_compare is not built")
 endif()
 
 enable_testing()
@@ -59,5 +95,53 @@ foreach(test_source ${ROLLCD_TEST_SOURCES})
   # Tests that exercise the command or external readers find them here.
   set_tests_properties(${test_name} PROPERTIES ENVIRONMENT
     "ROLLCD_BIN=$<TARGET_FILE:rollcd_cli>;ROLLCD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-  set_tests_properties(${test_name} PROPERTIES TIMEOUT 600)
+  # Exit status 77: skipped (data or a tool the test needs is missing).
+  set_tests_properties(${test_name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 endforeach()
+
+# Every tests/test_*.py is a Python test (stdlib and h5py) of the command;
+# exit status 77 means skipped (a tool it needs is missing).
+file(GLOB ROLLCD_PYTHON_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/test_*.py)
+foreach(test_script ${ROLLCD_PYTHON_TESTS})
+  get_filename_component(test_name ${test_script} NAME_WE)
+  add_test(NAME ${test_name} COMMAND /usr/bin/python3 ${test_script})
+  set_tests_properties(${test_name} PROPERTIES ENVIRONMENT
+    "ROLLCD_BIN=$<TARGET_FILE:rollcd_cli>;ROLLCD_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    TIMEOUT 600 SKIP_RETURN_CODE 77)
+endforeach()
+# Valgrind cannot run a binary built with AddressSanitizer.
+if(TEST test_valgrind_shear AND (ROLLCD_SANITIZE OR ROLLCD_FUZZ))
+  set_tests_properties(test_valgrind_shear PROPERTIES DISABLED TRUE)
+endif()
+
+# Each fuzz/fuzz_NAME.c defines LLVMFuzzerTestOneInput for one reader, with
+# its corpus in fuzz/corpus/NAME/. Every build replays that corpus through
+# the harness with a plain driver (fuzz/replay.c, no libFuzzer needed), so
+# the release and sanitizer suites run every input the fuzzer ever kept;
+# with ROLLCD_FUZZ the harness is also a libFuzzer program (fuzz_NAME).
+file(GLOB ROLLCD_FUZZ_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fuzz/fuzz_*.c)
+foreach(fuzz_source ${ROLLCD_FUZZ_SOURCES})
+  get_filename_component(fuzz_name ${fuzz_source} NAME_WE)
+  string(REGEX REPLACE "^fuzz_" "" corpus_name ${fuzz_name})
+  add_executable(replay_${corpus_name} ${fuzz_source} ${PROJECT_SOURCE_DIR}/fuzz/replay.c)
+  target_include_directories(replay_${corpus_name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(replay_${corpus_name} PRIVATE rollcd)
+  add_test(NAME fuzz_replay_${corpus_name}
+           COMMAND replay_${corpus_name} ${PROJECT_SOURCE_DIR}/fuzz/corpus/${corpus_name})
+  set_tests_properties(fuzz_replay_${corpus_name} PROPERTIES TIMEOUT 600)
+  if(ROLLCD_FUZZ)
+    add_executable(${fuzz_name} ${fuzz_source})
+    target_include_directories(${fuzz_name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+    target_link_libraries(${fuzz_name} PRIVATE rollcd)
+    target_link_options(${fuzz_name} PRIVATE -fsanitize=fuzzer)
+  endif()
+endforeach()
+
+# The sweep's runs go through mpirun too where rollcd was built with MPI.
+if(TEST test_sweep_runs)
+  if(MPI_C_FOUND)
+    set_property(TEST test_sweep_runs APPEND PROPERTY ENVIRONMENT "ROLLCD_HAVE_MPI=1")
+  else()
+    set_property(TEST test_sweep_runs APPEND PROPERTY ENVIRONMENT "ROLLCD_HAVE_MPI=0")
+  endif()
+endif()

@@ -13,6 +13,9 @@
 extern "C" {
 #endif
 
+/* More than the keys there are (a static assertion in config.c says so). */
+enum { RCD_CONFIG_KEY_CAPACITY = 64 };
+
 typedef struct rcdConfig {
     rcdPackingDef packing;
     rcdWorldDef world;  /* solver settings and coefficients */
@@ -20,7 +23,14 @@ typedef struct rcdConfig {
     double sample_strain;     /* strain between measurements (time series, averages) */
     double snapshot_strain;   /* strain between stored snapshots; 0: only the last */
     double pdf_strain;        /* strain between frames pooled into the force PDFs */
+    double checkpoint_strain;  /* strain between checkpoints; 0: none by strain */
+    double checkpoint_seconds; /* wall-clock seconds between checkpoints; 0: none by time */
     char preset[32];          /* the preset applied first, "" for none */
+    /* Where each key got its value, so that a cross-key check (Validate)
+     * names the line a user has to edit: indexed like the key table, a line
+     * of origin_file (> 0), the n-th --set (-n), or 0 (default or preset). */
+    int origin_line[RCD_CONFIG_KEY_CAPACITY];
+    char origin_file[256];
 } rcdConfig;
 
 rcdConfig rcdDefaultConfig(void);
@@ -29,9 +39,22 @@ rcdConfig rcdDefaultConfig(void);
  * All these return RCD_ERR_INVALID_ARGUMENT on bad input. */
 rcdStatus rcdConfig_ApplyPreset(rcdConfig *config, const char *name, char *message, size_t capacity);
 rcdStatus rcdConfig_LoadFile(rcdConfig *config, const char *path, char *message, size_t capacity);
+/* The same, leaving the keys of one section (e.g. "study", which rollcd
+ * sweep reads itself) unread instead of refusing them. */
+rcdStatus rcdConfig_LoadFileExcept(rcdConfig *config, const char *path, const char *skipped_section,
+                                   char *message, size_t capacity);
+/* Parses length bytes of INI text (NUL bytes included: they are refused) as
+ * if read from a file called name; LoadFile reads the file and calls this,
+ * and the fuzzer (fuzz/fuzz_config.c) calls it directly. skipped_section as
+ * in LoadFileExcept, or NULL. */
+rcdStatus rcdConfig_LoadString(rcdConfig *config, const char *text, size_t length, const char *name,
+                               const char *skipped_section, char *message, size_t capacity);
 /* "section.key=value", as given to --set. */
 rcdStatus rcdConfig_Set(rcdConfig *config, const char *assignment, char *message, size_t capacity);
-/* Cross-key checks (the box fits the disks, the steady window, ...). */
+/* Cross-key checks (d_min <= d_max, the box fits the disks, a measurement
+ * fits in the step counter, ...). The message names the key a user would
+ * change, after its origin: "FILE:LINE: key ...", "--set: key ..." or, for a
+ * default or preset value, "key ..." alone. */
 rcdStatus rcdConfig_Validate(const rcdConfig *config, char *message, size_t capacity);
 /* The fully resolved configuration as INI, every key with its value. */
 rcdStatus rcdConfig_Print(const rcdConfig *config, FILE *out);

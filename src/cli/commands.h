@@ -9,6 +9,8 @@
 
 int rcdCommand_Shear(int argc, char **argv);
 int rcdCommand_Analyze(int argc, char **argv);
+int rcdCommand_Resume(int argc, char **argv);
+int rcdCommand_Sweep(int argc, char **argv);
 
 /* One "key": value line of a flat JSON object (null when not finite). */
 void rcdJson_Number(FILE *f, const char *key, double value, bool comma);

@@ -23,6 +23,7 @@ static void usage(FILE *out) {
             "commands:\n"
             "  shear [CONFIG.ini] [--preset NAME] [--set section.key=value]... [-o DIR]\n"
             "                   one simple-shear test (rollcd shear --help)\n"
+            "  resume DIR       continue a shear test from its last checkpoint (rollcd resume --help)\n"
             "  analyze DIR      recompute the measurements of a run from its stored snapshots\n"
             "  config-reference print every configuration key with its default (Markdown)\n"
             "  demo [options]   a settled packing and its force balance (below)\n"
@@ -161,6 +162,7 @@ int main(int argc, char **argv) {
     if (strcmp(argv[1], "demo") == 0) return run_demo(argc - 2, argv + 2);
     if (strcmp(argv[1], "shear") == 0) return rcdCommand_Shear(argc - 2, argv + 2);
     if (strcmp(argv[1], "analyze") == 0) return rcdCommand_Analyze(argc - 2, argv + 2);
+    if (strcmp(argv[1], "resume") == 0) return rcdCommand_Resume(argc - 2, argv + 2);
     if (strcmp(argv[1], "config-reference") == 0) {
         rcdConfig_PrintReference(stdout);
         return 0;

@@ -2,6 +2,7 @@
  * folder (resolved config, time series, steady-state summary). */
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,42 +18,7 @@
 #include "rollcd/snapshot.h"
 #include "rollcd/vtk.h"
 
-enum { LEVEL_COUNT = 17 };      /* force levels xi = 0, 0.25, ..., 4 */
-enum { ORIENTATION_BINS = 18 }; /* 10 degree bins over [0, pi) */
-
-typedef struct ShearRun {
-    const rcdConfig *config;
-    rcdAnalysisDef analysis;
-    double mean_diameter;
-    double steady_start;
-    double next_pdf_strain;
-    FILE *series;
-    rcdMeasureAverages averages;
-    rcdForcePool pool;
-    int64_t pooled_frames;
-    rcdDiskState *disks;
-    double *previous_x, *displacement_x;
-    rcdContactData *contacts;
-    int contact_capacity;
-    double level_xi_sum[LEVEL_COUNT], level_ap_sum[LEVEL_COUNT], level_mu_sum[LEVEL_COUNT];
-    int level_samples[LEVEL_COUNT];
-    int64_t sweeps_at_last, steps_at_last;
-    /* The time series kept for the figures. */
-    double *series_strain, *series_wall_ratio, *series_mu_star, *series_volume;
-    int series_count, series_capacity;
-    double strong_sum[ORIENTATION_BINS], weak_sum[ORIENTATION_BINS];
-    int orientation_samples;
-    /* Stored snapshots: HDF5 and VTK, with the ParaView time index. */
-    const char *dir;
-    double next_snapshot_strain;
-    int snapshot_count;
-    char (*particle_files)[48], (*contact_files)[48];
-    double *snapshot_times;
-    int snapshot_capacity;
-    double wall_started;
-    bool tty;
-    char message[512];
-} ShearRun;
+#include "cli/shear_run.h"
 
 static double now_seconds(void) {
     struct timespec ts;
@@ -280,9 +246,23 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
             run->next_pdf_strain = p->strain + run->config->pdf_strain;
         }
     }
+    if (*run->stop_signal) {
+        /* Interrupted: the state is consistent here, between two steps. */
+        if (rcdShearRun_WriteCheckpoint(run, world) != 0) return 1;
+        snprintf(run->message, sizeof run->message, "interrupted by signal %d at strain %.4f; checkpoint written",
+                 (int)*run->stop_signal, p->strain);
+        return 1;
+    }
+    const bool by_strain = run->config->checkpoint_strain > 0.0 && p->strain >= run->next_checkpoint_strain;
+    const bool by_clock = run->config->checkpoint_seconds > 0.0 &&
+                          now_seconds() - run->last_checkpoint_clock >= run->config->checkpoint_seconds;
+    if ((by_strain || by_clock) && p->strain < run->config->shear.strain) {
+        if (rcdShearRun_WriteCheckpoint(run, world) != 0) return 1;
+        while (run->next_checkpoint_strain <= p->strain) run->next_checkpoint_strain += run->config->checkpoint_strain;
+    }
     if (run->tty) {
-        const double elapsed = now_seconds() - run->wall_started;
-        const double rate = p->strain / fmax(elapsed, 1e-9);
+        const double elapsed = now_seconds() - run->started_clock;
+        const double rate = (p->strain - run->resumed_strain) / fmax(elapsed, 1e-9);
         const double left = (run->config->shear.strain - p->strain) / fmax(rate, 1e-12);
         fprintf(stderr, "\rstrain %.4f / %.4f  mu* %+.3f  %.3g strain/s  %lld steps  time left %.0f s   ",
                 p->strain, run->config->shear.strain, m.mu_star, rate, (long long)p->step, left);
@@ -290,6 +270,8 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
     }
     return 0;
 }
+
+static int run_shear(const rcdConfig *config, const char *dir, bool resume);
 
 static void usage(FILE *out) {
     fprintf(out,
@@ -307,8 +289,13 @@ int rcdCommand_Shear(int argc, char **argv) {
     /* Order of precedence: preset, then the file, then each --set in turn. */
     const char *preset = NULL;
     for (int a = 0; a < argc; a++) {
-        if (strcmp(argv[a], "--preset") == 0 && a + 1 < argc) preset = argv[++a];
-        else if (strcmp(argv[a], "-h") == 0 || strcmp(argv[a], "--help") == 0) {
+        if (strcmp(argv[a], "--preset") == 0) {
+            if (a + 1 >= argc || argv[a + 1][0] == '-') {
+                fprintf(stderr, "rollcd shear: --preset needs a value\n");
+                return 2;
+            }
+            preset = argv[++a];
+        } else if (strcmp(argv[a], "-h") == 0 || strcmp(argv[a], "--help") == 0) {
             usage(stdout);
             return 0;
         }
@@ -351,11 +338,18 @@ int rcdCommand_Shear(int argc, char **argv) {
     }
     config.packing.pressure = config.shear.pressure;
     if (rcdConfig_Validate(&config, message, sizeof message) != RCD_OK) {
-        fprintf(stderr, "rollcd shear: %s: %s\n", config_path ? config_path : "configuration", message);
+        /* The message names the file and line, or --set, of the key. */
+        fprintf(stderr, "rollcd shear: %s\n", message);
         return 2;
     }
 
-    /* Everything is checked: only now is the output folder touched. */
+    return run_shear(&config, dir, false);
+}
+
+static volatile sig_atomic_t stop_signal = 0;
+static void request_stop(int signal_number) { stop_signal = signal_number; }
+
+static int make_run_folder(const rcdConfig *config, const char *dir) {
     int mkdir_error = make_directories(dir);
     char subdir[4200];
     snprintf(subdir, sizeof subdir, "%s/snapshots", dir);
@@ -368,81 +362,151 @@ int rcdCommand_Shear(int argc, char **argv) {
     }
     char temporary[4200];
     FILE *resolved = open_temporary(dir, "config.ini", temporary, sizeof temporary);
-    if (!resolved || rcdConfig_Print(&config, resolved) != RCD_OK ||
+    if (!resolved || rcdConfig_Print(config, resolved) != RCD_OK ||
         commit_temporary(resolved, temporary, dir, "config.ini") != 0) {
         fprintf(stderr, "rollcd shear: cannot write %s/config.ini: %s\n", dir, strerror(errno));
         return 1;
     }
+    return 0;
+}
 
-    const double wall_start = now_seconds();
-    rcdWorld *world = NULL;
-    rcdPackingReport rep;
-    rcdStatus status = rcdPacking_Create(&config.packing, config.world, &world, &rep);
-    if (status != RCD_OK) {
-        fprintf(stderr, "rollcd shear: building the packing failed: %s\n", rcdStatus_String(status));
-        return 1;
+/* A shear test from the start (resume false: builds the folder and the
+ * packing) or from DIR/checkpoint.h5 (resume true), to the end: summary,
+ * time series, snapshots and figures. */
+static int run_shear(const rcdConfig *config_in, const char *dir, bool resume) {
+    rcdConfig config = *config_in;
+    const char *command = resume ? "rollcd resume" : "rollcd shear";
+    if (!resume) {
+        const int folder_status = make_run_folder(&config, dir);
+        if (folder_status != 0) return folder_status;
     }
-    printf("sample: N = %d, <d> = %.4f, L = %.3f (%.1f <d>), deposited solid fraction %.4f, settled in %d steps%s\n",
-           rep.disk_count, rep.mean_diameter, rep.box_width, rep.box_width / rep.mean_diameter,
-           rep.initial_solid_fraction, rep.settle_steps, rep.settled ? "" : " (step limit: NOT at rest)");
+    char config_path[4200];
+    snprintf(config_path, sizeof config_path, "%s/config.ini", dir);
 
     ShearRun run;
     memset(&run, 0, sizeof run);
     run.config = &config;
     run.analysis = rcdAnalysisDef_FromWorldDef(&config.world);
-    run.mean_diameter = rep.mean_diameter;
     run.steady_start = (1.0 - config.shear.steady_fraction) * config.shear.strain;
-    run.next_pdf_strain = run.steady_start;
     run.tty = isatty(fileno(stderr));
     run.dir = dir;
-    run.next_snapshot_strain = config.snapshot_strain > 0.0 ? config.snapshot_strain : INFINITY;
+    run.config_checksum = rcdShearRun_FileChecksum(config_path);
+    run.stop_signal = &stop_signal;
+    run.started_clock = now_seconds();
+    run.last_checkpoint_clock = run.started_clock;
     rcdMeasureAverages_Init(&run.averages);
     const rcdForcePoolDef pool_def = rcdDefaultForcePoolDef();
     rcdForcePool_Init(&run.pool, &pool_def);
-    const int n = rep.disk_count;
-    run.disks = malloc((size_t)n * sizeof *run.disks);
-    run.previous_x = malloc((size_t)n * sizeof(double));
-    run.displacement_x = calloc((size_t)n, sizeof(double));
-    char series_temporary[4200];
-    run.series = open_temporary(dir, "timeseries.csv", series_temporary, sizeof series_temporary);
+    rcdShearState shear_state;
+    run.shear_state = &shear_state;
+    char series_path[4200];
+    snprintf(series_path, sizeof series_path, "%s/timeseries.csv.partial", dir);
+    rcdWorld *world = NULL;
     int exit_code = 1;
     double *pdf_edges[RCD_QUANTITY_COUNT] = {NULL}, *pdf_density[RCD_QUANTITY_COUNT] = {NULL};
     bool *load_carrying = NULL;
     double *segment_buffer = NULL;
-    if (!run.disks || !run.previous_x || !run.displacement_x || !run.series) {
-        fprintf(stderr, "rollcd shear: cannot start the run (memory or %s not writable)\n", dir);
-        goto done;
-    }
-    rcdWorld_GetDisks(world, 0, n, run.disks);
-    for (int k = 0; k < n; k++) run.previous_x[k] = run.disks[k].x;
-    fprintf(run.series, "strain,wall_ratio,mu_star,volume_over_d2,y_wall,z,sliding_fraction,rolling_fraction,"
-                        "sweeps,residual,max_overlap,sigma_yy,mu_s_nr,mu_ns_r,mu_s_r,mu_ns_nr,k,nu,nu_star,z_load,"
-                        "anisotropy,signed_anisotropy,load_carrying_fraction\n");
+    rcdStatus status;
+    struct sigaction action;
+    memset(&action, 0, sizeof action);
+    action.sa_handler = request_stop;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, NULL);
+    sigaction(SIGTERM, &action, NULL);
 
     rcdShearDef sdef = config.shear;
-    sdef.mean_diameter = rep.mean_diameter;
+    if (resume) {
+        if (rcdShearRun_ReadCheckpoint(&run, &world, &shear_state) != 0) {
+            fprintf(stderr, "%s: %s\n", command, run.message);
+            exit_code = 2;
+            goto done;
+        }
+        sdef.mean_diameter = run.packing.mean_diameter;
+        run.mean_diameter = run.packing.mean_diameter;
+        run.resumed_strain = shear_state.strain;
+        printf("resuming %s at strain %.4f (step %lld of the shear)\n", dir, shear_state.strain,
+               (long long)shear_state.steps);
+    } else {
+        status = rcdPacking_Create(&config.packing, config.world, &world, &run.packing);
+        if (status != RCD_OK) {
+            fprintf(stderr, "%s: building the packing failed: %s\n", command, rcdStatus_String(status));
+            goto done;
+        }
+        const rcdPackingReport *rep = &run.packing;
+        printf("sample: N = %d, <d> = %.4f, L = %.3f (%.1f <d>), deposited solid fraction %.4f, settled in %d steps%s\n",
+               rep->disk_count, rep->mean_diameter, rep->box_width, rep->box_width / rep->mean_diameter,
+               rep->initial_solid_fraction, rep->settle_steps, rep->settled ? "" : " (step limit: NOT at rest)");
+        sdef.mean_diameter = rep->mean_diameter;
+        run.mean_diameter = rep->mean_diameter;
+        run.next_pdf_strain = run.steady_start;
+        run.next_snapshot_strain = config.snapshot_strain > 0.0 ? config.snapshot_strain : INFINITY;
+        run.next_checkpoint_strain = config.checkpoint_strain > 0.0 ? config.checkpoint_strain : INFINITY;
+        const int n = rep->disk_count;
+        run.disk_count = n;
+        run.disks = malloc((size_t)n * sizeof *run.disks);
+        run.previous_x = malloc((size_t)n * sizeof(double));
+        run.displacement_x = calloc((size_t)n, sizeof(double));
+        run.series = fopen(series_path, "w");
+        if (!run.disks || !run.previous_x || !run.displacement_x || !run.series) {
+            fprintf(stderr, "%s: cannot start the run (memory or %s not writable)\n", command, dir);
+            goto done;
+        }
+        rcdWorld_GetDisks(world, 0, n, run.disks);
+        for (int k = 0; k < n; k++) run.previous_x[k] = run.disks[k].x;
+        fprintf(run.series, "strain,wall_ratio,mu_star,volume_over_d2,y_wall,z,sliding_fraction,rolling_fraction,"
+                            "sweeps,residual,max_overlap,sigma_yy,mu_s_nr,mu_ns_r,mu_s_r,mu_ns_nr,k,nu,nu_star,"
+                            "z_load,anisotropy,signed_anisotropy,load_carrying_fraction\n");
+        status = rcdShear_Start(world, &sdef, &shear_state);
+        if (status != RCD_OK) {
+            fprintf(stderr, "%s: cannot start the shear: %s\n", command, rcdStatus_String(status));
+            goto done;
+        }
+        const rcdCounters start = rcdWorld_GetCounters(world);
+        run.steps_at_last = start.steps;
+        run.sweeps_at_last = start.sweeps;
+        /* Settling can be long: the sheared run starts from a checkpoint,
+         * also when a signal came during settling (it takes effect here). */
+        if ((config.checkpoint_strain > 0.0 || config.checkpoint_seconds > 0.0 || stop_signal) &&
+            rcdShearRun_WriteCheckpoint(&run, world) != 0) {
+            fprintf(stderr, "%s: %s\n", command, run.message);
+            goto done;
+        }
+        if (stop_signal) {
+            fprintf(stderr, "%s: interrupted by signal %d after settling; checkpoint written; continue with: "
+                    "rollcd resume %s\n", command, (int)stop_signal, dir);
+            exit_code = 128 + (int)stop_signal;
+            goto done;
+        }
+    }
+    const rcdPackingReport rep = run.packing;
+    const int n = rep.disk_count;
     const double strain_per_step = sdef.inertial_number * sqrt(sdef.pressure) / rep.mean_diameter *
                                    config.world.time_step;
     sdef.observe_interval = (int)fmax(1.0, nearbyint(config.sample_strain / strain_per_step));
-    const rcdCounters start = rcdWorld_GetCounters(world);
-    run.steps_at_last = start.steps;
-    run.sweeps_at_last = start.sweeps;
-    run.wall_started = now_seconds();
     rcdShearSummary sum;
-    status = rcdShear_Run(world, &sdef, observe, &run, &sum);
+    status = rcdShear_Continue(world, &sdef, &shear_state, observe, &run, &sum);
     if (run.tty) fprintf(stderr, "\n");
     if (status != RCD_OK) {
-        fprintf(stderr, "rollcd shear: the run failed: %s%s%s\n", rcdStatus_String(status),
-                run.message[0] ? ": " : "", run.message);
+        if (stop_signal) {
+            fprintf(stderr, "%s: %s; continue with: rollcd resume %s\n", command, run.message, dir);
+            exit_code = 128 + (int)stop_signal;
+        } else {
+            fprintf(stderr, "%s: the run failed: %s%s%s\n", command, rcdStatus_String(status),
+                    run.message[0] ? ": " : "", run.message);
+        }
         goto done;
     }
-    if (commit_temporary(run.series, series_temporary, dir, "timeseries.csv") != 0) {
+    {
+        FILE *series = run.series;
         run.series = NULL;
-        fprintf(stderr, "rollcd shear: cannot write %s/timeseries.csv\n", dir);
-        goto done;
+        char final_path[4200];
+        snprintf(final_path, sizeof final_path, "%s/timeseries.csv", dir);
+        const bool ok = fflush(series) == 0 && !ferror(series) && fsync(fileno(series)) == 0;
+        if (fclose(series) != 0 || !ok || rename(series_path, final_path) != 0) {
+            fprintf(stderr, "%s: cannot write %s/timeseries.csv\n", command, dir);
+            goto done;
+        }
     }
-    run.series = NULL;
-
     /* xi0 from a'(xi) averaged over the steady-state snapshots. */
     double xi[LEVEL_COUNT], ap[LEVEL_COUNT], mu_xi[LEVEL_COUNT];
     int levels = 0;
@@ -475,11 +539,11 @@ int rcdCommand_Shear(int argc, char **argv) {
     }
 
     const double mu_star = rcdMeasure_Mean(&run.averages, RCD_MEASURE_MU_STAR);
-    const double wall_time = now_seconds() - wall_start;
+    const double wall_time = run.elapsed_before + (now_seconds() - run.started_clock);
     char summary_temporary[4200];
     FILE *js = open_temporary(dir, "summary.json", summary_temporary, sizeof summary_temporary);
     if (!js) {
-        fprintf(stderr, "rollcd shear: cannot write %s/summary.json\n", dir);
+        fprintf(stderr, "%s: cannot write %s/summary.json\n", command, dir);
         goto done;
     }
     fprintf(js, "{\n");
@@ -513,7 +577,7 @@ int rcdCommand_Shear(int argc, char **argv) {
     rcdJson_Number(js, "wall_time_s", wall_time, false);
     fprintf(js, "}\n");
     if (commit_temporary(js, summary_temporary, dir, "summary.json") != 0) {
-        fprintf(stderr, "rollcd shear: cannot write %s/summary.json\n", dir);
+        fprintf(stderr, "%s: cannot write %s/summary.json\n", command, dir);
         goto done;
     }
     printf("steady state (last %.0f%% of gamma = %.3g, %lld snapshots): mu* = %.4f (wall %.4f), nu = %.4f, "
@@ -531,7 +595,7 @@ int rcdCommand_Shear(int argc, char **argv) {
         if (read_frame(&run, world, &frame) != RCD_OK) goto done;
         if (run.snapshot_count == 0 || run.snapshot_times[run.snapshot_count - 1] < sum.strain) {
             if (write_snapshot(&run, world, &frame, sum.strain) != RCD_OK) {
-                fprintf(stderr, "rollcd shear: snapshot: %s\n", run.message);
+                fprintf(stderr, "%s: snapshot: %s\n", command, run.message);
                 goto done;
             }
         }
@@ -593,7 +657,7 @@ int rcdCommand_Shear(int argc, char **argv) {
         int figure_count = 0;
         char figure_message[1024] = "";
         if (rcdFigure_RenderAll(&fdef, &set, &figure_count, figure_message, sizeof figure_message) != RCD_OK) {
-            fprintf(stderr, "rollcd shear: figures: %s (the data and scripts are in %s/)\n", figure_message,
+            fprintf(stderr, "%s: figures: %s (the data and scripts are in %s/)\n", command, figure_message,
                     figures_dir);
             goto done;
         }
@@ -617,10 +681,8 @@ done:
     free(run.series_wall_ratio);
     free(run.series_mu_star);
     free(run.series_volume);
-    if (run.series) {
-        fclose(run.series);
-        remove(series_temporary);
-    }
+    /* A run that stops early keeps its partial series for rollcd resume. */
+    if (run.series) fclose(run.series);
     rcdForcePool_Destroy(&run.pool);
     free(run.disks);
     free(run.previous_x);
@@ -628,4 +690,48 @@ done:
     free(run.contacts);
     rcdWorld_Destroy(world);
     return exit_code;
+}
+
+static void resume_usage(FILE *out) {
+    fprintf(out,
+            "usage: rollcd resume DIR\n"
+            "  Continues the shear test of run folder DIR (written by rollcd shear) from its last\n"
+            "  checkpoint, DIR/checkpoint.h5, with DIR/config.ini; the results equal those of an\n"
+            "  uninterrupted run. Without a checkpoint the run starts again from the beginning.\n");
+}
+
+int rcdCommand_Resume(int argc, char **argv) {
+    if (argc == 1 && (strcmp(argv[0], "-h") == 0 || strcmp(argv[0], "--help") == 0)) {
+        resume_usage(stdout);
+        return 0;
+    }
+    if (argc != 1 || argv[0][0] == '-') {
+        resume_usage(stderr);
+        return 2;
+    }
+    const char *dir = argv[0];
+    char path[4200];
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    if (access(path, F_OK) == 0) {
+        printf("rollcd resume: %s is finished (summary.json exists); nothing to do\n", dir);
+        return 0;
+    }
+    snprintf(path, sizeof path, "%s/config.ini", dir);
+    rcdConfig config = rcdDefaultConfig();
+    char message[768] = "";
+    if (rcdConfig_LoadFile(&config, path, message, sizeof message) != RCD_OK) {
+        fprintf(stderr, "rollcd resume: %s\n", message);
+        return 2;
+    }
+    config.packing.pressure = config.shear.pressure;
+    if (rcdConfig_Validate(&config, message, sizeof message) != RCD_OK) {
+        fprintf(stderr, "rollcd resume: %s\n", message);
+        return 2;
+    }
+    snprintf(path, sizeof path, "%s/checkpoint.h5", dir);
+    if (access(path, F_OK) != 0) {
+        printf("rollcd resume: %s has no checkpoint yet; starting the run again\n", dir);
+        return run_shear(&config, dir, false);
+    }
+    return run_shear(&config, dir, true);
 }

@@ -1,13 +1,16 @@
 /* The configuration registry: one table row per key, so parsing, printing,
  * validation and the reference documentation cannot drift apart. */
+#include <ctype.h>
 #include <errno.h>
 #include <ini.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdbool.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "rollcd/config.h"
 
@@ -66,9 +69,14 @@ static const KeySpec keys[] = {
      "strain between stored snapshots; 0: the last one only"},
     {"output", "pdf_strain", KEY_DOUBLE, AT(pdf_strain), 0, 1e6, true, "-",
      "strain between frames pooled into the force PDFs (steady state)"},
+    {"output", "checkpoint_strain", KEY_DOUBLE, AT(checkpoint_strain), 0, 1e6, false, "-",
+     "strain between checkpoints (rollcd resume); 0: none by strain"},
+    {"output", "checkpoint_seconds", KEY_DOUBLE, AT(checkpoint_seconds), 0, 1e9, false, "s",
+     "wall-clock time between checkpoints; 0: none by time"},
 };
 #undef AT
 enum { KEY_COUNT = sizeof keys / sizeof keys[0] };
+_Static_assert((int)KEY_COUNT <= (int)RCD_CONFIG_KEY_CAPACITY, "rcdConfig.origin_line is too short for the key table");
 
 rcdConfig rcdDefaultConfig(void) {
     rcdConfig c;
@@ -81,6 +89,8 @@ rcdConfig rcdDefaultConfig(void) {
     c.sample_strain = 0.01;
     c.snapshot_strain = 0.0;
     c.pdf_strain = 0.05;
+    c.checkpoint_strain = 0.1;
+    c.checkpoint_seconds = 600.0;
     return c;
 }
 
@@ -90,6 +100,19 @@ static void say(char *message, size_t capacity, const char *format, ...) {
     va_start(args, format);
     vsnprintf(message, capacity, format, args);
     va_end(args);
+    /* One line whatever the file held: control characters from values,
+     * names or paths would break it (or reach a terminal). */
+    for (char *p = message; *p; p++)
+        if ((unsigned char)*p < 0x20 || *p == 0x7f) *p = '?';
+}
+
+/* Values are echoed in messages cut to this many characters, so that a line
+ * stays readable whatever was written. */
+enum { SHOWN_CHARACTERS = 40 };
+
+static void shown(char *out, size_t capacity, const char *text) {
+    if (strlen(text) <= SHOWN_CHARACTERS) snprintf(out, capacity, "%s", text);
+    else snprintf(out, capacity, "%.*s...", (int)SHOWN_CHARACTERS, text);
 }
 
 static const KeySpec *find_key(const char *section, const char *name) {
@@ -98,43 +121,122 @@ static const KeySpec *find_key(const char *section, const char *name) {
     return NULL;
 }
 
+/* A key of that name in another section, for "did you mean" hints. */
+static const KeySpec *find_name(const char *name) {
+    for (int k = 0; k < KEY_COUNT; k++)
+        if (strcmp(keys[k].name, name) == 0) return &keys[k];
+    return NULL;
+}
+
+static bool is_section(const char *name) {
+    for (int k = 0; k < KEY_COUNT; k++)
+        if (strcmp(keys[k].section, name) == 0) return true;
+    return false;
+}
+
+static size_t value_size(KeyType type) {
+    switch (type) {
+    case KEY_DOUBLE:
+    case KEY_COEFFICIENT: return sizeof(double);
+    case KEY_INT: return sizeof(int);
+    case KEY_SEED: return sizeof(uint64_t);
+    }
+    return 0;
+}
+
+static double key_value(const rcdConfig *c, const KeySpec *key) {
+    const char *field = (const char *)c + key->offset;
+    switch (key->type) {
+    case KEY_DOUBLE:
+    case KEY_COEFFICIENT: return *(const double *)field;
+    case KEY_INT: return *(const int *)field;
+    case KEY_SEED: return (double)*(const uint64_t *)field;
+    }
+    return 0.0;
+}
+
+/* Digits only (an optional '+', surrounding blanks): the one spelling that
+ * carries every bit of a 64-bit seed. */
+static bool is_plain_integer(const char *text) {
+    while (*text == ' ' || *text == '\t') text++;
+    if (*text == '+') text++;
+    if (!isdigit((unsigned char)*text)) return false;
+    while (isdigit((unsigned char)*text)) text++;
+    while (*text == ' ' || *text == '\t') text++;
+    return *text == '\0';
+}
+
 /* Parses and range-checks one value; where names the origin ("FILE:LINE"
- * or "--set"). */
-static rcdStatus set_value(rcdConfig *c, const KeySpec *key, const char *text, const char *where, char *message,
-                           size_t capacity) {
+ * or "--set"), recorded as origin (rcdConfig.origin_line) when accepted. */
+static rcdStatus set_value(rcdConfig *c, const KeySpec *key, const char *text, const char *where, int origin,
+                           char *message, size_t capacity) {
+    char quoted[SHOWN_CHARACTERS + 8];
+    shown(quoted, sizeof quoted, text);
+    const char *kind = key->type == KEY_COEFFICIENT ? "a number or inf"
+                       : key->type == KEY_DOUBLE    ? "a finite number"
+                                                    : "an integer";
+    if (text[0] == '\0') {
+        say(message, capacity, "%s: key '%s.%s': empty value (expected %s)", where, key->section, key->name,
+            kind);
+        return RCD_ERR_INVALID_ARGUMENT;
+    }
     char *end = NULL;
     errno = 0;
-    double value;
-    if (key->type == KEY_COEFFICIENT && (strcmp(text, "inf") == 0 || strcmp(text, "infinity") == 0)) {
-        value = INFINITY;
-    } else {
-        value = strtod(text, &end);
-        while (end && (*end == ' ' || *end == '\t')) end++;
-        if (end == text || *end != '\0' || errno == ERANGE || isnan(value) ||
-            (isinf(value) && key->type != KEY_COEFFICIENT)) {
-            say(message, capacity, "%s: key '%s.%s': '%s' is not a %s", where, key->section, key->name, text,
-                key->type == KEY_COEFFICIENT ? "number or inf" : key->type == KEY_DOUBLE ? "finite number"
-                                                                                           : "integer");
-            return RCD_ERR_INVALID_ARGUMENT;
-        }
+    const double value = strtod(text, &end);
+    const bool overflow = errno == ERANGE;
+    while (*end == ' ' || *end == '\t') end++;
+    /* strtod also reads hexadecimal ("0x1p3"), which nobody writes in a
+     * configuration on purpose. */
+    if (end == text || *end != '\0' || strpbrk(text, "xX") || isnan(value) ||
+        (isinf(value) && !overflow && key->type != KEY_COEFFICIENT)) {
+        say(message, capacity, "%s: key '%s.%s': '%s' is not %s", where, key->section, key->name, quoted, kind);
+        return RCD_ERR_INVALID_ARGUMENT;
+    }
+    if (overflow) {
+        say(message, capacity, "%s: key '%s.%s': %s is out of range (not representable as a double)", where, key->section,
+            key->name, quoted);
+        return RCD_ERR_INVALID_ARGUMENT;
     }
     if ((key->type == KEY_INT || key->type == KEY_SEED) && value != floor(value)) {
-        say(message, capacity, "%s: key '%s.%s': '%s' is not an integer", where, key->section, key->name, text);
+        say(message, capacity, "%s: key '%s.%s': '%s' is not an integer", where, key->section, key->name, quoted);
         return RCD_ERR_INVALID_ARGUMENT;
+    }
+    char *field = (char *)c + key->offset;
+    if (key->type == KEY_SEED && value >= 0.0) {
+        /* A double holds integers exactly only up to 2^53. */
+        uint64_t seed = 0;
+        if (is_plain_integer(text)) {
+            errno = 0;
+            seed = strtoull(text, NULL, 10);
+            if (errno == ERANGE) {
+                say(message, capacity, "%s: key '%s.%s': %s is out of range (at most %llu)", where, key->section,
+                    key->name, quoted, (unsigned long long)UINT64_MAX);
+                return RCD_ERR_INVALID_ARGUMENT;
+            }
+        } else if (value > 9007199254740992.0) {
+            say(message, capacity, "%s: key '%s.%s': '%s' is not exact: write a seed above 2^53 in digits", where,
+                key->section, key->name, quoted);
+            return RCD_ERR_INVALID_ARGUMENT;
+        } else {
+            seed = (uint64_t)value;
+        }
+        *(uint64_t *)field = seed;
+        c->origin_line[key - keys] = origin;
+        return RCD_OK;
     }
     const bool below = key->min_exclusive ? !(value > key->min) : !(value >= key->min);
     if (below || value > key->max) {
         say(message, capacity, "%s: key '%s.%s': %s is out of range (%s %g, at most %g)", where, key->section,
-            key->name, text, key->min_exclusive ? "must be >" : "must be >=", key->min, key->max);
+            key->name, quoted, key->min_exclusive ? "must be >" : "must be >=", key->min, key->max);
         return RCD_ERR_INVALID_ARGUMENT;
     }
-    char *field = (char *)c + key->offset;
     switch (key->type) {
     case KEY_DOUBLE:
     case KEY_COEFFICIENT: *(double *)field = value; break;
     case KEY_INT: *(int *)field = (int)value; break;
     case KEY_SEED: *(uint64_t *)field = (uint64_t)value; break;
     }
+    c->origin_line[key - keys] = origin;
     return RCD_OK;
 }
 
@@ -158,83 +260,231 @@ rcdStatus rcdConfig_ApplyPreset(rcdConfig *c, const char *name, char *message, s
     return RCD_ERR_INVALID_ARGUMENT;
 }
 
+/* Larger than any configuration anyone writes, small enough to read whole. */
+#define MAX_FILE_BYTES (1 << 20)
+
 typedef struct LoadState {
     rcdConfig *config;
     const char *path;
     char *message;
     size_t capacity;
     rcdStatus status;
-    FILE *file;
+    const char *text;   /* the whole file */
+    size_t length, position;
     int line;       /* of the line read last */
-    int error_line; /* of the first entry refused by the handler */
+    int error_line; /* of the first entry refused by the handler or the reader */
+    const char *skipped_section; /* entries of this section are left to the caller; NULL: none */
+    int seen[KEY_COUNT]; /* line of each key's entry, 0 before it */
+    int preset_line;
 } LoadState;
 
+static void refuse(LoadState *s, const char *format, ...) {
+    char text[512];
+    va_list args;
+    va_start(args, format);
+    vsnprintf(text, sizeof text, format, args);
+    va_end(args);
+    say(s->message, s->capacity, "%s:%d: %s", s->path, s->line, text);
+    s->status = RCD_ERR_INVALID_ARGUMENT;
+    s->error_line = s->line;
+}
+
+/* A "[name]" line: only the table's sections (and the skipped one) exist,
+ * and nothing but a comment may follow the bracket. */
+static void check_section(LoadState *s, char *line) {
+    char *close = strchr(line, ']');
+    if (!close) return; /* inih reports the unclosed header */
+    const char *after = close + 1;
+    while (*after && *after != '\n' && isspace((unsigned char)*after)) after++;
+    if (*after != '\0' && *after != '\n' && *after != ';' && *after != '#') {
+        refuse(s, "text after the section header (expected '[section]')");
+        return;
+    }
+    *close = '\0';
+    const char *name = line + 1;
+    const bool known = is_section(name) || (s->skipped_section && strcmp(name, s->skipped_section) == 0);
+    char quoted[SHOWN_CHARACTERS + 8];
+    shown(quoted, sizeof quoted, name);
+    *close = ']';
+    if (!known) refuse(s, "unknown section '[%s]'", quoted);
+}
+
 /* Debian's libinih calls handlers without line numbers, so the reader counts
- * them: inih reads one line per call and handles it before the next. */
+ * them: inih reads one line per call and handles it before the next. The
+ * reader also refuses what inih would silently get wrong: NUL bytes (the
+ * rest of the line would vanish), lines longer than its buffer (it would
+ * split them into several lines) and unknown sections (their keys would
+ * only be reported one by one). Returning NULL ends the parse: the first
+ * error is the one reported. */
 static char *read_line(char *buffer, int size, void *stream) {
     LoadState *s = stream;
-    char *line = fgets(buffer, size, s->file);
-    if (line) s->line++;
-    return line;
+    if (s->status != RCD_OK || s->position >= s->length || size < 3) return NULL;
+    const char *start = s->text + s->position;
+    const char *newline = memchr(start, '\n', s->length - s->position);
+    const size_t length = newline ? (size_t)(newline - start) + 1 : s->length - s->position;
+    s->position += length;
+    s->line++;
+    if (memchr(start, '\0', length)) {
+        refuse(s, "NUL byte (not a text file?)");
+        return NULL;
+    }
+    const char *p = start, *end = start + length;
+    if (s->line == 1 && length >= 3 && memcmp(p, "\xEF\xBB\xBF", 3) == 0) p += 3;
+    /* Indentation is dropped: inih would take an indented "mu_r = 0.1" for
+     * more of the previous key's value (a continuation line). */
+    while (p < end && *p != '\n' && isspace((unsigned char)*p)) p++;
+    const size_t kept = (size_t)(end - p);
+    if (kept + 1 > (size_t)size) {
+        refuse(s, "line longer than %d characters", size - 2);
+        return NULL;
+    }
+    memcpy(buffer, p, kept);
+    buffer[kept] = '\0';
+    if (buffer[0] == '[') check_section(s, buffer);
+    return s->status == RCD_OK ? buffer : NULL;
+}
+
+/* A preset line sets many keys at once: those it changed now come from it. */
+static void apply_preset(LoadState *s, const char *value) {
+    rcdConfig *c = s->config;
+    const rcdConfig before = *c;
+    char inner[256];
+    if (rcdConfig_ApplyPreset(c, value, inner, sizeof inner) != RCD_OK) {
+        refuse(s, "key 'preset': %s", inner);
+        return;
+    }
+    memcpy(c->origin_line, before.origin_line, sizeof c->origin_line);
+    memcpy(c->origin_file, before.origin_file, sizeof c->origin_file);
+    for (int k = 0; k < KEY_COUNT; k++)
+        if (memcmp((const char *)c + keys[k].offset, (const char *)&before + keys[k].offset,
+                   value_size(keys[k].type)) != 0)
+            c->origin_line[k] = s->line;
 }
 
 static int on_entry(void *user, const char *section, const char *name, const char *value) {
     LoadState *s = user;
     if (s->status != RCD_OK) return 0;
-    const int line = s->line;
-    char where[512];
-    snprintf(where, sizeof where, "%s:%d", s->path, line);
+    if (s->skipped_section && strcmp(section, s->skipped_section) == 0) return 1;
+    char quoted[SHOWN_CHARACTERS + 8];
+    shown(quoted, sizeof quoted, name);
     if (strcmp(section, "") == 0 && strcmp(name, "preset") == 0) {
-        s->status = rcdConfig_ApplyPreset(s->config, value, s->message, s->capacity);
-        if (s->status != RCD_OK) {
-            s->error_line = line;
-            char inner[256];
-            snprintf(inner, sizeof inner, "%s", s->message);
-            say(s->message, s->capacity, "%s: key 'preset': %s", where, inner);
-        }
+        if (s->preset_line) refuse(s, "key 'preset': set again (first at line %d)", s->preset_line);
+        else apply_preset(s, value);
+        s->preset_line = s->line;
         return s->status == RCD_OK;
     }
     const KeySpec *key = find_key(section, name);
     if (!key) {
-        say(s->message, s->capacity, "%s: unknown key '%s%s%s'", where, section, section[0] ? "." : "", name);
-        s->status = RCD_ERR_INVALID_ARGUMENT;
-    } else {
-        s->status = set_value(s->config, key, value, where, s->message, s->capacity);
+        const KeySpec *other = find_name(name);
+        if (section[0] == '\0' && other)
+            refuse(s, "key '%s' is outside any section (it belongs under [%s])", quoted, other->section);
+        else if (section[0] == '\0')
+            refuse(s, "unknown key '%s' (outside any section)", quoted);
+        else if (other)
+            refuse(s, "unknown key '%s.%s' (did you mean %s.%s?)", section, quoted, other->section, other->name);
+        else if (strcmp(name, "preset") == 0)
+            refuse(s, "unknown key '%s.preset' (preset goes before any section)", section);
+        else
+            refuse(s, "unknown key '%s.%s'", section, quoted);
+        return 0;
     }
-    if (s->status != RCD_OK) s->error_line = line;
+    const int k = (int)(key - keys);
+    if (s->seen[k]) {
+        refuse(s, "key '%s.%s': set again (first at line %d)", key->section, key->name, s->seen[k]);
+        return 0;
+    }
+    s->seen[k] = s->line;
+    char where[4200];
+    snprintf(where, sizeof where, "%s:%d", s->path, s->line);
+    s->status = set_value(s->config, key, value, where, s->line, s->message, s->capacity);
+    if (s->status != RCD_OK) s->error_line = s->line;
     return s->status == RCD_OK;
 }
 
-rcdStatus rcdConfig_LoadFile(rcdConfig *c, const char *path, char *message, size_t capacity) {
-    FILE *file = fopen(path, "r");
-    if (!file) {
-        say(message, capacity, "%s: cannot open: %s", path, strerror(errno));
+rcdStatus rcdConfig_LoadString(rcdConfig *c, const char *text, size_t length, const char *name,
+                               const char *skipped_section, char *message, size_t capacity) {
+    if (!c || !name || (!text && length > 0)) {
+        say(message, capacity, "rcdConfig_LoadString: no configuration or text");
         return RCD_ERR_INVALID_ARGUMENT;
     }
-    LoadState state = {c, path, message, capacity, RCD_OK, file, 0, 0};
+    /* Lines of an earlier file would now be read as lines of this one. */
+    for (int k = 0; k < KEY_COUNT; k++)
+        if (c->origin_line[k] > 0) c->origin_line[k] = 0;
+    snprintf(c->origin_file, sizeof c->origin_file, "%s", name);
+    LoadState state;
+    memset(&state, 0, sizeof state);
+    state.config = c;
+    state.path = name;
+    state.message = message;
+    state.capacity = capacity;
+    state.status = RCD_OK;
+    state.text = text ? text : "";
+    state.length = length;
+    state.skipped_section = skipped_section;
     const int result = ini_parse_stream(read_line, &state, on_entry, &state);
-    fclose(file);
-    /* inih goes on after a syntax error; whichever error came first wins. */
+    /* inih goes on after its own syntax errors; whichever error came first
+     * wins. */
     if (state.status != RCD_OK && (result <= 0 || state.error_line <= result)) return state.status;
     if (result != 0) {
         /* A syntax error (no '=' or an unclosed section) at that line. */
-        say(message, capacity, "%s:%d: malformed line (expected 'key = value' or '[section]')", path, result);
+        say(message, capacity, "%s:%d: malformed line (expected 'key = value' or '[section]')", name, result);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     return RCD_OK;
 }
 
+rcdStatus rcdConfig_LoadFile(rcdConfig *c, const char *path, char *message, size_t capacity) {
+    return rcdConfig_LoadFileExcept(c, path, NULL, message, capacity);
+}
+
+rcdStatus rcdConfig_LoadFileExcept(rcdConfig *c, const char *path, const char *skipped_section, char *message,
+                                   size_t capacity) {
+    FILE *file = fopen(path, "r");
+    if (!file) {
+        say(message, capacity, "%s: cannot open: %s", path, strerror(errno));
+        return RCD_ERR_INVALID_ARGUMENT;
+    }
+    /* fopen accepts a directory; reading it would give an empty
+     * configuration, i.e. a default run the user never asked for. */
+    struct stat info;
+    if (fstat(fileno(file), &info) == 0 && S_ISDIR(info.st_mode)) {
+        fclose(file);
+        say(message, capacity, "%s: is a directory, not a configuration file", path);
+        return RCD_ERR_INVALID_ARGUMENT;
+    }
+    char *text = malloc(MAX_FILE_BYTES + 1);
+    if (!text) {
+        fclose(file);
+        say(message, capacity, "%s: out of memory reading it", path);
+        return RCD_ERR_OUT_OF_MEMORY;
+    }
+    const size_t length = fread(text, 1, MAX_FILE_BYTES + 1, file);
+    const int read_error = ferror(file) ? errno : 0;
+    fclose(file);
+    rcdStatus status = RCD_ERR_INVALID_ARGUMENT;
+    if (read_error != 0)
+        say(message, capacity, "%s: cannot read: %s", path, strerror(read_error));
+    else if (length > MAX_FILE_BYTES)
+        say(message, capacity, "%s: larger than %d bytes: not a configuration file", path, MAX_FILE_BYTES);
+    else
+        status = rcdConfig_LoadString(c, text, length, path, skipped_section, message, capacity);
+    free(text);
+    return status;
+}
+
 rcdStatus rcdConfig_Set(rcdConfig *c, const char *assignment, char *message, size_t capacity) {
+    char quoted[SHOWN_CHARACTERS + 8];
+    shown(quoted, sizeof quoted, assignment);
     const char *eq = strchr(assignment, '=');
     const char *dot = strchr(assignment, '.');
     if (!eq || !dot || dot > eq || dot == assignment || eq == dot + 1) {
-        say(message, capacity, "--set '%s': expected section.key=value", assignment);
+        say(message, capacity, "--set '%s': expected section.key=value", quoted);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     char section[64], name[64];
     const size_t section_length = (size_t)(dot - assignment), name_length = (size_t)(eq - dot - 1);
     if (section_length >= sizeof section || name_length >= sizeof name) {
-        say(message, capacity, "--set '%s': unknown key", assignment);
+        say(message, capacity, "--set '%s': unknown key", quoted);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     memcpy(section, assignment, section_length);
@@ -243,29 +493,112 @@ rcdStatus rcdConfig_Set(rcdConfig *c, const char *assignment, char *message, siz
     name[name_length] = '\0';
     const KeySpec *key = find_key(section, name);
     if (!key) {
-        say(message, capacity, "--set: unknown key '%s.%s'", section, name);
+        const KeySpec *other = find_name(name);
+        if (other)
+            say(message, capacity, "--set: unknown key '%s.%s' (did you mean %s.%s?)", section, name,
+                other->section, other->name);
+        else
+            say(message, capacity, "--set: unknown key '%s.%s'", section, name);
         return RCD_ERR_INVALID_ARGUMENT;
     }
-    return set_value(c, key, eq + 1, "--set", message, capacity);
+    /* The n-th --set is origin -n, so that a later one counts as later. */
+    int order = 0;
+    for (int k = 0; k < KEY_COUNT; k++)
+        if (c->origin_line[k] < order) order = c->origin_line[k];
+    return set_value(c, key, eq + 1, "--set", order - 1, message, capacity);
 }
 
+/* ------------------------------------------------------ cross-key checks */
+
+static int origin_of(const rcdConfig *c, const KeySpec *key) { return c->origin_line[key - keys]; }
+
+/* Later means a later --set, else a later line; defaults come first. */
+static long origin_rank(int origin) { return origin < 0 ? (long)INT_MAX - (long)origin : (long)origin; }
+
+/* The key a conflict names: the first of keys (the one its message is
+ * about) when it was set, else the last one set of the others, so that the
+ * message points at a line the user wrote. */
+static const KeySpec *blame(const rcdConfig *c, const KeySpec *const *involved, int count) {
+    if (origin_of(c, involved[0]) != 0) return involved[0];
+    const KeySpec *latest = involved[0];
+    for (int k = 1; k < count; k++)
+        if (origin_rank(origin_of(c, involved[k])) > origin_rank(origin_of(c, latest))) latest = involved[k];
+    return latest;
+}
+
+/* "FILE:LINE: key 'S.K': text", "--set: key 'S.K': text" or "key 'S.K': text". */
+static void say_key(const rcdConfig *c, char *message, size_t capacity, const KeySpec *key, const char *format,
+                    ...) {
+    char text[512];
+    va_list args;
+    va_start(args, format);
+    vsnprintf(text, sizeof text, format, args);
+    va_end(args);
+    const int origin = origin_of(c, key);
+    if (origin > 0)
+        say(message, capacity, "%s:%d: key '%s.%s': %s", c->origin_file, origin, key->section, key->name, text);
+    else if (origin < 0)
+        say(message, capacity, "--set: key '%s.%s': %s", key->section, key->name, text);
+    else
+        say(message, capacity, "key '%s.%s': %s", key->section, key->name, text);
+}
+
+/* shear.c stores the steps between measurements in an int. */
+#define MAX_STEPS_PER_MEASUREMENT 1e9
+
 rcdStatus rcdConfig_Validate(const rcdConfig *c, char *message, size_t capacity) {
+    const KeySpec *d_min = find_key("sample", "d_min"), *d_max = find_key("sample", "d_max");
+    const KeySpec *box_width = find_key("sample", "box_width"), *alert = find_key("solver", "alert_distance");
+    const KeySpec *strain = find_key("shear", "strain"), *sample_strain = find_key("output", "sample_strain");
+    const KeySpec *inertial = find_key("shear", "inertial_number"), *pressure = find_key("shear", "pressure");
+    const KeySpec *time_step = find_key("solver", "time_step");
     if (c->packing.d_max < c->packing.d_min) {
-        say(message, capacity, "key 'sample.d_max': %g is smaller than sample.d_min = %g", c->packing.d_max,
-            c->packing.d_min);
+        const KeySpec *involved[] = {d_max, d_min};
+        if (blame(c, involved, 2) == d_max)
+            say_key(c, message, capacity, d_max, "%g is smaller than sample.d_min = %g", c->packing.d_max,
+                    c->packing.d_min);
+        else
+            say_key(c, message, capacity, d_min, "%g is larger than sample.d_max = %g", c->packing.d_min,
+                    c->packing.d_max);
         return RCD_ERR_INVALID_ARGUMENT;
     }
+    /* The engine's rule (rcdWorld_AddDisk): no pair of disks within reach
+     * through two periodic images, L >= 2 (2 R_max + alert distance). */
     const double narrowest = 2.0 * (c->packing.d_max + c->world.alert_distance);
     if (c->packing.box_width != 0.0 && c->packing.box_width < narrowest) {
-        say(message, capacity,
-            "key 'sample.box_width': %g is too narrow for disks of diameter %g (needs at least 2 (d_max + "
-            "alert_distance) = %g)",
-            c->packing.box_width, c->packing.d_max, narrowest);
+        const KeySpec *involved[] = {box_width, d_max, alert};
+        const KeySpec *key = blame(c, involved, 3);
+        if (key == box_width)
+            say_key(c, message, capacity, key,
+                    "%g is too narrow for disks of diameter %g (needs at least 2 (d_max + alert_distance) = %g)",
+                    c->packing.box_width, c->packing.d_max, narrowest);
+        else
+            say_key(c, message, capacity, key,
+                    "%g is too large for sample.box_width = %g (needs box_width >= 2 (d_max + alert_distance) = "
+                    "%g)",
+                    key_value(c, key), c->packing.box_width, narrowest);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     if (c->sample_strain > c->shear.strain) {
-        say(message, capacity, "key 'output.sample_strain': %g exceeds shear.strain = %g", c->sample_strain,
-            c->shear.strain);
+        const KeySpec *involved[] = {sample_strain, strain};
+        if (blame(c, involved, 2) == sample_strain)
+            say_key(c, message, capacity, sample_strain, "%g exceeds shear.strain = %g", c->sample_strain,
+                    c->shear.strain);
+        else
+            say_key(c, message, capacity, strain, "%g is below output.sample_strain = %g", c->shear.strain,
+                    c->sample_strain);
+        return RCD_ERR_INVALID_ARGUMENT;
+    }
+    /* The mean diameter is at most d_max, hence an upper bound. */
+    const double steps = c->sample_strain * c->packing.d_max /
+                         (c->shear.inertial_number * sqrt(c->shear.pressure) * c->world.time_step);
+    if (!(steps <= MAX_STEPS_PER_MEASUREMENT)) {
+        const KeySpec *involved[] = {sample_strain, inertial, time_step, pressure, d_max};
+        const KeySpec *key = blame(c, involved, 5);
+        say_key(c, message, capacity, key,
+                "%g gives up to %.3g time steps between measurements, more than %g (output.sample_strain "
+                "sample.d_max / (shear.inertial_number sqrt(shear.pressure) solver.time_step))",
+                key_value(c, key), steps, MAX_STEPS_PER_MEASUREMENT);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     if (c->packing.pressure != c->shear.pressure) {

@@ -1,0 +1,332 @@
+/* Checkpoints of a shear run: the engine's image of the world and an image
+ * of everything the protocol and the observer carry (sums, pooled forces,
+ * the figures' series, the snapshot index), so that a resumed run computes
+ * exactly what the uninterrupted one would have. The time series on disk is
+ * cut back to its length at the checkpoint. */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli/shear_run.h"
+#include "rollcd/checkpoint.h"
+#include "util/byte_image.h"
+
+static const char RUN_MAGIC[8] = {'R', 'C', 'D', 'S', 'H', 'E', 'A', 'R'};
+enum { RUN_VERSION = 1 };
+
+static double clock_seconds(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+uint64_t rcdShearRun_FileChecksum(const char *path) {
+    FILE *f = fopen(path, "rb");
+    if (!f) return 0;
+    uint64_t hash = 14695981039346656037ull;
+    int c;
+    while ((c = fgetc(f)) != EOF) {
+        hash ^= (uint64_t)(unsigned char)c;
+        hash *= 1099511628211ull;
+    }
+    const bool ok = !ferror(f);
+    fclose(f);
+    return ok ? hash : 0;
+}
+
+static void series_path(const ShearRun *run, char *path, size_t capacity) {
+    snprintf(path, capacity, "%s/timeseries.csv.partial", run->dir);
+}
+
+static void put_mean(rcdByteWriter *w, const rcdRunningMean *m) {
+    rcdBytes_PutInt(w, m->count);
+    rcdBytes_PutDouble(w, m->sum);
+    rcdBytes_PutInt(w, m->batch_size);
+    rcdBytes_PutInt(w, m->batch_count);
+    rcdBytes_PutDoubles(w, m->batch_sums, RCD_BATCH_CAPACITY);
+    rcdBytes_PutDouble(w, m->open_sum);
+    rcdBytes_PutInt(w, m->open_count);
+}
+
+static bool get_mean(rcdByteReader *r, rcdRunningMean *m) {
+    m->count = rcdBytes_GetInt(r);
+    m->sum = rcdBytes_GetDouble(r);
+    m->batch_size = rcdBytes_GetInt(r);
+    const int64_t batches = rcdBytes_GetInt(r);
+    rcdBytes_GetDoubles(r, m->batch_sums, RCD_BATCH_CAPACITY);
+    m->open_sum = rcdBytes_GetDouble(r);
+    m->open_count = rcdBytes_GetInt(r);
+    m->batch_count = batches >= 0 && batches <= RCD_BATCH_CAPACITY ? (int)batches : 0;
+    return batches >= 0 && batches <= RCD_BATCH_CAPACITY && m->count >= 0 && m->batch_size >= 0 &&
+           m->open_count >= 0 && isfinite(m->sum) && isfinite(m->open_sum);
+}
+
+static void put_state(rcdByteWriter *w, const rcdShearState *s) {
+    const double values[] = {s->wall_velocity, s->initial_height, s->strain, s->ratio_sum,
+                             s->rate_sum,      s->height_sum,     s->max_overlap, s->max_residual};
+    rcdBytes_PutDoubles(w, values, 8);
+    const int64_t counts[] = {s->steps, s->steady_steps, s->sweeps_at_start, s->nonconverged_at_start};
+    for (int k = 0; k < 4; k++) rcdBytes_PutInt(w, counts[k]);
+}
+
+static bool get_state(rcdByteReader *r, rcdShearState *s) {
+    double v[8];
+    rcdBytes_GetDoubles(r, v, 8);
+    int64_t c[4];
+    for (int k = 0; k < 4; k++) c[k] = rcdBytes_GetInt(r);
+    *s = (rcdShearState){.wall_velocity = v[0], .initial_height = v[1], .strain = v[2], .ratio_sum = v[3],
+                         .rate_sum = v[4], .height_sum = v[5], .max_overlap = v[6], .max_residual = v[7],
+                         .steps = c[0], .steady_steps = c[1], .sweeps_at_start = c[2], .nonconverged_at_start = c[3]};
+    bool ok = true;
+    for (int k = 0; k < 8; k++) ok = ok && isfinite(v[k]);
+    for (int k = 0; k < 4; k++) ok = ok && c[k] >= 0;
+    return ok && v[1] > 0.0;
+}
+
+static void put_packing(rcdByteWriter *w, const rcdPackingReport *p) {
+    const double values[] = {p->mean_diameter, p->box_width, p->deposited_height, p->initial_solid_fraction,
+                             p->solid_fraction};
+    rcdBytes_PutDoubles(w, values, 5);
+    rcdBytes_PutInt(w, p->disk_count);
+    rcdBytes_PutInt(w, p->settle_steps);
+    rcdBytes_PutInt(w, p->settle_nonconverged_steps);
+    rcdBytes_PutInt(w, p->settled);
+}
+
+static bool get_packing(rcdByteReader *r, rcdPackingReport *p) {
+    double v[5];
+    rcdBytes_GetDoubles(r, v, 5);
+    const int64_t disks = rcdBytes_GetInt(r), steps = rcdBytes_GetInt(r), nonconverged = rcdBytes_GetInt(r),
+                  settled = rcdBytes_GetInt(r);
+    *p = (rcdPackingReport){.disk_count = (int)(disks >= 0 && disks <= INT32_MAX ? disks : 0),
+                            .mean_diameter = v[0], .box_width = v[1], .deposited_height = v[2],
+                            .initial_solid_fraction = v[3], .solid_fraction = v[4],
+                            .settle_steps = (int)(steps >= 0 && steps <= INT32_MAX ? steps : 0),
+                            .settle_nonconverged_steps = nonconverged, .settled = settled == 1};
+    bool ok = disks >= 1 && disks <= INT32_MAX && steps >= 0 && steps <= INT32_MAX && nonconverged >= 0 &&
+              (settled == 0 || settled == 1);
+    for (int k = 0; k < 5; k++) ok = ok && isfinite(v[k]);
+    return ok && v[0] > 0.0 && v[1] > 0.0;
+}
+
+static rcdStatus save_run(const ShearRun *run, int64_t series_bytes, uint8_t **image, size_t *size) {
+    rcdByteWriter w = {0};
+    rcdBytes_Put(&w, RUN_MAGIC, sizeof RUN_MAGIC);
+    rcdBytes_PutInt(&w, RUN_VERSION);
+    rcdBytes_Put(&w, &run->config_checksum, sizeof run->config_checksum);
+    put_packing(&w, &run->packing);
+    put_state(&w, run->shear_state);
+    const double elapsed = run->elapsed_before + (clock_seconds() - run->started_clock);
+    const double scalars[] = {run->next_pdf_strain, run->next_snapshot_strain, run->next_checkpoint_strain, elapsed};
+    rcdBytes_PutDoubles(&w, scalars, 4);
+    rcdBytes_PutInt(&w, series_bytes);
+    rcdBytes_PutInt(&w, run->pooled_frames);
+    rcdBytes_PutInt(&w, run->sweeps_at_last);
+    rcdBytes_PutInt(&w, run->steps_at_last);
+    rcdBytes_PutInt(&w, run->disk_count);
+    rcdBytes_PutDoubles(&w, run->previous_x, (size_t)run->disk_count);
+    rcdBytes_PutDoubles(&w, run->displacement_x, (size_t)run->disk_count);
+    rcdBytes_PutDoubles(&w, run->level_xi_sum, LEVEL_COUNT);
+    rcdBytes_PutDoubles(&w, run->level_ap_sum, LEVEL_COUNT);
+    rcdBytes_PutDoubles(&w, run->level_mu_sum, LEVEL_COUNT);
+    for (int k = 0; k < LEVEL_COUNT; k++) rcdBytes_PutInt(&w, run->level_samples[k]);
+    rcdBytes_PutDoubles(&w, run->strong_sum, ORIENTATION_BINS);
+    rcdBytes_PutDoubles(&w, run->weak_sum, ORIENTATION_BINS);
+    rcdBytes_PutInt(&w, run->orientation_samples);
+    rcdBytes_PutInt(&w, run->averages.snapshot_count);
+    for (int m = 0; m < RCD_MEASURE_COUNT; m++) put_mean(&w, &run->averages.series[m]);
+    rcdBytes_PutInt(&w, run->pool.count);
+    for (int q = 0; q < RCD_QUANTITY_COUNT; q++) rcdBytes_PutDoubles(&w, run->pool.values[q], (size_t)run->pool.count);
+    rcdBytes_PutInt(&w, run->series_count);
+    rcdBytes_PutDoubles(&w, run->series_strain, (size_t)run->series_count);
+    rcdBytes_PutDoubles(&w, run->series_wall_ratio, (size_t)run->series_count);
+    rcdBytes_PutDoubles(&w, run->series_mu_star, (size_t)run->series_count);
+    rcdBytes_PutDoubles(&w, run->series_volume, (size_t)run->series_count);
+    rcdBytes_PutInt(&w, run->snapshot_count);
+    rcdBytes_PutDoubles(&w, run->snapshot_times, (size_t)run->snapshot_count);
+    rcdBytes_Seal(&w);
+    if (w.failed) {
+        rcdBytes_Free(&w);
+        return RCD_ERR_OUT_OF_MEMORY;
+    }
+    *image = w.data;
+    *size = w.size;
+    return RCD_OK;
+}
+
+int rcdShearRun_WriteCheckpoint(ShearRun *run, const rcdWorld *world) {
+    /* The series first: the checkpoint records its length, so the rows it
+     * counts must be on disk before it is. */
+    if (fflush(run->series) != 0 || fsync(fileno(run->series)) != 0) {
+        snprintf(run->message, sizeof run->message, "cannot write %s/timeseries.csv.partial: %s", run->dir,
+                 strerror(errno));
+        return 1;
+    }
+    const long series_bytes = ftell(run->series);
+    rcdCheckpointPart parts[2] = {{"world", NULL, 0}, {"run", NULL, 0}};
+    rcdStatus status = rcdWorld_SaveState(world, &parts[0].data, &parts[0].size);
+    if (status == RCD_OK) status = save_run(run, series_bytes, &parts[1].data, &parts[1].size);
+    if (status != RCD_OK) {
+        snprintf(run->message, sizeof run->message, "cannot build the checkpoint: %s", rcdStatus_String(status));
+    } else {
+        char path[4300];
+        snprintf(path, sizeof path, "%s/checkpoint.h5", run->dir);
+        status = rcdCheckpoint_Write(path, parts, 2, run->shear_state->strain, run->shear_state->steps,
+                                     run->message, sizeof run->message);
+    }
+    free(parts[0].data);
+    free(parts[1].data);
+    run->last_checkpoint_clock = clock_seconds();
+    return status == RCD_OK ? 0 : 1;
+}
+
+static double *take_doubles(rcdByteReader *r, int64_t count) {
+    double *values = malloc((size_t)(count > 0 ? count : 1) * sizeof *values);
+    if (values) rcdBytes_GetDoubles(r, values, (size_t)count);
+    return values;
+}
+
+/* A count read from the image, refused when the rest of the image could not
+ * hold that many doubles: a corrupted count allocates nothing. */
+static int64_t get_count(rcdByteReader *r, int per_item_doubles, int64_t limit) {
+    const int64_t count = rcdBytes_GetInt(r);
+    if (count < 0 || count > limit || (uint64_t)count * (uint64_t)per_item_doubles * 8u > rcdBytes_Remaining(r)) {
+        r->failed = true;
+        return 0;
+    }
+    return count;
+}
+
+static bool all_finite(const double *values, int64_t count) {
+    for (int64_t k = 0; k < count; k++)
+        if (!isfinite(values[k])) return false;
+    return true;
+}
+
+static bool load_run(ShearRun *run, rcdShearState *state, const uint8_t *image, size_t size, int disk_count,
+                     int64_t *series_bytes) {
+    rcdByteReader r;
+    if (!rcdBytes_Open(&r, image, size)) return false;
+    char magic[sizeof RUN_MAGIC];
+    rcdBytes_Get(&r, magic, sizeof magic);
+    if (r.failed || memcmp(magic, RUN_MAGIC, sizeof magic) != 0 || rcdBytes_GetInt(&r) != RUN_VERSION) return false;
+    uint64_t checksum;
+    rcdBytes_Get(&r, &checksum, sizeof checksum);
+    if (checksum != run->config_checksum) {
+        snprintf(run->message, sizeof run->message,
+                 "%s/checkpoint.h5 was written with another config.ini than the one in the folder", run->dir);
+        return false;
+    }
+    bool ok = get_packing(&r, &run->packing) && get_state(&r, state);
+    double scalars[4];
+    rcdBytes_GetDoubles(&r, scalars, 4);
+    run->next_pdf_strain = scalars[0];
+    run->next_snapshot_strain = scalars[1]; /* +inf when snapshots are off */
+    run->next_checkpoint_strain = scalars[2];
+    run->elapsed_before = scalars[3];
+    ok = ok && isfinite(scalars[0]) && !isnan(scalars[1]) && !isnan(scalars[2]) && isfinite(scalars[3]);
+    *series_bytes = rcdBytes_GetInt(&r);
+    run->pooled_frames = rcdBytes_GetInt(&r);
+    run->sweeps_at_last = rcdBytes_GetInt(&r);
+    run->steps_at_last = rcdBytes_GetInt(&r);
+    ok = ok && *series_bytes > 0 && run->pooled_frames >= 0 && run->sweeps_at_last >= 0 && run->steps_at_last >= 0;
+    ok = ok && rcdBytes_GetInt(&r) == disk_count && run->packing.disk_count == disk_count;
+    if (!ok) return false;
+    rcdBytes_GetDoubles(&r, run->previous_x, (size_t)disk_count);
+    rcdBytes_GetDoubles(&r, run->displacement_x, (size_t)disk_count);
+    ok = all_finite(run->previous_x, disk_count) && all_finite(run->displacement_x, disk_count);
+    rcdBytes_GetDoubles(&r, run->level_xi_sum, LEVEL_COUNT);
+    rcdBytes_GetDoubles(&r, run->level_ap_sum, LEVEL_COUNT);
+    rcdBytes_GetDoubles(&r, run->level_mu_sum, LEVEL_COUNT);
+    for (int k = 0; k < LEVEL_COUNT; k++) {
+        const int64_t samples = rcdBytes_GetInt(&r);
+        ok = ok && samples >= 0 && samples <= INT32_MAX;
+        run->level_samples[k] = ok ? (int)samples : 0;
+    }
+    rcdBytes_GetDoubles(&r, run->strong_sum, ORIENTATION_BINS);
+    rcdBytes_GetDoubles(&r, run->weak_sum, ORIENTATION_BINS);
+    const int64_t orientation_samples = rcdBytes_GetInt(&r);
+    ok = ok && orientation_samples >= 0 && orientation_samples <= INT32_MAX;
+    run->orientation_samples = ok ? (int)orientation_samples : 0;
+    run->averages.snapshot_count = rcdBytes_GetInt(&r);
+    ok = ok && run->averages.snapshot_count >= 0;
+    for (int m = 0; m < RCD_MEASURE_COUNT; m++) ok = get_mean(&r, &run->averages.series[m]) && ok;
+    if (!ok || r.failed) return false;
+
+    const int64_t pooled = get_count(&r, RCD_QUANTITY_COUNT, INT64_MAX / 16);
+    if (r.failed) return false;
+    run->pool.count = pooled;
+    run->pool.capacity = pooled;
+    for (int q = 0; q < RCD_QUANTITY_COUNT; q++) {
+        run->pool.values[q] = take_doubles(&r, pooled);
+        if (!run->pool.values[q] || !all_finite(run->pool.values[q], pooled)) return false;
+    }
+    const int64_t series = get_count(&r, 4, INT32_MAX);
+    if (r.failed) return false;
+    run->series_capacity = (int)(series > 0 ? series : 1);
+    run->series_count = (int)series;
+    run->series_strain = take_doubles(&r, series);
+    run->series_wall_ratio = take_doubles(&r, series);
+    run->series_mu_star = take_doubles(&r, series);
+    run->series_volume = take_doubles(&r, series);
+    if (!run->series_strain || !run->series_wall_ratio || !run->series_mu_star || !run->series_volume) return false;
+    const int64_t snapshots = get_count(&r, 1, 1 << 24);
+    if (r.failed) return false;
+    run->snapshot_capacity = (int)(snapshots > 0 ? snapshots : 1);
+    run->snapshot_count = (int)snapshots;
+    run->snapshot_times = take_doubles(&r, snapshots);
+    run->particle_files = malloc((size_t)run->snapshot_capacity * sizeof *run->particle_files);
+    run->contact_files = malloc((size_t)run->snapshot_capacity * sizeof *run->contact_files);
+    if (!run->snapshot_times || !run->particle_files || !run->contact_files) return false;
+    for (int k = 0; k < run->snapshot_count; k++) {
+        snprintf(run->particle_files[k], sizeof run->particle_files[k], "vtk/particles_%05d.vtp", k);
+        snprintf(run->contact_files[k], sizeof run->contact_files[k], "vtk/contacts_%05d.vtp", k);
+    }
+    return rcdBytes_Done(&r) && all_finite(run->snapshot_times, snapshots);
+}
+
+int rcdShearRun_ReadCheckpoint(ShearRun *run, rcdWorld **world, rcdShearState *state) {
+    *world = NULL;
+    char path[4300];
+    snprintf(path, sizeof path, "%s/checkpoint.h5", run->dir);
+    rcdCheckpointPart parts[2] = {{"world", NULL, 0}, {"run", NULL, 0}};
+    if (rcdCheckpoint_Read(path, parts, 2, run->message, sizeof run->message) != RCD_OK) return 1;
+    int failed = 1;
+    if (rcdWorld_CreateFromState(parts[0].data, parts[0].size, world) != RCD_OK) {
+        snprintf(run->message, sizeof run->message, "%s: the world state is corrupt or inconsistent", path);
+        goto done;
+    }
+    const int n = rcdWorld_GetDiskCount(*world);
+    run->disk_count = n;
+    run->disks = malloc((size_t)(n > 0 ? n : 1) * sizeof *run->disks);
+    run->previous_x = malloc((size_t)(n > 0 ? n : 1) * sizeof(double));
+    run->displacement_x = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
+    if (!run->disks || !run->previous_x || !run->displacement_x) {
+        snprintf(run->message, sizeof run->message, "out of memory restoring %s", path);
+        goto done;
+    }
+    int64_t series_bytes = 0;
+    run->message[0] = '\0';
+    if (!load_run(run, state, parts[1].data, parts[1].size, n, &series_bytes)) {
+        if (!run->message[0])
+            snprintf(run->message, sizeof run->message, "%s: the run state is corrupt or inconsistent", path);
+        goto done;
+    }
+    /* The rows written after the checkpoint are written again. */
+    char series[4300];
+    series_path(run, series, sizeof series);
+    run->series = fopen(series, "r+");
+    if (!run->series || fseek(run->series, 0, SEEK_END) != 0 || ftell(run->series) < series_bytes ||
+        ftruncate(fileno(run->series), (off_t)series_bytes) != 0 || fseek(run->series, series_bytes, SEEK_SET) != 0) {
+        snprintf(run->message, sizeof run->message, "%s is missing or shorter than %s records", series, path);
+        goto done;
+    }
+    failed = 0;
+done:
+    free(parts[0].data);
+    free(parts[1].data);
+    return failed;
+}

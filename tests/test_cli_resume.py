@@ -1,0 +1,162 @@
+"""rollcd resume: a shear run killed with SIGKILL at random moments (once
+during its resumed run too), or stopped by SIGTERM, and resumed, ends with
+the summary, time series, last snapshot and ParaView index of the
+uninterrupted run (wall time aside); bad resumes exit with status 2."""
+import glob
+import json
+import os
+import random
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy
+
+BIN = os.environ["ROLLCD_BIN"]
+SETTINGS = ["--set", "sample.n_particles=100", "--set", "sample.seed=4", "--set", "shear.inertial_number=1e-2",
+            "--set", "shear.strain=0.25", "--set", "output.checkpoint_strain=0.02",
+            "--set", "output.snapshot_strain=0.05"]
+failures = []
+
+
+def check(condition, what):
+    if not condition:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def start(args, log):
+    return subprocess.Popen([BIN] + args, stdout=log, stderr=subprocess.STDOUT)
+
+
+def run(args, log_path):
+    with open(log_path, "w") as log:
+        return subprocess.run([BIN] + args, stdout=log, stderr=subprocess.STDOUT).returncode
+
+
+def summary(folder):
+    with open(os.path.join(folder, "summary.json")) as f:
+        s = json.load(f)
+    s.pop("wall_time_s")
+    return s
+
+
+def last_snapshot(folder):
+    return sorted(glob.glob(os.path.join(folder, "snapshots", "*.h5")))[-1]
+
+
+def same_hdf5(a, b):
+    with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
+        names_a, names_b = [], []
+        fa.visit(names_a.append)
+        fb.visit(names_b.append)
+        if names_a != names_b or dict(fa.attrs) != dict(fb.attrs):
+            return False
+        for name in names_a:
+            oa, ob = fa[name], fb[name]
+            if isinstance(oa, h5py.Dataset):
+                if not numpy.array_equal(oa[()], ob[()], equal_nan=True):
+                    return False
+            if {k: str(v) for k, v in oa.attrs.items()} != {k: str(v) for k, v in ob.attrs.items()}:
+                return False
+    return True
+
+
+def compare(reference, folder, label):
+    check(os.path.exists(os.path.join(folder, "summary.json")), f"{label}: summary.json written")
+    if failures and failures[-1].startswith(label):
+        return
+    check(summary(reference) == summary(folder), f"{label}: summary.json equals the uninterrupted run's")
+    for name in ["timeseries.csv", "particles.pvd", "contacts.pvd"]:
+        with open(os.path.join(reference, name), "rb") as fa, open(os.path.join(folder, name), "rb") as fb:
+            check(fa.read() == fb.read(), f"{label}: {name} equals the uninterrupted run's")
+    check(os.path.basename(last_snapshot(reference)) == os.path.basename(last_snapshot(folder)),
+          f"{label}: same snapshot count")
+    check(same_hdf5(last_snapshot(reference), last_snapshot(folder)), f"{label}: last snapshot equal")
+    check(not os.path.exists(os.path.join(folder, "timeseries.csv.partial")), f"{label}: partial series gone")
+
+
+def kill_after(args, folder, delay, log_path):
+    with open(log_path, "w") as log:
+        process = start(args, log)
+        time.sleep(delay)
+        process.kill()
+        process.wait()
+
+
+def main():
+    work = tempfile.mkdtemp(prefix="rollcd-resume-")
+    try:
+        reference = os.path.join(work, "reference")
+        began = time.monotonic()
+        check(run(["shear"] + SETTINGS + ["-o", reference], reference + ".log") == 0, "uninterrupted run")
+        duration = time.monotonic() - began
+        print(f"uninterrupted run: {duration:.1f} s")
+
+        rng = random.Random(7)
+        # SIGKILL at random moments of the run (the first ones may fall in
+        # settling, before any checkpoint: resume then starts again).
+        for k, fraction in enumerate([0.1] + sorted(rng.uniform(0.3, 0.9) for _ in range(2))):
+            folder = os.path.join(work, f"kill{k}")
+            kill_after(["shear"] + SETTINGS + ["-o", folder], folder, fraction * duration, folder + ".kill.log")
+            print(f"kill {k} after {fraction * duration:.1f} s: checkpoint "
+                  f"{'present' if os.path.exists(os.path.join(folder, 'checkpoint.h5')) else 'absent'}")
+            if k == 2:
+                # Killed again while resuming.
+                kill_after(["resume", folder], folder, 0.3 * duration, folder + ".kill2.log")
+            code = run(["resume", folder], folder + ".resume.log")
+            check(code == 0, f"kill {k}: resume exits 0 (got {code})")
+            compare(reference, folder, f"kill {k}")
+
+        # SIGTERM: a checkpoint, a clean exit with 128 + 15, and a resume.
+        folder = os.path.join(work, "term")
+        with open(folder + ".log", "w") as log:
+            process = start(["shear"] + SETTINGS + ["-o", folder], log)
+            time.sleep(0.6 * duration)
+            process.send_signal(signal.SIGTERM)
+            code = process.wait()
+        with open(folder + ".log") as f:
+            text = f.read()
+        check(code == 128 + signal.SIGTERM, f"SIGTERM: exit status {code}")
+        check("rollcd resume" in text, "SIGTERM: the message says how to continue")
+        check(os.path.exists(os.path.join(folder, "checkpoint.h5")), "SIGTERM: checkpoint written")
+        check(run(["resume", folder], folder + ".resume.log") == 0, "SIGTERM: resume exits 0")
+        compare(reference, folder, "SIGTERM")
+        check(run(["resume", folder], folder + ".again.log") == 0, "resume of a finished run exits 0")
+
+        # Bad resumes: no folder, a corrupt checkpoint, a changed config.
+        check(run(["resume", os.path.join(work, "missing")], os.path.join(work, "missing.log")) == 2,
+              "resume of a missing folder exits 2")
+        folder = os.path.join(work, "corrupt")
+        kill_after(["shear"] + SETTINGS + ["-o", folder], folder, 0.7 * duration, folder + ".kill.log")
+        checkpoint = os.path.join(folder, "checkpoint.h5")
+        if os.path.exists(checkpoint):
+            pristine = open(checkpoint, "rb").read()
+            for cut in [0, 100, len(pristine) // 2, len(pristine) - 1]:
+                with open(checkpoint, "wb") as f:
+                    f.write(pristine[:cut])
+                code = run(["resume", folder], folder + ".log")
+                lines = open(folder + ".log").read().strip().splitlines()
+                check(code == 2 and len(lines) == 1 and "checkpoint" in lines[0],
+                      f"truncated checkpoint ({cut} bytes): exit {code}, {lines}")
+            with open(checkpoint, "wb") as f:
+                f.write(pristine)
+            with open(os.path.join(folder, "config.ini"), "a") as f:
+                f.write("\n")
+            code = run(["resume", folder], folder + ".log")
+            check(code == 2 and "another config.ini" in open(folder + ".log").read(),
+                  f"changed config.ini: exit {code}")
+        else:
+            check(False, "corrupt case: the killed run left a checkpoint")
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    print("test_cli_resume:", "FAILED" if failures else "passed", f"({len(failures)} failures)")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
