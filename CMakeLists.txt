@@ -71,7 +71,7 @@ find_path(SICONOS_CONFIG_INCLUDE_DIR SiconosConfig.h PATH_SUFFIXES siconos)
 find_path(SICONOS_CSPARSE_INCLUDE_DIR cs.h PATH_SUFFIXES suitesparse)
 find_library(SICONOS_NUMERICS_LIBRARY siconos_numerics)
 if(SICONOS_NUMERICS_INCLUDE_DIR AND SICONOS_CONFIG_INCLUDE_DIR AND SICONOS_CSPARSE_INCLUDE_DIR
-   AND SICONOS_NUMERICS_LIBRARY)
+   AND SICONOS_NUMERICS_LIBRARY AND EXISTS ${PROJECT_SOURCE_DIR}/bench/siconos_compare.c)
   message(STATUS "Siconos numerics found: building siconos_compare")
   add_executable(siconos_compare ${PROJECT_SOURCE_DIR}/bench/siconos_compare.c)
   target_include_directories(siconos_compare PRIVATE ${PROJECT_SOURCE_DIR}/src)
