@@ -80,45 +80,57 @@ def compare(reference, folder, label):
     check(not os.path.exists(os.path.join(folder, "timeseries.csv.partial")), f"{label}: partial series gone")
 
 
-def kill_after(args, folder, delay, log_path):
+def rows(folder):
+    try:
+        with open(os.path.join(folder, "timeseries.csv.partial")) as f:
+            return max(0, sum(1 for _ in f) - 1)
+    except OSError:
+        return 0
+
+
+def stop_at(args, folder, at_rows, log_path, sig=signal.SIGKILL):
+    """Starts the command and sends sig once the partial time series holds
+    at_rows rows (0: as soon as the process runs), so that the moment
+    depends on the run's progress, not on the machine's load."""
     with open(log_path, "w") as log:
         process = start(args, log)
-        time.sleep(delay)
-        process.kill()
-        process.wait()
+        # Row 0: once the folder holds its config.ini (settling); a folder
+        # killed before that holds no run to resume.
+        while process.poll() is None and (rows(folder) < at_rows or
+                                          not os.path.exists(os.path.join(folder, "config.ini"))):
+            time.sleep(0.01)
+        if process.poll() is None:
+            process.send_signal(sig)
+        return process.wait()
 
 
 def main():
     work = tempfile.mkdtemp(prefix="rollcd-resume-")
     try:
         reference = os.path.join(work, "reference")
-        began = time.monotonic()
         check(run(["shear"] + SETTINGS + ["-o", reference], reference + ".log") == 0, "uninterrupted run")
-        duration = time.monotonic() - began
-        print(f"uninterrupted run: {duration:.1f} s")
 
+        with open(os.path.join(reference, "timeseries.csv")) as f:
+            total_rows = sum(1 for _ in f) - 1
         rng = random.Random(7)
-        # SIGKILL at random moments of the run (the first ones may fall in
-        # settling, before any checkpoint: resume then starts again).
-        for k, fraction in enumerate([0.1] + sorted(rng.uniform(0.3, 0.9) for _ in range(2))):
+        # SIGKILL at random moments of the run: during settling (before the
+        # series has a row) and at random rows of the shear.
+        for k, at_rows in enumerate([0] + sorted(rng.randint(1, total_rows - 2) for _ in range(2))):
             folder = os.path.join(work, f"kill{k}")
-            kill_after(["shear"] + SETTINGS + ["-o", folder], folder, fraction * duration, folder + ".kill.log")
-            print(f"kill {k} after {fraction * duration:.1f} s: checkpoint "
+            stop_at(["shear"] + SETTINGS + ["-o", folder], folder, at_rows, folder + ".kill.log")
+            print(f"kill {k} at row {at_rows} of {total_rows}: checkpoint "
                   f"{'present' if os.path.exists(os.path.join(folder, 'checkpoint.h5')) else 'absent'}")
             if k == 2:
-                # Killed again while resuming.
-                kill_after(["resume", folder], folder, 0.3 * duration, folder + ".kill2.log")
+                # Killed again while resuming, a few rows later.
+                stop_at(["resume", folder], folder, min(at_rows + 3, total_rows - 1), folder + ".kill2.log")
             code = run(["resume", folder], folder + ".resume.log")
             check(code == 0, f"kill {k}: resume exits 0 (got {code})")
             compare(reference, folder, f"kill {k}")
 
         # SIGTERM: a checkpoint, a clean exit with 128 + 15, and a resume.
         folder = os.path.join(work, "term")
-        with open(folder + ".log", "w") as log:
-            process = start(["shear"] + SETTINGS + ["-o", folder], log)
-            time.sleep(0.6 * duration)
-            process.send_signal(signal.SIGTERM)
-            code = process.wait()
+        code = stop_at(["shear"] + SETTINGS + ["-o", folder], folder, total_rows // 2, folder + ".log",
+                       signal.SIGTERM)
         with open(folder + ".log") as f:
             text = f.read()
         check(code == 128 + signal.SIGTERM, f"SIGTERM: exit status {code}")
@@ -132,7 +144,7 @@ def main():
         check(run(["resume", os.path.join(work, "missing")], os.path.join(work, "missing.log")) == 2,
               "resume of a missing folder exits 2")
         folder = os.path.join(work, "corrupt")
-        kill_after(["shear"] + SETTINGS + ["-o", folder], folder, 0.7 * duration, folder + ".kill.log")
+        stop_at(["shear"] + SETTINGS + ["-o", folder], folder, total_rows // 2, folder + ".kill.log")
         checkpoint = os.path.join(folder, "checkpoint.h5")
         if os.path.exists(checkpoint):
             pristine = open(checkpoint, "rb").read()

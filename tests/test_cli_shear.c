@@ -37,7 +37,7 @@ typedef struct BadCase {
 
 static const BadCase bad_cases[] = {
     {"[sample]\nn_particles = 100\ncolour = red\n", "", "bad.ini:3: unknown key 'sample.colour'"},
-    {"[sampel]\nn_particles = 100\n", "", "bad.ini:2: unknown key 'sampel.n_particles'"},
+    {"[sampel]\nn_particles = 100\n", "", "bad.ini:1: unknown section '[sampel]'"},
     {"[material]\nmu_s = -0.1\n", "", "bad.ini:2: key 'material.mu_s': -0.1 is out of range"},
     {"[material]\nmu_s = abc\n", "", "bad.ini:2: key 'material.mu_s': 'abc' is not a finite number"},
     {"[material]\nmu_r = inf\n", "", "key 'material.mu_r': 'inf' is not a finite number"},

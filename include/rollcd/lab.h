@@ -92,7 +92,23 @@ typedef struct rcdShearDef {
     double mean_diameter;    /* <d> of the sample, > 0 (from rcdPackingReport) */
     double steady_fraction;  /* averages over the last fraction of the strain, default 0.6 */
     int observe_interval;    /* steps between observer calls, default 100 */
+    /* Faults stop the run with RCD_ERR_NUMERICAL, the state saying which
+     * (rcdShearState.fault); 0 switches a check off. */
+    double max_speed_factor;     /* runaway: a disk faster than this times the wall velocity, default 100 */
+    int max_nonconverged_streak; /* this many steps in a row ending at the sweep limit, default 10000 */
+    int max_detached_steps;      /* this many steps in a row without a force on the top wall, default 1000 */
 } rcdShearDef;
+
+typedef enum rcdShearFault {
+    RCD_SHEAR_FAULT_NONE,
+    RCD_SHEAR_FAULT_NOT_FINITE,     /* a position, velocity or the residual became NaN or infinite */
+    RCD_SHEAR_FAULT_RUNAWAY,        /* fault_value: the largest disk speed */
+    RCD_SHEAR_FAULT_NOT_CONVERGING, /* fault_value: steps in a row at the sweep limit */
+    RCD_SHEAR_FAULT_DETACHED,       /* fault_value: steps in a row without a top wall force */
+} rcdShearFault;
+
+/* "runaway velocity", ... */
+const char *rcdShearFault_String(rcdShearFault fault);
 
 rcdShearDef rcdDefaultShearDef(void);
 
@@ -140,6 +156,10 @@ typedef struct rcdShearState {
     double ratio_sum, rate_sum, height_sum; /* over the steady-state window */
     double max_overlap, max_residual;
     int64_t sweeps_at_start, nonconverged_at_start; /* world counters when the shear began */
+    int64_t nonconverged_streak, detached_streak;    /* steps in a row, for the fault checks */
+    /* Set when rcdShear_Continue stops on a fault, at step `steps`. */
+    rcdShearFault fault;
+    double fault_value, fault_limit;
 } rcdShearState;
 
 /* Sets the wall drive and the starting state. */

@@ -41,7 +41,8 @@ static int list_snapshots(const char *dir, char ***names_out) {
         count++;
     }
     closedir(d);
-    qsort(names, (size_t)count, sizeof *names, compare_names);
+    /* qsort's array must not be NULL, even with nothing to sort. */
+    if (count > 1) qsort(names, (size_t)count, sizeof *names, compare_names);
     *names_out = names;
     return count;
 }

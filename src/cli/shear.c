@@ -490,6 +490,15 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume) {
         if (stop_signal) {
             fprintf(stderr, "%s: %s; continue with: rollcd resume %s\n", command, run.message, dir);
             exit_code = 128 + (int)stop_signal;
+        } else if (shear_state.fault != RCD_SHEAR_FAULT_NONE) {
+            char detail[160] = "";
+            if (shear_state.fault != RCD_SHEAR_FAULT_NOT_FINITE)
+                snprintf(detail, sizeof detail, ": %s %.6g (limit %.6g)",
+                         shear_state.fault == RCD_SHEAR_FAULT_RUNAWAY ? "largest disk speed" : "steps in a row",
+                         shear_state.fault_value, shear_state.fault_limit);
+            fprintf(stderr, "%s: stopped at step %lld (strain %.4f): %s%s; the last good checkpoint is kept in %s\n",
+                    command, (long long)shear_state.steps, shear_state.strain,
+                    rcdShearFault_String(shear_state.fault), detail, dir);
         } else {
             fprintf(stderr, "%s: the run failed: %s%s%s\n", command, rcdStatus_String(status),
                     run.message[0] ? ": " : "", run.message);

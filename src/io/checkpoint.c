@@ -63,54 +63,19 @@ static bool write_part(const rcdIoReport *r, hid_t file, const rcdCheckpointPart
 
 static rcdStatus write_checkpoint(const rcdIoReport *r, const char *path, const rcdCheckpointPart *parts, int count,
                                   double strain, int64_t step) {
-    const size_t tmp_size = strlen(path) + 32;
-    char *tmp = malloc(tmp_size);
-    if (!tmp) {
-        rcdIo_Report(r, "out of memory");
-        return RCD_ERR_OUT_OF_MEMORY;
-    }
-    snprintf(tmp, tmp_size, "%s.tmp.%ld", path, (long)getpid());
-    /* Created here first for a plain errno message ("Permission denied",
-     * "No space left on device") rather than HDF5's driver text. */
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-    if (fd < 0) {
-        rcdIo_Report(r, "cannot create temporary file '%s': %s", tmp, strerror(errno));
+    char *tmp = NULL;
+    const hid_t file = rcdIo_CreateFile(r, path, H5P_DEFAULT, &tmp);
+    if (file < 0) return RCD_ERR_INVALID_ARGUMENT;
+    bool ok = write_format(r, file) && write_scalar(r, file, "strain", H5T_NATIVE_DOUBLE, &strain) &&
+              write_scalar(r, file, "step", H5T_NATIVE_INT64, &step);
+    for (int k = 0; k < count && ok; k++) ok = write_part(r, file, &parts[k]);
+    if (!ok) {
+        H5Fclose(file);
+        remove(tmp);
         free(tmp);
         return RCD_ERR_INVALID_ARGUMENT;
     }
-    close(fd);
-    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-    /* The 1.10 object formats checksum all metadata. */
-    bool ok = fapl >= 0 && H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110) >= 0;
-    hid_t file = ok ? H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl) : -1;
-    if (fapl >= 0) H5Pclose(fapl);
-    if (file < 0) {
-        rcdIo_ReportHdf5(r, "cannot create HDF5 file");
-        ok = false;
-    }
-    ok = ok && write_format(r, file) && write_scalar(r, file, "strain", H5T_NATIVE_DOUBLE, &strain) &&
-         write_scalar(r, file, "step", H5T_NATIVE_INT64, &step);
-    for (int k = 0; k < count && ok; k++) ok = write_part(r, file, &parts[k]);
-    if (ok && H5Fflush(file, H5F_SCOPE_LOCAL) < 0) {
-        rcdIo_ReportHdf5(r, "cannot flush");
-        ok = false;
-    }
-    if (file >= 0 && H5Fclose(file) < 0 && ok) {
-        rcdIo_ReportHdf5(r, "cannot close");
-        ok = false;
-    }
-    if (ok && !rcdIo_SyncFile(tmp)) {
-        rcdIo_Report(r, "cannot sync '%s': %s", tmp, strerror(errno));
-        ok = false;
-    }
-    if (ok && rename(tmp, path) != 0) {
-        rcdIo_Report(r, "cannot rename '%s' onto it: %s", tmp, strerror(errno));
-        ok = false;
-    }
-    if (ok) rcdIo_SyncParentDirectory(path);
-    else remove(tmp);
-    free(tmp);
-    return ok ? RCD_OK : RCD_ERR_INVALID_ARGUMENT;
+    return rcdIo_PublishFile(r, file, &tmp, path) ? RCD_OK : RCD_ERR_INVALID_ARGUMENT;
 }
 
 rcdStatus rcdCheckpoint_Write(const char *path, const rcdCheckpointPart *parts, int count, double strain,

@@ -1,4 +1,5 @@
 /* Shared HDF5 helpers of src/io (declared in hdf5_common.h). */
+#include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
 #include <stdarg.h>
@@ -48,14 +49,6 @@ void rcdIo_ReportHdf5(const rcdIoReport *r, const char *what) {
 
 void rcdIo_Hdf5Silence(void) { H5Eset_auto2(H5E_DEFAULT, NULL, NULL); }
 
-bool rcdIo_SyncFile(const char *path) {
-    int fd = open(path, O_RDONLY);
-    if (fd < 0) return false;
-    bool ok = fsync(fd) == 0;
-    if (close(fd) != 0) ok = false;
-    return ok;
-}
-
 void rcdIo_SyncParentDirectory(const char *path) {
     const char *slash = strrchr(path, '/');
     char *dir = NULL;
@@ -84,4 +77,67 @@ bool rcdIo_HasHdf5Signature(const char *path) {
     }
     fclose(f);
     return found;
+}
+
+hid_t rcdIo_CreateFile(const rcdIoReport *r, const char *path, hid_t fcpl, char **tmp) {
+    const size_t tmp_size = strlen(path) + 32;
+    *tmp = malloc(tmp_size);
+    if (!*tmp) {
+        rcdIo_Report(r, "out of memory");
+        return -1;
+    }
+    snprintf(*tmp, tmp_size, "%s.tmp.%ld", path, (long)getpid());
+    /* Created here first for a plain errno message ("No such file or
+     * directory", "Permission denied") rather than HDF5's driver text. */
+    const int fd = open(*tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    if (fd < 0) {
+        rcdIo_Report(r, "cannot create temporary file '%s': %s", *tmp, strerror(errno));
+        free(*tmp);
+        *tmp = NULL;
+        return -1;
+    }
+    close(fd);
+    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    /* The 1.10 object formats checksum all metadata. */
+    bool ok = fapl >= 0 && H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110) >= 0 &&
+              H5Pset_fapl_core(fapl, 1 << 20, 1) >= 0;
+    errno = 0;
+    hid_t file = ok ? H5Fcreate(*tmp, H5F_ACC_TRUNC, fcpl, fapl) : -1;
+    const int saved = errno;
+    if (fapl >= 0) H5Pclose(fapl);
+    if (file < 0) {
+        char what[256];
+        snprintf(what, sizeof what, "cannot create HDF5 file%s%s", saved ? ": " : "", saved ? strerror(saved) : "");
+        rcdIo_ReportHdf5(r, what);
+        remove(*tmp);
+        free(*tmp);
+        *tmp = NULL;
+    }
+    return file;
+}
+
+bool rcdIo_PublishFile(const rcdIoReport *r, hid_t file, char **tmp, const char *path) {
+    errno = 0;
+    bool ok = H5Fclose(file) >= 0;
+    if (!ok) {
+        const int saved = errno;
+        char what[256];
+        snprintf(what, sizeof what, "cannot write '%s'%s%s", *tmp, saved ? ": " : "", saved ? strerror(saved) : "");
+        rcdIo_ReportHdf5(r, what);
+    }
+    if (ok) {
+        const int fd = open(*tmp, O_RDONLY);
+        ok = fd >= 0 && fsync(fd) == 0;
+        if (fd >= 0 && close(fd) != 0) ok = false;
+        if (!ok) rcdIo_Report(r, "cannot sync '%s': %s", *tmp, strerror(errno));
+    }
+    if (ok && rename(*tmp, path) != 0) {
+        rcdIo_Report(r, "cannot rename '%s' onto it: %s", *tmp, strerror(errno));
+        ok = false;
+    }
+    if (ok) rcdIo_SyncParentDirectory(path);
+    else remove(*tmp);
+    free(*tmp);
+    *tmp = NULL;
+    return ok;
 }

@@ -7,6 +7,8 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+#include <hdf5.h>
+
 typedef struct rcdIoReport {
     const char *path;   /* prefixed to the message when not NULL */
     const char *action; /* e.g. "cannot write snapshot", after the path */
@@ -24,11 +26,20 @@ void rcdIo_ReportHdf5(const rcdIoReport *r, const char *what);
  * a metadata checksum failure (HDFGroup/hdf5#3790, fixed in 1.14.5), long
  * after the call that could have restored the caller's setting. */
 void rcdIo_Hdf5Silence(void);
-/* Makes a file's data durable before a rename publishes it: a crash must
- * leave either the old file or the complete new one. */
-bool rcdIo_SyncFile(const char *path);
 /* Best effort: persists the rename itself. */
 void rcdIo_SyncParentDirectory(const char *path);
+/* Writing an HDF5 file atomically: the file is built in memory (HDF5's core
+ * driver) and written out in one piece when closed, to a temporary name
+ * that is then synced and renamed onto path. HDF5 1.10 with its default
+ * driver crashed at exit after failing to close a file on a full disk; the
+ * core driver fails cleanly. (Its H5Fget_file_image, which would let us do
+ * the writing, returns images that 1.10.8 cannot read back for the 1.10
+ * formats.) rcdIo_CreateFile returns the file or -1 (reported), with *tmp
+ * the temporary name (allocated); fcpl may be H5P_DEFAULT. rcdIo_PublishFile
+ * closes the file whatever happens, frees *tmp, and returns true when path
+ * holds the complete file. */
+hid_t rcdIo_CreateFile(const rcdIoReport *r, const char *path, hid_t fcpl, char **tmp);
+bool rcdIo_PublishFile(const rcdIoReport *r, hid_t file, char **tmp, const char *path);
 /* HDF5 looks for its signature at offset 0 and at every power of two from
  * 512 on (a user block may precede the file proper). */
 bool rcdIo_HasHdf5Signature(const char *path);

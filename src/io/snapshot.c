@@ -548,66 +548,25 @@ static bool write_content(const rcdIoReport *r, hid_t file, const rcdSnapshot *s
 
 static rcdStatus write_snapshot(const char *path, const rcdSnapshot *s, const rcdIoReport *r) {
     if (validate(s, r) != RCD_OK) return RCD_ERR_INVALID_ARGUMENT;
-    const size_t tmp_size = strlen(path) + 32;
-    char *tmp = malloc(tmp_size);
-    if (!tmp) {
-        rcdIo_Report(r, "out of memory");
-        return RCD_ERR_OUT_OF_MEMORY;
-    }
-    snprintf(tmp, tmp_size, "%s.tmp.%ld", path, (long)getpid());
-
-    /* Created here first for a plain errno message ("No such file or
-     * directory", "Permission denied") rather than HDF5's driver text. */
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-    if (fd < 0) {
-        rcdIo_Report(r, "cannot create temporary file '%s': %s", tmp, strerror(errno));
-        free(tmp);
+    /* Compact attribute and link storage keep the root's attributes and
+     * links in its checksummed object header. */
+    hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+    if (fcpl < 0 || H5Pset_attr_phase_change(fcpl, 64, 32) < 0 || H5Pset_link_phase_change(fcpl, 64, 32) < 0) {
+        rcdIo_ReportHdf5(r, "cannot set up HDF5 file properties");
+        if (fcpl >= 0) H5Pclose(fcpl);
         return RCD_ERR_INVALID_ARGUMENT;
     }
-    close(fd);
-
-    bool ok = true;
-    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-    hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
-    /* The 1.10 object formats checksum all metadata; compact attribute
-     * storage keeps the root's attributes in its checksummed header. */
-    if (fapl < 0 || fcpl < 0 || H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110) < 0 ||
-        H5Pset_attr_phase_change(fcpl, 64, 32) < 0 || H5Pset_link_phase_change(fcpl, 64, 32) < 0) {
-        rcdIo_ReportHdf5(r, "cannot set up HDF5 file properties");
-        ok = false;
-    }
-    hid_t file = ok ? H5Fcreate(tmp, H5F_ACC_TRUNC, fcpl, fapl) : -1;
-    if (ok && file < 0) {
-        rcdIo_ReportHdf5(r, "cannot create HDF5 file");
-        ok = false;
-    }
-    if (fcpl >= 0) H5Pclose(fcpl);
-    if (fapl >= 0) H5Pclose(fapl);
-    if (ok) ok = write_content(r, file, s);
-    if (ok && H5Fflush(file, H5F_SCOPE_LOCAL) < 0) {
-        rcdIo_ReportHdf5(r, "cannot flush");
-        ok = false;
-    }
-    if (file >= 0 && H5Fclose(file) < 0 && ok) {
-        rcdIo_ReportHdf5(r, "cannot close");
-        ok = false;
-    }
-    if (ok && !rcdIo_SyncFile(tmp)) {
-        rcdIo_Report(r, "cannot sync '%s': %s", tmp, strerror(errno));
-        ok = false;
-    }
-    if (ok && rename(tmp, path) != 0) {
-        rcdIo_Report(r, "cannot rename '%s' onto it: %s", tmp, strerror(errno));
-        ok = false;
-    }
-    if (!ok) {
+    char *tmp = NULL;
+    const hid_t file = rcdIo_CreateFile(r, path, fcpl, &tmp);
+    H5Pclose(fcpl);
+    if (file < 0) return RCD_ERR_INVALID_ARGUMENT;
+    if (!write_content(r, file, s)) {
+        H5Fclose(file);
         remove(tmp);
         free(tmp);
         return RCD_ERR_INVALID_ARGUMENT;
     }
-    rcdIo_SyncParentDirectory(path);
-    free(tmp);
-    return RCD_OK;
+    return rcdIo_PublishFile(r, file, &tmp, path) ? RCD_OK : RCD_ERR_INVALID_ARGUMENT;
 }
 
 rcdStatus rcdSnapshot_Write(const char *path, const rcdSnapshot *s, char *message, size_t capacity) {

@@ -14,6 +14,9 @@ rcdShearDef rcdDefaultShearDef(void) {
         .mean_diameter = 0.0,
         .steady_fraction = 0.6,
         .observe_interval = 100,
+        .max_speed_factor = 100.0,
+        .max_nonconverged_streak = 10000,
+        .max_detached_steps = 1000,
     };
     return def;
 }
@@ -25,6 +28,43 @@ static rcdStatus validate(const rcdShearDef *d) {
     if (!(d->mean_diameter > 0.0 && isfinite(d->mean_diameter))) return RCD_ERR_INVALID_ARGUMENT;
     if (!(d->steady_fraction > 0.0 && d->steady_fraction <= 1.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (d->observe_interval < 1) return RCD_ERR_INVALID_ARGUMENT;
+    if (!(d->max_speed_factor >= 0.0 && isfinite(d->max_speed_factor))) return RCD_ERR_INVALID_ARGUMENT;
+    if (d->max_nonconverged_streak < 0 || d->max_detached_steps < 0) return RCD_ERR_INVALID_ARGUMENT;
+    return RCD_OK;
+}
+
+const char *rcdShearFault_String(rcdShearFault fault) {
+    switch (fault) {
+    case RCD_SHEAR_FAULT_NONE: return "no fault";
+    case RCD_SHEAR_FAULT_NOT_FINITE: return "non-finite state (NaN or infinity)";
+    case RCD_SHEAR_FAULT_RUNAWAY: return "runaway velocity";
+    case RCD_SHEAR_FAULT_NOT_CONVERGING: return "solver not converging";
+    case RCD_SHEAR_FAULT_DETACHED: return "sample detached from the top wall";
+    }
+    return "unknown fault";
+}
+
+static rcdStatus fault(rcdShearState *state, rcdShearFault kind, double value, double limit) {
+    state->fault = kind;
+    state->fault_value = value;
+    state->fault_limit = limit;
+    return RCD_ERR_NUMERICAL;
+}
+
+/* The checks after each step; a fault leaves the state at that step. */
+static rcdStatus check_faults(const rcdWorld *world, const rcdShearDef *def, rcdShearState *state,
+                              const rcdStepStats *stats, const rcdWallState *walls) {
+    state->nonconverged_streak = stats->converged ? 0 : state->nonconverged_streak + 1;
+    state->detached_streak = walls->top_force_y != 0.0 ? 0 : state->detached_streak + 1;
+    if (def->max_speed_factor > 0.0) {
+        const double speed = rcdWorld_GetMaxDiskSpeed(world), limit = def->max_speed_factor * state->wall_velocity;
+        if (!(speed <= limit)) return fault(state, RCD_SHEAR_FAULT_RUNAWAY, speed, limit);
+    }
+    if (def->max_nonconverged_streak > 0 && state->nonconverged_streak >= def->max_nonconverged_streak)
+        return fault(state, RCD_SHEAR_FAULT_NOT_CONVERGING, (double)state->nonconverged_streak,
+                     def->max_nonconverged_streak);
+    if (def->max_detached_steps > 0 && state->detached_streak >= def->max_detached_steps)
+        return fault(state, RCD_SHEAR_FAULT_DETACHED, (double)state->detached_streak, def->max_detached_steps);
     return RCD_OK;
 }
 
@@ -59,6 +99,10 @@ rcdStatus rcdShear_Continue(rcdWorld *world, const rcdShearDef *def, rcdShearSta
     while (state->strain < def->strain) {
         rcdStepStats stats;
         status = rcdWorld_Step(world, &stats);
+        if (status == RCD_ERR_NUMERICAL) {
+            state->steps++;
+            return fault(state, RCD_SHEAR_FAULT_NOT_FINITE, NAN, 0.0);
+        }
         if (status != RCD_OK) return status;
         const rcdWallState walls = rcdWorld_GetWallState(world);
         const double height = walls.top_y - walls.bottom_y;
@@ -68,6 +112,8 @@ rcdStatus rcdShear_Continue(rcdWorld *world, const rcdShearDef *def, rcdShearSta
          * wall is along -x when the sample resists the shear. */
         const double ratio = walls.top_force_y != 0.0 ? -walls.top_force_x / walls.top_force_y : 0.0;
         state->steps++;
+        status = check_faults(world, def, state, &stats, &walls);
+        if (status != RCD_OK) return status;
         state->max_overlap = fmax(state->max_overlap, stats.max_overlap);
         state->max_residual = fmax(state->max_residual, stats.residual);
         if (state->strain > steady_start) {

@@ -25,7 +25,8 @@ typedef struct rcdByteReader {
 } rcdByteReader;
 
 static inline void rcdBytes_Put(rcdByteWriter *w, const void *value, size_t size) {
-    if (w->failed) return;
+    /* memcpy from NULL is undefined even for 0 bytes (empty arrays). */
+    if (w->failed || size == 0) return;
     if (w->size + size > w->capacity) {
         size_t capacity = w->capacity ? w->capacity : 4096;
         while (capacity < w->size + size) capacity *= 2;
@@ -84,6 +85,7 @@ static inline bool rcdBytes_Open(rcdByteReader *r, const void *data, size_t size
 }
 
 static inline void rcdBytes_Get(rcdByteReader *r, void *value, size_t size) {
+    if (size == 0) return;
     if (r->failed || size > r->size - r->offset) {
         r->failed = true;
         memset(value, 0, size);

@@ -1,0 +1,94 @@
+"""Faults during a shear run end in one clear line and a non-zero exit
+status, keep the last good checkpoint, and never leave a result file under
+its final name: a runaway disk and a stuck solver (the fault checks with
+tight limits), a full disk and a read-only folder (small tmpfs mounts; those
+cases are skipped where mounting is not allowed)."""
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+BIN = os.environ["ROLLCD_BIN"]
+BASE = ["--set", "sample.n_particles=60", "--set", "shear.inertial_number=1e-2", "--set", "shear.strain=0.2",
+        "--set", "output.snapshot_strain=0.02"]
+RESULTS = ["summary.json", "timeseries.csv"]
+failures = []
+
+
+def check(condition, what):
+    if not condition:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def shear(folder, extra):
+    p = subprocess.run([BIN, "shear"] + BASE + extra + ["-o", folder], capture_output=True, text=True)
+    return p.returncode, p.stderr.strip().splitlines()
+
+
+def no_results(folder, label):
+    for name in RESULTS:
+        check(not os.path.exists(os.path.join(folder, name)), f"{label}: no {name}")
+
+
+def mount_tmpfs(path, options):
+    os.makedirs(path, exist_ok=True)
+    return subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", path],
+                          capture_output=True).returncode == 0
+
+
+def main():
+    work = tempfile.mkdtemp(prefix="rollcd-faults-")
+    skipped = 0
+    try:
+        for name, extra, words in [
+            ("runaway", ["--set", "faults.max_speed_factor=0.5"], ["runaway velocity", "largest disk speed"]),
+            ("stuck", ["--set", "solver.max_sweeps=1", "--set", "faults.max_nonconverged_streak=5"],
+             ["solver not converging", "steps in a row 5"]),
+        ]:
+            folder = os.path.join(work, name)
+            code, lines = shear(folder, extra)
+            print(name, code, lines)
+            check(code == 1, f"{name}: exit status 1 (got {code})")
+            check(len(lines) == 1 and all(w in lines[0] for w in words) and "step" in lines[0],
+                  f"{name}: one line naming the fault, the step and the quantity")
+            check(os.path.exists(os.path.join(folder, "checkpoint.h5")), f"{name}: the checkpoint is kept")
+            no_results(folder, name)
+
+        full = os.path.join(work, "full")
+        if mount_tmpfs(full, "size=96k"):
+            try:
+                code, lines = shear(os.path.join(full, "run"), [])
+                print("full disk", code, lines)
+                check(code != 0, "full disk: non-zero exit status")
+                check(len(lines) == 1 and "No space left on device" in lines[0],
+                      f"full disk: one line saying what could not be written: {lines}")
+                no_results(os.path.join(full, "run"), "full disk")
+            finally:
+                subprocess.run(["umount", full])
+        else:
+            skipped += 1
+            print("full disk: skipped (cannot mount a tmpfs here)")
+
+        readonly = os.path.join(work, "readonly")
+        if mount_tmpfs(readonly, "ro,size=64k"):
+            try:
+                code, lines = shear(os.path.join(readonly, "run"), [])
+                print("read-only", code, lines)
+                check(code == 2, f"read-only: exit status 2 (got {code})")
+                check(len(lines) == 1 and "Read-only file system" in lines[0], f"read-only: one line: {lines}")
+                check(not os.path.exists(os.path.join(readonly, "run")), "read-only: nothing created")
+            finally:
+                subprocess.run(["umount", readonly])
+        else:
+            skipped += 1
+            print("read-only: skipped (cannot mount a tmpfs here)")
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    print("test_cli_faults:", "FAILED" if failures else "passed", f"({len(failures)} failures, {skipped} skipped)")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
