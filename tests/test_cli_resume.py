@@ -148,13 +148,31 @@ def main():
         checkpoint = os.path.join(folder, "checkpoint.h5")
         if os.path.exists(checkpoint):
             pristine = open(checkpoint, "rb").read()
-            for cut in [0, 100, len(pristine) // 2, len(pristine) - 1]:
+            rng = random.Random(11)
+            cuts = [0, 7, 100] + sorted(rng.randrange(100, len(pristine)) for _ in range(6)) + [len(pristine) - 1]
+            for cut in cuts:
                 with open(checkpoint, "wb") as f:
                     f.write(pristine[:cut])
                 code = run(["resume", folder], folder + ".log")
                 lines = open(folder + ".log").read().strip().splitlines()
                 check(code == 2 and len(lines) == 1 and "checkpoint" in lines[0],
                       f"truncated checkpoint ({cut} bytes): exit {code}, {lines}")
+            # A flipped byte is refused (exit 2, one line), unless it lies
+            # where nothing is read: then the resumed run must be exact.
+            for offset in sorted(rng.randrange(len(pristine)) for _ in range(6)):
+                damaged = bytearray(pristine)
+                damaged[offset] ^= 0x40
+                with open(checkpoint, "wb") as f:
+                    f.write(damaged)
+                trial = folder + f"-flip{offset}"
+                shutil.copytree(folder, trial)
+                code = run(["resume", trial], trial + ".log")
+                lines = open(trial + ".log").read().strip().splitlines()
+                if code == 0:
+                    compare(reference, trial, f"flip at {offset} (accepted)")
+                else:
+                    check(code == 2 and len(lines) == 1, f"flip at {offset}: exit {code}, {lines}")
+                print(f"flip at byte {offset}: exit {code}")
             with open(checkpoint, "wb") as f:
                 f.write(pristine)
             with open(os.path.join(folder, "config.ini"), "a") as f:
