@@ -7,6 +7,7 @@
 #include <time.h>
 
 #include "cli/commands.h"
+#include "cli/solve.h"
 #include "rollcd/config.h"
 #include "rollcd/lab.h"
 #include "rollcd/rollcd.h"
@@ -26,7 +27,9 @@ static void usage(FILE *out) {
             "  resume DIR       continue a shear test from its last checkpoint (rollcd resume --help)\n"
             "  analyze DIR      recompute the measurements of a run from its stored snapshots\n"
             "  config-reference print every configuration key with its default (Markdown)\n"
-            "  demo [options]   a settled packing and its force balance (below)\n"
+            "  demo [options]   a settled packing and its force balance (below)\n");
+    rcdCommand_SolveUsage(out);
+    fprintf(out,
             "\n"
             "usage: rollcd demo [options]\n"
             "  A settled polydisperse packing under confining pressure: prints the\n"
@@ -163,6 +166,8 @@ int main(int argc, char **argv) {
     if (strcmp(argv[1], "shear") == 0) return rcdCommand_Shear(argc - 2, argv + 2);
     if (strcmp(argv[1], "analyze") == 0) return rcdCommand_Analyze(argc - 2, argv + 2);
     if (strcmp(argv[1], "resume") == 0) return rcdCommand_Resume(argc - 2, argv + 2);
+    if (strcmp(argv[1], "solve") == 0) return rcdCommand_Solve(argc - 2, argv + 2);
+    if (strcmp(argv[1], "export-problem") == 0) return rcdCommand_ExportProblem(argc - 2, argv + 2);
     if (strcmp(argv[1], "config-reference") == 0) {
         rcdConfig_PrintReference(stdout);
         return 0;

@@ -1,0 +1,376 @@
+/* rollcd solve FILE.dat: a stored Siconos problem solved by rollcd's NLGS,
+ * with both residuals and the time; rollcd export-problem: the contact
+ * problem of a settled packing's step written as such a file. */
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli/commands.h"
+#include "cli/solve.h"
+#include "rollcd/lab.h"
+#include "rollcd/problem.h"
+
+void rcdCommand_SolveUsage(FILE *out) {
+    fprintf(out,
+            "  solve FILE.dat [--tolerance X] [--max-sweeps N] [--stop siconos|natural-map|change]\n"
+            "        [--check-interval K] [--order forward|symmetric|shuffle] [--seed S] [--json]\n"
+            "        [--solution OUT]\n"
+            "                   solve a stored Siconos 2D (rolling) frictional contact problem with\n"
+            "                   rollcd's NLGS; exit 0 converged, 1 not converged, 2 bad input\n"
+            "  export-problem -o FILE.dat [--disks N] [--seed S] [--mu-s X] [--mu-r X]\n"
+            "        [--wall-mu-s X] [--wall-mu-r X] [--steps K] [--dimension 2|3]\n"
+            "        [--infinite-mu X] [--infinite-mu-r X] [--storage dense|sparse-block|sparse]\n"
+            "                   the contact problem of a settled packing's last step as a .dat file\n"
+            "                   (docs/PROBLEMS.md)\n");
+}
+
+/* A number option's value (inf allowed where the option says so); false
+ * with a one-line message naming the option otherwise. */
+static bool option_number(const char *command, const char *option, const char *text, bool allow_inf, double *out) {
+    char *end = NULL;
+    errno = 0;
+    const double value = strtod(text, &end);
+    if (errno != 0 || end == text || *end != '\0' || isnan(value) || (!allow_inf && isinf(value))) {
+        fprintf(stderr, "rollcd %s: option %s: '%s' is not a %snumber\n", command, option, text,
+                allow_inf ? "" : "finite ");
+        return false;
+    }
+    *out = value;
+    return true;
+}
+
+static bool option_int(const char *command, const char *option, const char *text, long min, long max, long *out) {
+    char *end = NULL;
+    errno = 0;
+    const long value = strtol(text, &end, 10);
+    if (errno != 0 || end == text || *end != '\0' || value < min || value > max) {
+        fprintf(stderr, "rollcd %s: option %s: '%s' is not an integer in [%ld, %ld]\n", command, option, text, min,
+                max);
+        return false;
+    }
+    *out = value;
+    return true;
+}
+
+/* The index of value among names, -1 with a one-line message otherwise. */
+static int option_choice(const char *command, const char *option, const char *value, const char *const *names,
+                         int count) {
+    for (int k = 0; k < count; k++)
+        if (strcmp(value, names[k]) == 0) return k;
+    fprintf(stderr, "rollcd %s: option %s: '%s' is not one of", command, option, value);
+    for (int k = 0; k < count; k++) fprintf(stderr, " %s", names[k]);
+    fputc('\n', stderr);
+    return -1;
+}
+
+/* Indexed by the enums' values. */
+static const char *const stop_names[] = {"change", "natural-map", "siconos"};
+static const char *const order_names[] = {"forward", "symmetric", "shuffle"};
+static const char *const storage_names[] = {"dense", "sparse-block", "sparse"};
+
+static const char *storage_name(rcdMatrixStorage s) { return (unsigned)s < 3 ? storage_names[s] : "unknown"; }
+static const char *stop_name(rcdStopMeasure s) { return (unsigned)s < 3 ? stop_names[s] : "unknown"; }
+static const char *order_name(rcdSweepOrder o) { return (unsigned)o < 3 ? order_names[o] : "unknown"; }
+
+static const char *problem_name(int dimension) {
+    return dimension == 3 ? "RollingFrictionContactProblem 2D" : "FrictionContactProblem 2D";
+}
+
+/* A JSON string value, escaped. */
+static void json_string(FILE *f, const char *key, const char *value) {
+    fprintf(f, "  \"%s\": \"", key);
+    for (const unsigned char *p = (const unsigned char *)value; *p; p++) {
+        if (*p == '"' || *p == '\\') fprintf(f, "\\%c", *p);
+        else if (*p < 0x20) fprintf(f, "\\u%04x", *p);
+        else fputc(*p, f);
+    }
+    fprintf(f, "\",\n");
+}
+
+/* r, one contact a line, written to a temporary file then renamed. */
+static bool write_solution(const char *path, const double *r, int contacts, int dimension) {
+    const size_t size = strlen(path) + 32;
+    char *tmp = malloc(size);
+    if (!tmp) return false;
+    snprintf(tmp, size, "%s.tmp.%ld", path, (long)getpid());
+    FILE *f = fopen(tmp, "w");
+    bool ok = f != NULL;
+    if (ok) {
+        for (int c = 0; c < contacts; c++) {
+            for (int k = 0; k < dimension; k++)
+                fprintf(f, "%.17g%s", r[(int64_t)c * dimension + k], k + 1 < dimension ? " " : "\n");
+        }
+        ok = fflush(f) == 0 && !ferror(f) && fsync(fileno(f)) == 0;
+        ok = fclose(f) == 0 && ok;
+        ok = ok && rename(tmp, path) == 0;
+        if (!ok) unlink(tmp);
+    }
+    if (!ok) fprintf(stderr, "rollcd solve: %s: cannot write the solution: %s\n", path, strerror(errno));
+    free(tmp);
+    return ok;
+}
+
+int rcdCommand_Solve(int argc, char **argv) {
+    const char *command = "solve";
+    const char *path = NULL, *solution_path = NULL;
+    bool json = false;
+    rcdProblemSolverOptions o = rcdDefaultProblemSolverOptions();
+    for (int a = 0; a < argc; a++) {
+        const char *opt = argv[a];
+        if (strcmp(opt, "-h") == 0 || strcmp(opt, "--help") == 0) {
+            printf("usage: rollcd\n");
+            rcdCommand_SolveUsage(stdout);
+            return 0;
+        }
+        if (strcmp(opt, "--json") == 0) {
+            json = true;
+            continue;
+        }
+        if (opt[0] != '-') {
+            if (path) {
+                fprintf(stderr, "rollcd solve: one problem file only ('%s' and '%s')\n", path, opt);
+                return 2;
+            }
+            path = opt;
+            continue;
+        }
+        if (a + 1 >= argc) {
+            fprintf(stderr, "rollcd solve: unknown option or missing value: %s\n", opt);
+            return 2;
+        }
+        const char *val = argv[++a];
+        long n;
+        if (strcmp(opt, "--tolerance") == 0) {
+            if (!option_number(command, opt, val, false, &o.tolerance)) return 2;
+            if (!(o.tolerance > 0.0)) {
+                fprintf(stderr, "rollcd solve: option --tolerance: '%s' is not > 0\n", val);
+                return 2;
+            }
+        } else if (strcmp(opt, "--max-sweeps") == 0) {
+            if (!option_int(command, opt, val, 1, 1000000000, &n)) return 2;
+            o.max_sweeps = (int)n;
+        } else if (strcmp(opt, "--check-interval") == 0) {
+            if (!option_int(command, opt, val, 0, 1000000000, &n)) return 2;
+            o.check_interval = (int)n;
+        } else if (strcmp(opt, "--seed") == 0) {
+            if (!option_int(command, opt, val, 0, 2147483647, &n)) return 2;
+            o.seed = (uint64_t)n;
+        } else if (strcmp(opt, "--stop") == 0) {
+            const int k = option_choice(command, opt, val, stop_names, 3);
+            if (k < 0) return 2;
+            o.stop = (rcdStopMeasure)k;
+        } else if (strcmp(opt, "--order") == 0) {
+            const int k = option_choice(command, opt, val, order_names, 3);
+            if (k < 0) return 2;
+            o.order = (rcdSweepOrder)k;
+        } else if (strcmp(opt, "--solution") == 0) {
+            solution_path = val;
+        } else {
+            fprintf(stderr, "rollcd solve: unknown option: %s\n", opt);
+            return 2;
+        }
+    }
+    if (!path) {
+        fprintf(stderr, "rollcd solve: missing the problem file (rollcd solve FILE.dat)\n");
+        return 2;
+    }
+    rcdFrictionProblem p;
+    char message[1024];
+    rcdStatus status = rcdFrictionProblem_Read(path, &p, message, sizeof message);
+    if (status != RCD_OK) {
+        fprintf(stderr, "rollcd solve: %s\n", message);
+        return status == RCD_ERR_OUT_OF_MEMORY ? 1 : 2;
+    }
+    const int64_t n = (int64_t)p.dimension * p.contact_count;
+    double *r = calloc((size_t)n + 1, sizeof *r);
+    if (!r) {
+        fprintf(stderr, "rollcd solve: %s: out of memory\n", path);
+        rcdFrictionProblem_Free(&p);
+        return 1;
+    }
+    rcdProblemSolveReport rep;
+    status = rcdFrictionProblem_Solve(&p, &o, r, NULL, &rep);
+    if (status != RCD_OK) {
+        fprintf(stderr, "rollcd solve: %s: the solver failed: %s\n", path, rcdStatus_String(status));
+        free(r);
+        rcdFrictionProblem_Free(&p);
+        return 1;
+    }
+    const long long blocks = (long long)rcdBlockMatrix_BlockCount(&p.W);
+    if (json) {
+        printf("{\n");
+        json_string(stdout, "file", path);
+        json_string(stdout, "problem", problem_name(p.dimension));
+        rcdJson_Number(stdout, "dimension", p.dimension, true);
+        rcdJson_Number(stdout, "contacts", p.contact_count, true);
+        json_string(stdout, "storage", storage_name(p.storage));
+        rcdJson_Number(stdout, "blocks", (double)blocks, true);
+        json_string(stdout, "stop", stop_name(o.stop));
+        rcdJson_Number(stdout, "tolerance", o.tolerance, true);
+        rcdJson_Number(stdout, "max_sweeps", o.max_sweeps, true);
+        json_string(stdout, "order", order_name(o.order));
+        printf("  \"converged\": %s,\n", rep.converged ? "true" : "false");
+        rcdJson_Number(stdout, "sweeps", rep.sweeps, true);
+        rcdJson_Number(stdout, "seconds", rep.seconds, true);
+        rcdJson_Number(stdout, "siconos_error", rep.siconos_error, true);
+        rcdJson_Number(stdout, "natural_map", rep.natural_map, true);
+        rcdJson_Number(stdout, "change", rep.change, true);
+        rcdJson_Number(stdout, "inexact_local_solves", (double)rep.inexact_local_solves, false);
+        printf("}\n");
+    } else {
+        printf("%s: %s, %d contacts, W %s (%lld blocks of %dx%d)\n", path, problem_name(p.dimension),
+               p.contact_count, storage_name(p.storage), blocks, p.dimension, p.dimension);
+        if (o.stop == RCD_STOP_CHANGE)
+            printf("NLGS, order %s: stop when the relative change of r over a sweep is <= %g\n", order_name(o.order),
+                   o.tolerance);
+        else if (o.check_interval > 0)
+            printf("NLGS, order %s: stop when the %s residual is <= %g (checked every %d sweeps)\n",
+                   order_name(o.order), o.stop == RCD_STOP_SICONOS ? "Siconos" : "natural-map", o.tolerance,
+                   o.check_interval);
+        else
+            printf("NLGS, order %s: stop when the %s residual is <= %g (checked when the change falls below its "
+                   "threshold)\n",
+                   order_name(o.order), o.stop == RCD_STOP_SICONOS ? "Siconos" : "natural-map", o.tolerance);
+        printf("%s after %d sweeps (limit %d), %.4g s\n", rep.converged ? "converged" : "NOT converged", rep.sweeps,
+               o.max_sweeps, rep.seconds);
+        printf("residuals: Siconos error %.3e, natural map %.3e; last relative change %.3e\n", rep.siconos_error,
+               rep.natural_map, rep.change);
+        if (rep.inexact_local_solves > 0)
+            printf("local problems without an exact solution: %lld (least violation kept)\n",
+                   (long long)rep.inexact_local_solves);
+    }
+    bool ok = true;
+    if (solution_path) ok = write_solution(solution_path, r, p.contact_count, p.dimension);
+    free(r);
+    rcdFrictionProblem_Free(&p);
+    if (!ok) return 1;
+    return rep.converged ? 0 : 1;
+}
+
+int rcdCommand_ExportProblem(int argc, char **argv) {
+    const char *command = "export-problem";
+    rcdPackingDef pdef = rcdDefaultPackingDef();
+    pdef.disk_count = 500;
+    rcdWorldDef wdef = rcdDefaultWorldDef();
+    wdef.mu_s = 0.4;
+    wdef.mu_r = 0.1;
+    rcdProblemExportDef edef = rcdDefaultProblemExportDef();
+    rcdMatrixStorage storage = RCD_STORAGE_SPARSE_BLOCK;
+    long steps = 1;
+    const char *out = NULL;
+    for (int a = 0; a < argc; a++) {
+        const char *opt = argv[a];
+        if (strcmp(opt, "-h") == 0 || strcmp(opt, "--help") == 0) {
+            printf("usage: rollcd\n");
+            rcdCommand_SolveUsage(stdout);
+            return 0;
+        }
+        if (a + 1 >= argc) {
+            fprintf(stderr, "rollcd export-problem: unknown option or missing value: %s\n", opt);
+            return 2;
+        }
+        const char *val = argv[++a];
+        long n;
+        double x;
+        if (strcmp(opt, "-o") == 0) {
+            out = val;
+        } else if (strcmp(opt, "--disks") == 0) {
+            if (!option_int(command, opt, val, 1, 10000000, &n)) return 2;
+            pdef.disk_count = (int)n;
+        } else if (strcmp(opt, "--seed") == 0) {
+            if (!option_int(command, opt, val, 0, 2147483647, &n)) return 2;
+            pdef.seed = (uint64_t)n;
+        } else if (strcmp(opt, "--steps") == 0) {
+            if (!option_int(command, opt, val, 1, 1000000, &steps)) return 2;
+        } else if (strcmp(opt, "--dimension") == 0) {
+            if (!option_int(command, opt, val, 2, 3, &n)) return 2;
+            edef.dimension = (int)n;
+        } else if (strcmp(opt, "--storage") == 0) {
+            const int k = option_choice(command, opt, val, storage_names, 3);
+            if (k < 0) return 2;
+            storage = (rcdMatrixStorage)k;
+        } else if (strcmp(opt, "--mu-s") == 0 || strcmp(opt, "--mu-r") == 0 || strcmp(opt, "--wall-mu-s") == 0 ||
+                   strcmp(opt, "--wall-mu-r") == 0 || strcmp(opt, "--infinite-mu") == 0 ||
+                   strcmp(opt, "--infinite-mu-r") == 0) {
+            const bool wall = strncmp(opt, "--wall", 6) == 0;
+            if (!option_number(command, opt, val, wall, &x)) return 2;
+            if (!(x >= 0.0)) {
+                fprintf(stderr, "rollcd export-problem: option %s: '%s' is not >= 0\n", opt, val);
+                return 2;
+            }
+            if (strcmp(opt, "--mu-s") == 0) wdef.mu_s = x;
+            else if (strcmp(opt, "--mu-r") == 0) wdef.mu_r = x;
+            else if (strcmp(opt, "--wall-mu-s") == 0) wdef.wall_mu_s = x;
+            else if (strcmp(opt, "--wall-mu-r") == 0) wdef.wall_mu_r = x;
+            else if (strcmp(opt, "--infinite-mu") == 0) edef.infinite_mu = x;
+            else edef.infinite_mu_r = x;
+        } else {
+            fprintf(stderr, "rollcd export-problem: unknown option: %s\n", opt);
+            return 2;
+        }
+    }
+    if (!out) {
+        fprintf(stderr, "rollcd export-problem: missing -o FILE.dat\n");
+        return 2;
+    }
+    const bool rolling = wdef.mu_r != 0.0 || wdef.wall_mu_r != 0.0;
+    if (edef.dimension == 2 && rolling) {
+        fprintf(stderr,
+                "rollcd export-problem: --dimension 2 drops the rolling torques: it needs --mu-r 0 --wall-mu-r 0\n");
+        return 2;
+    }
+
+    rcdWorld *world = NULL;
+    rcdPackingReport rep;
+    rcdStatus status = rcdPacking_Create(&pdef, wdef, &world, &rep);
+    if (status != RCD_OK) {
+        fprintf(stderr, "rollcd export-problem: packing failed: %s\n", rcdStatus_String(status));
+        return 1;
+    }
+    printf("packing: N = %d, <d> = %.4f, L = %.3f, %s after %d settling steps\n", rep.disk_count, rep.mean_diameter,
+           rep.box_width, rep.settled ? "at rest" : "NOT at rest (step limit)", rep.settle_steps);
+    rcdStepStats stats = {0};
+    for (long s = 0; s < steps && status == RCD_OK; s++) status = rcdWorld_Step(world, &stats);
+    if (status != RCD_OK) {
+        fprintf(stderr, "rollcd export-problem: step failed: %s\n", rcdStatus_String(status));
+        rcdWorld_Destroy(world);
+        return 1;
+    }
+    printf("exported step: %d contacts, engine NLGS %d sweeps (%s), residual %.3e\n", stats.contact_count,
+           stats.sweeps, stats.converged ? "converged" : "NOT converged", stats.residual);
+    rcdFrictionProblem p;
+    rcdProblemExportReport er;
+    double *engine = malloc((size_t)(3 * stats.contact_count + 1) * sizeof *engine);
+    status = engine ? rcdWorld_GetContactProblem(world, &edef, &p, engine, &er) : RCD_ERR_OUT_OF_MEMORY;
+    rcdWorld_Destroy(world);
+    if (status != RCD_OK) {
+        fprintf(stderr, "rollcd export-problem: export failed: %s\n", rcdStatus_String(status));
+        free(engine);
+        return 1;
+    }
+    const int64_t n = (int64_t)p.dimension * p.contact_count;
+    double *u = malloc((size_t)n * sizeof *u + 1);
+    char message[1024];
+    status = u ? rcdFrictionProblem_Write(out, &p, storage, message, sizeof message) : RCD_ERR_OUT_OF_MEMORY;
+    if (status == RCD_OK) {
+        rcdFrictionProblem_Velocity(&p, engine, u);
+        printf("%s: %s, %d contacts (%d on walls), W %s (%lld blocks)\n", out, problem_name(p.dimension),
+               p.contact_count, er.wall_contact_count, storage_name(storage),
+               (long long)rcdBlockMatrix_BlockCount(&p.W));
+        if (er.mu_stand_in > 0.0 || er.mu_r_stand_in > 0.0)
+            printf("infinite coefficients written as mu = %.6g, mu_r = %.6g\n", er.mu_stand_in, er.mu_r_stand_in);
+        printf("the engine's impulses on it: Siconos error %.3e, natural map %.3e\n",
+               rcdFrictionProblem_SiconosError(&p, engine, u), rcdFrictionProblem_NaturalMapResidual(&p, engine, u));
+    } else {
+        fprintf(stderr, "rollcd export-problem: %s\n", u ? message : "out of memory");
+    }
+    free(u);
+    free(engine);
+    rcdFrictionProblem_Free(&p);
+    return status == RCD_OK ? 0 : status == RCD_ERR_INVALID_ARGUMENT ? 2 : 1;
+}

@@ -1,0 +1,135 @@
+/* rollcd solve and rollcd export-problem: a stored problem solved with the
+ * residuals reported (text and JSON), the solution written; bad files and
+ * options refused with one line and exit status 2; a small packing's step
+ * exported and solved again by rollcd solve. */
+#include "check.h"
+#include "io_helpers.h"
+#include "rollcd/problem.h"
+
+#include <string.h>
+#include <unistd.h>
+
+static const char *bin;
+static char dir[256];
+
+/* Runs the command with stdout and stderr captured into out (at most
+ * capacity - 1 bytes); returns the exit status, -1 when it did not exit. */
+static int run(const char *args, char *out, size_t capacity) {
+    char command[4096];
+    snprintf(command, sizeof command, "%s %s 2>&1", bin, args);
+    FILE *p = popen(command, "r");
+    if (!p) return -1;
+    const size_t n = fread(out, 1, capacity - 1, p);
+    out[n] = '\0';
+    const int status = pclose(p);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+static bool one_line(const char *text) {
+    const char *nl = strchr(text, '\n');
+    return text[0] != '\0' && (!nl || nl[1] == '\0');
+}
+
+static void check_refused(const char *args, const char *needle) {
+    char out[4096];
+    const int status = run(args, out, sizeof out);
+    CHECK(status == 2);
+    CHECK(one_line(out));
+    if (needle) CHECK(strstr(out, needle) != NULL);
+    if (status != 2 || !one_line(out) || (needle && !strstr(out, needle)))
+        fprintf(stderr, "rollcd %s: status %d, output '%s'\n", args, status, out);
+}
+
+int main(void) {
+    bin = getenv("ROLLCD_BIN");
+    const char *source = getenv("ROLLCD_SOURCE_DIR");
+    if (!bin || !source) {
+        printf("test_cli_solve: SKIP: ROLLCD_BIN and ROLLCD_SOURCE_DIR are not set\n");
+        return 77;
+    }
+    snprintf(dir, sizeof dir, "/tmp/rollcd_cli_solve_%ld", (long)getpid());
+    CHECK(mkdir(dir, 0777) == 0);
+    char args[4096], out[16384];
+
+    /* A stored problem, text and JSON. */
+    snprintf(args, sizeof args, "solve %s/tests/data/fc2d/FrictionContactProblem00237.dat --tolerance 1e-7", source);
+    CHECK(run(args, out, sizeof out) == 0);
+    CHECK(strstr(out, "376 contacts") && strstr(out, "converged after") && strstr(out, "Siconos error"));
+    snprintf(args, sizeof args,
+             "solve %s/tests/data/fc2d/rolling_fc2d_dense_3contacts.dat --json --tolerance 1e-10 --order symmetric "
+             "--solution %s/r.txt",
+             source, dir);
+    CHECK(run(args, out, sizeof out) == 0);
+    CHECK(strstr(out, "\"converged\": true") && strstr(out, "\"dimension\": 3") && strstr(out, "\"siconos_error\": "));
+    {
+        /* The JSON parses (python3 is one of scripts/setup.sh's packages). */
+        char check[8192];
+        snprintf(check, sizeof check,
+                 "%s solve %s/tests/data/fc2d/rolling_fc2d_dense_3contacts.dat --json --tolerance 1e-10 | python3 -c "
+                 "\"import json,sys; d=json.load(sys.stdin); sys.exit(0 if d['siconos_error'] <= 1e-10 and "
+                 "d['contacts'] == 3 else 1)\"",
+                 bin, source);
+        CHECK(system(check) == 0);
+    }
+    /* The solution file: one contact a line, Siconos's solution (PROVENANCE.txt). */
+    char path[512];
+    snprintf(path, sizeof path, "%s/r.txt", dir);
+    FILE *f = fopen(path, "r");
+    CHECK(f != NULL);
+    if (f) {
+        double r[9] = {0};
+        int read = 0;
+        while (read < 9 && fscanf(f, "%lf", &r[read]) == 1) read++;
+        fclose(f);
+        CHECK(read == 9 && fabs(r[3] - 0.026937195408377492) < 1e-9 && fabs(r[8] + 0.027993438123277405) < 1e-9);
+    }
+    CHECK(no_temporaries(dir));
+    /* Not converged within the sweep limit: exit status 1, said so. */
+    snprintf(args, sizeof args,
+             "solve %s/tests/data/fc2d/FrictionContactProblem00727.dat --max-sweeps 3 --stop natural-map", source);
+    CHECK(run(args, out, sizeof out) == 1);
+    CHECK(strstr(out, "NOT converged") != NULL);
+
+    /* Bad files and options: one line, status 2, naming file and line. */
+    snprintf(path, sizeof path, "%s/bad.dat", dir);
+    f = fopen(path, "w");
+    fputs("2\n1\n0\n2\n2\n2\t2\n1 0\n0 x\n", f);
+    fclose(f);
+    snprintf(args, sizeof args, "solve %s", path);
+    char needle[600];
+    snprintf(needle, sizeof needle, "%s:8: ", path);
+    check_refused(args, needle);
+    snprintf(args, sizeof args, "solve %s/missing.dat", dir);
+    check_refused(args, "cannot open");
+    check_refused("solve", "missing the problem file");
+    snprintf(args, sizeof args, "solve %s/tests/data/fc2d/FrictionContactProblem00031.dat --tolerance -1", source);
+    check_refused(args, "--tolerance");
+    snprintf(args, sizeof args, "solve %s/tests/data/fc2d/FrictionContactProblem00031.dat --order sideways", source);
+    check_refused(args, "--order");
+    snprintf(args, sizeof args, "solve %s/tests/data/fc2d/FrictionContactProblem00031.dat --max-sweeps 0", source);
+    check_refused(args, "--max-sweeps");
+    check_refused("export-problem --disks 10", "missing -o");
+    check_refused("export-problem -o x.dat --dimension 2", "--mu-r 0 --wall-mu-r 0");
+    check_refused("export-problem -o x.dat --mu-s -1", "--mu-s");
+
+    /* A small packing's step, exported and solved again. */
+    snprintf(args, sizeof args, "export-problem -o %s/step.dat --disks 40 --seed 2", dir);
+    CHECK(run(args, out, sizeof out) == 0);
+    CHECK(strstr(out, "RollingFrictionContactProblem 2D") && strstr(out, "infinite coefficients written as"));
+    snprintf(args, sizeof args, "solve %s/step.dat --tolerance 1e-8", dir);
+    CHECK(run(args, out, sizeof out) == 0);
+    snprintf(args, sizeof args,
+             "export-problem -o %s/step2.dat --disks 40 --seed 2 --mu-r 0 --wall-mu-r 0 --storage sparse", dir);
+    CHECK(run(args, out, sizeof out) == 0);
+    CHECK(strstr(out, "FrictionContactProblem 2D") != NULL);
+    snprintf(path, sizeof path, "%s/step2.dat", dir);
+    rcdFrictionProblem p;
+    CHECK_OK(rcdFrictionProblem_Read(path, &p, NULL, 0));
+    CHECK(p.dimension == 2 && p.storage == RCD_STORAGE_SPARSE && p.contact_count > 10);
+    rcdFrictionProblem_Free(&p);
+    CHECK(no_temporaries(dir));
+
+    snprintf(args, sizeof args, "rm -rf %s", dir);
+    CHECK(system(args) == 0);
+    return check_report("test_cli_solve");
+}
