@@ -24,6 +24,9 @@ static void usage(FILE *out) {
             "commands:\n"
             "  shear [CONFIG.ini] [--preset NAME] [--set section.key=value]... [-o DIR]\n"
             "                   one simple-shear test (rollcd shear --help)\n"
+            "  sweep STUDY.ini [-j N] [-o DIR] [--emit-slurm | --case NAME | --collect]\n"
+            "                   the study over (mu_s, mu_r): a shear test per case, locally, over MPI\n"
+            "                   (mpirun -n P rollcd sweep ...) or as a Slurm array (rollcd sweep --help)\n"
             "  resume DIR       continue a shear test from its last checkpoint (rollcd resume --help)\n"
             "  analyze DIR      recompute the measurements of a run from its stored snapshots\n"
             "  config-reference print every configuration key with its default (Markdown)\n"
@@ -168,6 +171,7 @@ int main(int argc, char **argv) {
     if (strcmp(argv[1], "resume") == 0) return rcdCommand_Resume(argc - 2, argv + 2);
     if (strcmp(argv[1], "solve") == 0) return rcdCommand_Solve(argc - 2, argv + 2);
     if (strcmp(argv[1], "export-problem") == 0) return rcdCommand_ExportProblem(argc - 2, argv + 2);
+    if (strcmp(argv[1], "sweep") == 0) return rcdCommand_Sweep(argc - 2, argv + 2);
     if (strcmp(argv[1], "config-reference") == 0) {
         rcdConfig_PrintReference(stdout);
         return 0;

@@ -1,0 +1,473 @@
+/* rollcd sweep: the parametric study over (mu_s, mu_r) (docs/STUDY.md). The
+ * same case folders are filled by a local pool of processes, by MPI ranks
+ * (sweep_mpi.c) or by a Slurm job array (--emit-slurm, --case, --collect),
+ * so the three give the same table. */
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli/commands.h"
+#include "cli/study.h"
+
+static volatile sig_atomic_t received_signal = 0;
+static volatile sig_atomic_t received_count = 0;
+
+static void on_signal(int signal_number) {
+    received_signal = signal_number;
+    received_count++;
+}
+
+void rcdSweep_CatchSignals(void) {
+    struct sigaction action;
+    memset(&action, 0, sizeof action);
+    action.sa_handler = on_signal;
+    sigemptyset(&action.sa_mask);
+    /* No SA_RESTART: the waits in the loops return early and see the flag. */
+    action.sa_flags = 0;
+    sigaction(SIGINT, &action, NULL);
+    sigaction(SIGTERM, &action, NULL);
+}
+
+int rcdSweep_ReceivedSignal(void) { return received_signal; }
+
+int rcdSweep_SignalCount(void) { return received_count; }
+
+static void pause_briefly(void) {
+    const struct timespec interval = {0, 100 * 1000 * 1000};
+    nanosleep(&interval, NULL);
+}
+
+static void format_duration(double seconds, char *text, size_t capacity) {
+    if (!isfinite(seconds) || seconds < 0) {
+        snprintf(text, capacity, "?");
+        return;
+    }
+    const long s = lround(seconds);
+    if (s >= 3600) snprintf(text, capacity, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+    else snprintf(text, capacity, "%ld:%02ld", s / 60, s % 60);
+}
+
+/* ------------------------------------------------------------ progress */
+
+void rcdSweepProgress_Init(rcdSweepProgress *progress, const rcdStudy *study) {
+    memset(progress, 0, sizeof *progress);
+    progress->study = study;
+    for (int k = 0; k < study->case_count; k++)
+        if (rcdStudy_CaseState(study, &study->cases[k], NULL, 0) == RCD_CASE_DONE) progress->done++;
+    progress->pending = study->case_count - progress->done;
+    progress->started = rcdSweep_Now();
+    progress->tty = isatty(fileno(stderr));
+}
+
+static void clear_line(rcdSweepProgress *progress) {
+    if (!progress->line_shown) return;
+    fprintf(stderr, "\r\033[K");
+    fflush(stderr);
+    progress->line_shown = false;
+}
+
+void rcdSweepProgress_Draw(rcdSweepProgress *progress, bool force) {
+    if (!progress->tty) return;
+    const double now = rcdSweep_Now();
+    if (!force && now - progress->drawn < 1.0) return;
+    progress->drawn = now;
+    const double elapsed = now - progress->started;
+    char elapsed_text[32], left_text[48] = "time left unknown";
+    format_duration(elapsed, elapsed_text, sizeof elapsed_text);
+    if (progress->finished_here > 0) {
+        char t[32];
+        const int left = progress->pending + progress->running;
+        format_duration(elapsed / progress->finished_here * left, t, sizeof t);
+        snprintf(left_text, sizeof left_text, "about %s left", t);
+    }
+    fprintf(stderr, "\r\033[Ksweep: %d/%d done, %d running, %d failed, %s elapsed, %s", progress->done,
+            progress->study->case_count, progress->running, progress->failed, elapsed_text, left_text);
+    fflush(stderr);
+    progress->line_shown = true;
+}
+
+void rcdSweepProgress_Report(rcdSweepProgress *progress, const rcdStudyCase *c, rcdCaseOutcome outcome,
+                             bool was_running, double seconds, const char *message) {
+    if (outcome == RCD_CASE_OUTCOME_RUNNING) {
+        progress->running++;
+        progress->pending--;
+        rcdSweepProgress_Draw(progress, true);
+        return;
+    }
+    if (was_running) progress->running--;
+    else progress->pending--;
+    clear_line(progress);
+    const int total = progress->study->case_count;
+    switch (outcome) {
+    case RCD_CASE_OUTCOME_DONE:
+        progress->done++;
+        if (was_running) {
+            progress->finished_here++;
+            printf("[%d/%d] %s done in %.1f s\n", progress->done, total, c->name, seconds);
+        } else {
+            printf("[%d/%d] %s was finished elsewhere\n", progress->done, total, c->name);
+        }
+        break;
+    case RCD_CASE_OUTCOME_FAILED:
+        progress->failed++;
+        printf("[%d/%d] %s FAILED after %.1f s: %s\n", progress->done, total, c->name, seconds, message);
+        break;
+    case RCD_CASE_OUTCOME_BUSY:
+        progress->failed++;
+        printf("[%d/%d] %s skipped: %s\n", progress->done, total, c->name, message);
+        break;
+    case RCD_CASE_OUTCOME_INTERRUPTED:
+        progress->pending++;
+        printf("[%d/%d] %s interrupted after %.1f s (it runs again next time)\n", progress->done, total, c->name,
+               seconds);
+        break;
+    case RCD_CASE_OUTCOME_RUNNING: break;
+    }
+    fflush(stdout);
+    rcdSweepProgress_Draw(progress, true);
+}
+
+int rcdSweep_Finish(const rcdStudy *study, rcdSweepProgress *progress, int signal_number) {
+    clear_line(progress);
+    char message[RCD_STUDY_MESSAGE_CAPACITY * 2];
+    int counts[3] = {0, 0, 0};
+    int status = 0;
+    if (rcdStudy_WriteTable(study, counts, message, sizeof message) != RCD_OK) {
+        fprintf(stderr, "rollcd sweep: %s\n", message);
+        status = 1;
+    }
+    int listed = 0;
+    for (int k = 0; k < study->case_count && listed < 20; k++) {
+        char error[RCD_STUDY_MESSAGE_CAPACITY];
+        if (rcdStudy_CaseState(study, &study->cases[k], error, sizeof error) != RCD_CASE_FAILED) continue;
+        printf("failed: %s: %s (log: %s/%s/log.txt)\n", study->cases[k].name, error, study->cases_dir,
+               study->cases[k].name);
+        listed++;
+    }
+    int figures = 0;
+    char figure_note[64] = "";
+    if (signal_number == 0 && counts[0] > 0) {
+        if (rcdStudy_WriteFigures(study, &figures, message, sizeof message) != RCD_OK) {
+            fprintf(stderr, "rollcd sweep: figures: %s\n", message);
+            status = 1;
+        }
+        snprintf(figure_note, sizeof figure_note, ", %d figures in %s/figures/", figures, study->out_dir);
+    }
+    printf("sweep %s: %d cases: %d done, %d failed, %d not run; table %s/study.csv%s\n", study->title,
+           study->case_count, counts[0], counts[1], counts[2], study->out_dir, figure_note);
+    fflush(stdout);
+    if (signal_number != 0) {
+        fprintf(stderr, "rollcd sweep: interrupted by signal %d; run the same command again to go on\n",
+                signal_number);
+        return 128 + signal_number;
+    }
+    if (counts[1] + counts[2] > 0) return 1;
+    return status;
+}
+
+/* ---------------------------------------------------------------- pool */
+
+int rcdSweep_RunPool(const rcdStudy *study, const char *self, int jobs) {
+    rcdSweepProgress progress;
+    rcdSweepProgress_Init(&progress, study);
+    rcdCaseRun *runs = calloc((size_t)jobs, sizeof *runs);
+    bool *busy = calloc((size_t)jobs, sizeof *busy);
+    if (!runs || !busy) {
+        free(runs);
+        free(busy);
+        fprintf(stderr, "rollcd sweep: out of memory\n");
+        return 1;
+    }
+    char message[RCD_STUDY_MESSAGE_CAPACITY * 2];
+    /* The table lists every case from the start, pending ones included. */
+    if (rcdStudy_WriteTable(study, NULL, message, sizeof message) != RCD_OK)
+        fprintf(stderr, "rollcd sweep: %s\n", message);
+    int next = 0, active = 0, forwarded_count = 0;
+    for (;;) {
+        const int signal_number = rcdSweep_ReceivedSignal();
+        if (signal_number && forwarded_count < received_count && forwarded_count < 2) {
+            /* A second signal means: now. */
+            for (int j = 0; j < jobs; j++)
+                if (busy[j]) rcdCase_Signal(&runs[j], forwarded_count == 0 ? signal_number : SIGKILL);
+            forwarded_count++;
+        }
+        bool changed = false;
+        while (!signal_number && active < jobs && next < study->case_count) {
+            const rcdStudyCase *c = &study->cases[next++];
+            if (rcdStudy_CaseState(study, c, NULL, 0) == RCD_CASE_DONE) continue;
+            int slot = 0;
+            while (busy[slot]) slot++;
+            const rcdCaseOutcome outcome = rcdCase_Start(study, self, c, &runs[slot], message, sizeof message);
+            rcdSweepProgress_Report(&progress, c, outcome, false, 0.0, message);
+            if (outcome == RCD_CASE_OUTCOME_RUNNING) {
+                busy[slot] = true;
+                active++;
+            } else {
+                changed = true;
+            }
+        }
+        if (active == 0 && (signal_number || next >= study->case_count)) break;
+        for (int j = 0; j < jobs; j++) {
+            if (!busy[j]) continue;
+            const rcdCaseOutcome outcome = rcdCase_Poll(study, self, &runs[j], message, sizeof message);
+            if (outcome == RCD_CASE_OUTCOME_RUNNING) continue;
+            rcdSweepProgress_Report(&progress, runs[j].c, outcome, true, rcdSweep_Now() - runs[j].started,
+                                    message);
+            busy[j] = false;
+            active--;
+            changed = true;
+        }
+        if (changed && rcdStudy_WriteTable(study, NULL, message, sizeof message) != RCD_OK)
+            fprintf(stderr, "rollcd sweep: %s\n", message);
+        rcdSweepProgress_Draw(&progress, false);
+        if (!changed) pause_briefly();
+    }
+    free(runs);
+    free(busy);
+    return rcdSweep_Finish(study, &progress, rcdSweep_ReceivedSignal());
+}
+
+/* ------------------------------------------------------ one case, Slurm */
+
+static int run_one_case(const rcdStudy *study, const char *self, const rcdStudyCase *c) {
+    char message[RCD_STUDY_MESSAGE_CAPACITY * 2];
+    rcdCaseRun run;
+    rcdCaseOutcome outcome = rcdCase_Start(study, self, c, &run, message, sizeof message);
+    if (outcome == RCD_CASE_OUTCOME_DONE) {
+        printf("case %s: finished already; results in %s/%s/\n", c->name, study->cases_dir, c->name);
+        return 0;
+    }
+    int forwarded_count = 0;
+    while (outcome == RCD_CASE_OUTCOME_RUNNING) {
+        const int signal_number = rcdSweep_ReceivedSignal();
+        if (signal_number && forwarded_count < received_count && forwarded_count < 2)
+            rcdCase_Signal(&run, forwarded_count++ == 0 ? signal_number : SIGKILL);
+        outcome = rcdCase_Poll(study, self, &run, message, sizeof message);
+        if (outcome == RCD_CASE_OUTCOME_RUNNING) pause_briefly();
+    }
+    const double seconds = rcdSweep_Now() - run.started;
+    switch (outcome) {
+    case RCD_CASE_OUTCOME_DONE:
+        printf("case %s: done (%.1f s); results in %s/%s/\n", c->name, seconds, study->cases_dir, c->name);
+        return 0;
+    case RCD_CASE_OUTCOME_INTERRUPTED:
+        fprintf(stderr, "rollcd sweep: case %s interrupted by signal %d\n", c->name, rcdSweep_ReceivedSignal());
+        return 128 + rcdSweep_ReceivedSignal();
+    default:
+        fprintf(stderr, "rollcd sweep: case %s %s: %s (log: %s/%s/log.txt)\n", c->name,
+                outcome == RCD_CASE_OUTCOME_BUSY ? "skipped" : "failed", message, study->cases_dir, c->name);
+        return 1;
+    }
+}
+
+/* A single-quoted bash word. */
+static void shell_word(FILE *f, const char *text) {
+    fputc('\'', f);
+    for (const char *p = text; *p; p++) {
+        if (*p == '\'') fputs("'\\''", f);
+        else fputc(*p, f);
+    }
+    fputc('\'', f);
+}
+
+static bool plain_path(const char *text) {
+    for (const char *p = text; *p; p++)
+        if (*p == ' ' || *p == '\t' || *p == '\'' || *p == '"' || *p == '%' || *p == '\\' || *p == '$' ||
+            (unsigned char)*p < 0x20)
+            return false;
+    return true;
+}
+
+static int emit_slurm(const rcdStudy *study, const char *self) {
+    char study_path[4096], out_path[4096];
+    if (!realpath(study->path, study_path) || !realpath(study->out_dir, out_path)) {
+        fprintf(stderr, "rollcd sweep: cannot resolve the paths of %s and %s: %s\n", study->path, study->out_dir,
+                strerror(errno));
+        return 1;
+    }
+    char job_name[64];
+    snprintf(job_name, sizeof job_name, "rollcd-%s", study->title);
+    for (char *p = job_name; *p; p++)
+        if (!((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') || (*p >= '0' && *p <= '9') || *p == '-' ||
+              *p == '_' || *p == '.'))
+            *p = '_';
+    char *text = NULL;
+    size_t length = 0;
+    FILE *f = open_memstream(&text, &length);
+    if (!f) {
+        fprintf(stderr, "rollcd sweep: out of memory\n");
+        return 1;
+    }
+    fprintf(f, "#!/bin/bash\n");
+    fprintf(f, "# rollcd sweep: the study '%s' as a Slurm job array, one case per task (%d cases).\n",
+            study->title, study->case_count);
+    fprintf(f, "# Written by 'rollcd sweep --emit-slurm'. Submit it, then gather the table and the figures\n"
+               "# once every task has ended:\n");
+    fprintf(f, "#   jobid=$(sbatch --parsable %s/sweep.slurm)\n", out_path);
+    fprintf(f, "#   sbatch --dependency=afterany:$jobid --wrap \"%s sweep %s -o %s --collect\"\n", self, study_path,
+            out_path);
+    fprintf(f, "# A task whose case is finished returns at once: resubmitting reruns only the rest, and an\n"
+               "# interrupted case resumes from its checkpoint. Add --time, --partition, ... as the cluster needs.\n");
+    fprintf(f, "#SBATCH --job-name=%s\n", job_name);
+    fprintf(f, "#SBATCH --array=0-%d\n", study->case_count - 1);
+    fprintf(f, "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n");
+    if (plain_path(out_path)) fprintf(f, "#SBATCH --output=%s/slurm-%%A_%%a.out\n", out_path);
+    fprintf(f, "set -euo pipefail\n");
+    fprintf(f, "rollcd=");
+    shell_word(f, self);
+    fprintf(f, "\nstudy=");
+    shell_word(f, study_path);
+    fprintf(f, "\nout=");
+    shell_word(f, out_path);
+    fprintf(f, "\n# Case folders under $out/cases, by array index.\ncases=(\n");
+    for (int k = 0; k < study->case_count; k++) fprintf(f, "  %s\n", study->cases[k].name);
+    fprintf(f, ")\n");
+    fprintf(f, ": \"${SLURM_ARRAY_TASK_ID:?submit this script with sbatch: it is a job array}\"\n");
+    fprintf(f, "exec \"$rollcd\" sweep \"$study\" -o \"$out\" --case \"${cases[$SLURM_ARRAY_TASK_ID]}\"\n");
+    if (fclose(f) != 0) {
+        free(text);
+        fprintf(stderr, "rollcd sweep: out of memory\n");
+        return 1;
+    }
+    char path[4200], message[RCD_STUDY_MESSAGE_CAPACITY * 2];
+    snprintf(path, sizeof path, "%s/sweep.slurm", study->out_dir);
+    const rcdStatus status = rcdSweep_WriteAtomic(path, text, length, message, sizeof message);
+    free(text);
+    if (status != RCD_OK) {
+        fprintf(stderr, "rollcd sweep: %s\n", message);
+        return 1;
+    }
+    chmod(path, 0755);
+    printf("wrote %s: a job array of %d cases. Submit with\n  jobid=$(sbatch --parsable %s/sweep.slurm)\n"
+           "and gather the results when it has ended with\n  sbatch --dependency=afterany:$jobid --wrap \"%s "
+           "sweep %s -o %s --collect\"\n",
+           path, study->case_count, out_path, self, study_path, out_path);
+    return 0;
+}
+
+/* --------------------------------------------------------------- command */
+
+static void usage(FILE *out) {
+    fprintf(out,
+            "usage: rollcd sweep STUDY.ini [-o DIR] [-j N]     every case not finished yet, N at a time\n"
+            "                                                  (default: the number of cores)\n"
+            "       mpirun -n P rollcd sweep STUDY.ini [-o DIR]  the same over MPI ranks\n"
+            "       rollcd sweep STUDY.ini [-o DIR] --emit-slurm  write DIR/sweep.slurm, a Slurm job array\n"
+            "       rollcd sweep STUDY.ini [-o DIR] --case NAME|INDEX  run one case in its folder\n"
+            "       rollcd sweep STUDY.ini [-o DIR] --collect     gather the finished cases\n"
+            "  A study over (mu_s, mu_r): the base shear configuration plus a [study] section\n"
+            "  (docs/STUDY.md). Writes DIR/cases/NAME/ (one shear run each), DIR/study.csv and\n"
+            "  DIR/figures/. Default DIR: the study file's name without .ini. Finished cases are\n"
+            "  never run again; run the same command again after an interruption.\n");
+}
+
+int rcdCommand_Sweep(int argc, char **argv) {
+    const char *study_path = NULL, *out_dir = NULL, *case_name = NULL;
+    bool emit = false, collect = false;
+    long jobs = sysconf(_SC_NPROCESSORS_ONLN);
+    if (jobs < 1) jobs = 1;
+    for (int a = 0; a < argc; a++) {
+        const char *arg = argv[a];
+        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
+            usage(stdout);
+            return 0;
+        } else if (strcmp(arg, "-o") == 0 || strcmp(arg, "-j") == 0 || strcmp(arg, "--case") == 0) {
+            if (a + 1 >= argc || argv[a + 1][0] == '\0' || (argv[a + 1][0] == '-' && strcmp(arg, "--case") != 0)) {
+                fprintf(stderr, "rollcd sweep: %s needs a value\n", arg);
+                return 2;
+            }
+            const char *value = argv[++a];
+            if (strcmp(arg, "-o") == 0) {
+                out_dir = value;
+            } else if (strcmp(arg, "--case") == 0) {
+                case_name = value;
+            } else {
+                char *end = NULL;
+                errno = 0;
+                jobs = strtol(value, &end, 10);
+                if (errno != 0 || *end != '\0' || jobs < 1 || jobs > 4096) {
+                    fprintf(stderr, "rollcd sweep: -j: '%s' is not a number of jobs from 1 to 4096\n", value);
+                    return 2;
+                }
+            }
+        } else if (strcmp(arg, "--emit-slurm") == 0) {
+            emit = true;
+        } else if (strcmp(arg, "--collect") == 0) {
+            collect = true;
+        } else if (arg[0] == '-') {
+            fprintf(stderr, "rollcd sweep: unknown option '%s'\n", arg);
+            return 2;
+        } else if (study_path) {
+            fprintf(stderr, "rollcd sweep: more than one study file ('%s', '%s')\n", study_path, arg);
+            return 2;
+        } else {
+            study_path = arg;
+        }
+    }
+    if (!study_path) {
+        usage(stderr);
+        return 2;
+    }
+    if ((emit ? 1 : 0) + (collect ? 1 : 0) + (case_name ? 1 : 0) > 1) {
+        fprintf(stderr, "rollcd sweep: --emit-slurm, --collect and --case are separate steps: give one\n");
+        return 2;
+    }
+    const bool over_mpi = !emit && !collect && !case_name && rcdSweepMpi_Launched();
+    char message[RCD_STUDY_MESSAGE_CAPACITY * 2];
+    rcdStudy study;
+    const rcdStatus loaded = rcdStudy_Load(&study, study_path, out_dir, message, sizeof message);
+    if (loaded != RCD_OK) {
+        /* Every MPI rank reads the study; one message is enough. */
+        const char *rank = getenv("OMPI_COMM_WORLD_RANK");
+        if (!over_mpi || !rank || strcmp(rank, "0") == 0) fprintf(stderr, "rollcd sweep: %s\n", message);
+        return 2;
+    }
+    char self[4096];
+    if (rcdSweep_FindSelf(self, sizeof self) != RCD_OK) {
+        fprintf(stderr, "rollcd sweep: cannot find this program's own path (/proc/self/exe)\n");
+        rcdStudy_Destroy(&study);
+        return 1;
+    }
+    int exit_status = 0;
+    const rcdStudyCase *one = NULL;
+    if (case_name && !(one = rcdStudy_FindCase(&study, case_name))) {
+        fprintf(stderr, "rollcd sweep: --case: no case '%s' in %s (%d cases: an index 0..%d or a folder name)\n",
+                case_name, study_path, study.case_count, study.case_count - 1);
+        exit_status = 2;
+    } else if (over_mpi) {
+        exit_status = rcdSweepMpi_Run(&study, self);
+    } else if (collect) {
+        struct stat info;
+        if (stat(study.cases_dir, &info) != 0 || !S_ISDIR(info.st_mode)) {
+            fprintf(stderr, "rollcd sweep: --collect: no folder %s: run the sweep (or its Slurm array) first\n",
+                    study.cases_dir);
+            exit_status = 2;
+        } else {
+            rcdSweepProgress progress;
+            rcdSweepProgress_Init(&progress, &study);
+            progress.tty = false;
+            exit_status = rcdSweep_Finish(&study, &progress, 0);
+        }
+    } else {
+        const rcdStatus prepared = rcdStudy_Prepare(&study, one ? one->index : -1, message, sizeof message);
+        if (prepared != RCD_OK) {
+            fprintf(stderr, "rollcd sweep: %s\n", message);
+            /* A changed study or an output folder that cannot be made: bad
+             * input, like the shear command's. */
+            exit_status = prepared == RCD_ERR_OUT_OF_MEMORY ? 1 : 2;
+        } else if (emit) {
+            exit_status = emit_slurm(&study, self);
+        } else {
+            rcdSweep_CatchSignals();
+            exit_status = one ? run_one_case(&study, self, one) : rcdSweep_RunPool(&study, self, (int)jobs);
+        }
+    }
+    rcdStudy_Destroy(&study);
+    return exit_status;
+}
