@@ -19,24 +19,12 @@
 #include "rollcd/vtk.h"
 
 #include "cli/shear_run.h"
+#include "cli/study.h"
 
 static double now_seconds(void) {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int make_directories(const char *path) {
-    char buffer[4096];
-    if (snprintf(buffer, sizeof buffer, "%s", path) >= (int)sizeof buffer) return ENAMETOOLONG;
-    for (char *p = buffer + 1; *p; p++) {
-        if (*p != '/') continue;
-        *p = '\0';
-        if (mkdir(buffer, 0777) != 0 && errno != EEXIST) return errno;
-        *p = '/';
-    }
-    if (mkdir(buffer, 0777) != 0 && errno != EEXIST) return errno;
-    return 0;
 }
 
 /* Files are written to a temporary name and renamed when complete, so a
@@ -350,12 +338,12 @@ static volatile sig_atomic_t stop_signal = 0;
 static void request_stop(int signal_number) { stop_signal = signal_number; }
 
 static int make_run_folder(const rcdConfig *config, const char *dir) {
-    int mkdir_error = make_directories(dir);
+    int mkdir_error = rcdCli_MakeDirectories(dir);
     char subdir[4200];
     snprintf(subdir, sizeof subdir, "%s/snapshots", dir);
-    if (mkdir_error == 0) mkdir_error = make_directories(subdir);
+    if (mkdir_error == 0) mkdir_error = rcdCli_MakeDirectories(subdir);
     snprintf(subdir, sizeof subdir, "%s/vtk", dir);
-    if (mkdir_error == 0) mkdir_error = make_directories(subdir);
+    if (mkdir_error == 0) mkdir_error = rcdCli_MakeDirectories(subdir);
     if (mkdir_error != 0) {
         fprintf(stderr, "rollcd shear: cannot create output folder '%s': %s\n", dir, strerror(mkdir_error));
         return 2;

@@ -517,7 +517,7 @@ static bool same_case(const char *path, const char *wanted) {
 static rcdStatus prepare_case(const rcdStudy *study, const rcdStudyCase *c, char *message, size_t capacity) {
     char path[4096];
     rcdStudy_CasePath(study, c, NULL, path, sizeof path);
-    int error = rcdSweep_MakeDirectories(path);
+    int error = rcdCli_MakeDirectories(path);
     if (error != 0) {
         rcdSweep_Say(message, capacity, "cannot create the case folder '%s': %s", path, strerror(error));
         return RCD_ERR_STATE;
@@ -568,7 +568,7 @@ static rcdStatus prepare_case(const rcdStudy *study, const rcdStudyCase *c, char
 }
 
 rcdStatus rcdStudy_Prepare(const rcdStudy *study, int case_index, char *message, size_t capacity) {
-    int error = rcdSweep_MakeDirectories(study->cases_dir);
+    int error = rcdCli_MakeDirectories(study->cases_dir);
     if (error != 0) {
         rcdSweep_Say(message, capacity, "cannot create the study folder '%s': %s", study->cases_dir, strerror(error));
         return RCD_ERR_STATE;

@@ -174,7 +174,7 @@ double rcdSweep_Now(void);
  * become spaces, so that the message stays one line. */
 void rcdSweep_Say(char *message, size_t capacity, const char *format, ...) __attribute__((format(printf, 3, 4)));
 /* mkdir -p */
-int rcdSweep_MakeDirectories(const char *path);
+int rcdCli_MakeDirectories(const char *path);
 /* Temporary file beside path, fsync, rename: a reader sees the old file or
  * the new one, never a part. */
 rcdStatus rcdSweep_WriteAtomic(const char *path, const char *data, size_t length, char *message,

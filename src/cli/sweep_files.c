@@ -26,7 +26,7 @@ void rcdSweep_Say(char *message, size_t capacity, const char *format, ...) {
         if ((unsigned char)*p < 0x20) *p = ' ';
 }
 
-int rcdSweep_MakeDirectories(const char *path) {
+int rcdCli_MakeDirectories(const char *path) {
     char buffer[4096];
     if (snprintf(buffer, sizeof buffer, "%s", path) >= (int)sizeof buffer) return ENAMETOOLONG;
     for (char *p = buffer + 1; *p; p++) {

@@ -150,28 +150,8 @@ static rcdStatus read_part(const rcdIoReport *r, hid_t file, rcdCheckpointPart *
 }
 
 static rcdStatus read_checkpoint(const rcdIoReport *r, const char *path, rcdCheckpointPart *parts, int count) {
-    int fd = open(path, O_RDONLY);
-    if (fd < 0) {
-        rcdIo_Report(r, "cannot open: %s", strerror(errno));
-        return RCD_ERR_INVALID_ARGUMENT;
-    }
-    struct stat st;
-    const bool regular = fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
-    close(fd);
-    if (!regular) {
-        rcdIo_Report(r, "not a regular file");
-        return RCD_ERR_INVALID_ARGUMENT;
-    }
-    hid_t file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (file < 0) {
-        if (!rcdIo_HasHdf5Signature(path)) {
-            H5Eclear2(H5E_DEFAULT);
-            rcdIo_Report(r, "not an HDF5 file");
-        } else {
-            rcdIo_ReportHdf5(r, "cannot open HDF5 file: truncated or corrupt");
-        }
-        return RCD_ERR_INVALID_ARGUMENT;
-    }
+    hid_t file = rcdIo_OpenFile(r, path);
+    if (file < 0) return RCD_ERR_INVALID_ARGUMENT;
     rcdStatus status = format_matches(r, file) ? RCD_OK : RCD_ERR_INVALID_ARGUMENT;
     for (int k = 0; k < count && status == RCD_OK; k++) status = read_part(r, file, &parts[k]);
     if (H5Fclose(file) < 0 && status == RCD_OK) {

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <hdf5.h>
@@ -140,4 +141,30 @@ bool rcdIo_PublishFile(const rcdIoReport *r, hid_t file, char **tmp, const char 
     free(*tmp);
     *tmp = NULL;
     return ok;
+}
+
+hid_t rcdIo_OpenFile(const rcdIoReport *r, const char *path) {
+    /* Plain open first: "No such file or directory" beats HDF5's text. */
+    int fd = open(path, O_RDONLY);
+    if (fd < 0) {
+        rcdIo_Report(r, "cannot open: %s", strerror(errno));
+        return -1;
+    }
+    struct stat st;
+    const bool regular = fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
+    close(fd);
+    if (!regular) {
+        rcdIo_Report(r, "not a regular file");
+        return -1;
+    }
+    hid_t file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (file < 0) {
+        if (!rcdIo_HasHdf5Signature(path)) {
+            H5Eclear2(H5E_DEFAULT);
+            rcdIo_Report(r, "not an HDF5 file");
+        } else {
+            rcdIo_ReportHdf5(r, "cannot open HDF5 file: truncated or corrupt");
+        }
+    }
+    return file;
 }

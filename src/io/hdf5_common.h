@@ -40,6 +40,9 @@ void rcdIo_SyncParentDirectory(const char *path);
  * holds the complete file. */
 hid_t rcdIo_CreateFile(const rcdIoReport *r, const char *path, hid_t fcpl, char **tmp);
 bool rcdIo_PublishFile(const rcdIoReport *r, hid_t file, char **tmp, const char *path);
+/* Opens path read-only; -1 (reported: missing, not a regular file, not
+ * HDF5, or truncated or corrupt) on failure. */
+hid_t rcdIo_OpenFile(const rcdIoReport *r, const char *path);
 /* HDF5 looks for its signature at offset 0 and at every power of two from
  * 512 on (a user block may precede the file proper). */
 bool rcdIo_HasHdf5Signature(const char *path);

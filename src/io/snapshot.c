@@ -835,29 +835,8 @@ static rcdStatus read_content(const rcdIoReport *r, hid_t file, rcdSnapshot *s) 
 }
 
 static rcdStatus read_snapshot(const char *path, rcdSnapshot *s, const rcdIoReport *r) {
-    /* Plain open first: "No such file or directory" beats HDF5's text. */
-    int fd = open(path, O_RDONLY);
-    if (fd < 0) {
-        rcdIo_Report(r, "cannot open: %s", strerror(errno));
-        return RCD_ERR_INVALID_ARGUMENT;
-    }
-    struct stat st;
-    const bool regular = fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
-    close(fd);
-    if (!regular) {
-        rcdIo_Report(r, "not a regular file");
-        return RCD_ERR_INVALID_ARGUMENT;
-    }
-    hid_t file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (file < 0) {
-        if (!rcdIo_HasHdf5Signature(path)) {
-            H5Eclear2(H5E_DEFAULT);
-            rcdIo_Report(r, "not an HDF5 file");
-        } else {
-            rcdIo_ReportHdf5(r, "cannot open HDF5 file: truncated or corrupt");
-        }
-        return RCD_ERR_INVALID_ARGUMENT;
-    }
+    hid_t file = rcdIo_OpenFile(r, path);
+    if (file < 0) return RCD_ERR_INVALID_ARGUMENT;
     rcdStatus status = read_content(r, file, s);
     if (H5Fclose(file) < 0 && status == RCD_OK) {
         rcdIo_ReportHdf5(r, "cannot close HDF5 file");
