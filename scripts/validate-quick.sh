@@ -11,7 +11,7 @@ out=${1:-out/validate-quick}
 [ $# -gt 0 ] && shift
 overrides=("$@")
 jobs=${JOBS:-1}
-pairs=("0 0" "0.4 0" "0.4 0.1" "0.4 0.3")
+pairs=("0 0" "0.2 0" "0.4 0" "0.8 0" "0.4 0.1" "0.4 0.3")
 bash scripts/build.sh build -DCMAKE_BUILD_TYPE=Release > /dev/null
 mkdir -p "$out"
 run_pair() {
