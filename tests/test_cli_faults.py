@@ -22,8 +22,9 @@ def check(condition, what):
         print("FAIL:", what)
 
 
-def shear(folder, extra):
-    p = subprocess.run([BIN, "shear"] + BASE + extra + ["-o", folder], capture_output=True, text=True)
+def shear(folder, extra, environment=None):
+    p = subprocess.run([BIN, "shear"] + BASE + extra + ["-o", folder], capture_output=True, text=True,
+                       env=environment)
     return p.returncode, p.stderr.strip().splitlines()
 
 
@@ -59,7 +60,13 @@ def main():
         full = os.path.join(work, "full")
         if mount_tmpfs(full, "size=96k"):
             try:
-                code, lines = shear(os.path.join(full, "run"), [])
+                # HDF5 1.10 leaks its in-memory file when creating it fails
+                # (inside libhdf5 only; cf. tests/test_io_snapshot.c).
+                suppressions = os.path.join(work, "lsan.supp")
+                with open(suppressions, "w") as f:
+                    f.write("leak:libhdf5\n")
+                environment = dict(os.environ, LSAN_OPTIONS=f"suppressions={suppressions}:print_suppressions=0")
+                code, lines = shear(os.path.join(full, "run"), [], environment)
                 print("full disk", code, lines)
                 check(code != 0, "full disk: non-zero exit status")
                 check(len(lines) == 1 and "No space left on device" in lines[0],
