@@ -1,5 +1,6 @@
 /* The shear protocol's fault checks: a runaway disk, a solver stuck at its
- * sweep limit and a top wall that lost the sample each stop the run with
+ * sweep limit, a state that is no longer finite and a top wall that lost
+ * the sample each stop the run with
  * RCD_ERR_NUMERICAL, naming the fault, the step and the quantity; a healthy
  * run with the default limits trips none of them. */
 #include "check.h"
@@ -57,6 +58,17 @@ int main(void) {
     CHECK(state.fault == RCD_SHEAR_FAULT_NOT_CONVERGING);
     CHECK(state.fault_value == 7.0);
     CHECK(state.steps - before <= 7);
+
+    /* Not finite: a disk thrown at 1e308 overflows within a few steps (the
+     * runaway check is off, so that this one trips). */
+    def.max_nonconverged_streak = 0;
+    state.fault = RCD_SHEAR_FAULT_NONE;
+    CHECK_OK(rcdWorld_SetSolverSettings(world, 1e-4, 1000, true));
+    CHECK_OK(rcdWorld_SetDiskVelocity(world, 0, 1e308, 1e308, 0.0));
+    def.strain = 10.0;
+    CHECK(rcdShear_Continue(world, &def, &state, NULL, NULL, NULL) == RCD_ERR_NUMERICAL);
+    CHECK(state.fault == RCD_SHEAR_FAULT_NOT_FINITE);
+    printf("not finite at step %lld\n", (long long)state.steps);
     rcdWorld_Destroy(world);
 
     /* Detached: a top wall that starts well above a few disks resting on
