@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "io/gnuplot_outputs.h"
 #include "rollcd/figures.h"
 
 /* ------------------------------------------------------------ messages */
@@ -454,16 +455,7 @@ static void gp_begin(Text *gp, const char *name, const char *what, int width, in
 /* Both formats from one copy of the plotting commands; `reset` keeps the
  * two passes identical (it leaves terminal, output, encoding and linetypes). */
 static void gp_open_outputs(Text *gp, const char *name) {
-    text_add(gp,
-             "do for [format in 'png svg'] {\n"
-             "if (format eq 'png') {\n"
-             "    set terminal pngcairo size width,height enhanced font font_spec\n"
-             "} else {\n"
-             "    set terminal svg size width,height dynamic enhanced font font_spec background rgb 'white'\n"
-             "}\n"
-             "set output '%s.'.format\n"
-             "reset\n",
-             name);
+    text_add(gp, RCD_GNUPLOT_BOTH_FORMATS, name);
 }
 
 static void gp_close_outputs(Text *gp) { text_add(gp, "set output\n}\n"); }

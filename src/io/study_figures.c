@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 
 #include "io/atomic_file.h"
+#include "io/gnuplot_outputs.h"
 #include "rollcd/study_figures.h"
 
 static rcdStatus fail(char *message, size_t size, rcdStatus status, const char *format, ...)
@@ -121,16 +122,7 @@ static void script_begin(FILE *gp, const char *name, const char *what, int width
 /* One copy of the plot commands for both formats; `reset` makes the two
  * passes alike. */
 static void outputs_open(FILE *gp, const char *name) {
-    fprintf(gp,
-            "do for [format in 'png svg'] {\n"
-            "if (format eq 'png') {\n"
-            "    set terminal pngcairo size width,height enhanced font font_spec\n"
-            "} else {\n"
-            "    set terminal svg size width,height dynamic enhanced font font_spec background rgb 'white'\n"
-            "}\n"
-            "set output '%s.'.format\n"
-            "reset\n",
-            name);
+    fprintf(gp, RCD_GNUPLOT_BOTH_FORMATS, name);
 }
 
 static void outputs_close(FILE *gp) { fputs("set output\n}\n", gp); }
