@@ -38,6 +38,19 @@ const char *rcdStatus_String(rcdStatus status);
 /* Body identifiers used in contact queries: disks are 0..N-1. */
 enum { RCD_BOTTOM_WALL = -1, RCD_TOP_WALL = -2 };
 
+/* Which contacts a step enforces (docs/MODEL.md, "Time stepping"); g' is a
+ * contact's anticipated gap g + (1 - theta) dt u_n. */
+typedef enum rcdContactRule {
+    /* Also the open contacts the step is predicted to close, with
+     * u_n >= -g'/dt: they close to contact instead of overlapping. */
+    RCD_CONTACT_RULE_SPECULATIVE,
+    /* DESIGN's rule: enforced when g' <= 0, with u_n >= 0. */
+    RCD_CONTACT_RULE_PLAIN,
+} rcdContactRule;
+
+/* "speculative", "plain"; NULL for a value out of range. */
+const char *rcdContactRule_String(rcdContactRule rule);
+
 typedef struct rcdWorldDef {
     double box_width;            /* L: the box is periodic in x over [0, L) */
     double bottom_wall_y;        /* fixed bottom wall */
@@ -55,11 +68,12 @@ typedef struct rcdWorldDef {
     double tolerance;            /* NLGS stop: relative impulse change per sweep */
     int max_sweeps;              /* NLGS sweep limit per step */
     bool warm_start;             /* start each step from the last impulses (default) */
+    rcdContactRule contact_rule; /* which contacts are enforced, and how (default speculative) */
 } rcdWorldDef;
 
 /* Defaults: L = 10, walls at 0 and 10, top wall mass 1, no gravity,
  * dt = 0.01, theta = 0.5, mu_s = mu_r = 0, wall coefficients INFINITY,
- * alert 0.1, tolerance 1e-4, 1000 sweeps, warm start. */
+ * alert 0.1, tolerance 1e-4, 1000 sweeps, warm start, speculative contacts. */
 rcdWorldDef rcdDefaultWorldDef(void);
 
 typedef struct rcdDiskDef {

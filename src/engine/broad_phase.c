@@ -6,7 +6,14 @@
  * gap shrank by at most twice the largest displacement; the anticipation adds
  * at most (1 - theta) dt |u_n| <= 2 (1 - theta) dt v_max. So the list is
  * rebuilt when 2 d_max + 2 (1 - theta) dt v_max reaches the alert distance,
- * which amortises the O(N) build over many steps in slow flows. */
+ * which amortises the O(N) build over many steps in slow flows. Speculative
+ * contacts reach further: the prediction dt |u_n| <= 2 dt v_max and their
+ * margin (rcdContacts_SpeculativeMargin) are added. The list covers them
+ * only while that reach, (2 (1 - theta) + 4) dt v_max, is below the alert
+ * distance (v_max < 2 for the defaults, shear speeds are a tenth of that);
+ * beyond it the list is rebuilt every step, and a speculative pair outside
+ * it is not enforced before it closes (the plain rule's set is always
+ * covered). */
 #include <stdlib.h>
 #include <string.h>
 
@@ -54,8 +61,9 @@ static bool needs_rebuild(const rcdWorld *w) {
         const double s2 = v.vx * v.vx + v.vy * v.vy;
         if (s2 > max_speed2) max_speed2 = s2;
     }
-    const double reach = 2.0 * sqrt(max_disp2) +
-                         2.0 * (1.0 - w->def.theta) * w->def.time_step * sqrt(max_speed2);
+    double reach = 2.0 * sqrt(max_disp2) + 2.0 * (1.0 - w->def.theta) * w->def.time_step * sqrt(max_speed2);
+    if (w->def.contact_rule == RCD_CONTACT_RULE_SPECULATIVE)
+        reach += 2.0 * w->def.time_step * sqrt(max_speed2) + rcdContacts_SpeculativeMargin(w);
     return reach >= w->def.alert_distance;
 }
 

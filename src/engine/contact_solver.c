@@ -1,12 +1,23 @@
 /* Contacts: detection of the enforced set, the local frames and Delassus
  * blocks, and the non-linear Gauss-Seidel sweeps.
  *
- * A contact is enforced in a step when its anticipated gap
- * g + (1 - theta) dt u_n is not positive, u_n taken from the velocities at
- * the start of the step. Each sweep visits the contacts in order, computes a
- * contact's local velocity from the current body velocities, removes its own
- * current impulse to get the free local velocity, solves the local problem
- * exactly and applies the change of impulse to both bodies at once. */
+ * With DESIGN's plain rule a contact is enforced in a step when its
+ * anticipated gap g' = g + (1 - theta) dt u_n is not positive (u_n from the
+ * velocities at the start of the step), with u_n >= 0. A contact that is
+ * still open at g' > 0 then closes during the step at its full speed and
+ * overlaps by up to dt |u_n|, an overlap nothing repairs afterwards.
+ *
+ * Speculative contacts (the default) enforce, in addition, the open contacts
+ * that the step is predicted to close, g' + dt u_n <= 0, with the law
+ * u_n + g'/dt >= 0 instead of u_n >= 0: they may go on approaching, but only
+ * so fast that the next step's anticipated gap is exactly 0 (a contact with
+ * g' <= 0 keeps u_n >= 0). The closing stays inelastic and nothing is pushed
+ * apart, so no energy is injected; what is lost is only the overlap.
+ *
+ * Each sweep visits the contacts in order, computes a contact's local
+ * velocity from the current body velocities, removes its own current
+ * impulse to get the free local velocity, solves the local problem exactly
+ * and applies the change of impulse to both bodies at once. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -20,9 +31,51 @@
  * round-off of coordinates, far below any physical gap. */
 #define ACTIVATION_TOLERANCE 1e-9
 
-static bool is_enforced(const rcdWorld *w, double gap, double normal_velocity, double lever) {
-    const double anticipated = gap + (1.0 - w->def.theta) * w->def.time_step * normal_velocity;
+static double anticipated_gap(const rcdWorld *w, double gap, double normal_velocity) {
+    return gap + (1.0 - w->def.theta) * w->def.time_step * normal_velocity;
+}
+
+/* margin: how far beyond the prediction a speculative contact is enforced
+ * (speculative_margin). */
+static bool is_enforced(const rcdWorld *w, double gap, double normal_velocity, double lever, double margin) {
+    double anticipated = anticipated_gap(w, gap, normal_velocity);
+    if (w->def.contact_rule == RCD_CONTACT_RULE_SPECULATIVE) {
+        /* Only approach brings a contact closer: the speculative set
+         * contains the plain one. */
+        anticipated += w->def.time_step * fmin(normal_velocity, 0.0) - margin;
+    }
     return anticipated <= ACTIVATION_TOLERANCE * lever;
+}
+
+/* The prediction g' + dt u_n uses the velocities at the start of the step,
+ * but a step can set a pair at rest moving (a force chain that buckles):
+ * such a pair closes at its new speed, which the prediction missed. No
+ * pair of disks closes faster than twice the largest disk speed, so pairs
+ * within 2 dt v_max are enforced as well (a disk and a wall: dt times the
+ * sum of their speeds); their bias g'/dt lets them approach at any speed
+ * they could reach, and stops them at contact if they do. The broad phase
+ * widens its reach by as much (needs_rebuild). */
+static double largest_disk_speed(const rcdWorld *w) {
+    double speed2 = 0.0;
+    for (int b = BODY_FIRST_DISK; b < w->body_count; b++) {
+        const rcdVelocity v = w->velocity[b];
+        speed2 = fmax(speed2, v.vx * v.vx + v.vy * v.vy);
+    }
+    return sqrt(speed2);
+}
+
+double rcdContacts_SpeculativeMargin(const rcdWorld *w) {
+    if (w->def.contact_rule != RCD_CONTACT_RULE_SPECULATIVE) return 0.0;
+    return 2.0 * w->def.time_step * largest_disk_speed(w);
+}
+
+/* The closing speed a contact may keep: g'/dt for an open speculative
+ * contact, 0 otherwise (closed within the activation tolerance, as for the
+ * enforcement itself). normal_velocity is u_n at the start of the step. */
+static double normal_bias(const rcdWorld *w, double gap, double normal_velocity, double lever) {
+    if (w->def.contact_rule != RCD_CONTACT_RULE_SPECULATIVE) return 0.0;
+    const double anticipated = anticipated_gap(w, gap, normal_velocity);
+    return anticipated > ACTIVATION_TOLERANCE * lever ? anticipated / w->def.time_step : 0.0;
 }
 
 rcdStatus rcdContacts_Detect(rcdWorld *w, bool *rebuilt) {
@@ -30,6 +83,10 @@ rcdStatus rcdContacts_Detect(rcdWorld *w, bool *rebuilt) {
     if (status != RCD_OK) return status;
     const double L = w->def.box_width;
     double max_overlap = 0.0;
+    const double margin = rcdContacts_SpeculativeMargin(w);
+    const double wall_margin = 0.5 * margin + (w->def.contact_rule == RCD_CONTACT_RULE_SPECULATIVE && w->def.top_wall_enabled
+                                                   ? w->def.time_step * fabs(w->velocity[BODY_TOP_WALL].vy)
+                                                   : 0.0);
     rcdBroadPhase *broad = &w->broad;
     for (int p = 0; p < broad->pair_count; p++) {
         rcdPair *pair = &broad->pairs[p];
@@ -42,19 +99,19 @@ rcdStatus rcdContacts_Detect(rcdWorld *w, bool *rebuilt) {
         if (-gap > max_overlap) max_overlap = -gap;
         const double un = ((w->velocity[j].vx - w->velocity[i].vx) * dx +
                            (w->velocity[j].vy - w->velocity[i].vy) * dy) / distance;
-        pair->active = is_enforced(w, gap, un, w->radius[i] + w->radius[j]);
+        pair->active = is_enforced(w, gap, un, w->radius[i] + w->radius[j], margin);
     }
     const double y_bottom = w->y[BODY_BOTTOM_WALL], y_top = w->y[BODY_TOP_WALL];
     const double top_vy = w->velocity[BODY_TOP_WALL].vy;
     for (int b = BODY_FIRST_DISK; b < w->body_count; b++) {
         const double gb = w->y[b] - w->radius[b] - y_bottom;
         w->bottom_gap[b] = gb;
-        w->bottom_active[b] = is_enforced(w, gb, w->velocity[b].vy, w->radius[b]);
+        w->bottom_active[b] = is_enforced(w, gb, w->velocity[b].vy, w->radius[b], wall_margin);
         if (-gb > max_overlap) max_overlap = -gb;
         if (w->def.top_wall_enabled) {
             const double gt = y_top - w->y[b] - w->radius[b];
             w->top_gap[b] = gt;
-            w->top_active[b] = is_enforced(w, gt, top_vy - w->velocity[b].vy, w->radius[b]);
+            w->top_active[b] = is_enforced(w, gt, top_vy - w->velocity[b].vy, w->radius[b], wall_margin);
             if (-gt > max_overlap) max_overlap = -gt;
         } else {
             w->top_gap[b] = INFINITY;
@@ -97,7 +154,7 @@ static void body_inverse_masses(const rcdWorld *w, int b, double *along_n, doubl
 }
 
 static void fill_row(const rcdWorld *w, rcdContactRow *row, int i, int j, double nx, double ny,
-                     double mu_s, double mu_r, rcdImpulse warm) {
+                     double mu_s, double mu_r, double gap, rcdImpulse warm) {
     row->i = i;
     row->j = j;
     row->nx = nx;
@@ -115,6 +172,10 @@ static void fill_row(const rcdWorld *w, rcdContactRow *row, int i, int j, double
     row->mu_s = mu_s;
     row->mu_r = mu_r;
     row->lever = ri + rj; /* a wall has radius 0: the lever is the disk's R */
+    /* Build runs before the external impulses: the velocities are those at
+     * the start of the step, as in the detection that enforced the row. */
+    const rcdVelocity vi = w->velocity[i], vj = w->velocity[j];
+    row->normal_bias = normal_bias(w, gap, (vj.vx - vi.vx) * nx + (vj.vy - vi.vy) * ny, row->lever);
     row->impulse = warm;
 }
 
@@ -133,7 +194,7 @@ rcdStatus rcdContacts_Build(rcdWorld *w) {
     for (int b = BODY_FIRST_DISK; b < w->body_count; b++) {
         if (!w->bottom_active[b]) continue;
         fill_row(w, &w->rows[c], BODY_BOTTOM_WALL, b, 0.0, 1.0, w->def.wall_mu_s, w->def.wall_mu_r,
-                 w->bottom_impulse[b]);
+                 w->bottom_gap[b], w->bottom_impulse[b]);
         w->infos[c] = (rcdContactInfo){CONTACT_BOTTOM_WALL, b, w->bottom_gap[b], false, false};
         c++;
     }
@@ -144,14 +205,14 @@ rcdStatus rcdContacts_Build(rcdWorld *w) {
         const double dy = w->y[pair->j] - w->y[pair->i];
         const double inv_distance = 1.0 / sqrt(dx * dx + dy * dy);
         fill_row(w, &w->rows[c], pair->i, pair->j, dx * inv_distance, dy * inv_distance, w->def.mu_s,
-                 w->def.mu_r, pair->impulse);
+                 w->def.mu_r, pair->gap, pair->impulse);
         w->infos[c] = (rcdContactInfo){CONTACT_DISK_DISK, p, pair->gap, false, false};
         c++;
     }
     for (int b = BODY_FIRST_DISK; b < w->body_count; b++) {
         if (!w->top_active[b]) continue;
         fill_row(w, &w->rows[c], b, BODY_TOP_WALL, 0.0, 1.0, w->def.wall_mu_s, w->def.wall_mu_r,
-                 w->top_impulse[b]);
+                 w->top_gap[b], w->top_impulse[b]);
         w->infos[c] = (rcdContactInfo){CONTACT_TOP_WALL, b, w->top_gap[b], false, false};
         c++;
     }
@@ -209,7 +270,7 @@ void rcdContacts_Solve(rcdWorld *w, rcdStepStats *stats) {
             const rcdImpulse old = row->impulse;
             const rcdLocalProblem problem = {
                 .w_nn = row->w_nn, .w_tt = row->w_tt, .w_tm = row->w_tm, .w_mm = row->w_mm,
-                .free_n = un - row->w_nn * old.normal,
+                .free_n = un + row->normal_bias - row->w_nn * old.normal,
                 .free_t = ut - row->w_tt * old.tangential - row->w_tm * old.rolling,
                 .free_m = wr - row->w_tm * old.tangential - row->w_mm * old.rolling,
                 .mu_s = row->mu_s, .mu_r = row->mu_r, .lever = row->lever,
@@ -258,10 +319,13 @@ double rcdContacts_Residual(const rcdWorld *w) {
         double un, ut, wr;
         local_velocity(w->velocity, row, &un, &ut, &wr);
         const rcdImpulse r = row->impulse;
-        const double en = r.normal - fmax(0.0, r.normal - un / row->w_nn);
+        const double en = r.normal - fmax(0.0, r.normal - (un + row->normal_bias) / row->w_nn);
+        /* An opening contact (r_n = 0) has zero bounds whatever mu is: with
+         * mu = inf, inf * 0 would leave its sliding velocity as an error no
+         * solver can remove. */
         const double rn = fmax(r.normal, 0.0);
-        const double bound_t = isinf(row->mu_s) ? INFINITY : row->mu_s * rn;
-        const double bound_m = isinf(row->mu_r) ? INFINITY : row->mu_r * row->lever * rn;
+        const double bound_t = rn == 0.0 ? 0.0 : isinf(row->mu_s) ? INFINITY : row->mu_s * rn;
+        const double bound_m = rn == 0.0 ? 0.0 : isinf(row->mu_r) ? INFINITY : row->mu_r * row->lever * rn;
         const double et = r.tangential - clamp_bound(r.tangential - ut / row->w_tt, bound_t);
         const double em = (r.rolling - clamp_bound(r.rolling - wr / row->w_mm, bound_m)) / row->lever;
         sum_error += en * en + et * et + em * em;

@@ -147,6 +147,9 @@ rcdStatus rcdWorld_GetContactProblem(const rcdWorld *w, const rcdProblemExportDe
             for (int k = 0; k < d; k++)
                 for (int a = 0; a < 3; a++) out->q[c * d + k] += side->J[k][a] * vfree[a];
         }
+        /* The bias is part of the law the engine solved, u_n + b >= 0:
+         * in the W-form it shifts q_n. */
+        out->q[c * d] += w->rows[c].normal_bias;
     }
 
     /* W: every pair of sides on one movable body adds J_c M^-1 J_e^T to the

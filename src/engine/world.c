@@ -15,6 +15,14 @@ const char *rcdStatus_String(rcdStatus status) {
     return "unknown status";
 }
 
+const char *rcdContactRule_String(rcdContactRule rule) {
+    switch (rule) {
+    case RCD_CONTACT_RULE_SPECULATIVE: return "speculative";
+    case RCD_CONTACT_RULE_PLAIN: return "plain";
+    }
+    return NULL;
+}
+
 rcdWorldDef rcdDefaultWorldDef(void) {
     rcdWorldDef def = {
         .box_width = 10.0,
@@ -36,6 +44,7 @@ rcdWorldDef rcdDefaultWorldDef(void) {
         .tolerance = 1e-4,
         .max_sweeps = 1000,
         .warm_start = true,
+        .contact_rule = RCD_CONTACT_RULE_SPECULATIVE,
     };
     return def;
 }
@@ -63,6 +72,7 @@ static rcdStatus validate_def(const rcdWorldDef *d) {
     if (!(isfinite(d->alert_distance) && d->alert_distance > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (!(isfinite(d->tolerance) && d->tolerance > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (d->max_sweeps < 1) return RCD_ERR_INVALID_ARGUMENT;
+    if (!rcdContactRule_String(d->contact_rule)) return RCD_ERR_INVALID_ARGUMENT;
     return RCD_OK;
 }
 

@@ -44,6 +44,9 @@ typedef struct rcdContactRow {
     double inv_mass_n_j, inv_mass_t_j, inv_inertia_j;
     double w_nn, w_tt, w_tm, w_mm;
     double mu_s, mu_r, lever;
+    /* Signorini reads u_n + normal_bias >= 0: the closing speed a
+     * speculative contact may still have (0 for a closed contact). */
+    double normal_bias;
     rcdImpulse impulse;
 } rcdContactRow;
 
@@ -112,6 +115,9 @@ rcdStatus rcdContacts_Detect(rcdWorld *world, bool *rebuilt);
 rcdStatus rcdContacts_Build(rcdWorld *world);
 void rcdContacts_WarmStart(rcdWorld *world);
 void rcdContacts_Solve(rcdWorld *world, rcdStepStats *stats);
+/* How far beyond the predicted gap speculative contacts are enforced (0
+ * under the plain rule). */
+double rcdContacts_SpeculativeMargin(const rcdWorld *world);
 double rcdContacts_Residual(const rcdWorld *world);
 void rcdContacts_StoreImpulses(rcdWorld *world);
 

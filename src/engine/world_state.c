@@ -13,7 +13,7 @@
 #include "util/byte_image.h"
 
 static const char STATE_MAGIC[8] = {'R', 'C', 'D', 'W', 'O', 'R', 'L', 'D'};
-enum { STATE_VERSION = 1 };
+enum { STATE_VERSION = 2 };
 
 static void put_def(rcdByteWriter *w, const rcdWorldDef *d) {
     const double values[] = {d->box_width,         d->bottom_wall_y,     d->top_wall_y,  d->top_wall_mass,
@@ -24,6 +24,7 @@ static void put_def(rcdByteWriter *w, const rcdWorldDef *d) {
     rcdBytes_PutInt(w, d->top_wall_enabled);
     rcdBytes_PutInt(w, d->max_sweeps);
     rcdBytes_PutInt(w, d->warm_start);
+    rcdBytes_PutInt(w, d->contact_rule);
 }
 
 static rcdWorldDef get_def(rcdByteReader *r) {
@@ -36,10 +37,14 @@ static rcdWorldDef get_def(rcdByteReader *r) {
         .wall_mu_s = v[12], .wall_mu_r = v[13], .alert_distance = v[14], .tolerance = v[15],
     };
     const int64_t enabled = rcdBytes_GetInt(r), sweeps = rcdBytes_GetInt(r), warm = rcdBytes_GetInt(r);
+    const int64_t rule = rcdBytes_GetInt(r);
     d.top_wall_enabled = enabled != 0;
     d.max_sweeps = sweeps >= 1 && sweeps <= INT32_MAX ? (int)sweeps : 0;
     d.warm_start = warm != 0;
-    if ((enabled != 0 && enabled != 1) || (warm != 0 && warm != 1)) r->failed = true;
+    d.contact_rule = rule == RCD_CONTACT_RULE_PLAIN ? RCD_CONTACT_RULE_PLAIN : RCD_CONTACT_RULE_SPECULATIVE;
+    if ((enabled != 0 && enabled != 1) || (warm != 0 && warm != 1) ||
+        (rule != RCD_CONTACT_RULE_SPECULATIVE && rule != RCD_CONTACT_RULE_PLAIN))
+        r->failed = true;
     return d;
 }
 
