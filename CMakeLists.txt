@@ -45,6 +45,21 @@ target_include_directories(rollcd
   PUBLIC ${PROJECT_SOURCE_DIR}/include
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rollcd PUBLIC m PkgConfig::HDF5 PkgConfig::INIH)
+# OpenMP is optional: it runs the coloured NLGS variant on several threads
+# (src/engine/contact_solver_coloured.c); without it that variant runs on one
+# thread, with the same results. PRIVATE: only the engine's sources need the
+# flag, and CMake still links the runtime into whatever links the static
+# library.
+option(ROLLCD_OPENMP "Use OpenMP for the coloured solver variant when the compiler has it" ON)
+if(ROLLCD_OPENMP)
+  find_package(OpenMP COMPONENTS C)
+endif()
+if(ROLLCD_OPENMP AND OpenMP_C_FOUND)
+  message(STATUS "OpenMP ${OpenMP_C_VERSION} found: the coloured solver runs on threads")
+  target_link_libraries(rollcd PRIVATE OpenMP::OpenMP_C)
+else()
+  message(STATUS "OpenMP off or not found: the coloured solver runs on one thread")
+endif()
 
 file(GLOB ROLLCD_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.c)
 add_executable(rollcd_cli ${ROLLCD_CLI_SOURCES})

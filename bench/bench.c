@@ -1,6 +1,7 @@
 /* rollcd benchmark: named scenes, repeat counts, CSV output.
  *
  *   rollcd_bench [--scene NAME]... [--repeat R] [--steps K] [--csv FILE]
+ *                [--solver serial|coloured] [--threads N]
  *
  * A scene builds a polydisperse packing (geometric deposition, then settling
  * under sigma = 1 with the lab's protocol, capped at a number of steps for
@@ -13,7 +14,9 @@
  * Per repeat: solver time per step, broad-phase time per step, sweeps per
  * step, NLGS contact updates per second (local solves / solver time). The
  * CSV has one row per scene and workload with the minimum and median over
- * repeats. */
+ * repeats, and the solver variant and thread count it ran with. The packing
+ * is always settled with the serial solver, so that every variant is
+ * measured on the same sample. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -65,8 +68,14 @@ typedef struct Samples {
     double *rate, *solver, *broad, *sweeps;
 } Samples;
 
+/* The solver a run measures with. */
+typedef struct SolverChoice {
+    rcdSolverVariant variant;
+    int threads; /* as asked (0: OpenMP's default) */
+} SolverChoice;
+
 static int measure(rcdWorld *world, const Scene *scene, const rcdPackingReport *rep, const char *workload,
-                   int repeat, int steps, double build_seconds, FILE *csv) {
+                   const SolverChoice *solver_choice, int repeat, int steps, double build_seconds, FILE *csv) {
     Samples s = {calloc((size_t)repeat, sizeof(double)), calloc((size_t)repeat, sizeof(double)),
                  calloc((size_t)repeat, sizeof(double)), calloc((size_t)repeat, sizeof(double))};
     if (!s.rate || !s.solver || !s.broad || !s.sweeps) {
@@ -103,14 +112,15 @@ static int measure(rcdWorld *world, const Scene *scene, const rcdPackingReport *
     summarise(s.broad, repeat, &broad_min, &broad_med);
     summarise(s.sweeps, repeat, &sweeps_min, &sweeps_med);
     const double bytes_per_disk = (double)rcdWorld_GetMemoryBytes(world) / scene->disks;
-    printf("%-24s %-5s N=%6d contacts/disk=%.2f sweeps/step=%7.1f updates/s=%.3g solver=%.3g s/step "
+    const char *variant = rcdSolverVariant_String(solver_choice->variant);
+    printf("%-24s %-5s %s/%d N=%6d contacts/disk=%.2f sweeps/step=%7.1f updates/s=%.3g solver=%.3g s/step "
            "broad=%.3g s/step %.0f B/disk%s\n",
-           scene->name, workload, scene->disks, contacts / scene->disks, sweeps_med, rate_med, solver_med, broad_med,
-           bytes_per_disk, rep->settled ? "" : " (settling capped)");
-    fprintf(csv, "%s,%s,%d,%.0f,%d,%d,%.2f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.0f,%lld,%.3g,%.2f,%d,%d\n", scene->name,
-            workload, scene->disks, contacts, repeat, steps, sweeps_med, rate_med, rate_min, solver_min, solver_med,
-            broad_min, broad_med, bytes_per_disk, (long long)nonconverged, max_overlap, build_seconds,
-            rep->settle_steps, rep->settled ? 1 : 0);
+           scene->name, workload, variant, solver_choice->threads, scene->disks, contacts / scene->disks, sweeps_med,
+           rate_med, solver_med, broad_med, bytes_per_disk, rep->settled ? "" : " (settling capped)");
+    fprintf(csv, "%s,%s,%s,%d,%d,%.0f,%d,%d,%.2f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.0f,%lld,%.3g,%.2f,%d,%d\n",
+            scene->name, workload, variant, solver_choice->threads, scene->disks, contacts, repeat, steps, sweeps_med,
+            rate_med, rate_min, solver_min, solver_med, broad_min, broad_med, bytes_per_disk, (long long)nonconverged,
+            max_overlap, build_seconds, rep->settle_steps, rep->settled ? 1 : 0);
     fflush(csv);
     free(s.rate);
     free(s.solver);
@@ -119,7 +129,7 @@ static int measure(rcdWorld *world, const Scene *scene, const rcdPackingReport *
     return 0;
 }
 
-static int run_scene(const Scene *scene, int repeat, int steps, FILE *csv) {
+static int run_scene(const Scene *scene, const SolverChoice *solver_choice, int repeat, int steps, FILE *csv) {
     rcdPackingDef pdef = rcdDefaultPackingDef();
     pdef.disk_count = scene->disks;
     pdef.settle_max_steps = scene->settle_max_steps;
@@ -136,8 +146,13 @@ static int run_scene(const Scene *scene, int repeat, int steps, FILE *csv) {
     }
     const double build_seconds = now_seconds() - t0;
     int failures = 0;
+    if (rcdWorld_SetSolverVariant(world, solver_choice->variant, solver_choice->threads) != RCD_OK) {
+        fprintf(stderr, "bench: scene %s: solver settings refused\n", scene->name);
+        rcdWorld_Destroy(world);
+        return 1;
+    }
     rcdWorld_SetSolverSettings(world, wdef.tolerance, wdef.max_sweeps, false);
-    failures += measure(world, scene, &rep, "cold", repeat, steps, build_seconds, csv);
+    failures += measure(world, scene, &rep, "cold", solver_choice, repeat, steps, build_seconds, csv);
     rcdWorld_SetSolverSettings(world, wdef.tolerance, wdef.max_sweeps, true);
     /* Shear rate from I = gamma_dot <d> / sqrt(sigma / rho). */
     const rcdWallState walls = rcdWorld_GetWallState(world);
@@ -145,19 +160,21 @@ static int run_scene(const Scene *scene, int repeat, int steps, FILE *csv) {
     const double shear_rate = inertial_number * sqrt(pdef.pressure) / rep.mean_diameter;
     rcdWorld_SetTopWallDrive(world, shear_rate * (walls.top_y - walls.bottom_y), -pdef.pressure * rep.box_width);
     for (int k = 0; k < 100; k++) rcdWorld_Step(world, NULL); /* leave the start-up transient */
-    failures += measure(world, scene, &rep, "shear", repeat, steps, build_seconds, csv);
+    failures += measure(world, scene, &rep, "shear", solver_choice, repeat, steps, build_seconds, csv);
     rcdWorld_Destroy(world);
     return failures;
 }
 
 static void usage(FILE *out) {
-    fprintf(out, "usage: rollcd_bench [--scene NAME]... [--repeat R] [--steps K] [--csv FILE]\nscenes:");
+    fprintf(out, "usage: rollcd_bench [--scene NAME]... [--repeat R] [--steps K] [--csv FILE]\n"
+                 "                    [--solver serial|coloured] [--threads N (0: OpenMP's default)]\nscenes:");
     for (int s = 0; s < SCENE_COUNT; s++) fprintf(out, " %s", scenes[s].name);
     fprintf(out, "\n(default: every scene)\n");
 }
 
 int main(int argc, char **argv) {
     int repeat = 5, steps = 20;
+    SolverChoice solver_choice = {RCD_SOLVER_SERIAL, 0};
     const char *csv_path = NULL;
     bool selected[SCENE_COUNT] = {false};
     bool any = false;
@@ -186,6 +203,25 @@ int main(int argc, char **argv) {
             steps = atoi(val);
         } else if (strcmp(opt, "--csv") == 0) {
             csv_path = val;
+        } else if (strcmp(opt, "--solver") == 0) {
+            bool found = false;
+            for (int v = 0; v < RCD_SOLVER_VARIANT_COUNT; v++)
+                if (strcmp(rcdSolverVariant_String((rcdSolverVariant)v), val) == 0) {
+                    solver_choice.variant = (rcdSolverVariant)v;
+                    found = true;
+                }
+            if (!found) {
+                fprintf(stderr, "bench: unknown solver '%s' (serial or coloured)\n", val);
+                return 2;
+            }
+        } else if (strcmp(opt, "--threads") == 0) {
+            char *end = NULL;
+            const long threads = strtol(val, &end, 10);
+            if (end == val || *end != '\0' || threads < 0 || threads > RCD_SOLVER_MAX_THREADS) {
+                fprintf(stderr, "bench: --threads must be an integer from 0 to %d\n", RCD_SOLVER_MAX_THREADS);
+                return 2;
+            }
+            solver_choice.threads = (int)threads;
         } else {
             fprintf(stderr, "bench: unknown option %s\n", opt);
             return 2;
@@ -202,12 +238,12 @@ int main(int argc, char **argv) {
     }
     struct utsname host;
     if (uname(&host) == 0) fprintf(csv, "# machine: %s %s %s\n", host.nodename, host.sysname, host.machine);
-    fprintf(csv, "scene,workload,disks,contacts,repeat,steps,sweeps_per_step,updates_per_s_median,updates_per_s_min,"
+    fprintf(csv, "scene,workload,solver,threads,disks,contacts,repeat,steps,sweeps_per_step,updates_per_s_median,updates_per_s_min,"
                  "solver_s_per_step_min,solver_s_per_step_median,broad_s_per_step_min,broad_s_per_step_median,"
                  "bytes_per_disk,nonconverged_steps,max_overlap,build_s,settle_steps,settled\n");
     int failures = 0;
     for (int s = 0; s < SCENE_COUNT; s++)
-        if (!any || selected[s]) failures += run_scene(&scenes[s], repeat, steps, csv);
+        if (!any || selected[s]) failures += run_scene(&scenes[s], &solver_choice, repeat, steps, csv);
     if (csv != stdout) fclose(csv);
     return failures ? 1 : 0;
 }

@@ -22,6 +22,9 @@ static rcdWorld *settled_packing(int disks, double mu_s, double mu_r, double wal
     pdef.disk_count = disks;
     pdef.seed = seed;
     rcdWorldDef wdef = rcdDefaultWorldDef();
+    /* The checks below follow the engine's sweep iterate by iterate with the
+     * stored-problem solver, which sweeps in row order: the serial variant. */
+    wdef.solver_variant = RCD_SOLVER_SERIAL;
     wdef.mu_s = mu_s;
     wdef.mu_r = mu_r;
     wdef.wall_mu_r = wall_mu_r;

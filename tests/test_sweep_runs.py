@@ -90,8 +90,9 @@ def wait_for(condition, timeout, what):
     return check(False, f"timed out waiting for {what}")
 
 
-def case_processes(case_name):
-    """The pids of `rollcd shear .../cases/NAME/case.ini` processes."""
+def case_processes(case_name, out):
+    """The pids of `rollcd shear OUT/cases/NAME/case.ini` processes: OUT in
+    full, so that another run of this test on the machine is left alone."""
     found = []
     for entry in os.listdir("/proc"):
         if not entry.isdigit():
@@ -101,7 +102,7 @@ def case_processes(case_name):
                 argv = f.read().split(b"\0")
         except OSError:
             continue
-        if b"shear" in argv and any(a.endswith(f"cases/{case_name}/case.ini".encode()) for a in argv):
+        if b"shear" in argv and any(a == os.path.join(out, "cases", case_name, "case.ini").encode() for a in argv):
             found.append(int(entry))
     return found
 
@@ -211,9 +212,9 @@ def test_failures(work, reference):
                                stderr=subprocess.PIPE, text=True, start_new_session=True)
     try:
         # The victim dies as under the OOM killer, while it runs.
-        if wait_for(lambda: case_processes(victim), 200, f"{victim} to run"):
+        if wait_for(lambda: case_processes(victim, out), 200, f"{victim} to run"):
             time.sleep(0.3)
-            for pid in case_processes(victim):
+            for pid in case_processes(victim, out):
                 os.kill(pid, signal.SIGKILL)
         stdout, stderr = process.communicate(timeout=300)
     finally:

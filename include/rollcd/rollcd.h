@@ -50,6 +50,30 @@ typedef enum rcdContactRule {
 
 /* "speculative", "plain"; NULL for a value out of range. */
 const char *rcdContactRule_String(rcdContactRule rule);
+/* How NLGS sweeps the contacts of one step. */
+typedef enum rcdSolverVariant {
+    /* One thread, contacts in row order (bottom wall, disk pairs, top wall):
+     * the reference. */
+    RCD_SOLVER_SERIAL = 0,
+    /* Contacts coloured each step so that no two of a colour share a disk,
+     * each colour's contacts solved in parallel (OpenMP), the top wall's
+     * contacts last in every sweep. Another Gauss-Seidel order, hence other
+     * iterates than serial; the same bits for every thread count. */
+    RCD_SOLVER_COLOURED = 1,
+    /* One thread, contacts by height (bottom to top), Nesterov momentum on
+     * the impulses between sweeps with adaptive restart, stopped when both
+     * the change per sweep and the natural-map residual are below the
+     * tolerance: 3-4 times fewer sweeps in shear (bench/convergence/). The
+     * default. */
+    RCD_SOLVER_ACCELERATED = 2,
+    RCD_SOLVER_VARIANT_COUNT
+} rcdSolverVariant;
+
+/* "serial", "coloured", "accelerated"; NULL for a value that is not a variant. */
+const char *rcdSolverVariant_String(rcdSolverVariant variant);
+
+/* More threads than this for one world is a mistake, not a machine. */
+enum { RCD_SOLVER_MAX_THREADS = 1024 };
 
 typedef struct rcdWorldDef {
     double box_width;            /* L: the box is periodic in x over [0, L) */
@@ -69,11 +93,14 @@ typedef struct rcdWorldDef {
     int max_sweeps;              /* NLGS sweep limit per step */
     bool warm_start;             /* start each step from the last impulses (default) */
     rcdContactRule contact_rule; /* which contacts are enforced, and how (default speculative) */
+    rcdSolverVariant solver_variant; /* default RCD_SOLVER_ACCELERATED */
+    int solver_threads;          /* coloured variant: 0 = OpenMP's default, else 1..RCD_SOLVER_MAX_THREADS */
 } rcdWorldDef;
 
 /* Defaults: L = 10, walls at 0 and 10, top wall mass 1, no gravity,
  * dt = 0.01, theta = 0.5, mu_s = mu_r = 0, wall coefficients INFINITY,
- * alert 0.1, tolerance 1e-4, 1000 sweeps, warm start, speculative contacts. */
+ * alert 0.1, tolerance 1e-4, 1000 sweeps, warm start, accelerated solver,
+ * speculative contacts. */
 rcdWorldDef rcdDefaultWorldDef(void);
 
 typedef struct rcdDiskDef {
@@ -140,6 +167,10 @@ rcdStatus rcdWorld_SetDiskVelocity(rcdWorld *world, int index, double vx, double
 
 /* Changes the NLGS stopping tolerance, sweep limit and warm start. */
 rcdStatus rcdWorld_SetSolverSettings(rcdWorld *world, double tolerance, int max_sweeps, bool warm_start);
+
+/* Changes the NLGS variant and its thread count (as in rcdWorldDef), e.g. to
+ * compare variants on one packing. */
+rcdStatus rcdWorld_SetSolverVariant(rcdWorld *world, rcdSolverVariant variant, int threads);
 
 /* Multiplies every disk velocity and the top wall's vertical velocity by
  * factor in [0, 1] (the imposed horizontal wall velocity stays). With 0 it is

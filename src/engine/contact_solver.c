@@ -17,12 +17,14 @@
  * Each sweep visits the contacts in order, computes a contact's local
  * velocity from the current body velocities, removes its own current
  * impulse to get the free local velocity, solves the local problem exactly
- * and applies the change of impulse to both bodies at once. */
+ * and applies the change of impulse to both bodies at once. This file has
+ * the reference, serial sweep; the coloured and accelerated variants are in
+ * contact_solver_coloured.c and contact_solver_accelerated.c, the
+ * per-contact update shared by all in contact_kernel.h. */
 #include <stdlib.h>
 #include <string.h>
 
-#include "engine/local_solver.h"
-#include "engine/world_internal.h"
+#include "engine/contact_kernel.h"
 
 /* A contact that has just been solved to u_n = 0 often ends with u_n of
  * round-off size and either sign; with a strict threshold a resting contact
@@ -55,18 +57,9 @@ static bool is_enforced(const rcdWorld *w, double gap, double normal_velocity, d
  * sum of their speeds); their bias g'/dt lets them approach at any speed
  * they could reach, and stops them at contact if they do. The broad phase
  * widens its reach by as much (needs_rebuild). */
-static double largest_disk_speed(const rcdWorld *w) {
-    double speed2 = 0.0;
-    for (int b = BODY_FIRST_DISK; b < w->body_count; b++) {
-        const rcdVelocity v = w->velocity[b];
-        speed2 = fmax(speed2, v.vx * v.vx + v.vy * v.vy);
-    }
-    return sqrt(speed2);
-}
-
 double rcdContacts_SpeculativeMargin(const rcdWorld *w) {
     if (w->def.contact_rule != RCD_CONTACT_RULE_SPECULATIVE) return 0.0;
-    return 2.0 * w->def.time_step * largest_disk_speed(w);
+    return 2.0 * w->def.time_step * rcdWorld_GetMaxDiskSpeed(w);
 }
 
 /* The closing speed a contact may keep: g'/dt for an open speculative
@@ -185,6 +178,10 @@ rcdStatus rcdContacts_Build(rcdWorld *w) {
     for (int p = 0; p < broad->pair_count; p++) needed += broad->pairs[p].active;
     for (int b = BODY_FIRST_DISK; b < w->body_count; b++) needed += w->bottom_active[b] + w->top_active[b];
     rcdStatus status = ensure_contacts(w, needed);
+    if (status == RCD_OK && w->def.solver_variant == RCD_SOLVER_ACCELERATED)
+        status = rcdAcceleratedSweep_Reserve(&w->accelerated, needed);
+    if (status == RCD_OK && w->def.solver_variant == RCD_SOLVER_COLOURED)
+        status = rcdColouredSweep_Reserve(&w->coloured, needed, w->body_count);
     if (status != RCD_OK) return status;
 
     const double L = w->def.box_width;
@@ -220,29 +217,6 @@ rcdStatus rcdContacts_Build(rcdWorld *w) {
     return RCD_OK;
 }
 
-/* Applies an impulse change (dn, dt, dm) of a contact to its two bodies. */
-static inline void apply_impulse(rcdVelocity *restrict v, const rcdContactRow *row, double dn, double dt,
-                                 double dm) {
-    const double tx = -row->ny, ty = row->nx;
-    rcdVelocity *vi = &v[row->i], *vj = &v[row->j];
-    vj->vx += row->inv_mass_n_j * dn * row->nx + row->inv_mass_t_j * dt * tx;
-    vj->vy += row->inv_mass_n_j * dn * row->ny + row->inv_mass_t_j * dt * ty;
-    vj->w += row->inv_inertia_j * (-row->radius_j * dt - dm);
-    vi->vx -= row->inv_mass_n_i * dn * row->nx + row->inv_mass_t_i * dt * tx;
-    vi->vy -= row->inv_mass_n_i * dn * row->ny + row->inv_mass_t_i * dt * ty;
-    vi->w += row->inv_inertia_i * (-row->radius_i * dt + dm);
-}
-
-/* Local velocities (u_n, u_t, omega_r) of a contact from body velocities. */
-static inline void local_velocity(const rcdVelocity *v, const rcdContactRow *row, double *un, double *ut,
-                                  double *wr) {
-    const rcdVelocity vi = v[row->i], vj = v[row->j];
-    const double dvx = vj.vx - vi.vx, dvy = vj.vy - vi.vy;
-    *un = dvx * row->nx + dvy * row->ny;
-    *ut = -dvx * row->ny + dvy * row->nx - vi.w * row->radius_i - vj.w * row->radius_j;
-    *wr = vi.w - vj.w;
-}
-
 void rcdContacts_WarmStart(rcdWorld *w) {
     if (!w->def.warm_start) {
         for (int c = 0; c < w->contact_count; c++) w->rows[c].impulse = (rcdImpulse){0};
@@ -254,7 +228,8 @@ void rcdContacts_WarmStart(rcdWorld *w) {
     }
 }
 
-void rcdContacts_Solve(rcdWorld *w, rcdStepStats *stats) {
+/* The reference sweep: one thread, the contacts in row order. */
+static void solve_serial(rcdWorld *w, rcdStepStats *stats) {
     rcdVelocity *v = w->velocity;
     const int count = w->contact_count;
     const double tol2 = w->def.tolerance * w->def.tolerance;
@@ -264,42 +239,27 @@ void rcdContacts_Solve(rcdWorld *w, rcdStepStats *stats) {
     while (!converged && sweep < w->def.max_sweeps) {
         double sum_change = 0.0, sum_impulse = 0.0;
         for (int c = 0; c < count; c++) {
-            rcdContactRow *row = &w->rows[c];
-            double un, ut, wr;
-            local_velocity(v, row, &un, &ut, &wr);
-            const rcdImpulse old = row->impulse;
-            const rcdLocalProblem problem = {
-                .w_nn = row->w_nn, .w_tt = row->w_tt, .w_tm = row->w_tm, .w_mm = row->w_mm,
-                .free_n = un + row->normal_bias - row->w_nn * old.normal,
-                .free_t = ut - row->w_tt * old.tangential - row->w_tm * old.rolling,
-                .free_m = wr - row->w_tm * old.tangential - row->w_mm * old.rolling,
-                .mu_s = row->mu_s, .mu_r = row->mu_r, .lever = row->lever,
-            };
-            const rcdLocalSolution s = rcdLocal_Solve(&problem);
-            const double dn = s.impulse_n - old.normal;
-            const double dt = s.impulse_t - old.tangential;
-            const double dm = s.impulse_m - old.rolling;
-            apply_impulse(v, row, dn, dt, dm);
-            row->impulse = (rcdImpulse){s.impulse_n, s.impulse_t, s.impulse_m};
-            w->infos[c].sliding = s.sliding;
-            w->infos[c].rolling = s.rolling;
-            /* Torque impulses enter the norm divided by the lever, so all
-             * three components are impulses. */
-            const double inv_lever = 1.0 / row->lever;
-            sum_change += dn * dn + dt * dt + dm * dm * inv_lever * inv_lever;
-            sum_impulse += s.impulse_n * s.impulse_n + s.impulse_t * s.impulse_t +
-                           s.impulse_m * s.impulse_m * inv_lever * inv_lever;
+            const rcdContactUpdate u = update_contact(v, &w->rows[c], false);
+            w->infos[c].sliding = u.sliding;
+            w->infos[c].rolling = u.rolling;
+            sum_change += u.change;
+            sum_impulse += u.impulse;
         }
         sweep++;
         converged = sum_change <= tol2 * sum_impulse;
-        change = sum_impulse > 0.0 ? sqrt(sum_change / sum_impulse) : (sum_change > 0.0 ? INFINITY : 0.0);
+        change = sweep_relative_change(sum_change, sum_impulse);
     }
-    w->counters.sweeps += sweep;
-    w->counters.contact_updates += (int64_t)sweep * count;
-    stats->sweeps = sweep;
-    stats->converged = converged;
-    stats->change = change;
-    stats->contact_count = count;
+    record_solve(w, stats, sweep, converged, change);
+}
+
+void rcdContacts_Solve(rcdWorld *w, rcdStepStats *stats) {
+    switch (w->def.solver_variant) {
+    case RCD_SOLVER_COLOURED: rcdContacts_SolveColoured(w, stats); return;
+    case RCD_SOLVER_ACCELERATED: rcdContacts_SolveAccelerated(w, stats); return;
+    case RCD_SOLVER_SERIAL:
+    case RCD_SOLVER_VARIANT_COUNT: break;
+    }
+    solve_serial(w, stats);
 }
 
 static inline double clamp_bound(double value, double bound) {

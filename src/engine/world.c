@@ -45,8 +45,26 @@ rcdWorldDef rcdDefaultWorldDef(void) {
         .max_sweeps = 1000,
         .warm_start = true,
         .contact_rule = RCD_CONTACT_RULE_SPECULATIVE,
+        .solver_variant = RCD_SOLVER_ACCELERATED,
+        .solver_threads = 0,
     };
     return def;
+}
+
+const char *rcdSolverVariant_String(rcdSolverVariant variant) {
+    switch (variant) {
+    case RCD_SOLVER_SERIAL: return "serial";
+    case RCD_SOLVER_COLOURED: return "coloured";
+    case RCD_SOLVER_ACCELERATED: return "accelerated";
+    case RCD_SOLVER_VARIANT_COUNT: break;
+    }
+    return NULL;
+}
+
+bool rcdSolverSettings_Valid(rcdSolverVariant variant, int threads) {
+    /* Through int: an enum without negative values may be unsigned. */
+    const int v = (int)variant;
+    return v >= 0 && v < (int)RCD_SOLVER_VARIANT_COUNT && threads >= 0 && threads <= RCD_SOLVER_MAX_THREADS;
 }
 
 rcdDiskDef rcdDefaultDiskDef(void) {
@@ -73,6 +91,7 @@ static rcdStatus validate_def(const rcdWorldDef *d) {
     if (!(isfinite(d->tolerance) && d->tolerance > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (d->max_sweeps < 1) return RCD_ERR_INVALID_ARGUMENT;
     if (!rcdContactRule_String(d->contact_rule)) return RCD_ERR_INVALID_ARGUMENT;
+    if (!rcdSolverSettings_Valid(d->solver_variant, d->solver_threads)) return RCD_ERR_INVALID_ARGUMENT;
     return RCD_OK;
 }
 
@@ -140,6 +159,8 @@ void rcdWorld_Destroy(rcdWorld *w) {
     free(w->bottom_active); free(w->top_active);
     rcdBroadPhase_Free(&w->broad);
     free(w->rows); free(w->infos);
+    rcdColouredSweep_Free(&w->coloured);
+    rcdAcceleratedSweep_Free(&w->accelerated);
     free(w);
 }
 
@@ -216,6 +237,13 @@ rcdStatus rcdWorld_SetSolverSettings(rcdWorld *w, double tolerance, int max_swee
     w->def.tolerance = tolerance;
     w->def.max_sweeps = max_sweeps;
     w->def.warm_start = warm_start;
+    return RCD_OK;
+}
+
+rcdStatus rcdWorld_SetSolverVariant(rcdWorld *w, rcdSolverVariant variant, int threads) {
+    if (!w || !rcdSolverSettings_Valid(variant, threads)) return RCD_ERR_INVALID_ARGUMENT;
+    w->def.solver_variant = variant;
+    w->def.solver_threads = threads;
     return RCD_OK;
 }
 
@@ -311,5 +339,7 @@ size_t rcdWorld_GetMemoryBytes(const rcdWorld *w) {
     bytes += (size_t)w->broad.scratch_capacity * sizeof(rcdPair);
     bytes += (size_t)(w->broad.cell_capacity + 1) * sizeof(int) + (size_t)w->broad.item_capacity * sizeof(int);
     bytes += (size_t)w->contact_capacity * (sizeof(rcdContactRow) + sizeof(rcdContactInfo));
+    bytes += rcdColouredSweep_MemoryBytes(&w->coloured);
+    bytes += (size_t)w->accelerated.capacity * (sizeof(int) + sizeof(double) + sizeof(rcdImpulse));
     return bytes;
 }

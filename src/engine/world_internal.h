@@ -60,6 +60,45 @@ typedef struct rcdContactInfo {
     bool sliding, rolling;
 } rcdContactInfo;
 
+/* Colours a coloured sweep may use: a contact whose two disks have taken
+ * all of them between them is solved in the sweep's serial phase instead.
+ * One bit each in a per-body mask; a disk has at most about 15 contacts (a
+ * 2.4 d disk ringed by 0.6 d ones), so two disks never get near 64. */
+enum { RCD_COLOUR_LIMIT = 64 };
+
+/* The coloured variant's working set for one step (contact_solver_coloured.c).
+ * Arrays grow like the contact rows and never shrink, so that once the
+ * contact count has peaked a step allocates nothing. */
+typedef struct rcdColouredSweep {
+    rcdContactRow *rows;  /* copies of the coloured rows, grouped by colour, row order within a colour */
+    int *source_row;      /* index in rcdWorld.rows of each copy */
+    uint8_t *status;      /* sliding | rolling << 1 of each copy's last update */
+    uint8_t *row_colour;  /* colour of each row of rcdWorld.rows; RCD_COLOUR_LIMIT: serial phase */
+    int *serial_rows;     /* rows solved one by one after the colours, in row order: the top wall's,
+                             and any that found no colour */
+    int row_capacity;
+    /* Each colour is cut into blocks of consecutive copies; a block's sums
+     * are added in order by the one thread that sweeps it, and the block sums
+     * in block order, so the sums do not depend on the thread count. */
+    int *block_first;     /* first copy of each block, and the end as the last entry */
+    double *block_change, *block_impulse;
+    int block_capacity;
+    int colour_first_block[RCD_COLOUR_LIMIT + 1];
+    uint64_t *body_colours; /* colours taken by each body's contacts, while colouring */
+    int body_capacity;
+    int colour_count, coloured_count, serial_count, block_count;
+} rcdColouredSweep;
+
+/* The accelerated variant's working set (contact_solver_accelerated.c): the
+ * sweep order, the heights it is sorted by, and the impulses of the sweep
+ * before, for the extrapolation. */
+typedef struct rcdAcceleratedSweep {
+    int *order;
+    double *height;
+    rcdImpulse *previous;
+    int capacity;
+} rcdAcceleratedSweep;
+
 typedef struct rcdBroadPhase {
     rcdPair *pairs;
     int pair_count, pair_capacity;
@@ -97,6 +136,8 @@ struct rcdWorld {
     rcdContactRow *rows;
     rcdContactInfo *infos;
     int contact_count, contact_capacity;
+    rcdColouredSweep coloured;
+    rcdAcceleratedSweep accelerated;
 
     rcdWallState walls;
     rcdCounters counters;
@@ -105,6 +146,8 @@ struct rcdWorld {
 /* world.c */
 /* Grows every per-body array to capacity bodies. */
 rcdStatus rcdBodies_Grow(rcdWorld *world, int capacity);
+/* A variant of the enum and a thread count in [0, RCD_SOLVER_MAX_THREADS]. */
+bool rcdSolverSettings_Valid(rcdSolverVariant variant, int threads);
 
 /* broad_phase.c */
 rcdStatus rcdBroadPhase_Update(rcdWorld *world, bool *rebuilt);
@@ -114,12 +157,30 @@ void rcdBroadPhase_Free(rcdBroadPhase *broad);
 rcdStatus rcdContacts_Detect(rcdWorld *world, bool *rebuilt);
 rcdStatus rcdContacts_Build(rcdWorld *world);
 void rcdContacts_WarmStart(rcdWorld *world);
+/* Sweeps with the world's solver variant. */
 void rcdContacts_Solve(rcdWorld *world, rcdStepStats *stats);
 /* How far beyond the predicted gap speculative contacts are enforced (0
  * under the plain rule). */
 double rcdContacts_SpeculativeMargin(const rcdWorld *world);
 double rcdContacts_Residual(const rcdWorld *world);
 void rcdContacts_StoreImpulses(rcdWorld *world);
+
+/* contact_solver_accelerated.c */
+rcdStatus rcdAcceleratedSweep_Reserve(rcdAcceleratedSweep *sweep, int contacts);
+void rcdAcceleratedSweep_Free(rcdAcceleratedSweep *sweep);
+void rcdContacts_SolveAccelerated(rcdWorld *world, rcdStepStats *stats);
+
+/* contact_solver_coloured.c */
+/* Grows the working set for that many contacts and bodies; rcdContacts_Build
+ * calls it for the coloured variant, before the step changes anything. */
+rcdStatus rcdColouredSweep_Reserve(rcdColouredSweep *sweep, int contacts, int bodies);
+void rcdContacts_SolveColoured(rcdWorld *world, rcdStepStats *stats);
+/* Colours the current rows into world->coloured, whose capacity must have
+ * been reserved for them: the first part of rcdContacts_SolveColoured,
+ * separate so that tests can check it. */
+void rcdContacts_Colour(rcdWorld *world);
+void rcdColouredSweep_Free(rcdColouredSweep *sweep);
+size_t rcdColouredSweep_MemoryBytes(const rcdColouredSweep *sweep);
 
 static inline double rcd_wrap_periodic(double x, double width) {
     x = fmod(x, width);

@@ -13,6 +13,9 @@
 #include "util/byte_image.h"
 
 static const char STATE_MAGIC[8] = {'R', 'C', 'D', 'W', 'O', 'R', 'L', 'D'};
+/* 2: the contact rule in the definition, the solver variant and thread
+ * count at the end. Version 1 images, which lack them, are refused rather
+ * than read with guessed settings. */
 enum { STATE_VERSION = 2 };
 
 static void put_def(rcdByteWriter *w, const rcdWorldDef *d) {
@@ -105,6 +108,12 @@ rcdStatus rcdWorld_SaveState(const rcdWorld *world, uint8_t **image, size_t *siz
         rcdBytes_PutDouble(&w, pair->gap);
         rcdBytes_PutInt(&w, pair->active);
     }
+    /* Part of the definition, but appended rather than put with it so that
+     * every offset of the version-1 layout stays where it was. The thread
+     * count does not change the coloured variant's bits; it is kept so
+     * that a resumed run runs as it was set up. */
+    rcdBytes_PutInt(&w, world->def.solver_variant);
+    rcdBytes_PutInt(&w, world->def.solver_threads);
     rcdBytes_Seal(&w);
     if (w.failed) {
         rcdBytes_Free(&w);
@@ -192,6 +201,17 @@ static rcdStatus load_pairs(rcdWorld *world, rcdByteReader *r) {
     return ok && !r->failed ? RCD_OK : RCD_ERR_INVALID_ARGUMENT;
 }
 
+static rcdStatus load_solver_settings(rcdWorld *world, rcdByteReader *r) {
+    const int64_t variant = rcdBytes_GetInt(r), threads = rcdBytes_GetInt(r);
+    /* In int range first, so that the casts keep the values being checked. */
+    if (r->failed || variant < 0 || variant > INT32_MAX || threads < 0 || threads > INT32_MAX ||
+        !rcdSolverSettings_Valid((rcdSolverVariant)variant, (int)threads))
+        return RCD_ERR_INVALID_ARGUMENT;
+    world->def.solver_variant = (rcdSolverVariant)variant;
+    world->def.solver_threads = (int)threads;
+    return RCD_OK;
+}
+
 static rcdStatus load(rcdWorld **out, rcdByteReader *r) {
     char magic[sizeof STATE_MAGIC];
     rcdBytes_Get(r, magic, sizeof magic);
@@ -231,6 +251,7 @@ static rcdStatus load(rcdWorld **out, rcdByteReader *r) {
     if (!ok || r->failed) return RCD_ERR_INVALID_ARGUMENT;
     status = load_bodies(world, r);
     if (status == RCD_OK) status = load_pairs(world, r);
+    if (status == RCD_OK) status = load_solver_settings(world, r);
     if (status == RCD_OK && !rcdBytes_Done(r)) status = RCD_ERR_INVALID_ARGUMENT;
     return status;
 }

@@ -14,7 +14,9 @@
 
 #include "rollcd/config.h"
 
-typedef enum KeyType { KEY_DOUBLE, KEY_COEFFICIENT, KEY_INT, KEY_SEED } KeyType;
+/* KEY_SOLVER_VARIANT, KEY_CONTACT_RULE: enums of the engine, written as one
+ * of their names (choice_name). */
+typedef enum KeyType { KEY_DOUBLE, KEY_COEFFICIENT, KEY_INT, KEY_SEED, KEY_SOLVER_VARIANT, KEY_CONTACT_RULE } KeyType;
 
 typedef struct KeySpec {
     const char *section, *name;
@@ -24,6 +26,19 @@ typedef struct KeySpec {
     bool min_exclusive;
     const char *unit, *doc;
 } KeySpec;
+
+/* An enum key is stored through an int: gcc gives an enum without negative
+ * values the type unsigned int, which an int lvalue may access. */
+_Static_assert(sizeof(rcdSolverVariant) == sizeof(int), "enum keys are stored as int");
+_Static_assert(sizeof(rcdContactRule) == sizeof(int), "enum keys are stored as int");
+
+/* The name of an enum key's value, from 0 up, NULL past the last: the
+ * engine's own names are the only spelling. */
+static const char *choice_name(KeyType type, int value) {
+    if (type == KEY_SOLVER_VARIANT && value >= 0) return rcdSolverVariant_String((rcdSolverVariant)value);
+    if (type == KEY_CONTACT_RULE && value >= 0) return rcdContactRule_String((rcdContactRule)value);
+    return NULL;
+}
 
 #define AT(field) offsetof(rcdConfig, field)
 static const KeySpec keys[] = {
@@ -69,6 +84,16 @@ static const KeySpec keys[] = {
     {"solver", "max_sweeps", KEY_INT, AT(world.max_sweeps), 1, 1e9, false, "-", "NLGS sweep limit per step"},
     {"solver", "alert_distance", KEY_DOUBLE, AT(world.alert_distance), 0, 1e6, true, "d",
      "broad-phase margin on the gap"},
+    {"solver", "variant", KEY_SOLVER_VARIANT, AT(world.solver_variant), 0, 0, false, "-",
+     "NLGS variant: serial (contacts in order, the reference), coloured (contacts sharing no disk solved "
+     "in parallel; another Gauss-Seidel order) or accelerated (contacts by height, Nesterov momentum between "
+     "sweeps, also stopped on the natural-map residual)"},
+    {"solver", "contacts", KEY_CONTACT_RULE, AT(world.contact_rule), 0, 0, false, "-",
+     "contact rule: speculative (predicted closings enforced with u_n >= -g'/dt: no impact overlaps) or plain "
+     "(DESIGN's: enforced once the anticipated gap g' <= 0, with u_n >= 0); docs/MODEL.md"},
+    {"solver", "threads", KEY_INT, AT(world.solver_threads), 0, RCD_SOLVER_MAX_THREADS, false, "-",
+     "threads of the coloured variant (same results for any count); 0: OpenMP's default (OMP_NUM_THREADS, "
+     "else every core)"},
     {"output", "sample_strain", KEY_DOUBLE, AT(sample_strain), 0, 1e6, true, "-",
      "strain between measurements (time series and averages)"},
     {"output", "snapshot_strain", KEY_DOUBLE, AT(snapshot_strain), 0, 1e6, false, "-",
@@ -144,7 +169,9 @@ static size_t value_size(KeyType type) {
     switch (type) {
     case KEY_DOUBLE:
     case KEY_COEFFICIENT: return sizeof(double);
-    case KEY_INT: return sizeof(int);
+    case KEY_INT:
+    case KEY_SOLVER_VARIANT:
+    case KEY_CONTACT_RULE: return sizeof(int);
     case KEY_SEED: return sizeof(uint64_t);
     }
     return 0;
@@ -155,7 +182,9 @@ static double key_value(const rcdConfig *c, const KeySpec *key) {
     switch (key->type) {
     case KEY_DOUBLE:
     case KEY_COEFFICIENT: return *(const double *)field;
-    case KEY_INT: return *(const int *)field;
+    case KEY_INT:
+    case KEY_SOLVER_VARIANT:
+    case KEY_CONTACT_RULE: return *(const int *)field;
     case KEY_SEED: return (double)*(const uint64_t *)field;
     }
     return 0.0;
@@ -172,10 +201,48 @@ static bool is_plain_integer(const char *text) {
     return *text == '\0';
 }
 
+/* "serial, coloured": the names an enum key accepts. */
+static void list_choices(const KeySpec *key, char *out, size_t capacity) {
+    size_t used = 0;
+    out[0] = '\0';
+    for (int v = 0; choice_name(key->type, v) && used < capacity; v++)
+        used += (size_t)snprintf(out + used, capacity - used, "%s%s", v ? ", " : "", choice_name(key->type, v));
+}
+
+static rcdStatus set_choice(rcdConfig *c, const KeySpec *key, const char *text, const char *where, int origin,
+                            char *message, size_t capacity) {
+    char choices[200];
+    list_choices(key, choices, sizeof choices);
+    /* Blanks around a name, as around a number, are not part of it. */
+    while (*text == ' ' || *text == '\t') text++;
+    size_t length = strlen(text);
+    while (length > 0 && (text[length - 1] == ' ' || text[length - 1] == '\t')) length--;
+    if (length == 0) {
+        say(message, capacity, "%s: key '%s.%s': empty value (expected one of: %s)", where, key->section,
+            key->name, choices);
+        return RCD_ERR_INVALID_ARGUMENT;
+    }
+    for (int v = 0; choice_name(key->type, v); v++) {
+        const char *name = choice_name(key->type, v);
+        if (strlen(name) == length && strncmp(name, text, length) == 0) {
+            *(int *)((char *)c + key->offset) = v;
+            c->origin_line[key - keys] = origin;
+            return RCD_OK;
+        }
+    }
+    char quoted[SHOWN_CHARACTERS + 8];
+    shown(quoted, sizeof quoted, text);
+    say(message, capacity, "%s: key '%s.%s': '%s' is not one of: %s", where, key->section, key->name, quoted,
+        choices);
+    return RCD_ERR_INVALID_ARGUMENT;
+}
+
 /* Parses and range-checks one value; where names the origin ("FILE:LINE"
  * or "--set"), recorded as origin (rcdConfig.origin_line) when accepted. */
 static rcdStatus set_value(rcdConfig *c, const KeySpec *key, const char *text, const char *where, int origin,
                            char *message, size_t capacity) {
+    if (key->type == KEY_SOLVER_VARIANT || key->type == KEY_CONTACT_RULE)
+        return set_choice(c, key, text, where, origin, message, capacity);
     char quoted[SHOWN_CHARACTERS + 8];
     shown(quoted, sizeof quoted, text);
     const char *kind = key->type == KEY_COEFFICIENT ? "a number or inf"
@@ -241,6 +308,8 @@ static rcdStatus set_value(rcdConfig *c, const KeySpec *key, const char *text, c
     case KEY_COEFFICIENT: *(double *)field = value; break;
     case KEY_INT: *(int *)field = (int)value; break;
     case KEY_SEED: *(uint64_t *)field = (uint64_t)value; break;
+    case KEY_SOLVER_VARIANT:
+    case KEY_CONTACT_RULE: break; /* set_choice */
     }
     c->origin_line[key - keys] = origin;
     return RCD_OK;
@@ -634,6 +703,12 @@ static void print_value(const rcdConfig *c, const KeySpec *key, FILE *out) {
     }
     case KEY_INT: fprintf(out, "%d", *(const int *)field); break;
     case KEY_SEED: fprintf(out, "%llu", (unsigned long long)*(const uint64_t *)field); break;
+    case KEY_SOLVER_VARIANT:
+    case KEY_CONTACT_RULE: {
+        const char *name = choice_name(key->type, *(const int *)field);
+        fputs(name ? name : "?", out);
+        break;
+    }
     }
 }
 

@@ -1,0 +1,106 @@
+/* The per-contact work of a Gauss-Seidel sweep, shared by the serial sweep
+ * (contact_solver.c) and the coloured one (contact_solver_coloured.c), so
+ * that both variants solve the very same local problem with the very same
+ * arithmetic and differ only in the order of the contacts. */
+#ifndef ROLLCD_ENGINE_CONTACT_KERNEL_H
+#define ROLLCD_ENGINE_CONTACT_KERNEL_H
+
+#include "engine/local_solver.h"
+#include "engine/world_internal.h"
+
+/* The halves of an impulse change (dn, dt, dm) on body j (+r) and body i
+ * (-r, +m). */
+static inline void apply_impulse_to_j(rcdVelocity *restrict vj, const rcdContactRow *row, double dn, double dt,
+                                      double dm) {
+    const double tx = -row->ny, ty = row->nx;
+    vj->vx += row->inv_mass_n_j * dn * row->nx + row->inv_mass_t_j * dt * tx;
+    vj->vy += row->inv_mass_n_j * dn * row->ny + row->inv_mass_t_j * dt * ty;
+    vj->w += row->inv_inertia_j * (-row->radius_j * dt - dm);
+}
+
+static inline void apply_impulse_to_i(rcdVelocity *restrict vi, const rcdContactRow *row, double dn, double dt,
+                                      double dm) {
+    const double tx = -row->ny, ty = row->nx;
+    vi->vx -= row->inv_mass_n_i * dn * row->nx + row->inv_mass_t_i * dt * tx;
+    vi->vy -= row->inv_mass_n_i * dn * row->ny + row->inv_mass_t_i * dt * ty;
+    vi->w += row->inv_inertia_i * (-row->radius_i * dt + dm);
+}
+
+/* Applies an impulse change (dn, dt, dm) of a contact to its two bodies. */
+static inline void apply_impulse(rcdVelocity *restrict v, const rcdContactRow *row, double dn, double dt,
+                                 double dm) {
+    apply_impulse_to_j(&v[row->j], row, dn, dt, dm);
+    apply_impulse_to_i(&v[row->i], row, dn, dt, dm);
+}
+
+/* Local velocities (u_n, u_t, omega_r) of a contact from body velocities. */
+static inline void local_velocity(const rcdVelocity *v, const rcdContactRow *row, double *un, double *ut,
+                                  double *wr) {
+    const rcdVelocity vi = v[row->i], vj = v[row->j];
+    const double dvx = vj.vx - vi.vx, dvy = vj.vy - vi.vy;
+    *un = dvx * row->nx + dvy * row->ny;
+    *ut = -dvx * row->ny + dvy * row->nx - vi.w * row->radius_i - vj.w * row->radius_j;
+    *wr = vi.w - vj.w;
+}
+
+/* One contact's share of a sweep's convergence measure, and its final
+ * statuses. */
+typedef struct rcdContactUpdate {
+    double change;  /* |r_new - r_old|^2 */
+    double impulse; /* |r_new|^2 */
+    bool sliding, rolling;
+} rcdContactUpdate;
+
+/* One Gauss-Seidel update: the contact's local velocity from the current body
+ * velocities, its own impulse removed to get the free local velocity, the
+ * local problem solved exactly and the change of impulse applied to both
+ * bodies. With body_i_fixed (body i is the bottom wall, inverse masses 0)
+ * body i's velocity is not written at all: the increments would be zeros,
+ * but every thread of a coloured sweep would be writing the same entry. */
+static inline rcdContactUpdate update_contact(rcdVelocity *restrict v, rcdContactRow *restrict row,
+                                              bool body_i_fixed) {
+    double un, ut, wr;
+    local_velocity(v, row, &un, &ut, &wr);
+    const rcdImpulse old = row->impulse;
+    const rcdLocalProblem problem = {
+        .w_nn = row->w_nn, .w_tt = row->w_tt, .w_tm = row->w_tm, .w_mm = row->w_mm,
+        .free_n = un + row->normal_bias - row->w_nn * old.normal,
+        .free_t = ut - row->w_tt * old.tangential - row->w_tm * old.rolling,
+        .free_m = wr - row->w_tm * old.tangential - row->w_mm * old.rolling,
+        .mu_s = row->mu_s, .mu_r = row->mu_r, .lever = row->lever,
+    };
+    const rcdLocalSolution s = rcdLocal_Solve(&problem);
+    const double dn = s.impulse_n - old.normal;
+    const double dt = s.impulse_t - old.tangential;
+    const double dm = s.impulse_m - old.rolling;
+    if (body_i_fixed) apply_impulse_to_j(&v[row->j], row, dn, dt, dm);
+    else apply_impulse(v, row, dn, dt, dm);
+    row->impulse = (rcdImpulse){s.impulse_n, s.impulse_t, s.impulse_m};
+    /* Torque impulses enter the norm divided by the lever, so all three
+     * components are impulses. */
+    const double inv_lever = 1.0 / row->lever;
+    return (rcdContactUpdate){
+        .change = dn * dn + dt * dt + dm * dm * inv_lever * inv_lever,
+        .impulse = s.impulse_n * s.impulse_n + s.impulse_t * s.impulse_t +
+                   s.impulse_m * s.impulse_m * inv_lever * inv_lever,
+        .sliding = s.sliding,
+        .rolling = s.rolling,
+    };
+}
+
+/* The stopping rule's relative change from a sweep's sums. */
+static inline double sweep_relative_change(double sum_change, double sum_impulse) {
+    return sum_impulse > 0.0 ? sqrt(sum_change / sum_impulse) : (sum_change > 0.0 ? INFINITY : 0.0);
+}
+
+/* What a solve reports, whichever variant ran it. */
+static inline void record_solve(rcdWorld *w, rcdStepStats *stats, int sweeps, bool converged, double change) {
+    w->counters.sweeps += sweeps;
+    w->counters.contact_updates += (int64_t)sweeps * w->contact_count;
+    stats->sweeps = sweeps;
+    stats->converged = converged;
+    stats->change = change;
+    stats->contact_count = w->contact_count;
+}
+
+#endif

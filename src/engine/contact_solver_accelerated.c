@@ -1,0 +1,129 @@
+/* The accelerated NLGS variant: Gauss-Seidel sweeps over the contacts in
+ * order of height (bottom wall first, top wall last), with Nesterov momentum
+ * on the impulse vector between sweeps and an adaptive restart.
+ *
+ * Why (bench/convergence/README.md): in a sheared packing the plain sweep
+ * converges slowly along collective modes of the whole column, and neither
+ * the sweep order alone nor a special treatment of the top wall's velocity
+ * helps; momentum across sweeps does, 3-4 times fewer sweeps to the same
+ * natural-map residual on the stored shear problems, and no steps at the
+ * sweep limit where the plain sweep had many.
+ *
+ * One iteration: a full sweep with the shared per-contact update
+ * (contact_kernel.h), giving r_k; unless restarting, the extrapolation
+ * y = r_k + beta_k (r_k - r_{k-1}), beta_k = (t_k - 1) / t_{k+1},
+ * t_{k+1} = (1 + sqrt(1 + 4 t_k^2)) / 2, projected onto each contact's
+ * admissible set and applied to the bodies; a restart (t = 1, no
+ * extrapolation) whenever a sweep changed the impulses more than the one
+ * before it (O'Donoghue and Candes' gradient restart, the change per sweep
+ * as the monitor). The stop is tested right after a sweep, so the final
+ * impulses are a Gauss-Seidel sweep's output and the sliding and rolling
+ * statuses are those of its local solves. Because momentum can make the
+ * change per sweep small while the impulses still move together, a sweep
+ * that passes the change test stops the solve only if the natural-map
+ * residual is below the tolerance as well (one extra pass, only then). */
+#include <stdlib.h>
+
+#include "engine/contact_kernel.h"
+
+rcdStatus rcdAcceleratedSweep_Reserve(rcdAcceleratedSweep *s, int contacts) {
+    if (contacts <= s->capacity) return RCD_OK;
+    int capacity = s->capacity ? s->capacity : 1024;
+    while (capacity < contacts) capacity *= 2;
+    void *p = realloc(s->order, (size_t)capacity * sizeof *s->order);
+    if (!p) return RCD_ERR_OUT_OF_MEMORY;
+    s->order = p;
+    p = realloc(s->height, (size_t)capacity * sizeof *s->height);
+    if (!p) return RCD_ERR_OUT_OF_MEMORY;
+    s->height = p;
+    p = realloc(s->previous, (size_t)capacity * sizeof *s->previous);
+    if (!p) return RCD_ERR_OUT_OF_MEMORY;
+    s->previous = p;
+    s->capacity = capacity;
+    return RCD_OK;
+}
+
+void rcdAcceleratedSweep_Free(rcdAcceleratedSweep *s) {
+    free(s->order);
+    free(s->height);
+    free(s->previous);
+    *s = (rcdAcceleratedSweep){0};
+}
+
+static const double *sort_heights; /* qsort has no context argument */
+
+static int compare_height(const void *a, const void *b) {
+    const int x = *(const int *)a, y = *(const int *)b;
+    if (sort_heights[x] < sort_heights[y]) return -1;
+    if (sort_heights[x] > sort_heights[y]) return 1;
+    return (x > y) - (x < y);
+}
+
+static inline double clamp_magnitude(double value, double bound) {
+    if (value > bound) return bound;
+    if (value < -bound) return -bound;
+    return value;
+}
+
+void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
+    rcdAcceleratedSweep *s = &w->accelerated;
+    const int count = w->contact_count;
+    for (int c = 0; c < count; c++) {
+        const rcdContactRow *row = &w->rows[c];
+        double height;
+        if (row->i == BODY_BOTTOM_WALL) height = -INFINITY;
+        else if (row->j == BODY_TOP_WALL) height = INFINITY;
+        else height = 0.5 * (w->y[row->i] + w->y[row->j]);
+        s->height[c] = height;
+        s->order[c] = c;
+    }
+    sort_heights = s->height;
+    if (count > 1) qsort(s->order, (size_t)count, sizeof *s->order, compare_height);
+
+    rcdVelocity *v = w->velocity;
+    const double tol2 = w->def.tolerance * w->def.tolerance;
+    int sweep = 0;
+    double change = 0.0, change_previous = INFINITY, t = 1.0;
+    bool converged = count == 0, have_previous = false;
+    while (!converged && sweep < w->def.max_sweeps) {
+        double sum_change = 0.0, sum_impulse = 0.0;
+        for (int k = 0; k < count; k++) {
+            const int c = s->order[k];
+            const rcdContactUpdate u = update_contact(v, &w->rows[c], false);
+            w->infos[c].sliding = u.sliding;
+            w->infos[c].rolling = u.rolling;
+            sum_change += u.change;
+            sum_impulse += u.impulse;
+        }
+        sweep++;
+        change = sweep_relative_change(sum_change, sum_impulse);
+        converged = sum_change <= tol2 * sum_impulse && rcdContacts_Residual(w) <= w->def.tolerance;
+        if (converged || sweep >= w->def.max_sweeps) break;
+
+        if (!have_previous || change > change_previous) {
+            t = 1.0;
+            for (int c = 0; c < count; c++) s->previous[c] = w->rows[c].impulse;
+            have_previous = true;
+            change_previous = change;
+            continue;
+        }
+        const double t_next = 0.5 * (1.0 + sqrt(1.0 + 4.0 * t * t));
+        const double beta = (t - 1.0) / t_next;
+        t = t_next;
+        change_previous = change;
+        for (int c = 0; c < count; c++) {
+            rcdContactRow *row = &w->rows[c];
+            const rcdImpulse r = row->impulse, p = s->previous[c];
+            s->previous[c] = r;
+            double rn = r.normal + beta * (r.normal - p.normal);
+            double rt = r.tangential + beta * (r.tangential - p.tangential);
+            double rm = r.rolling + beta * (r.rolling - p.rolling);
+            if (!(rn > 0.0)) rn = 0.0;
+            if (!isinf(row->mu_s)) rt = clamp_magnitude(rt, row->mu_s * rn);
+            if (!isinf(row->mu_r)) rm = clamp_magnitude(rm, row->mu_r * row->lever * rn);
+            apply_impulse(v, row, rn - r.normal, rt - r.tangential, rm - r.rolling);
+            row->impulse = (rcdImpulse){rn, rt, rm};
+        }
+    }
+    record_solve(w, stats, sweep, converged, change);
+}

@@ -1,0 +1,232 @@
+/* The coloured NLGS variant: the same per-contact update as the serial sweep
+ * (contact_kernel.h), with the contacts of a step reordered so that the
+ * update can run on several threads.
+ *
+ * Each step the contacts are coloured greedily in row order so that no two
+ * contacts of a colour share a disk. A colour's contacts then touch disjoint
+ * velocities and can be updated at once, in any order, with the same result:
+ * a sweep is the colours one after the other, each split among the threads.
+ * The bottom wall is fixed (inverse masses 0): its contacts conflict only
+ * through their disk, and the update does not write its velocity at all.
+ *
+ * The top wall's vertical velocity is one unknown shared by all of its
+ * contacts (about L / <d>). Coloured, each of them would need a colour of
+ * its own, one contact per colour and a barrier each; accumulating per-thread
+ * wall increments instead would make the wall a Jacobi unknown whose iterates
+ * depend on the thread count. So its contacts are solved one after the other
+ * on one thread at the end of every sweep, where the serial sweep also puts
+ * them: they see the wall velocity exactly as Gauss-Seidel does, and at 1-3 %
+ * of the contacts (L / <d> against 1.1-1.5 N) they are a small serial
+ * fraction.
+ *
+ * The stopping rule is the serial one (relative change of impulses over a
+ * sweep). Its sums are added in a fixed order: each block of consecutive
+ * contacts by the one thread that sweeps it, then the blocks in order, then
+ * the serial phase. Colours, blocks and that order do not depend on the
+ * number of threads, and neither do the iterates: every thread count gives
+ * the same bits. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "engine/contact_kernel.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#define OMP(directive) _Pragma(#directive)
+#else
+#define OMP(directive)
+#endif
+
+/* Contacts per summation block: the unit of work a thread takes within a
+ * colour. Small enough that a 1,000-disk packing's colours (about 100
+ * contacts each) still split between threads, large enough that a thread
+ * streams through its rows. */
+enum { SUM_BLOCK = 32 };
+
+/* The colour of a contact solved in the serial phase. */
+enum { SERIAL_PHASE = RCD_COLOUR_LIMIT };
+
+static rcdStatus grow_rows(rcdColouredSweep *cs, int needed) {
+    if (needed <= cs->row_capacity) return RCD_OK;
+    int capacity = cs->row_capacity ? cs->row_capacity : 1024;
+    while (capacity < needed) capacity *= 2;
+    void *p;
+#define GROW(field, count)                                              \
+    p = realloc(cs->field, (size_t)(count) * sizeof *cs->field);        \
+    if (!p) return RCD_ERR_OUT_OF_MEMORY;                               \
+    cs->field = p;
+    GROW(rows, capacity) GROW(source_row, capacity) GROW(status, capacity) GROW(row_colour, capacity)
+    GROW(serial_rows, capacity)
+    /* Every colour's last block may be short: at most one extra each. */
+    const int blocks = capacity / SUM_BLOCK + RCD_COLOUR_LIMIT;
+    GROW(block_first, blocks + 1) GROW(block_change, blocks) GROW(block_impulse, blocks)
+#undef GROW
+    cs->row_capacity = capacity;
+    return RCD_OK;
+}
+
+static rcdStatus grow_bodies(rcdColouredSweep *cs, int needed) {
+    if (needed <= cs->body_capacity) return RCD_OK;
+    int capacity = cs->body_capacity ? cs->body_capacity : 64;
+    while (capacity < needed) capacity *= 2;
+    uint64_t *colours = realloc(cs->body_colours, (size_t)capacity * sizeof *colours);
+    if (!colours) return RCD_ERR_OUT_OF_MEMORY;
+    cs->body_colours = colours;
+    cs->body_capacity = capacity;
+    return RCD_OK;
+}
+
+rcdStatus rcdColouredSweep_Reserve(rcdColouredSweep *cs, int contacts, int bodies) {
+    const rcdStatus status = grow_rows(cs, contacts);
+    return status == RCD_OK ? grow_bodies(cs, bodies) : status;
+}
+
+void rcdContacts_Colour(rcdWorld *w) {
+    rcdColouredSweep *cs = &w->coloured;
+    const int count = w->contact_count;
+    memset(cs->body_colours, 0, (size_t)w->body_count * sizeof *cs->body_colours);
+
+    int colour_size[RCD_COLOUR_LIMIT] = {0};
+    int colour_count = 0, serial_count = 0;
+    for (int c = 0; c < count; c++) {
+        const rcdContactRow *row = &w->rows[c];
+        if (row->i == BODY_TOP_WALL || row->j == BODY_TOP_WALL) {
+            cs->row_colour[c] = SERIAL_PHASE;
+            continue;
+        }
+        /* The bottom wall takes no colours: nothing writes its velocity. */
+        const bool i_is_disk = row->i != BODY_BOTTOM_WALL;
+        const uint64_t taken = cs->body_colours[row->j] | (i_is_disk ? cs->body_colours[row->i] : 0);
+        if (taken == UINT64_MAX) {
+            cs->row_colour[c] = SERIAL_PHASE;
+            continue;
+        }
+        const int colour = __builtin_ctzll(~taken);
+        const uint64_t bit = UINT64_C(1) << colour;
+        cs->body_colours[row->j] |= bit;
+        if (i_is_disk) cs->body_colours[row->i] |= bit;
+        cs->row_colour[c] = (uint8_t)colour;
+        colour_size[colour]++;
+        if (colour >= colour_count) colour_count = colour + 1;
+    }
+
+    /* Colour k's copies start at next[k]; its blocks follow colour k - 1's. */
+    int next[RCD_COLOUR_LIMIT];
+    int first = 0, block = 0;
+    for (int k = 0; k < colour_count; k++) {
+        next[k] = first;
+        cs->colour_first_block[k] = block;
+        for (int start = first; start < first + colour_size[k]; start += SUM_BLOCK) cs->block_first[block++] = start;
+        first += colour_size[k];
+    }
+    cs->colour_first_block[colour_count] = block;
+    cs->block_first[block] = first;
+    for (int c = 0; c < count; c++) {
+        const int colour = cs->row_colour[c];
+        if (colour == SERIAL_PHASE) {
+            cs->serial_rows[serial_count++] = c;
+            continue;
+        }
+        const int copy = next[colour]++;
+        cs->rows[copy] = w->rows[c];
+        cs->source_row[copy] = c;
+    }
+    cs->colour_count = colour_count;
+    cs->coloured_count = first;
+    cs->serial_count = serial_count;
+    cs->block_count = block;
+}
+
+static void sweep_block(rcdColouredSweep *cs, rcdVelocity *v, int block) {
+    double change = 0.0, impulse = 0.0;
+    for (int r = cs->block_first[block]; r < cs->block_first[block + 1]; r++) {
+        rcdContactRow *row = &cs->rows[r];
+        const rcdContactUpdate u = update_contact(v, row, row->i == BODY_BOTTOM_WALL);
+        cs->status[r] = (uint8_t)(u.sliding | u.rolling << 1);
+        change += u.change;
+        impulse += u.impulse;
+    }
+    cs->block_change[block] = change;
+    cs->block_impulse[block] = impulse;
+}
+
+#ifdef _OPENMP
+static int thread_count(const rcdWorld *w) {
+    return w->def.solver_threads > 0 ? w->def.solver_threads : omp_get_max_threads();
+}
+#endif
+
+void rcdContacts_SolveColoured(rcdWorld *w, rcdStepStats *stats) {
+    rcdContacts_Colour(w);
+    rcdColouredSweep *cs = &w->coloured;
+    rcdVelocity *v = w->velocity;
+    const bool nothing_to_solve = w->contact_count == 0;
+    const double tol2 = w->def.tolerance * w->def.tolerance;
+    /* Written by the one thread of each sweep's serial phase only. */
+    int sweep = 0;
+    double change = 0.0;
+    bool converged = nothing_to_solve;
+    OMP(omp parallel num_threads(thread_count(w)))
+    {
+        /* Each thread's own copy of the loop condition, handed out by
+         * copyprivate: a shared flag could be rewritten by the next serial
+         * phase before a slow thread had read it. */
+        bool done = nothing_to_solve;
+        while (!done) {
+            for (int k = 0; k < cs->colour_count; k++) {
+                OMP(omp for schedule(static))
+                for (int b = cs->colour_first_block[k]; b < cs->colour_first_block[k + 1]; b++)
+                    sweep_block(cs, v, b);
+            }
+            OMP(omp single copyprivate(done))
+            {
+                double sum_change = 0.0, sum_impulse = 0.0;
+                for (int b = 0; b < cs->block_count; b++) {
+                    sum_change += cs->block_change[b];
+                    sum_impulse += cs->block_impulse[b];
+                }
+                for (int s = 0; s < cs->serial_count; s++) {
+                    const int c = cs->serial_rows[s];
+                    rcdContactRow *row = &w->rows[c];
+                    const rcdContactUpdate u = update_contact(v, row, row->i == BODY_BOTTOM_WALL);
+                    w->infos[c].sliding = u.sliding;
+                    w->infos[c].rolling = u.rolling;
+                    sum_change += u.change;
+                    sum_impulse += u.impulse;
+                }
+                sweep++;
+                converged = sum_change <= tol2 * sum_impulse;
+                change = sweep_relative_change(sum_change, sum_impulse);
+                done = converged || sweep >= w->def.max_sweeps;
+            }
+        }
+    }
+    for (int r = 0; r < cs->coloured_count; r++) {
+        const int c = cs->source_row[r];
+        w->rows[c].impulse = cs->rows[r].impulse;
+        w->infos[c].sliding = cs->status[r] & 1;
+        w->infos[c].rolling = (cs->status[r] >> 1) & 1;
+    }
+    record_solve(w, stats, sweep, converged, change);
+}
+
+void rcdColouredSweep_Free(rcdColouredSweep *cs) {
+    free(cs->rows);
+    free(cs->source_row);
+    free(cs->status);
+    free(cs->row_colour);
+    free(cs->serial_rows);
+    free(cs->block_first);
+    free(cs->block_change);
+    free(cs->block_impulse);
+    free(cs->body_colours);
+    memset(cs, 0, sizeof *cs);
+}
+
+size_t rcdColouredSweep_MemoryBytes(const rcdColouredSweep *cs) {
+    const size_t per_row = sizeof *cs->rows + sizeof *cs->source_row + sizeof *cs->status +
+                           sizeof *cs->row_colour + sizeof *cs->serial_rows;
+    const size_t blocks = cs->row_capacity ? (size_t)(cs->row_capacity / SUM_BLOCK + RCD_COLOUR_LIMIT) : 0;
+    return (size_t)cs->row_capacity * per_row + blocks * (sizeof(int) + 2 * sizeof(double)) +
+           (cs->row_capacity ? sizeof(int) : 0) + (size_t)cs->body_capacity * sizeof *cs->body_colours;
+}

@@ -1,0 +1,260 @@
+/* The coloured and accelerated NLGS variants against the serial reference,
+ * on a settled packing and on the same packing under shear:
+ *   - from the same state, one step of each at a tight tolerance solves the
+ *     contact laws (natural-map residual) and gives the same wall forces;
+ *   - the colouring is a valid greedy colouring: no two contacts of a colour
+ *     share a disk, the top wall's contacts are left to the serial phase;
+ *   - runs repeated with 1 and with 2 threads end in the same bits, and so
+ *     do runs with 1 and 2 threads, as the variant promises; repeated
+ *     accelerated runs end in the same bits too, other than serial's.
+ * Worlds are copied through their state image, so every comparison starts
+ * from the same bits. */
+#include <string.h>
+
+#include "check.h"
+#include "engine/world_internal.h"
+#include "rollcd/lab.h"
+#include "rollcd/rollcd.h"
+
+static rcdWorld *copy_world(const rcdWorld *world) {
+    uint8_t *image = NULL;
+    size_t size = 0;
+    rcdWorld *copy = NULL;
+    CHECK_OK(rcdWorld_SaveState(world, &image, &size));
+    if (image) CHECK_OK(rcdWorld_CreateFromState(image, size, &copy));
+    free(image);
+    return copy;
+}
+
+static void fnv_bytes(uint64_t *hash, const void *data, size_t size) {
+    const unsigned char *p = data;
+    for (size_t k = 0; k < size; k++) *hash = (*hash ^ p[k]) * UINT64_C(0x100000001b3);
+}
+
+/* Positions, velocities and the walls, bit for bit. */
+static uint64_t state_hash(const rcdWorld *world) {
+    const int n = rcdWorld_GetDiskCount(world);
+    rcdDiskState *disks = malloc((size_t)n * sizeof *disks);
+    uint64_t hash = UINT64_C(0xcbf29ce484222325);
+    if (!disks) return 0;
+    rcdWorld_GetDisks(world, 0, n, disks);
+    fnv_bytes(&hash, disks, (size_t)n * sizeof *disks);
+    const rcdWallState walls = rcdWorld_GetWallState(world);
+    fnv_bytes(&hash, &walls, sizeof walls);
+    free(disks);
+    return hash;
+}
+
+/* One step of each variant from the same state at a tight tolerance. The
+ * serial and coloured sweeps visit the contacts in different orders, so
+ * they stop at different iterates, each within the tolerance of a
+ * solution. The vertical wall forces follow from the velocities (the top
+ * wall's momentum, and everything's momentum for the bottom), which the
+ * laws determine, so they agree to about the tolerance; the wall shear
+ * forces can differ by a self-equilibrated part that the laws leave free
+ * in a hyperstatic packing with rough walls, hence the looser bound. The
+ * coloured solve runs on one thread: its bits are those of any thread count
+ * (determinism() checks that), and a tight solve is thousands of sweeps,
+ * each with a barrier per colour that a loaded test machine makes slow. */
+static void compare_one_step(const rcdWorld *start, const char *label) {
+    const double tolerance = 1e-9;
+    const rcdSolverVariant variants[3] = {RCD_SOLVER_SERIAL, RCD_SOLVER_COLOURED, RCD_SOLVER_ACCELERATED};
+    rcdWallState walls[3];
+    rcdStepStats stats[3];
+    for (int v = 0; v < 3; v++) {
+        rcdWorld *world = copy_world(start);
+        if (!world) return;
+        CHECK_OK(rcdWorld_SetSolverVariant(world, variants[v], 1));
+        CHECK_OK(rcdWorld_SetSolverSettings(world, tolerance, 200000, true));
+        CHECK_OK(rcdWorld_Step(world, &stats[v]));
+        CHECK(stats[v].converged);
+        CHECK(stats[v].residual < 10.0 * tolerance);
+        walls[v] = rcdWorld_GetWallState(world);
+        rcdWorld_Destroy(world);
+    }
+    const double load = fabs(rcdWorld_GetDef(start)->top_wall_force_y);
+    for (int v = 1; v < 3; v++) {
+        CHECK(stats[0].contact_count == stats[v].contact_count);
+        CHECK_REL(walls[v].top_force_y, walls[0].top_force_y, 1e-6, load);
+        CHECK_REL(walls[v].bottom_force_y, walls[0].bottom_force_y, 1e-6, load);
+        CHECK_REL(walls[v].top_velocity_y, walls[0].top_velocity_y, 1e-6, 1e-3);
+        CHECK_REL(walls[v].top_force_x, walls[0].top_force_x, 1e-3, load);
+        CHECK_REL(walls[v].bottom_force_x, walls[0].bottom_force_x, 1e-3, load);
+    }
+    printf("%s: %d contacts; serial %d sweeps, residual %.2g; coloured %d sweeps, residual %.2g; "
+           "accelerated %d sweeps, residual %.2g; top force (%.9g, %.9g), (%.9g, %.9g), (%.9g, %.9g)\n",
+           label, stats[0].contact_count, stats[0].sweeps, stats[0].residual, stats[1].sweeps, stats[1].residual,
+           stats[2].sweeps, stats[2].residual, walls[0].top_force_x, walls[0].top_force_y, walls[1].top_force_x,
+           walls[1].top_force_y, walls[2].top_force_x, walls[2].top_force_y);
+}
+
+/* Checks world->coloured against the rows it was built from. */
+static void check_colouring(rcdWorld *w) {
+    rcdContacts_Colour(w);
+    const rcdColouredSweep *cs = &w->coloured;
+    const int count = w->contact_count;
+    CHECK(count > 0);
+    CHECK(cs->coloured_count + cs->serial_count == count);
+    CHECK(cs->colour_count >= 2 && cs->colour_count <= RCD_COLOUR_LIMIT);
+    int *seen = calloc((size_t)count, sizeof *seen);
+    uint64_t *colours_at = calloc((size_t)w->body_count, sizeof *colours_at);
+    if (!seen || !colours_at) {
+        CHECK(false);
+        return;
+    }
+    int top_wall_rows = 0;
+    for (int c = 0; c < count; c++) top_wall_rows += w->rows[c].j == BODY_TOP_WALL;
+    CHECK(top_wall_rows > 0);
+    /* Two disks hold at most about 30 colours between them: nothing left
+     * over for the serial phase but the top wall. */
+    CHECK(cs->serial_count == top_wall_rows);
+    for (int s = 0; s < cs->serial_count; s++) {
+        const int c = cs->serial_rows[s];
+        CHECK(c >= 0 && c < count && w->rows[c].j == BODY_TOP_WALL);
+        if (s > 0) CHECK(c > cs->serial_rows[s - 1]);
+        if (c >= 0 && c < count) seen[c]++;
+    }
+    int previous_block_end = 0;
+    for (int k = 0; k < cs->colour_count; k++) {
+        const int first = cs->block_first[cs->colour_first_block[k]];
+        const int end = cs->block_first[cs->colour_first_block[k + 1]];
+        CHECK(first == previous_block_end && end > first);
+        previous_block_end = end;
+        const uint64_t bit = UINT64_C(1) << k;
+        for (int r = first; r < end; r++) {
+            const int c = cs->source_row[r];
+            CHECK(c >= 0 && c < count);
+            if (c < 0 || c >= count) continue;
+            seen[c]++;
+            const rcdContactRow *copy = &cs->rows[r], *row = &w->rows[c];
+            CHECK(copy->i == row->i && copy->j == row->j && copy->nx == row->nx && copy->ny == row->ny);
+            CHECK(row->j != BODY_TOP_WALL && row->i != BODY_TOP_WALL);
+            /* Within a colour, in row order; no disk twice. */
+            if (r > first) CHECK(c > cs->source_row[r - 1]);
+            CHECK(!(colours_at[row->j] & bit));
+            colours_at[row->j] |= bit;
+            if (row->i != BODY_BOTTOM_WALL) {
+                CHECK(!(colours_at[row->i] & bit));
+                colours_at[row->i] |= bit;
+            }
+        }
+    }
+    CHECK(previous_block_end == cs->coloured_count);
+    for (int c = 0; c < count; c++) CHECK(seen[c] == 1);
+    /* Greedy: a contact of colour k found colours 0..k-1 taken at its disks. */
+    for (int k = 1; k < cs->colour_count; k++) {
+        const int first = cs->block_first[cs->colour_first_block[k]];
+        const int end = cs->block_first[cs->colour_first_block[k + 1]];
+        const uint64_t below = (UINT64_C(1) << k) - 1;
+        for (int r = first; r < end; r++) {
+            const rcdContactRow *row = &cs->rows[r];
+            const uint64_t around = colours_at[row->j] | (row->i != BODY_BOTTOM_WALL ? colours_at[row->i] : 0);
+            CHECK((around & below) == below);
+        }
+    }
+    /* Blocks: none empty. */
+    for (int b = 0; b < cs->block_count; b++) CHECK(cs->block_first[b + 1] > cs->block_first[b]);
+    printf("colouring: %d contacts, %d colours, %d blocks, %d in the serial phase (top wall)\n", count,
+           cs->colour_count, cs->block_count, cs->serial_count);
+    free(seen);
+    free(colours_at);
+}
+
+/* steps steps with the given solver from start; returns the state's hash and
+ * the sweeps done. */
+static uint64_t run(const rcdWorld *start, rcdSolverVariant variant, int threads, int steps, int64_t *sweeps) {
+    rcdWorld *world = copy_world(start);
+    if (!world) return 0;
+    CHECK_OK(rcdWorld_SetSolverVariant(world, variant, threads));
+    for (int s = 0; s < steps; s++) CHECK_OK(rcdWorld_Step(world, NULL));
+    if (variant == RCD_SOLVER_COLOURED && threads == 1) check_colouring(world);
+    const uint64_t hash = state_hash(world);
+    *sweeps = rcdWorld_GetCounters(world).sweeps - rcdWorld_GetCounters(start).sweeps;
+    rcdWorld_Destroy(world);
+    return hash;
+}
+
+static void determinism(const rcdWorld *start) {
+    /* Few steps: with 2 threads every sweep has a barrier per colour, which
+     * a test machine whose cores are busy with other tests makes slow. */
+    const int steps = 4;
+    int64_t sweeps[7];
+    const uint64_t one_a = run(start, RCD_SOLVER_COLOURED, 1, steps, &sweeps[0]);
+    const uint64_t one_b = run(start, RCD_SOLVER_COLOURED, 1, steps, &sweeps[1]);
+    const uint64_t two_a = run(start, RCD_SOLVER_COLOURED, 2, steps, &sweeps[2]);
+    const uint64_t two_b = run(start, RCD_SOLVER_COLOURED, 2, steps, &sweeps[3]);
+    const uint64_t serial = run(start, RCD_SOLVER_SERIAL, 0, steps, &sweeps[4]);
+    const uint64_t accelerated_a = run(start, RCD_SOLVER_ACCELERATED, 0, steps, &sweeps[5]);
+    const uint64_t accelerated_b = run(start, RCD_SOLVER_ACCELERATED, 0, steps, &sweeps[6]);
+    CHECK(accelerated_a == accelerated_b && sweeps[5] == sweeps[6]);
+    CHECK(accelerated_a != serial);
+    CHECK(one_a == one_b && sweeps[0] == sweeps[1]);
+    CHECK(two_a == two_b && sweeps[2] == sweeps[3]);
+    CHECK(one_a == two_a && sweeps[0] == sweeps[2]);
+    /* Another Gauss-Seidel order: other iterates. Equal bits would mean the
+     * variant was never used. */
+    CHECK(serial != one_a);
+    printf("determinism over %d sheared steps: coloured %lld sweeps (1 and 2 threads, twice each), serial %lld, "
+           "accelerated %lld (twice)\n",
+           steps, (long long)sweeps[0], (long long)sweeps[4], (long long)sweeps[5]);
+}
+
+static void test_settings(void) {
+    rcdWorldDef def = rcdDefaultWorldDef();
+    CHECK(def.solver_variant == RCD_SOLVER_ACCELERATED && def.solver_threads == 0);
+    CHECK(def.contact_rule == RCD_CONTACT_RULE_SPECULATIVE);
+    CHECK(strcmp(rcdSolverVariant_String(RCD_SOLVER_ACCELERATED), "accelerated") == 0);
+    CHECK(strcmp(rcdContactRule_String(RCD_CONTACT_RULE_PLAIN), "plain") == 0);
+    CHECK(rcdContactRule_String((rcdContactRule)2) == NULL);
+    CHECK(strcmp(rcdSolverVariant_String(RCD_SOLVER_COLOURED), "coloured") == 0);
+    CHECK(rcdSolverVariant_String(RCD_SOLVER_VARIANT_COUNT) == NULL);
+    rcdWorld *world = NULL;
+    def.solver_threads = -1;
+    CHECK(rcdWorld_Create(&def, &world) == RCD_ERR_INVALID_ARGUMENT && !world);
+    def.solver_threads = RCD_SOLVER_MAX_THREADS + 1;
+    CHECK(rcdWorld_Create(&def, &world) == RCD_ERR_INVALID_ARGUMENT && !world);
+    def.solver_threads = 0;
+    def.solver_variant = RCD_SOLVER_VARIANT_COUNT;
+    CHECK(rcdWorld_Create(&def, &world) == RCD_ERR_INVALID_ARGUMENT && !world);
+    def.solver_variant = RCD_SOLVER_COLOURED;
+    CHECK_OK(rcdWorld_Create(&def, &world));
+    if (!world) return;
+    CHECK(rcdWorld_SetSolverVariant(world, RCD_SOLVER_SERIAL, -1) == RCD_ERR_INVALID_ARGUMENT);
+    CHECK(rcdWorld_GetDef(world)->solver_variant == RCD_SOLVER_COLOURED);
+    CHECK_OK(rcdWorld_SetSolverVariant(world, RCD_SOLVER_COLOURED, 3));
+    /* The settings travel with the state image. */
+    rcdWorld *copy = copy_world(world);
+    CHECK(copy && rcdWorld_GetDef(copy)->solver_variant == RCD_SOLVER_COLOURED &&
+          rcdWorld_GetDef(copy)->solver_threads == 3);
+    rcdWorld_Destroy(copy);
+    rcdWorld_Destroy(world);
+}
+
+int main(void) {
+    test_settings();
+    rcdPackingDef pdef = rcdDefaultPackingDef();
+    pdef.disk_count = 200;
+    pdef.seed = 11;
+    rcdWorldDef wdef = rcdDefaultWorldDef();
+    wdef.mu_s = 0.4;
+    wdef.mu_r = 0.1;
+    rcdWorld *world = NULL;
+    rcdPackingReport rep;
+    CHECK_OK(rcdPacking_Create(&pdef, wdef, &world, &rep));
+    if (!world) return check_report("test_solver_coloured");
+    CHECK(rep.settled);
+    compare_one_step(world, "settled");
+
+    rcdShearDef sdef = rcdDefaultShearDef();
+    sdef.inertial_number = 1e-2;
+    sdef.mean_diameter = rep.mean_diameter;
+    rcdShearState state;
+    CHECK_OK(rcdShear_Start(world, &sdef, &state));
+    for (int s = 0; s < 100; s++) CHECK_OK(rcdWorld_Step(world, NULL));
+    /* Sheared indeed: the wall drags the sample. */
+    CHECK(fabs(rcdWorld_GetWallState(world).top_force_x) > 0.05 * pdef.pressure * rep.box_width);
+    compare_one_step(world, "sheared");
+    determinism(world);
+    rcdWorld_Destroy(world);
+    return check_report("test_solver_coloured");
+}
