@@ -127,6 +127,19 @@ def main():
             check(code == 0, f"kill {k}: resume exits 0 (got {code})")
             compare(reference, folder, f"kill {k}")
 
+        # Killed after the last step, between renaming the series to
+        # timeseries.csv and writing summary.json: the folder has a
+        # checkpoint and the final series but no summary. (Found by
+        # test_sweep_runs once the solver became fast enough to land the kill
+        # there.)
+        folder = os.path.join(work, "after_rename")
+        shutil.copytree(reference, folder)
+        os.remove(os.path.join(folder, "summary.json"))
+        check(not os.path.exists(os.path.join(folder, "timeseries.csv.partial")), "after rename: no partial series")
+        code = run(["resume", folder], folder + ".resume.log")
+        check(code == 0, f"after rename: resume exits 0 (got {code})")
+        compare(reference, folder, "after rename")
+
         # SIGTERM: a checkpoint, a clean exit with 128 + 15, and a resume.
         folder = os.path.join(work, "term")
         code = stop_at(["shear"] + SETTINGS + ["-o", folder], folder, total_rows // 2, folder + ".log",

@@ -317,9 +317,16 @@ int rcdShearRun_ReadCheckpoint(ShearRun *run, rcdWorld **world, rcdShearState *s
             snprintf(run->message, sizeof run->message, "%s: the run state is corrupt or inconsistent", path);
         goto done;
     }
-    /* The rows written after the checkpoint are written again. */
-    char series[4300];
+    /* The rows written after the checkpoint are written again. A run killed
+     * after its last step has already renamed the series to its final name
+     * (summary.json, written next, is what marks it finished): that file
+     * holds every row the checkpoint records, so it becomes the partial
+     * series again. */
+    char series[4300], final_series[4300];
     series_path(run, series, sizeof series);
+    snprintf(final_series, sizeof final_series, "%s/timeseries.csv", run->dir);
+    if (access(series, F_OK) != 0 && errno == ENOENT && access(final_series, F_OK) == 0)
+        (void)rename(final_series, series);
     run->series = fopen(series, "r+");
     if (!run->series || fseek(run->series, 0, SEEK_END) != 0 || ftell(run->series) < series_bytes ||
         ftruncate(fileno(run->series), (off_t)series_bytes) != 0 || fseek(run->series, series_bytes, SEEK_SET) != 0) {
