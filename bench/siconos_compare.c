@@ -5,7 +5,10 @@
  * rolling_fc2d_compute_error, norm |q|) on each solver's result.
  *
  *   siconos_compare [--tolerances 1e-4,1e-6,1e-8] [--repeat R] [--max-iter N]
- *                   [--csv FILE] FILE.dat...
+ *                   [--momentum] [--csv FILE] FILE.dat...
+ *
+ * --momentum: rollcd's NLGS with Nesterov momentum between sweeps
+ * (rcdProblemSolverOptions.momentum), Siconos's NSGS unchanged.
  *
  * Each file is read twice, by Siconos's reader and by rollcd's, and the two
  * readings are compared (W r + q for a test vector), so the comparison also
@@ -136,12 +139,13 @@ static double siconos_error_of(SiconosProblem *s, double *r, double *u, double t
 }
 
 static Run run_rollcd(const rcdFrictionProblem *p, SiconosProblem *s, double tolerance, int max_iter, int repeat,
-                      double *error_here) {
+                      bool momentum, double *error_here) {
     const int64_t n = (int64_t)p->dimension * p->contact_count;
     double *r = calloc((size_t)n + 1, sizeof *r), *u = calloc((size_t)n + 1, sizeof *u);
     rcdProblemSolverOptions o = rcdDefaultProblemSolverOptions();
     o.tolerance = tolerance;
     o.max_sweeps = max_iter;
+    o.momentum = momentum;
     Run best = {0, INFINITY, NAN, 0};
     for (int k = 0; k < repeat; k++) {
         rcdProblemSolveReport rep;
@@ -188,6 +192,7 @@ int main(int argc, char **argv) {
     double tolerances[16] = {1e-4, 1e-6, 1e-8};
     int tolerance_count = 3, repeat = 3, max_iter = 100000;
     const char *csv_path = NULL;
+    bool momentum = false;
     int first_file = argc;
     for (int a = 1; a < argc; a++) {
         if (strcmp(argv[a], "--tolerances") == 0 && a + 1 < argc) {
@@ -198,11 +203,13 @@ int main(int argc, char **argv) {
             repeat = atoi(argv[++a]);
         } else if (strcmp(argv[a], "--max-iter") == 0 && a + 1 < argc) {
             max_iter = atoi(argv[++a]);
+        } else if (strcmp(argv[a], "--momentum") == 0) {
+            momentum = true;
         } else if (strcmp(argv[a], "--csv") == 0 && a + 1 < argc) {
             csv_path = argv[++a];
         } else if (argv[a][0] == '-') {
-            fprintf(stderr, "usage: siconos_compare [--tolerances T1,T2,..] [--repeat R] [--max-iter N] [--csv FILE] "
-                            "FILE.dat...\n");
+            fprintf(stderr, "usage: siconos_compare [--tolerances T1,T2,..] [--repeat R] [--max-iter N] [--momentum] "
+                            "[--csv FILE] FILE.dat...\n");
             return 2;
         } else {
             first_file = a;
@@ -251,7 +258,7 @@ int main(int argc, char **argv) {
             const double tol = tolerances[t];
             const Run sic = run_siconos(&s, sbm, tol, max_iter, repeat);
             double here;
-            const Run rcd = run_rollcd(&p, &s, tol, max_iter, repeat, &here);
+            const Run rcd = run_rollcd(&p, &s, tol, max_iter, repeat, momentum, &here);
             const double speedup = sic.seconds / rcd.seconds;
             printf("%-40.40s %1d %6d %7.0e | %8d %9.3g %9.2e | %8d %9.3g %9.2e | %7.2f%s%s\n", name, p.dimension,
                    p.contact_count, tol, sic.iterations, sic.seconds, sic.error, rcd.iterations, rcd.seconds,

@@ -179,6 +179,18 @@ int main(void) {
                list.names[k], p.contact_count, (int)p.storage, report.sweeps, report.seconds, report.siconos_error,
                error, report.natural_map, violation);
         solved += report.converged;
+
+        /* With momentum: the same accuracy, never more sweeps on these
+         * problems (3-6 times fewer on the large ones). */
+        options.momentum = true;
+        rcdProblemSolveReport accelerated;
+        CHECK_OK(rcdFrictionProblem_Solve(&p, &options, r, u, &accelerated));
+        CHECK(accelerated.converged);
+        CHECK(accelerated.siconos_error <= TOLERANCE);
+        CHECK(law_violation(&p, r, u) <= 10 * TOLERANCE);
+        CHECK(accelerated.sweeps <= report.sweeps);
+        printf("%-44s with momentum: %6d sweeps, Siconos error %.2e\n", list.names[k], accelerated.sweeps,
+               accelerated.siconos_error);
         free(r);
         free(u);
         free(u_check);

@@ -141,6 +141,10 @@ typedef struct rcdProblemSolverOptions {
     rcdSweepOrder order;  /* default forward */
     uint64_t seed;        /* for RCD_ORDER_SHUFFLE */
     bool warm_start;      /* true: start from the r passed in; false (default): from 0 */
+    /* Nesterov momentum between sweeps with adaptive restart, projected
+     * onto the cones: the engine's accelerated variant without its height
+     * order (a stored problem has no geometry). Default false. */
+    bool momentum;
 } rcdProblemSolverOptions;
 
 rcdProblemSolverOptions rcdDefaultProblemSolverOptions(void);

@@ -18,8 +18,8 @@
 void rcdCommand_SolveUsage(FILE *out) {
     fprintf(out,
             "  solve FILE.dat [--tolerance X] [--max-sweeps N] [--stop siconos|natural-map|change]\n"
-            "        [--check-interval K] [--order forward|symmetric|shuffle] [--seed S] [--json]\n"
-            "        [--solution OUT]\n"
+            "        [--check-interval K] [--order forward|symmetric|shuffle] [--seed S] [--momentum]\n"
+            "        [--json] [--solution OUT]\n"
             "                   solve a stored Siconos 2D (rolling) frictional contact problem with\n"
             "                   rollcd's NLGS; exit 0 converged, 1 not converged, 2 bad input\n"
             "  export-problem -o FILE.dat [--disks N] [--seed S] [--mu-s X] [--mu-r X]\n"
@@ -131,6 +131,10 @@ int rcdCommand_Solve(int argc, char **argv) {
             json = true;
             continue;
         }
+        if (strcmp(opt, "--momentum") == 0) {
+            o.momentum = true;
+            continue;
+        }
         if (opt[0] != '-') {
             if (path) {
                 fprintf(stderr, "rollcd solve: one problem file only ('%s' and '%s')\n", path, opt);
@@ -214,6 +218,7 @@ int rcdCommand_Solve(int argc, char **argv) {
         rcdJson_Number(stdout, "tolerance", o.tolerance, true);
         rcdJson_Number(stdout, "max_sweeps", o.max_sweeps, true);
         json_string(stdout, "order", order_name(o.order));
+        printf("  \"momentum\": %s,\n", o.momentum ? "true" : "false");
         printf("  \"converged\": %s,\n", rep.converged ? "true" : "false");
         rcdJson_Number(stdout, "sweeps", rep.sweeps, true);
         rcdJson_Number(stdout, "seconds", rep.seconds, true);
@@ -225,17 +230,18 @@ int rcdCommand_Solve(int argc, char **argv) {
     } else {
         printf("%s: %s, %d contacts, W %s (%lld blocks of %dx%d)\n", path, problem_name(p.dimension),
                p.contact_count, storage_name(p.storage), blocks, p.dimension, p.dimension);
+        const char *momentum = o.momentum ? " with momentum" : "";
         if (o.stop == RCD_STOP_CHANGE)
-            printf("NLGS, order %s: stop when the relative change of r over a sweep is <= %g\n", order_name(o.order),
-                   o.tolerance);
+            printf("NLGS%s, order %s: stop when the relative change of r over a sweep is <= %g\n", momentum,
+                   order_name(o.order), o.tolerance);
         else if (o.check_interval > 0)
-            printf("NLGS, order %s: stop when the %s residual is <= %g (checked every %d sweeps)\n",
+            printf("NLGS%s, order %s: stop when the %s residual is <= %g (checked every %d sweeps)\n", momentum,
                    order_name(o.order), o.stop == RCD_STOP_SICONOS ? "Siconos" : "natural-map", o.tolerance,
                    o.check_interval);
         else
-            printf("NLGS, order %s: stop when the %s residual is <= %g (checked when the change falls below its "
+            printf("NLGS%s, order %s: stop when the %s residual is <= %g (checked when the change falls below its "
                    "threshold)\n",
-                   order_name(o.order), o.stop == RCD_STOP_SICONOS ? "Siconos" : "natural-map", o.tolerance);
+                   momentum, order_name(o.order), o.stop == RCD_STOP_SICONOS ? "Siconos" : "natural-map", o.tolerance);
         printf("%s after %d sweeps (limit %d), %.4g s\n", rep.converged ? "converged" : "NOT converged", rep.sweeps,
                o.max_sweeps, rep.seconds);
         printf("residuals: Siconos error %.3e, natural map %.3e; last relative change %.3e\n", rep.siconos_error,

@@ -20,6 +20,7 @@ rcdProblemSolverOptions rcdDefaultProblemSolverOptions(void) {
         .order = RCD_ORDER_FORWARD,
         .seed = 1,
         .warm_start = false,
+        .momentum = false,
     };
     return o;
 }
@@ -41,6 +42,29 @@ static bool valid_options(const rcdProblemSolverOptions *o) {
     return o && isfinite(o->tolerance) && o->tolerance > 0.0 && o->max_sweeps >= 1 && o->check_interval >= 0 &&
            (o->stop == RCD_STOP_CHANGE || o->stop == RCD_STOP_NATURAL_MAP || o->stop == RCD_STOP_SICONOS) &&
            (o->order == RCD_ORDER_FORWARD || o->order == RCD_ORDER_SYMMETRIC || o->order == RCD_ORDER_SHUFFLE);
+}
+
+/* Moves r along r - previous by beta and projects it onto each contact's
+ * cone (r_n >= 0, |r_t| <= mu r_n, |m| <= mu_r r_n); previous receives r
+ * as it was. */
+static void extrapolate(const rcdFrictionProblem *p, double beta, double *r, double *previous) {
+    const int d = p->dimension;
+    for (int c = 0; c < p->contact_count; c++) {
+        double *rc = r + (int64_t)c * d, *pc = previous + (int64_t)c * d;
+        double y[3];
+        for (int k = 0; k < d; k++) {
+            y[k] = rc[k] + beta * (rc[k] - pc[k]);
+            pc[k] = rc[k];
+        }
+        if (!(y[0] > 0.0)) y[0] = 0.0;
+        const double bound_t = p->mu[c] * y[0];
+        y[1] = fmax(-bound_t, fmin(bound_t, y[1]));
+        if (d == 3) {
+            const double bound_m = p->mu_r[c] * y[0];
+            y[2] = fmax(-bound_m, fmin(bound_m, y[2]));
+        }
+        for (int k = 0; k < d; k++) rc[k] = y[k];
+    }
 }
 
 static double stop_residual(const rcdFrictionProblem *p, rcdStopMeasure stop, const double *r, double *u) {
@@ -90,9 +114,11 @@ rcdStatus rcdFrictionProblem_Solve(const rcdFrictionProblem *p, const rcdProblem
     int64_t *diagonal = malloc((size_t)(nc > 0 ? nc : 1) * sizeof *diagonal);
     int *order = malloc((size_t)(nc > 0 ? nc : 1) * sizeof *order);
     double *velocity = u ? u : malloc((size_t)(n > 0 ? n : 1) * sizeof *velocity);
-    if (!diagonal || !order || !velocity) {
+    double *previous = options->momentum ? malloc((size_t)(n > 0 ? n : 1) * sizeof *previous) : NULL;
+    if (!diagonal || !order || !velocity || (options->momentum && !previous)) {
         free(diagonal);
         free(order);
+        free(previous);
         if (!u) free(velocity);
         return RCD_ERR_OUT_OF_MEMORY;
     }
@@ -108,7 +134,8 @@ rcdStatus rcdFrictionProblem_Solve(const rcdFrictionProblem *p, const rcdProblem
     double change_threshold = tol; /* for the adaptive residual check */
     uint64_t rng = options->seed;
     int sweep = 0;
-    double change = 0.0;
+    double change = 0.0, change_before = INFINITY, t = 1.0;
+    bool have_previous = false;
     /* A start that already solves the problem (r = 0 when no contact
      * closes, a warm start at the solution) needs no sweep. */
     bool converged = options->stop != RCD_STOP_CHANGE && stop_residual(p, options->stop, r, velocity) <= tol;
@@ -142,6 +169,19 @@ rcdStatus rcdFrictionProblem_Solve(const rcdFrictionProblem *p, const rcdProblem
             if (!converged && !(change > 0.0)) break;
             if (!converged) change_threshold = change * tol / residual;
         }
+        if (options->momentum && !converged && sweep < options->max_sweeps) {
+            /* Restart when a sweep changed r more than the one before. */
+            if (!have_previous || change > change_before) {
+                t = 1.0;
+                memcpy(previous, r, (size_t)n * sizeof *r);
+                have_previous = true;
+            } else {
+                const double t_next = 0.5 * (1.0 + sqrt(1.0 + 4.0 * t * t));
+                extrapolate(p, (t - 1.0) / t_next, r, previous);
+                t = t_next;
+            }
+            change_before = change;
+        }
     }
 
     rcdFrictionProblem_Velocity(p, r, velocity);
@@ -156,6 +196,7 @@ rcdStatus rcdFrictionProblem_Solve(const rcdFrictionProblem *p, const rcdProblem
     }
     free(diagonal);
     free(order);
+    free(previous);
     if (!u) free(velocity);
     for (int64_t i = 0; i < n; i++)
         if (!isfinite(r[i])) return RCD_ERR_NUMERICAL;
