@@ -33,9 +33,9 @@ rcdStatus rcdAcceleratedSweep_Reserve(rcdAcceleratedSweep *s, int contacts) {
     void *p = realloc(s->order, (size_t)capacity * sizeof *s->order);
     if (!p) return RCD_ERR_OUT_OF_MEMORY;
     s->order = p;
-    p = realloc(s->height, (size_t)capacity * sizeof *s->height);
+    p = realloc(s->keys, (size_t)capacity * sizeof *s->keys);
     if (!p) return RCD_ERR_OUT_OF_MEMORY;
-    s->height = p;
+    s->keys = p;
     p = realloc(s->previous, (size_t)capacity * sizeof *s->previous);
     if (!p) return RCD_ERR_OUT_OF_MEMORY;
     s->previous = p;
@@ -45,18 +45,17 @@ rcdStatus rcdAcceleratedSweep_Reserve(rcdAcceleratedSweep *s, int contacts) {
 
 void rcdAcceleratedSweep_Free(rcdAcceleratedSweep *s) {
     free(s->order);
-    free(s->height);
+    free(s->keys);
     free(s->previous);
     *s = (rcdAcceleratedSweep){0};
 }
 
-static const double *sort_heights; /* qsort has no context argument */
-
+/* Ties (the wall contacts) keep row order, so the sort is deterministic. */
 static int compare_height(const void *a, const void *b) {
-    const int x = *(const int *)a, y = *(const int *)b;
-    if (sort_heights[x] < sort_heights[y]) return -1;
-    if (sort_heights[x] > sort_heights[y]) return 1;
-    return (x > y) - (x < y);
+    const rcdHeightKey *x = a, *y = b;
+    if (x->height < y->height) return -1;
+    if (x->height > y->height) return 1;
+    return (x->row > y->row) - (x->row < y->row);
 }
 
 static inline double clamp_magnitude(double value, double bound) {
@@ -74,11 +73,10 @@ void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
         if (row->i == BODY_BOTTOM_WALL) height = -INFINITY;
         else if (row->j == BODY_TOP_WALL) height = INFINITY;
         else height = 0.5 * (w->y[row->i] + w->y[row->j]);
-        s->height[c] = height;
-        s->order[c] = c;
+        s->keys[c] = (rcdHeightKey){height, c};
     }
-    sort_heights = s->height;
-    if (count > 1) qsort(s->order, (size_t)count, sizeof *s->order, compare_height);
+    if (count > 1) qsort(s->keys, (size_t)count, sizeof *s->keys, compare_height);
+    for (int c = 0; c < count; c++) s->order[c] = s->keys[c].row;
 
     rcdVelocity *v = w->velocity;
     const double tol2 = w->def.tolerance * w->def.tolerance;

@@ -90,11 +90,16 @@ typedef struct rcdColouredSweep {
 } rcdColouredSweep;
 
 /* The accelerated variant's working set (contact_solver_accelerated.c): the
- * sweep order, the heights it is sorted by, and the impulses of the sweep
+ * sweep order, the keys it is sorted from, and the impulses of the sweep
  * before, for the extrapolation. */
+typedef struct rcdHeightKey {
+    double height;
+    int row;
+} rcdHeightKey;
+
 typedef struct rcdAcceleratedSweep {
     int *order;
-    double *height;
+    rcdHeightKey *keys;
     rcdImpulse *previous;
     int capacity;
 } rcdAcceleratedSweep;
