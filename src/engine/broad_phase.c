@@ -8,9 +8,10 @@
  * rebuilt when 2 d_max + 2 (1 - theta) dt v_max reaches the alert distance,
  * which amortises the O(N) build over many steps in slow flows. Speculative
  * contacts reach further: the prediction dt |u_n| <= 2 dt v_max and their
- * margin (rcdContacts_SpeculativeMargin) are added. The list covers them
- * only while that reach, (2 (1 - theta) + 4) dt v_max, is below the alert
- * distance (v_max < 2 for the defaults, shear speeds are a tenth of that);
+ * margin (speculative_margin in contact_solver.c, also 2 dt v_max) are
+ * added. The list covers them only while that reach, (2 (1 - theta) + 4)
+ * dt v_max, is below the alert distance (v_max < 2 for the defaults, shear
+ * speeds are a tenth of that);
  * beyond it the list is rebuilt every step, and a speculative pair outside
  * it is not enforced before it closes (the plain rule's set is always
  * covered). */
@@ -62,8 +63,8 @@ static bool needs_rebuild(const rcdWorld *w) {
         if (s2 > max_speed2) max_speed2 = s2;
     }
     double reach = 2.0 * sqrt(max_disp2) + 2.0 * (1.0 - w->def.theta) * w->def.time_step * sqrt(max_speed2);
-    if (w->def.contact_rule == RCD_CONTACT_RULE_SPECULATIVE)
-        reach += 2.0 * w->def.time_step * sqrt(max_speed2) + rcdContacts_SpeculativeMargin(w);
+    /* The prediction (2 dt v_max) and the margin (2 dt v_max too). */
+    if (w->def.contact_rule == RCD_CONTACT_RULE_SPECULATIVE) reach += 4.0 * w->def.time_step * sqrt(max_speed2);
     return reach >= w->def.alert_distance;
 }
 

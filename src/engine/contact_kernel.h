@@ -88,6 +88,13 @@ static inline rcdContactUpdate update_contact(rcdVelocity *restrict v, rcdContac
     };
 }
 
+/* value clamped to [-bound, bound]. */
+static inline double clamp_bound(double value, double bound) {
+    if (value > bound) return bound;
+    if (value < -bound) return -bound;
+    return value;
+}
+
 /* The stopping rule's relative change from a sweep's sums. */
 static inline double sweep_relative_change(double sum_change, double sum_impulse) {
     return sum_impulse > 0.0 ? sqrt(sum_change / sum_impulse) : (sum_change > 0.0 ? INFINITY : 0.0);

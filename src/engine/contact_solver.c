@@ -8,8 +8,8 @@
  * overlaps by up to dt |u_n|, an overlap nothing repairs afterwards.
  *
  * Speculative contacts (the default) enforce, in addition, the open contacts
- * that the step is predicted to close, g' + dt u_n <= 0, with the law
- * u_n + g'/dt >= 0 instead of u_n >= 0: they may go on approaching, but only
+ * that the step may close, g' + dt min(u_n, 0) <= 2 dt v_max
+ * (speculative_margin), with the law u_n + g'/dt >= 0 instead of u_n >= 0: they may go on approaching, but only
  * so fast that the next step's anticipated gap is exactly 0 (a contact with
  * g' <= 0 keeps u_n >= 0). The closing stays inelastic and nothing is pushed
  * apart, so no energy is injected; what is lost is only the overlap.
@@ -38,7 +38,7 @@ static double anticipated_gap(const rcdWorld *w, double gap, double normal_veloc
 }
 
 /* margin: how far beyond the prediction a speculative contact is enforced
- * (speculative_margin). */
+ * (speculative_margin); ignored under the plain rule. */
 static bool is_enforced(const rcdWorld *w, double gap, double normal_velocity, double lever, double margin) {
     double anticipated = anticipated_gap(w, gap, normal_velocity);
     if (w->def.contact_rule == RCD_CONTACT_RULE_SPECULATIVE) {
@@ -57,7 +57,7 @@ static bool is_enforced(const rcdWorld *w, double gap, double normal_velocity, d
  * sum of their speeds); their bias g'/dt lets them approach at any speed
  * they could reach, and stops them at contact if they do. The broad phase
  * widens its reach by as much (needs_rebuild). */
-double rcdContacts_SpeculativeMargin(const rcdWorld *w) {
+static double speculative_margin(const rcdWorld *w) {
     if (w->def.contact_rule != RCD_CONTACT_RULE_SPECULATIVE) return 0.0;
     return 2.0 * w->def.time_step * rcdWorld_GetMaxDiskSpeed(w);
 }
@@ -76,10 +76,8 @@ rcdStatus rcdContacts_Detect(rcdWorld *w, bool *rebuilt) {
     if (status != RCD_OK) return status;
     const double L = w->def.box_width;
     double max_overlap = 0.0;
-    const double margin = rcdContacts_SpeculativeMargin(w);
-    const double wall_margin = 0.5 * margin + (w->def.contact_rule == RCD_CONTACT_RULE_SPECULATIVE && w->def.top_wall_enabled
-                                                   ? w->def.time_step * fabs(w->velocity[BODY_TOP_WALL].vy)
-                                                   : 0.0);
+    const double margin = speculative_margin(w);
+    const double wall_margin = 0.5 * margin + w->def.time_step * fabs(w->velocity[BODY_TOP_WALL].vy);
     rcdBroadPhase *broad = &w->broad;
     for (int p = 0; p < broad->pair_count; p++) {
         rcdPair *pair = &broad->pairs[p];
@@ -262,11 +260,6 @@ void rcdContacts_Solve(rcdWorld *w, rcdStepStats *stats) {
     solve_serial(w, stats);
 }
 
-static inline double clamp_bound(double value, double bound) {
-    if (value > bound) return bound;
-    if (value < -bound) return -bound;
-    return value;
-}
 
 /* The natural-map residual of the contact laws at the final velocities and
  * impulses: r - proj(r - u / w), component by component with the diagonal of

@@ -30,10 +30,7 @@ rcdStatus rcdAcceleratedSweep_Reserve(rcdAcceleratedSweep *s, int contacts) {
     if (contacts <= s->capacity) return RCD_OK;
     int capacity = s->capacity ? s->capacity : 1024;
     while (capacity < contacts) capacity *= 2;
-    void *p = realloc(s->order, (size_t)capacity * sizeof *s->order);
-    if (!p) return RCD_ERR_OUT_OF_MEMORY;
-    s->order = p;
-    p = realloc(s->keys, (size_t)capacity * sizeof *s->keys);
+    void *p = realloc(s->keys, (size_t)capacity * sizeof *s->keys);
     if (!p) return RCD_ERR_OUT_OF_MEMORY;
     s->keys = p;
     p = realloc(s->previous, (size_t)capacity * sizeof *s->previous);
@@ -44,7 +41,6 @@ rcdStatus rcdAcceleratedSweep_Reserve(rcdAcceleratedSweep *s, int contacts) {
 }
 
 void rcdAcceleratedSweep_Free(rcdAcceleratedSweep *s) {
-    free(s->order);
     free(s->keys);
     free(s->previous);
     *s = (rcdAcceleratedSweep){0};
@@ -56,12 +52,6 @@ static int compare_height(const void *a, const void *b) {
     if (x->height < y->height) return -1;
     if (x->height > y->height) return 1;
     return (x->row > y->row) - (x->row < y->row);
-}
-
-static inline double clamp_magnitude(double value, double bound) {
-    if (value > bound) return bound;
-    if (value < -bound) return -bound;
-    return value;
 }
 
 void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
@@ -76,7 +66,6 @@ void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
         s->keys[c] = (rcdHeightKey){height, c};
     }
     if (count > 1) qsort(s->keys, (size_t)count, sizeof *s->keys, compare_height);
-    for (int c = 0; c < count; c++) s->order[c] = s->keys[c].row;
 
     rcdVelocity *v = w->velocity;
     const double tol2 = w->def.tolerance * w->def.tolerance;
@@ -86,7 +75,7 @@ void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
     while (!converged && sweep < w->def.max_sweeps) {
         double sum_change = 0.0, sum_impulse = 0.0;
         for (int k = 0; k < count; k++) {
-            const int c = s->order[k];
+            const int c = s->keys[k].row;
             const rcdContactUpdate u = update_contact(v, &w->rows[c], false);
             w->infos[c].sliding = u.sliding;
             w->infos[c].rolling = u.rolling;
@@ -117,8 +106,8 @@ void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
             double rt = r.tangential + beta * (r.tangential - p.tangential);
             double rm = r.rolling + beta * (r.rolling - p.rolling);
             if (!(rn > 0.0)) rn = 0.0;
-            if (!isinf(row->mu_s)) rt = clamp_magnitude(rt, row->mu_s * rn);
-            if (!isinf(row->mu_r)) rm = clamp_magnitude(rm, row->mu_r * row->lever * rn);
+            if (!isinf(row->mu_s)) rt = clamp_bound(rt, row->mu_s * rn);
+            if (!isinf(row->mu_r)) rm = clamp_bound(rm, row->mu_r * row->lever * rn);
             apply_impulse(v, row, rn - r.normal, rt - r.tangential, rm - r.rolling);
             row->impulse = (rcdImpulse){rn, rt, rm};
         }

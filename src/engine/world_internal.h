@@ -90,7 +90,7 @@ typedef struct rcdColouredSweep {
 } rcdColouredSweep;
 
 /* The accelerated variant's working set (contact_solver_accelerated.c): the
- * sweep order, the keys it is sorted from, and the impulses of the sweep
+ * rows sorted by height (the sweep order), and the impulses of the sweep
  * before, for the extrapolation. */
 typedef struct rcdHeightKey {
     double height;
@@ -98,7 +98,6 @@ typedef struct rcdHeightKey {
 } rcdHeightKey;
 
 typedef struct rcdAcceleratedSweep {
-    int *order;
     rcdHeightKey *keys;
     rcdImpulse *previous;
     int capacity;
@@ -164,9 +163,6 @@ rcdStatus rcdContacts_Build(rcdWorld *world);
 void rcdContacts_WarmStart(rcdWorld *world);
 /* Sweeps with the world's solver variant. */
 void rcdContacts_Solve(rcdWorld *world, rcdStepStats *stats);
-/* How far beyond the predicted gap speculative contacts are enforced (0
- * under the plain rule). */
-double rcdContacts_SpeculativeMargin(const rcdWorld *world);
 double rcdContacts_Residual(const rcdWorld *world);
 void rcdContacts_StoreImpulses(rcdWorld *world);
 

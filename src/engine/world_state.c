@@ -13,9 +13,9 @@
 #include "util/byte_image.h"
 
 static const char STATE_MAGIC[8] = {'R', 'C', 'D', 'W', 'O', 'R', 'L', 'D'};
-/* 2: the contact rule in the definition, the solver variant and thread
- * count at the end. Version 1 images, which lack them, are refused rather
- * than read with guessed settings. */
+/* 2: the contact rule, the solver variant and the thread count in the
+ * definition. Version 1 images, which lack them, are refused rather than
+ * read with guessed settings. */
 enum { STATE_VERSION = 2 };
 
 static void put_def(rcdByteWriter *w, const rcdWorldDef *d) {
@@ -28,6 +28,10 @@ static void put_def(rcdByteWriter *w, const rcdWorldDef *d) {
     rcdBytes_PutInt(w, d->max_sweeps);
     rcdBytes_PutInt(w, d->warm_start);
     rcdBytes_PutInt(w, d->contact_rule);
+    /* The thread count does not change the coloured variant's bits; it is
+     * kept so that a resumed run runs as it was set up. */
+    rcdBytes_PutInt(w, d->solver_variant);
+    rcdBytes_PutInt(w, d->solver_threads);
 }
 
 static rcdWorldDef get_def(rcdByteReader *r) {
@@ -40,7 +44,7 @@ static rcdWorldDef get_def(rcdByteReader *r) {
         .wall_mu_s = v[12], .wall_mu_r = v[13], .alert_distance = v[14], .tolerance = v[15],
     };
     const int64_t enabled = rcdBytes_GetInt(r), sweeps = rcdBytes_GetInt(r), warm = rcdBytes_GetInt(r);
-    const int64_t rule = rcdBytes_GetInt(r);
+    const int64_t rule = rcdBytes_GetInt(r), variant = rcdBytes_GetInt(r), threads = rcdBytes_GetInt(r);
     d.top_wall_enabled = enabled != 0;
     d.max_sweeps = sweeps >= 1 && sweeps <= INT32_MAX ? (int)sweeps : 0;
     d.warm_start = warm != 0;
@@ -48,6 +52,13 @@ static rcdWorldDef get_def(rcdByteReader *r) {
     if ((enabled != 0 && enabled != 1) || (warm != 0 && warm != 1) ||
         (rule != RCD_CONTACT_RULE_SPECULATIVE && rule != RCD_CONTACT_RULE_PLAIN))
         r->failed = true;
+    /* In range before the casts; rcdWorld_Create checks the rest. */
+    if (variant < 0 || variant >= RCD_SOLVER_VARIANT_COUNT || threads < 0 || threads > RCD_SOLVER_MAX_THREADS) {
+        r->failed = true;
+    } else {
+        d.solver_variant = (rcdSolverVariant)variant;
+        d.solver_threads = (int)threads;
+    }
     return d;
 }
 
@@ -108,12 +119,6 @@ rcdStatus rcdWorld_SaveState(const rcdWorld *world, uint8_t **image, size_t *siz
         rcdBytes_PutDouble(&w, pair->gap);
         rcdBytes_PutInt(&w, pair->active);
     }
-    /* Part of the definition, but appended rather than put with it so that
-     * every offset of the version-1 layout stays where it was. The thread
-     * count does not change the coloured variant's bits; it is kept so
-     * that a resumed run runs as it was set up. */
-    rcdBytes_PutInt(&w, world->def.solver_variant);
-    rcdBytes_PutInt(&w, world->def.solver_threads);
     rcdBytes_Seal(&w);
     if (w.failed) {
         rcdBytes_Free(&w);
@@ -201,17 +206,6 @@ static rcdStatus load_pairs(rcdWorld *world, rcdByteReader *r) {
     return ok && !r->failed ? RCD_OK : RCD_ERR_INVALID_ARGUMENT;
 }
 
-static rcdStatus load_solver_settings(rcdWorld *world, rcdByteReader *r) {
-    const int64_t variant = rcdBytes_GetInt(r), threads = rcdBytes_GetInt(r);
-    /* In int range first, so that the casts keep the values being checked. */
-    if (r->failed || variant < 0 || variant > INT32_MAX || threads < 0 || threads > INT32_MAX ||
-        !rcdSolverSettings_Valid((rcdSolverVariant)variant, (int)threads))
-        return RCD_ERR_INVALID_ARGUMENT;
-    world->def.solver_variant = (rcdSolverVariant)variant;
-    world->def.solver_threads = (int)threads;
-    return RCD_OK;
-}
-
 static rcdStatus load(rcdWorld **out, rcdByteReader *r) {
     char magic[sizeof STATE_MAGIC];
     rcdBytes_Get(r, magic, sizeof magic);
@@ -251,7 +245,6 @@ static rcdStatus load(rcdWorld **out, rcdByteReader *r) {
     if (!ok || r->failed) return RCD_ERR_INVALID_ARGUMENT;
     status = load_bodies(world, r);
     if (status == RCD_OK) status = load_pairs(world, r);
-    if (status == RCD_OK) status = load_solver_settings(world, r);
     if (status == RCD_OK && !rcdBytes_Done(r)) status = RCD_ERR_INVALID_ARGUMENT;
     return status;
 }
