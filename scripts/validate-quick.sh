@@ -26,13 +26,14 @@ done
 wait || true
 /usr/bin/python3 - "$out" <<'PY'
 import glob, json, sys
-print("| mu_s | mu_r | mu* | mu*_wall | nu | nu* | k | z | largest overlap/<d> | steps at sweep limit |")
-print("|---|---|---|---|---|---|---|---|---|---|")
+print("| mu_s | mu_r | mu* | mu*_wall | nu | nu* | k | z | largest overlap/<d> | steps at sweep limit | wall contacts sliding / rolling |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
 def f(value, form):
     return "n/a" if value is None else format(value, form)
 for path in sorted(glob.glob(sys.argv[1] + "/*/summary.json")):
     s = json.load(open(path))
     print(f"| {s['mu_s']:g} | {s['mu_r']:g} | {f(s['mu_star'], '.3f')} ± {f(s['mu_star_error'], '.3f')} | "
           f"{f(s['mu_star_wall'], '.3f')} | {f(s['nu'], '.3f')} | {f(s['nu_star'], '.3f')} | {f(s['k'], '.2f')} | "
-          f"{f(s['z'], '.2f')} | {f(s['max_overlap'], '.2g')} | {s['nonconverged_steps']}/{s['steps']} |")
+          f"{f(s['z'], '.2f')} | {f(s['max_overlap'], '.2g')} | {s['nonconverged_steps']}/{s['steps']} | "
+          f"{f(s.get('wall_sliding_fraction'), '.2%')} / {f(s.get('wall_rolling_fraction'), '.2%')} |")
 PY

@@ -59,6 +59,7 @@ static void column(void) {
      * f_t = 0 < mu_s f_n, they do not slide. The walls inhibit both. */
     CHECK(m.class_counts[RCD_CLASS_NS_R] == 3 && m.wall_class_counts[RCD_CLASS_NS_NR] == 2);
     CHECK(m.rolling_fraction == 1.0 && m.sliding_fraction == 0.0);
+    CHECK(m.wall_contacts_defined && m.wall_sliding_fraction == 0.0 && m.wall_rolling_fraction == 0.0);
     CHECK_REL(m.fabric.direction, M_PI / 2, 1e-12, 0.0);
     CHECK_REL(m.fabric.anisotropy, 2.0, 1e-12, 0.0);
     rcdWorld_Destroy(world);
@@ -106,6 +107,13 @@ static void disk_on_a_rough_wall(double tilt_deg, double wall_mu_s, double wall_
     const bool sliding = cls == RCD_CLASS_S_NR || cls == RCD_CLASS_S_R;
     CHECK(sliding == slides);
     CHECK(sliding == c->sliding);
+    rcdSnapshotMeasures m;
+    CHECK_OK(rcdAnalysis_MeasureSnapshot(&cap.frame, &adef, &m));
+    bool defined = false;
+    CHECK(rcdSnapshotMeasures_Get(&m, RCD_MEASURE_WALL_SLIDING_FRACTION, &defined) == (slides ? 1.0 : 0.0));
+    CHECK(defined);
+    CHECK(rcdSnapshotMeasures_Get(&m, RCD_MEASURE_WALL_ROLLING_FRACTION, &defined) == 0.0);
+    CHECK(m.sliding_fraction == 0.0); /* no disk-disk contact */
     rcdWorld_Destroy(world);
 }
 

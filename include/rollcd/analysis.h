@@ -322,6 +322,10 @@ typedef struct rcdSnapshotMeasures {
     int wall_class_counts[RCD_CLASS_COUNT]; /* disk-wall contacts */
     double sliding_fraction;       /* (s-nr + s-r) / N_c, disk-disk */
     double rolling_fraction;       /* (ns-r + s-r) / N_c, disk-disk */
+    /* The same over the force-carrying wall contacts (0 when none): how
+     * rough the walls are in effect (docs/MODEL.md, "Rough walls"). */
+    double wall_sliding_fraction, wall_rolling_fraction;
+    bool wall_contacts_defined;    /* some wall contact carries force */
     rcdNetwork network;            /* nu, nu*, z, z*, counts */
     double mean_normal_force;      /* <f_n>, disk-disk */
     rcdFabric fabric;              /* all force-carrying disk-disk contacts */
@@ -398,6 +402,8 @@ typedef enum rcdMeasureId {
     RCD_MEASURE_FABRIC_XY,
     RCD_MEASURE_ANISOTROPY,
     RCD_MEASURE_SIGNED_ANISOTROPY,
+    RCD_MEASURE_WALL_SLIDING_FRACTION,
+    RCD_MEASURE_WALL_ROLLING_FRACTION,
     RCD_MEASURE_COUNT
 } rcdMeasureId;
 

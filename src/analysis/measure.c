@@ -81,6 +81,15 @@ rcdStatus rcdAnalysis_MeasureSnapshot(const rcdFrame *frame, const rcdAnalysisDe
         m.rolling_fraction =
             (double)(m.class_counts[RCD_CLASS_NS_R] + m.class_counts[RCD_CLASS_S_R]) / disk_contacts;
     }
+    int wall_contacts = 0;
+    for (int cls = 0; cls < RCD_CLASS_COUNT; cls++) wall_contacts += m.wall_class_counts[cls];
+    if (wall_contacts > 0) {
+        m.wall_sliding_fraction =
+            (double)(m.wall_class_counts[RCD_CLASS_S_NR] + m.wall_class_counts[RCD_CLASS_S_R]) / wall_contacts;
+        m.wall_rolling_fraction =
+            (double)(m.wall_class_counts[RCD_CLASS_NS_R] + m.wall_class_counts[RCD_CLASS_S_R]) / wall_contacts;
+        m.wall_contacts_defined = true;
+    }
     m.signed_anisotropy = rcdFabric_SignedAnisotropy(&m.fabric, m.principal.major_direction);
     *out = m;
     free(classes), free(selected);
@@ -163,6 +172,8 @@ static const char *const measure_names[RCD_MEASURE_COUNT] = {
     [RCD_MEASURE_FABRIC_XY] = "fabric_xy",
     [RCD_MEASURE_ANISOTROPY] = "anisotropy",
     [RCD_MEASURE_SIGNED_ANISOTROPY] = "signed_anisotropy",
+    [RCD_MEASURE_WALL_SLIDING_FRACTION] = "wall_sliding_fraction",
+    [RCD_MEASURE_WALL_ROLLING_FRACTION] = "wall_rolling_fraction",
 };
 
 const char *rcdMeasure_Name(rcdMeasureId id) {
@@ -207,6 +218,8 @@ double rcdSnapshotMeasures_Get(const rcdSnapshotMeasures *m, rcdMeasureId id, bo
         case RCD_MEASURE_FABRIC_XY: value = m->fabric.xy, ok = has_contacts; break;
         case RCD_MEASURE_ANISOTROPY: value = m->fabric.anisotropy, ok = has_contacts; break;
         case RCD_MEASURE_SIGNED_ANISOTROPY: value = m->signed_anisotropy, ok = has_contacts; break;
+        case RCD_MEASURE_WALL_SLIDING_FRACTION: value = m->wall_sliding_fraction, ok = m->wall_contacts_defined; break;
+        case RCD_MEASURE_WALL_ROLLING_FRACTION: value = m->wall_rolling_fraction, ok = m->wall_contacts_defined; break;
         default: ok = false; break;
         }
     }

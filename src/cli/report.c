@@ -39,6 +39,8 @@ void rcdJson_Averages(FILE *f, const rcdMeasureAverages *a) {
         {RCD_MEASURE_COORDINATION, "z"}, {RCD_MEASURE_LOAD_COORDINATION, "z_load"},
         {RCD_MEASURE_SLIDING_FRACTION, "sliding_fraction"}, {RCD_MEASURE_ROLLING_FRACTION, "rolling_fraction"},
         {RCD_MEASURE_ANISOTROPY, "anisotropy"}, {RCD_MEASURE_SIGNED_ANISOTROPY, "signed_anisotropy"},
+        {RCD_MEASURE_WALL_SLIDING_FRACTION, "wall_sliding_fraction"},
+        {RCD_MEASURE_WALL_ROLLING_FRACTION, "wall_rolling_fraction"},
     };
     for (size_t k = 0; k < sizeof fields / sizeof fields[0]; k++) rcdJson_Measure(f, a, fields[k].id, fields[k].key);
 }

@@ -15,7 +15,7 @@
 #include "util/byte_image.h"
 
 static const char RUN_MAGIC[8] = {'R', 'C', 'D', 'S', 'H', 'E', 'A', 'R'};
-enum { RUN_VERSION = 1 };
+enum { RUN_VERSION = 2 };
 
 static double clock_seconds(void) {
     struct timespec ts;
