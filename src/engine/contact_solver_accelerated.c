@@ -23,6 +23,7 @@
  * that passes the change test stops the solve only if the natural-map
  * residual is below the tolerance as well (one extra pass, only then). */
 #include <stdlib.h>
+#include <string.h>
 
 #include "engine/contact_kernel.h"
 
@@ -36,6 +37,12 @@ rcdStatus rcdAcceleratedSweep_Reserve(rcdAcceleratedSweep *s, int contacts) {
     p = realloc(s->previous, (size_t)capacity * sizeof *s->previous);
     if (!p) return RCD_ERR_OUT_OF_MEMORY;
     s->previous = p;
+    p = realloc(s->rows, (size_t)capacity * sizeof *s->rows);
+    if (!p) return RCD_ERR_OUT_OF_MEMORY;
+    s->rows = p;
+    p = realloc(s->infos, (size_t)capacity * sizeof *s->infos);
+    if (!p) return RCD_ERR_OUT_OF_MEMORY;
+    s->infos = p;
     s->capacity = capacity;
     return RCD_OK;
 }
@@ -43,6 +50,8 @@ rcdStatus rcdAcceleratedSweep_Reserve(rcdAcceleratedSweep *s, int contacts) {
 void rcdAcceleratedSweep_Free(rcdAcceleratedSweep *s) {
     free(s->keys);
     free(s->previous);
+    free(s->rows);
+    free(s->infos);
     *s = (rcdAcceleratedSweep){0};
 }
 
@@ -66,6 +75,19 @@ void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
         s->keys[c] = (rcdHeightKey){height, c};
     }
     if (count > 1) qsort(s->keys, (size_t)count, sizeof *s->keys, compare_height);
+    /* The rows themselves are put in sweep order, not visited through the
+     * keys: each sweep then streams through them (and, since disks are
+     * numbered roughly by height after deposition, mostly through nearby
+     * bodies), where visiting 160-byte rows in an order unrelated to their
+     * storage missed the cache on large packings. Every later reader of the
+     * rows (residual, impulse store, contact queries) goes by the infos,
+     * which move with them. */
+    for (int k = 0; k < count; k++) {
+        s->rows[k] = w->rows[s->keys[k].row];
+        s->infos[k] = w->infos[s->keys[k].row];
+    }
+    memcpy(w->rows, s->rows, (size_t)count * sizeof *w->rows);
+    memcpy(w->infos, s->infos, (size_t)count * sizeof *w->infos);
 
     rcdVelocity *v = w->velocity;
     const double tol2 = w->def.tolerance * w->def.tolerance;
@@ -74,8 +96,7 @@ void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
     bool converged = count == 0, have_previous = false;
     while (!converged && sweep < w->def.max_sweeps) {
         double sum_change = 0.0, sum_impulse = 0.0;
-        for (int k = 0; k < count; k++) {
-            const int c = s->keys[k].row;
+        for (int c = 0; c < count; c++) {
             const rcdContactUpdate u = update_contact(v, &w->rows[c], false);
             w->infos[c].sliding = u.sliding;
             w->infos[c].rolling = u.rolling;

@@ -90,7 +90,8 @@ typedef struct rcdColouredSweep {
 } rcdColouredSweep;
 
 /* The accelerated variant's working set (contact_solver_accelerated.c): the
- * rows sorted by height (the sweep order), and the impulses of the sweep
+ * height keys that sort the rows into the sweep order, room to permute the
+ * rows and their infos into that order, and the impulses of the sweep
  * before, for the extrapolation. */
 typedef struct rcdHeightKey {
     double height;
@@ -100,6 +101,8 @@ typedef struct rcdHeightKey {
 typedef struct rcdAcceleratedSweep {
     rcdHeightKey *keys;
     rcdImpulse *previous;
+    rcdContactRow *rows;
+    rcdContactInfo *infos;
     int capacity;
 } rcdAcceleratedSweep;
 
