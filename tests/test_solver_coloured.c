@@ -57,7 +57,7 @@ static uint64_t state_hash(const rcdWorld *world) {
  * (determinism() checks that), and a tight solve is thousands of sweeps,
  * each with a barrier per colour that a loaded test machine makes slow. */
 static void compare_one_step(const rcdWorld *start, const char *label) {
-    const double tolerance = 1e-9;
+    const double tolerance = 1e-10;
     const rcdSolverVariant variants[3] = {RCD_SOLVER_SERIAL, RCD_SOLVER_COLOURED, RCD_SOLVER_ACCELERATED};
     rcdWallState walls[3];
     rcdStepStats stats[3];
@@ -238,6 +238,9 @@ int main(void) {
     rcdWorldDef wdef = rcdDefaultWorldDef();
     wdef.mu_s = 0.4;
     wdef.mu_r = 0.1;
+    /* The states compared are prepared by the reference sweep, so that they
+     * stay the same when a variant under test changes. */
+    wdef.solver_variant = RCD_SOLVER_SERIAL;
     rcdWorld *world = NULL;
     rcdPackingReport rep;
     CHECK_OK(rcdPacking_Create(&pdef, wdef, &world, &rep));

@@ -21,7 +21,20 @@
  * statuses are those of its local solves. Because momentum can make the
  * change per sweep small while the impulses still move together, a sweep
  * that passes the change test stops the solve only if the natural-map
- * residual is below the tolerance as well (one extra pass, only then). */
+ * residual is below the tolerance as well (one extra pass, only then).
+ *
+ * The fallback: a step that has not converged after half of its sweeps
+ * goes on with under-relaxed sweeps (each contact moves half-way to its
+ * local solution) and no momentum. Where the wall drags stuck disks into a
+ * jammed neighbour (high wall friction), the plain sweep, with or without
+ * momentum, can go round a limit cycle forever: 60,000 sweeps at residual
+ * 2e-3 to 1e-2 on a step of the frictionless quick test, while half-way
+ * sweeps from the same state converge to 1e-6 in 1,700 (docs/MODEL.md,
+ * "Rough walls"). Relaxation slows the sweeps that do converge, so it is
+ * only the fallback. With relaxation the final impulses lie half-way
+ * between the last two local solutions; at the stop they differ by less
+ * than the tolerance. */
+#define FALLBACK_RELAXATION 0.5
 #include <stdlib.h>
 #include <string.h>
 
@@ -94,19 +107,31 @@ void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
     int sweep = 0;
     double change = 0.0, change_previous = INFINITY, t = 1.0;
     bool converged = count == 0, have_previous = false;
+    const int fallback_sweep = w->def.max_sweeps / 2;
     while (!converged && sweep < w->def.max_sweeps) {
         double sum_change = 0.0, sum_impulse = 0.0;
-        for (int c = 0; c < count; c++) {
-            const rcdContactUpdate u = update_contact(v, &w->rows[c], false);
-            w->infos[c].sliding = u.sliding;
-            w->infos[c].rolling = u.rolling;
-            sum_change += u.change;
-            sum_impulse += u.impulse;
+        if (sweep < fallback_sweep) {
+            for (int c = 0; c < count; c++) {
+                const rcdContactUpdate u = update_contact(v, &w->rows[c], false);
+                w->infos[c].sliding = u.sliding;
+                w->infos[c].rolling = u.rolling;
+                sum_change += u.change;
+                sum_impulse += u.impulse;
+            }
+        } else {
+            for (int c = 0; c < count; c++) {
+                const rcdContactUpdate u = update_contact_relaxed(v, &w->rows[c], false, FALLBACK_RELAXATION);
+                w->infos[c].sliding = u.sliding;
+                w->infos[c].rolling = u.rolling;
+                sum_change += u.change;
+                sum_impulse += u.impulse;
+            }
         }
         sweep++;
         change = sweep_relative_change(sum_change, sum_impulse);
         converged = sum_change <= tol2 * sum_impulse && rcdContacts_Residual(w) <= w->def.tolerance;
         if (converged || sweep >= w->def.max_sweeps) break;
+        if (sweep >= fallback_sweep) continue; /* no momentum in the fallback */
 
         if (!have_previous || change > change_previous) {
             t = 1.0;

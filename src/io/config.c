@@ -62,9 +62,9 @@ static const KeySpec keys[] = {
     {"material", "mu_r", KEY_DOUBLE, AT(world.mu_r), 0, 1e6, false, "-",
      "rolling friction coefficient (threshold mu_r (R_i + R_j) f_n)"},
     {"material", "wall_mu_s", KEY_COEFFICIENT, AT(world.wall_mu_s), 0, INFINITY, false, "-",
-     "sliding friction at the walls: rough at 10 (docs/MODEL.md), inf: no sliding at all"},
+     "sliding friction at the walls; inf: sliding inhibited (docs/MODEL.md, rough walls)"},
     {"material", "wall_mu_r", KEY_COEFFICIENT, AT(world.wall_mu_r), 0, INFINITY, false, "-",
-     "rolling friction at the walls (lever R): rough at 10, inf: no rolling at all"},
+     "rolling friction at the walls (lever R); inf: rolling inhibited"},
     {"shear", "pressure", KEY_DOUBLE, AT(shear.pressure), 0, 1e9, true, "sigma", "confining pressure"},
     {"shear", "inertial_number", KEY_DOUBLE, AT(shear.inertial_number), 0, 1, true, "-",
      "target inertial number I = gamma_dot <d> / sqrt(sigma / rho)"},
@@ -116,13 +116,6 @@ rcdConfig rcdDefaultConfig(void) {
     c.world = rcdDefaultWorldDef();
     c.world.mu_s = 0.4;
     c.world.mu_r = 0.1;
-    /* Rough walls by a large finite coefficient rather than DESIGN's inf:
-     * with inf, some shear steps have no solution NLGS can reach (a limit
-     * cycle; docs/MODEL.md, "Rough walls"), and their overlaps grow past
-     * 1e-3 <d>. At 10, about 0.2 % of the wall contacts reach a bound, with
-     * a negligible share of the wall force. */
-    c.world.wall_mu_s = 10.0;
-    c.world.wall_mu_r = 10.0;
     c.shear = rcdDefaultShearDef();
     c.sample_strain = 0.01;
     c.snapshot_strain = 0.0;
