@@ -78,6 +78,9 @@ add_executable(rollcd_bench ${PROJECT_SOURCE_DIR}/bench/bench.c)
 target_include_directories(rollcd_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rollcd_bench PRIVATE rollcd)
 
+add_executable(rollcd_step_log ${PROJECT_SOURCE_DIR}/bench/step_log.c)
+target_link_libraries(rollcd_step_log PRIVATE rollcd)
+
 # Optional: rollcd's NLGS against Siconos numerics' 2D NSGS on the same
 # stored problems (bench/siconos_compare.c), built only where Siconos is
 # installed (Debian: libsiconos-numerics-dev; not required by setup.sh).
