@@ -105,6 +105,21 @@ static inline rcdContactUpdate update_contact(rcdVelocity *restrict v, rcdContac
     return update_contact_relaxed(v, row, body_i_fixed, 1.0);
 }
 
+/* One sweep over the rows in storage order, recording each contact's
+ * statuses; the sums are those of sweep_relative_change. */
+static inline void sweep_rows(rcdWorld *w, double relaxation, double *sum_change, double *sum_impulse) {
+    double change = 0.0, impulse = 0.0;
+    for (int c = 0; c < w->contact_count; c++) {
+        const rcdContactUpdate u = update_contact_relaxed(w->velocity, &w->rows[c], false, relaxation);
+        w->infos[c].sliding = u.sliding;
+        w->infos[c].rolling = u.rolling;
+        change += u.change;
+        impulse += u.impulse;
+    }
+    *sum_change = change;
+    *sum_impulse = impulse;
+}
+
 /* value clamped to [-bound, bound]. */
 static inline double clamp_bound(double value, double bound) {
     if (value > bound) return bound;

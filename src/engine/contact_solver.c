@@ -228,21 +228,13 @@ void rcdContacts_WarmStart(rcdWorld *w) {
 
 /* The reference sweep: one thread, the contacts in row order. */
 static void solve_serial(rcdWorld *w, rcdStepStats *stats) {
-    rcdVelocity *v = w->velocity;
-    const int count = w->contact_count;
     const double tol2 = w->def.tolerance * w->def.tolerance;
     int sweep = 0;
     double change = 0.0;
-    bool converged = count == 0;
+    bool converged = w->contact_count == 0;
     while (!converged && sweep < w->def.max_sweeps) {
-        double sum_change = 0.0, sum_impulse = 0.0;
-        for (int c = 0; c < count; c++) {
-            const rcdContactUpdate u = update_contact(v, &w->rows[c], false);
-            w->infos[c].sliding = u.sliding;
-            w->infos[c].rolling = u.rolling;
-            sum_change += u.change;
-            sum_impulse += u.impulse;
-        }
+        double sum_change, sum_impulse;
+        sweep_rows(w, 1.0, &sum_change, &sum_impulse);
         sweep++;
         converged = sum_change <= tol2 * sum_impulse;
         change = sweep_relative_change(sum_change, sum_impulse);

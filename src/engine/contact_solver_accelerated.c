@@ -109,24 +109,9 @@ void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
     bool converged = count == 0, have_previous = false;
     const int fallback_sweep = w->def.max_sweeps / 2;
     while (!converged && sweep < w->def.max_sweeps) {
-        double sum_change = 0.0, sum_impulse = 0.0;
-        if (sweep < fallback_sweep) {
-            for (int c = 0; c < count; c++) {
-                const rcdContactUpdate u = update_contact(v, &w->rows[c], false);
-                w->infos[c].sliding = u.sliding;
-                w->infos[c].rolling = u.rolling;
-                sum_change += u.change;
-                sum_impulse += u.impulse;
-            }
-        } else {
-            for (int c = 0; c < count; c++) {
-                const rcdContactUpdate u = update_contact_relaxed(v, &w->rows[c], false, FALLBACK_RELAXATION);
-                w->infos[c].sliding = u.sliding;
-                w->infos[c].rolling = u.rolling;
-                sum_change += u.change;
-                sum_impulse += u.impulse;
-            }
-        }
+        double sum_change, sum_impulse;
+        if (sweep < fallback_sweep) sweep_rows(w, 1.0, &sum_change, &sum_impulse);
+        else sweep_rows(w, FALLBACK_RELAXATION, &sum_change, &sum_impulse);
         sweep++;
         change = sweep_relative_change(sum_change, sum_impulse);
         converged = sum_change <= tol2 * sum_impulse && rcdContacts_Residual(w) <= w->def.tolerance;
