@@ -1,7 +1,7 @@
 /* rollcd benchmark: named scenes, repeat counts, CSV output.
  *
  *   rollcd_bench [--scene NAME]... [--repeat R] [--steps K] [--csv FILE]
- *                [--solver serial|coloured] [--threads N]
+ *                [--solver serial|coloured|accelerated] [--threads N]
  *
  * A scene builds a polydisperse packing (geometric deposition, then settling
  * under sigma = 1 with the lab's protocol, capped at a number of steps for
@@ -136,6 +136,9 @@ static int run_scene(const Scene *scene, const SolverChoice *solver_choice, int 
     rcdWorldDef wdef = rcdDefaultWorldDef();
     wdef.mu_s = scene->mu_s;
     wdef.mu_r = scene->mu_r;
+    /* Settled by the reference sweep whatever the default variant is, so
+     * that the sample stays the same when a variant changes. */
+    wdef.solver_variant = RCD_SOLVER_SERIAL;
     const double t0 = now_seconds();
     rcdWorld *world = NULL;
     rcdPackingReport rep;
@@ -167,7 +170,7 @@ static int run_scene(const Scene *scene, const SolverChoice *solver_choice, int 
 
 static void usage(FILE *out) {
     fprintf(out, "usage: rollcd_bench [--scene NAME]... [--repeat R] [--steps K] [--csv FILE]\n"
-                 "                    [--solver serial|coloured] [--threads N (0: OpenMP's default)]\nscenes:");
+                 "                    [--solver serial|coloured|accelerated] [--threads N (0: OpenMP's default)]\nscenes:");
     for (int s = 0; s < SCENE_COUNT; s++) fprintf(out, " %s", scenes[s].name);
     fprintf(out, "\n(default: every scene)\n");
 }
@@ -211,7 +214,7 @@ int main(int argc, char **argv) {
                     found = true;
                 }
             if (!found) {
-                fprintf(stderr, "bench: unknown solver '%s' (serial or coloured)\n", val);
+                fprintf(stderr, "bench: unknown solver '%s' (serial, coloured or accelerated)\n", val);
                 return 2;
             }
         } else if (strcmp(opt, "--threads") == 0) {
