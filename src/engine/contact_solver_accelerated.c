@@ -87,7 +87,6 @@ void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
         else height = 0.5 * (w->y[row->i] + w->y[row->j]);
         s->keys[c] = (rcdHeightKey){height, c};
     }
-    if (count > 1) qsort(s->keys, (size_t)count, sizeof *s->keys, compare_height);
     /* The rows themselves are put in sweep order, not visited through the
      * keys: each sweep then streams through them (and, since disks are
      * numbered roughly by height after deposition, mostly through nearby
@@ -95,12 +94,15 @@ void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
      * storage missed the cache on large packings. Every later reader of the
      * rows (residual, impulse store, contact queries) goes by the infos,
      * which move with them. */
-    for (int k = 0; k < count; k++) {
-        s->rows[k] = w->rows[s->keys[k].row];
-        s->infos[k] = w->infos[s->keys[k].row];
+    if (count > 1) {
+        qsort(s->keys, (size_t)count, sizeof *s->keys, compare_height);
+        for (int k = 0; k < count; k++) {
+            s->rows[k] = w->rows[s->keys[k].row];
+            s->infos[k] = w->infos[s->keys[k].row];
+        }
+        memcpy(w->rows, s->rows, (size_t)count * sizeof *w->rows);
+        memcpy(w->infos, s->infos, (size_t)count * sizeof *w->infos);
     }
-    memcpy(w->rows, s->rows, (size_t)count * sizeof *w->rows);
-    memcpy(w->infos, s->infos, (size_t)count * sizeof *w->infos);
 
     rcdVelocity *v = w->velocity;
     const double tol2 = w->def.tolerance * w->def.tolerance;
