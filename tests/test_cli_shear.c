@@ -101,9 +101,9 @@ int main(void) {
     }
     /* A small run, read back by real parsers. Slow enough to be nearly
      * quasi-static, since check_summary.py compares the bulk stress with the
-     * walls': at I = 1e-2, sigma_yy fluctuates by 17 % over this window and
-     * its mean sits about 5 % below sigma, at 2e-3 by 1.5 % (seeds 1-5
-     * within 2 standard errors). */
+     * walls': at I = 1e-2 the mean of sigma_yy over this window sits about
+     * 5 % below sigma (0.946-0.953 in three runs), at 2e-3 it is 0.988-1.011
+     * for seeds 1-5, each within 2 standard errors of sigma. */
     snprintf(command, sizeof command,
              "%s shear --set sample.n_particles=120 --set shear.strain=0.1 --set shear.inertial_number=2e-3 "
              "--set output.sample_strain=0.005 --set output.snapshot_strain=0.05 -o %s/run > %s/run.log 2>&1",

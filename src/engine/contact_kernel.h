@@ -56,12 +56,13 @@ typedef struct rcdContactUpdate {
  * local problem solved exactly and the change of impulse applied to both
  * bodies. With body_i_fixed (body i is the bottom wall, inverse masses 0)
  * body i's velocity is not written at all: the increments would be zeros,
- * but every thread of a coloured sweep would be writing the same entry. */
-/* relaxation in (0, 1]: the impulse moves that fraction of the way to the
+ * but every thread of a coloured sweep would be writing the same entry.
+ * relaxation in (0, 1]: the impulse moves that fraction of the way to the
  * local solution (a convex combination of two admissible impulses, so still
  * admissible); the change reported is the full way, so that a stop test on
- * it does not pass just because the steps are short. Call sites pass a
- * constant, and 1 compiles to the plain update. */
+ * it does not pass just because the steps are short. With 1 the impulse is
+ * the local solution itself, not old + (solution - old), which may differ
+ * in the last bit. */
 static inline rcdContactUpdate update_contact_relaxed(rcdVelocity *restrict v, rcdContactRow *restrict row,
                                                       bool body_i_fixed, double relaxation) {
     double un, ut, wr;
@@ -78,16 +79,11 @@ static inline rcdContactUpdate update_contact_relaxed(rcdVelocity *restrict v, r
     const double dn = s.impulse_n - old.normal;
     const double dt = s.impulse_t - old.tangential;
     const double dm = s.impulse_m - old.rolling;
-    if (relaxation == 1.0) {
-        if (body_i_fixed) apply_impulse_to_j(&v[row->j], row, dn, dt, dm);
-        else apply_impulse(v, row, dn, dt, dm);
-        row->impulse = (rcdImpulse){s.impulse_n, s.impulse_t, s.impulse_m};
-    } else {
-        const double rdn = relaxation * dn, rdt = relaxation * dt, rdm = relaxation * dm;
-        if (body_i_fixed) apply_impulse_to_j(&v[row->j], row, rdn, rdt, rdm);
-        else apply_impulse(v, row, rdn, rdt, rdm);
-        row->impulse = (rcdImpulse){old.normal + rdn, old.tangential + rdt, old.rolling + rdm};
-    }
+    const double rdn = relaxation * dn, rdt = relaxation * dt, rdm = relaxation * dm;
+    if (body_i_fixed) apply_impulse_to_j(&v[row->j], row, rdn, rdt, rdm);
+    else apply_impulse(v, row, rdn, rdt, rdm);
+    row->impulse = relaxation == 1.0 ? (rcdImpulse){s.impulse_n, s.impulse_t, s.impulse_m}
+                                     : (rcdImpulse){old.normal + rdn, old.tangential + rdt, old.rolling + rdm};
     /* Torque impulses enter the norm divided by the lever, so all three
      * components are impulses. */
     const double inv_lever = 1.0 / row->lever;
