@@ -21,10 +21,19 @@ static rcdWorld *settled_packing(int disks, double mu_s, double mu_r, double wal
     rcdPackingDef pdef = rcdDefaultPackingDef();
     pdef.disk_count = disks;
     pdef.seed = seed;
+    /* Settled as before the lab's tighter settling default, so that the
+     * packings (and the sweep counts they need) stay those this test was
+     * written for: on one settled at 1e-5 the serial sweep at 1e-7 from zero
+     * went round for 100,000 sweeps on the (0.8, 0.6) sample. */
+    pdef.settle_tolerance = 0.0;
     rcdWorldDef wdef = rcdDefaultWorldDef();
     /* The checks below follow the engine's sweep iterate by iterate with the
      * stored-problem solver, which sweeps in row order: the serial variant. */
     wdef.solver_variant = RCD_SOLVER_SERIAL;
+    /* One solve per step: a closing round would solve a grown problem again
+     * from the last iterate, and the step's sweeps would no longer be those
+     * of the exported problem alone. */
+    wdef.closing_rounds = 0;
     wdef.mu_s = mu_s;
     wdef.mu_r = mu_r;
     wdef.wall_mu_r = wall_mu_r;

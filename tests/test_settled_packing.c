@@ -40,7 +40,11 @@ static void settle(int disks, double mu_s, double mu_r, uint64_t seed) {
     for (int phase = 0; phase < 2; phase++) {
         double residual_max = 0.0;
         const double tolerance = phase == 0 ? wdef.tolerance : 1e-7;
-        CHECK_OK(rcdWorld_SetSolverSettings(world, tolerance, 200000, true));
+        /* The sweep limit is far above need: from rest the first step is
+         * solved again with the pairs the zeroed velocities left out of the
+         * speculative set (a closing round), and at 1e-7 that second solve
+         * took about 400,000 sweeps on the (0.4, 0.1) sample. */
+        CHECK_OK(rcdWorld_SetSolverSettings(world, tolerance, 2000000, true));
         /* From rest: a static solution, if the packing has one, keeps it there. */
         CHECK_OK(rcdWorld_ScaleVelocities(world, 0.0));
         const int steps = phase == 0 ? 20 : 3;

@@ -125,7 +125,7 @@ static void test_resume_is_exact(void) {
         /* Tampered but re-sealed: a negative radius of the first disk (its
          * fourth value, after the header, definition, time, counters, walls,
          * flags and disk count) is caught by the content checks. */
-        const size_t radius_offset = 8 + 8 + 22 * 8 + 8 + 5 * 8 + 10 * 8 + 2 * 8 + 8 + 3 * 8;
+        const size_t radius_offset = 8 + 8 + 23 * 8 + 8 + 5 * 8 + 10 * 8 + 2 * 8 + 8 + 3 * 8;
         memcpy(copy, saver.image, saver.size);
         double radius;
         memcpy(&radius, copy + radius_offset, sizeof radius);

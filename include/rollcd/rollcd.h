@@ -95,6 +95,8 @@ typedef struct rcdWorldDef {
     rcdContactRule contact_rule; /* which contacts are enforced, and how (default speculative) */
     rcdSolverVariant solver_variant; /* default RCD_SOLVER_ACCELERATED */
     int solver_threads;          /* coloured variant: 0 = OpenMP's default, else 1..RCD_SOLVER_MAX_THREADS */
+    int closing_rounds;          /* speculative rule: solves redone per step with the contacts the step
+                                  * closed (default 8; 0: the first solve stands) */
 } rcdWorldDef;
 
 /* Defaults: L = 10, walls at 0 and 10, top wall mass 1, no gravity,
@@ -124,7 +126,8 @@ void rcdWorld_Destroy(rcdWorld *world);
 rcdStatus rcdWorld_AddDisk(rcdWorld *world, const rcdDiskDef *def, int *index);
 
 typedef struct rcdStepStats {
-    int sweeps;              /* NLGS sweeps done this step */
+    int sweeps;              /* NLGS sweeps done this step, all rounds */
+    int contact_rounds;      /* solves redone with contacts the step closed */
     bool converged;          /* stopping tolerance reached within max_sweeps */
     double change;           /* relative impulse change of the last sweep */
     double residual;         /* complementarity residual of the final state */

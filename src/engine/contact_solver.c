@@ -170,6 +170,72 @@ static void fill_row(const rcdWorld *w, rcdContactRow *row, int i, int j, double
     row->impulse = warm;
 }
 
+/* The gap a step leaves, g + dt ((1 - theta) u_n(v-) + theta u_n(v+)), to
+ * first order in the displacement; u_start and u_end are u_n at the start
+ * and at the end of the step. */
+static double end_gap(const rcdWorld *w, double gap, double u_start, double u_end) {
+    const double dt = w->def.time_step, theta = w->def.theta;
+    return gap + dt * ((1.0 - theta) * u_start + theta * u_end);
+}
+
+static double pair_normal_velocity(const rcdVelocity *v, int i, int j, double dx, double dy, double inv_distance) {
+    return ((v[j].vx - v[i].vx) * dx + (v[j].vy - v[i].vy) * dy) * inv_distance;
+}
+
+/* The prediction behind the speculative set uses the velocities at the
+ * start of the step, and its margin the largest speed then. A step can set
+ * pairs at rest moving faster than that: after the velocities are zeroed
+ * (the quenches of settling, the start of a shear test) the margin is 0,
+ * and a pair left open by a gap of 1e-6 closes and overlaps by dt theta
+ * u_n+ within the step: 1e-3 <d> in one step of a 1,000-disk packing.
+ * So, after a solve, every candidate not enforced whose end-of-step gap
+ * would be below dt v_max (v_max the largest disk speed the solve reached)
+ * is enforced, as a speculative contact from the start-of-step state, and
+ * the step is solved again. With a threshold of 0 instead, each round's
+ * new contacts push their neighbours into the next closings and a quench
+ * step took up to 8 rounds on that packing; with dt v_max almost always
+ * one. Returns how many were added. The plain rule is DESIGN's and is left
+ * as it is. */
+int rcdContacts_EnforceClosing(rcdWorld *w) {
+    if (w->def.contact_rule != RCD_CONTACT_RULE_SPECULATIVE) return 0;
+    const rcdVelocity *v0 = w->velocity_start, *v1 = w->velocity;
+    const double L = w->def.box_width;
+    double max_speed2 = 0.0;
+    for (int b = BODY_FIRST_DISK; b < w->body_count; b++)
+        max_speed2 = fmax(max_speed2, v1[b].vx * v1[b].vx + v1[b].vy * v1[b].vy);
+    const double margin = w->def.time_step * sqrt(max_speed2);
+    int added = 0;
+    rcdBroadPhase *broad = &w->broad;
+    for (int p = 0; p < broad->pair_count; p++) {
+        rcdPair *pair = &broad->pairs[p];
+        if (pair->active) continue;
+        const int i = pair->i, j = pair->j;
+        const double dx = rcd_minimum_image(w->x[j] - w->x[i], L);
+        const double dy = w->y[j] - w->y[i];
+        const double inv_distance = 1.0 / sqrt(dx * dx + dy * dy);
+        const double g = end_gap(w, pair->gap, pair_normal_velocity(v0, i, j, dx, dy, inv_distance),
+                                 pair_normal_velocity(v1, i, j, dx, dy, inv_distance));
+        if (g - margin < -ACTIVATION_TOLERANCE * (w->radius[i] + w->radius[j])) {
+            pair->active = 1;
+            added++;
+        }
+    }
+    const double top_v0 = v0[BODY_TOP_WALL].vy, top_v1 = v1[BODY_TOP_WALL].vy;
+    for (int b = BODY_FIRST_DISK; b < w->body_count; b++) {
+        const double tolerance = ACTIVATION_TOLERANCE * w->radius[b];
+        if (!w->bottom_active[b] && end_gap(w, w->bottom_gap[b], v0[b].vy, v1[b].vy) - margin < -tolerance) {
+            w->bottom_active[b] = 1;
+            added++;
+        }
+        if (w->def.top_wall_enabled && !w->top_active[b] &&
+            end_gap(w, w->top_gap[b], top_v0 - v0[b].vy, top_v1 - v1[b].vy) - margin < -tolerance) {
+            w->top_active[b] = 1;
+            added++;
+        }
+    }
+    return added;
+}
+
 rcdStatus rcdContacts_Build(rcdWorld *w) {
     const rcdBroadPhase *broad = &w->broad;
     int needed = 0;

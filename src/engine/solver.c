@@ -68,6 +68,24 @@ rcdStatus rcdWorld_Step(rcdWorld *w, rcdStepStats *stats_out) {
     apply_external_impulses(w);
     rcdContacts_WarmStart(w);
     rcdContacts_Solve(w, &stats);
+    /* Pairs the solved step would close without enforcing them: enforce them
+     * too and solve the step again from its start, warm-started from the
+     * impulses just found (rcdContacts_EnforceClosing says why). A round
+     * only adds contacts; the cap (solver.closing_rounds) keeps a step
+     * finite where new closings keep appearing. */
+    int sweeps = stats.sweeps;
+    for (int round = 0; round < w->def.closing_rounds && rcdContacts_EnforceClosing(w) > 0; round++) {
+        rcdContacts_StoreImpulses(w);
+        memcpy(w->velocity, w->velocity_start, (size_t)w->body_count * sizeof(rcdVelocity));
+        status = rcdContacts_Build(w);
+        if (status != RCD_OK) return status;
+        apply_external_impulses(w);
+        rcdContacts_WarmStart(w);
+        rcdContacts_Solve(w, &stats);
+        sweeps += stats.sweeps;
+        stats.contact_rounds++;
+    }
+    stats.sweeps = sweeps;
     stats.residual = rcdContacts_Residual(w);
     rcdContacts_StoreImpulses(w);
     double t2 = now_seconds();

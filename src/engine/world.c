@@ -47,6 +47,7 @@ rcdWorldDef rcdDefaultWorldDef(void) {
         .contact_rule = RCD_CONTACT_RULE_SPECULATIVE,
         .solver_variant = RCD_SOLVER_ACCELERATED,
         .solver_threads = 0,
+        .closing_rounds = 8,
     };
     return def;
 }
@@ -89,7 +90,7 @@ static rcdStatus validate_def(const rcdWorldDef *d) {
     if (!is_coefficient(d->wall_mu_s) || !is_coefficient(d->wall_mu_r)) return RCD_ERR_INVALID_ARGUMENT;
     if (!(isfinite(d->alert_distance) && d->alert_distance > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (!(isfinite(d->tolerance) && d->tolerance > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
-    if (d->max_sweeps < 1) return RCD_ERR_INVALID_ARGUMENT;
+    if (d->max_sweeps < 1 || d->closing_rounds < 0) return RCD_ERR_INVALID_ARGUMENT;
     if (!rcdContactRule_String(d->contact_rule)) return RCD_ERR_INVALID_ARGUMENT;
     if (!rcdSolverSettings_Valid(d->solver_variant, d->solver_threads)) return RCD_ERR_INVALID_ARGUMENT;
     return RCD_OK;

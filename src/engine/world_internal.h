@@ -163,6 +163,9 @@ void rcdBroadPhase_Free(rcdBroadPhase *broad);
 /* contact_solver.c */
 rcdStatus rcdContacts_Detect(rcdWorld *world, bool *rebuilt);
 rcdStatus rcdContacts_Build(rcdWorld *world);
+/* After a solve: enforces the candidates the step would close without
+ * them; returns how many (rcdWorld_Step then solves again). */
+int rcdContacts_EnforceClosing(rcdWorld *world);
 void rcdContacts_WarmStart(rcdWorld *world);
 /* Sweeps with the world's solver variant. */
 void rcdContacts_Solve(rcdWorld *world, rcdStepStats *stats);

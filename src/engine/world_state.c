@@ -16,7 +16,7 @@ static const char STATE_MAGIC[8] = {'R', 'C', 'D', 'W', 'O', 'R', 'L', 'D'};
 /* 2: the contact rule, the solver variant and the thread count in the
  * definition. Version 1 images, which lack them, are refused rather than
  * read with guessed settings. */
-enum { STATE_VERSION = 2 };
+enum { STATE_VERSION = 3 };
 
 static void put_def(rcdByteWriter *w, const rcdWorldDef *d) {
     const double values[] = {d->box_width,         d->bottom_wall_y,     d->top_wall_y,  d->top_wall_mass,
@@ -32,6 +32,7 @@ static void put_def(rcdByteWriter *w, const rcdWorldDef *d) {
      * kept so that a resumed run runs as it was set up. */
     rcdBytes_PutInt(w, d->solver_variant);
     rcdBytes_PutInt(w, d->solver_threads);
+    rcdBytes_PutInt(w, d->closing_rounds);
 }
 
 static rcdWorldDef get_def(rcdByteReader *r) {
@@ -59,6 +60,9 @@ static rcdWorldDef get_def(rcdByteReader *r) {
         d.solver_variant = (rcdSolverVariant)variant;
         d.solver_threads = (int)threads;
     }
+    const int64_t rounds = rcdBytes_GetInt(r);
+    if (rounds < 0 || rounds > INT32_MAX) r->failed = true;
+    else d.closing_rounds = (int)rounds;
     return d;
 }
 

@@ -56,6 +56,8 @@ static const KeySpec keys[] = {
      "settled when the top wall moves less than this per quench interval"},
     {"sample", "settle_quench_interval", KEY_INT, AT(packing.settle_quench_interval), 1, 1e9, false, "steps",
      "kinetic energy removed every this many steps while settling"},
+    {"sample", "settle_tolerance", KEY_DOUBLE, AT(packing.settle_tolerance), 0, 1, false, "-",
+     "NLGS tolerance while settling; 0: solver.tolerance"},
     {"sample", "settle_speed_cap", KEY_DOUBLE, AT(packing.settle_speed_cap), 0, 1e3, true, "sqrt(sigma/rho)",
      "speed limit while settling (impact overlaps are below dt times the speed)"},
     {"material", "mu_s", KEY_DOUBLE, AT(world.mu_s), 0, 1e6, false, "-", "sliding friction coefficient"},
@@ -91,6 +93,9 @@ static const KeySpec keys[] = {
     {"solver", "contacts", KEY_CONTACT_RULE, AT(world.contact_rule), 0, 0, false, "-",
      "contact rule: speculative (predicted closings enforced with u_n >= -g'/dt: no impact overlaps) or plain "
      "(DESIGN's: enforced once the anticipated gap g' <= 0, with u_n >= 0); docs/MODEL.md"},
+    {"solver", "closing_rounds", KEY_INT, AT(world.closing_rounds), 0, 1000, false, "-",
+     "speculative rule: times a step is solved again with the contacts it closed without enforcing them "
+     "(0: never, the step as first solved); docs/MODEL.md"},
     {"solver", "threads", KEY_INT, AT(world.solver_threads), 0, RCD_SOLVER_MAX_THREADS, false, "-",
      "threads of the coloured variant (same results for any count); 0: OpenMP's default (OMP_NUM_THREADS, "
      "else every core)"},

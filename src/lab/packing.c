@@ -18,6 +18,7 @@ rcdPackingDef rcdDefaultPackingDef(void) {
         .settle_speed_cap = 0.03,
         .settle_displacement = 1e-4,
         .settle_max_steps = 30000,
+        .settle_tolerance = 1e-5,
     };
     return def;
 }
