@@ -133,6 +133,10 @@ static int run_scene(const Scene *scene, const SolverChoice *solver_choice, int 
     rcdPackingDef pdef = rcdDefaultPackingDef();
     pdef.disk_count = scene->disks;
     pdef.settle_max_steps = scene->settle_max_steps;
+    /* At the solver's tolerance, as before the lab's default became 1e-5:
+     * the samples stay those of the rows already recorded, and the serial
+     * sweep at 1e-5 would take most of an hour to settle packing_1k. */
+    pdef.settle_tolerance = 0.0;
     rcdWorldDef wdef = rcdDefaultWorldDef();
     wdef.mu_s = scene->mu_s;
     wdef.mu_r = scene->mu_r;
