@@ -54,7 +54,7 @@ typedef struct rcdPackingDef {
     double settle_speed_cap;     /* default 0.03 */
     double settle_displacement;  /* default 1e-4 (units of d) */
     int settle_max_steps;        /* default 30000 */
-    double settle_tolerance;     /* NLGS tolerance while settling; 0 (default): the world's */
+    double settle_tolerance;     /* NLGS tolerance while settling (default 1e-5); 0: the world's */
 } rcdPackingDef;
 
 rcdPackingDef rcdDefaultPackingDef(void);

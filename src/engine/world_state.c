@@ -15,7 +15,7 @@
 static const char STATE_MAGIC[8] = {'R', 'C', 'D', 'W', 'O', 'R', 'L', 'D'};
 /* 2: the contact rule, the solver variant and the thread count in the
  * definition. Version 1 images, which lack them, are refused rather than
- * read with guessed settings. */
+ * read with guessed settings. 3: solver.closing_rounds in the definition. */
 enum { STATE_VERSION = 3 };
 
 static void put_def(rcdByteWriter *w, const rcdWorldDef *d) {
