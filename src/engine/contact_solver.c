@@ -39,6 +39,11 @@ static double anticipated_gap(const rcdWorld *w, double gap, double normal_veloc
 
 /* margin: how far beyond the prediction a speculative contact is enforced
  * (speculative_margin); ignored under the plain rule. */
+/* u_n of the pair (i, j) with centre offset (dx, dy) at that distance. */
+static double pair_normal_velocity(const rcdVelocity *v, int i, int j, double dx, double dy, double distance) {
+    return ((v[j].vx - v[i].vx) * dx + (v[j].vy - v[i].vy) * dy) / distance;
+}
+
 static bool is_enforced(const rcdWorld *w, double gap, double normal_velocity, double lever, double margin) {
     double anticipated = anticipated_gap(w, gap, normal_velocity);
     if (w->def.contact_rule == RCD_CONTACT_RULE_SPECULATIVE) {
@@ -88,8 +93,7 @@ rcdStatus rcdContacts_Detect(rcdWorld *w, bool *rebuilt) {
         const double gap = distance - w->radius[i] - w->radius[j];
         pair->gap = gap;
         if (-gap > max_overlap) max_overlap = -gap;
-        const double un = ((w->velocity[j].vx - w->velocity[i].vx) * dx +
-                           (w->velocity[j].vy - w->velocity[i].vy) * dy) / distance;
+        const double un = pair_normal_velocity(w->velocity, i, j, dx, dy, distance);
         pair->active = is_enforced(w, gap, un, w->radius[i] + w->radius[j], margin);
     }
     const double y_bottom = w->y[BODY_BOTTOM_WALL], y_top = w->y[BODY_TOP_WALL];
@@ -178,9 +182,6 @@ static double end_gap(const rcdWorld *w, double gap, double u_start, double u_en
     return gap + dt * ((1.0 - theta) * u_start + theta * u_end);
 }
 
-static double pair_normal_velocity(const rcdVelocity *v, int i, int j, double dx, double dy, double inv_distance) {
-    return ((v[j].vx - v[i].vx) * dx + (v[j].vy - v[i].vy) * dy) * inv_distance;
-}
 
 /* The prediction behind the speculative set uses the velocities at the
  * start of the step, and its margin the largest speed then. A step can set
@@ -200,10 +201,7 @@ int rcdContacts_EnforceClosing(rcdWorld *w) {
     if (w->def.contact_rule != RCD_CONTACT_RULE_SPECULATIVE) return 0;
     const rcdVelocity *v0 = w->velocity_start, *v1 = w->velocity;
     const double L = w->def.box_width;
-    double max_speed2 = 0.0;
-    for (int b = BODY_FIRST_DISK; b < w->body_count; b++)
-        max_speed2 = fmax(max_speed2, v1[b].vx * v1[b].vx + v1[b].vy * v1[b].vy);
-    const double margin = w->def.time_step * sqrt(max_speed2);
+    const double margin = w->def.time_step * rcdWorld_GetMaxDiskSpeed(w); /* speeds at the end: v1 */
     int added = 0;
     rcdBroadPhase *broad = &w->broad;
     for (int p = 0; p < broad->pair_count; p++) {
@@ -212,9 +210,9 @@ int rcdContacts_EnforceClosing(rcdWorld *w) {
         const int i = pair->i, j = pair->j;
         const double dx = rcd_minimum_image(w->x[j] - w->x[i], L);
         const double dy = w->y[j] - w->y[i];
-        const double inv_distance = 1.0 / sqrt(dx * dx + dy * dy);
-        const double g = end_gap(w, pair->gap, pair_normal_velocity(v0, i, j, dx, dy, inv_distance),
-                                 pair_normal_velocity(v1, i, j, dx, dy, inv_distance));
+        const double distance = sqrt(dx * dx + dy * dy);
+        const double g = end_gap(w, pair->gap, pair_normal_velocity(v0, i, j, dx, dy, distance),
+                                 pair_normal_velocity(v1, i, j, dx, dy, distance));
         if (g - margin < -ACTIVATION_TOLERANCE * (w->radius[i] + w->radius[j])) {
             pair->active = 1;
             added++;
