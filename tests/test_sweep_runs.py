@@ -211,9 +211,10 @@ def test_failures(work, reference):
     process = subprocess.Popen([BIN, "sweep", STUDY, "-o", out, "-j", "2"], stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True, start_new_session=True)
     try:
-        # The victim dies as under the OOM killer, while it runs.
+        # The victim dies as under the OOM killer, while it runs: at once,
+        # since a case of the tiny study now takes only about 0.4 s (a pause
+        # of 0.3 s here let it finish first).
         if wait_for(lambda: case_processes(victim, out), 200, f"{victim} to run"):
-            time.sleep(0.3)
             for pid in case_processes(victim, out):
                 os.kill(pid, signal.SIGKILL)
         stdout, stderr = process.communicate(timeout=300)
