@@ -14,10 +14,15 @@
  * y = r_k + beta_k (r_k - r_{k-1}), beta_k = (t_k - 1) / t_{k+1},
  * t_{k+1} = (1 + sqrt(1 + 4 t_k^2)) / 2, projected onto each contact's
  * admissible set and applied to the bodies; a restart (t = 1, no
- * extrapolation) whenever a sweep changed the impulses more than the one
- * before it (O'Donoghue and Candes' gradient restart, the change per sweep
- * as the monitor). The stop is tested right after a sweep, so the final
- * impulses are a Gauss-Seidel sweep's output and the sliding and rolling
+ * extrapolation) whenever a sweep changed the impulses more than
+ * RESTART_GROWTH times the one before it (O'Donoghue and Candes' gradient
+ * restart, the change per sweep as the monitor). The margin matters: while
+ * a whole force network unloads along a slow mode the change per sweep
+ * creeps up by well under 1 % a sweep, and restarting on any growth kept
+ * t = 1, so no momentum at all, for hundreds of sweeps of such steps (a
+ * per-sweep trace of a 300-disk step at (0.8, 0.6) ending at the sweep
+ * limit; docs/MODEL.md, "Restarts"). The stop is tested right after a
+ * sweep, so the final impulses are a Gauss-Seidel sweep's output and the sliding and rolling
  * statuses are those of its local solves. Because momentum can make the
  * change per sweep small while the impulses still move together, a sweep
  * that passes the change test stops the solve only if the natural-map
@@ -25,16 +30,19 @@
  *
  * The fallback: a step that has not converged after half of its sweeps
  * goes on with under-relaxed sweeps (each contact moves half-way to its
- * local solution) and no momentum. Where the wall drags stuck disks into a
+ * local solution), momentum kept. Where the wall drags stuck disks into a
  * jammed neighbour (high wall friction), the plain sweep, with or without
  * momentum, can go round a limit cycle forever: 60,000 sweeps at residual
  * 2e-3 to 1e-2 on a step of the frictionless quick test, while half-way
  * sweeps from the same state converge to 1e-6 in 1,700 (docs/MODEL.md,
  * "Rough walls"). Relaxation slows the sweeps that do converge, so it is
- * only the fallback. With relaxation the final impulses lie half-way
- * between the last two local solutions; at the stop they differ by less
- * than the tolerance. */
+ * only the fallback. Without momentum the relaxed sweeps crawl along the
+ * slow modes (the change halved in 500 sweeps on the traced step); with
+ * it, the restart still resets t whenever a cycle makes the change grow.
+ * With relaxation the final impulses lie half-way between the last two
+ * local solutions; at the stop they differ by less than the tolerance. */
 #define FALLBACK_RELAXATION 0.5
+#define RESTART_GROWTH 1.05
 #include <stdlib.h>
 #include <string.h>
 
@@ -118,9 +126,8 @@ void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
         change = sweep_relative_change(sum_change, sum_impulse);
         converged = sum_change <= tol2 * sum_impulse && rcdContacts_Residual(w) <= w->def.tolerance;
         if (converged || sweep >= w->def.max_sweeps) break;
-        if (sweep >= fallback_sweep) continue; /* no momentum in the fallback */
 
-        if (!have_previous || change > change_previous) {
+        if (!have_previous || change > RESTART_GROWTH * change_previous) {
             t = 1.0;
             for (int c = 0; c < count; c++) s->previous[c] = w->rows[c].impulse;
             have_previous = true;
