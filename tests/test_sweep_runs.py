@@ -11,7 +11,9 @@ of 100 disks, strain 0.1):
     refuses a file) are reported with their error while the others
     complete, the sweep exits 1, and the next run finishes them;
   * the Slurm path: every array task run by its script (--case), then
-    --collect, gives the same table and the figures.
+    --collect, gives the same table and the figures;
+  * the run order: on a 3 x 3 grid with -j 1 the cases finish coarse grid
+    first (the corners and middles of the 0, 2 indices, then the rest).
 
 Tables are compared without wall_time_s, the only column that measures the
 machine rather than the run. Run by ctest (ROLLCD_BIN, ROLLCD_SOURCE_DIR,
@@ -269,6 +271,29 @@ def test_slurm(work, reference):
     check(os.path.exists(os.path.join(out, "figures", "mu_star_map.png")), "slurm: --collect draws the figures")
 
 
+def test_run_order(work):
+    # The tiny study's base on a 3 x 3 grid, shorter: only the order counts.
+    with open(STUDY) as f:
+        text = f.read()
+    text = text.replace("mu_s_list = 0.2, 0.4", "mu_s_list = 0.2, 0.3, 0.4")
+    text = text.replace("mu_r_list = 0.05, 0.1", "mu_r_list = 0, 0.05, 0.1")
+    text = text.replace("strain = 0.05", "strain = 0.01")
+    check("0.3, 0.4" in text and "0, 0.05" in text and "strain = 0.01" in text, "order: study file rewritten")
+    study = os.path.join(work, "order.ini")
+    with open(study, "w") as f:
+        f.write(text)
+    out = os.path.join(work, "order")
+    result = subprocess.run([BIN, "sweep", study, "-o", out, "-j", "1"], capture_output=True, text=True,
+                            timeout=300)
+    check(result.returncode == 0, f"order: exit 0, got {result.returncode}: {result.stderr}")
+    grid = [r["case"] for r in table(out)]  # index order: mu_s outer, mu_r inner
+    finished = [line.split()[1] for line in result.stdout.splitlines() if line.startswith("[") and " done in " in line]
+    # Level of a grid index: times 2 divides it (0: always); a case takes
+    # the lower of its two; higher levels first, grid order within one.
+    expected = [grid[k] for k in (0, 2, 6, 8, 1, 3, 4, 5, 7)]
+    check(len(grid) == 9 and finished == expected, f"order: coarse grid first: {finished} against {expected}")
+
+
 def main():
     work = tempfile.mkdtemp(prefix="rollcd-sweep-runs-")
     started = time.monotonic()
@@ -278,6 +303,7 @@ def main():
         test_kill_and_resume(work, reference)
         test_failures(work, reference)
         test_slurm(work, reference)
+        test_run_order(work)
     finally:
         if failures:
             print(f"(work folder kept: {work})", file=sys.stderr)

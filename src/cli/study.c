@@ -2,6 +2,7 @@
  * is the base shear configuration (rcdConfig), and each case is the base
  * with its own mu_s, mu_r and seed. Everything is checked before anything
  * is written, so that bad input never leaves a half-made study folder. */
+#include <limits.h>
 #include <errno.h>
 #include <ini.h>
 #include <math.h>
@@ -333,10 +334,49 @@ static bool axis_names_apart(const rcdStudy *study, const rcdStudyAxis *axis, co
     return true;
 }
 
+/* How coarse a grid index is: the number of times 2 divides it (0 divides
+ * any number of times). A case's level is the lower of its two axes', so
+ * level L holds the grid of every 2^L-th value on both axes. */
+static int grid_level(int index) {
+    if (index == 0) return INT_MAX;
+    int level = 0;
+    while (index % 2 == 0) {
+        index /= 2;
+        level++;
+    }
+    return level;
+}
+
+static int case_level(const rcdStudyCase *c) {
+    const int s = grid_level(c->mu_s_index), r = grid_level(c->mu_r_index);
+    return s < r ? s : r;
+}
+
+/* Coarsest level first, then replica 0 of every (mu_s, mu_r) before
+ * replica 1, then grid order: on the article's grid (17 x 13 values) the
+ * first 20 cases are the corners and the 0.2 steps, the first 63 the 0.1
+ * steps. The results do not depend on it: each case is its own run. */
+static void build_run_order(rcdStudy *study) {
+    int placed = 0, max_level = 0;
+    for (int k = 0; k < study->case_count; k++) {
+        const int level = case_level(&study->cases[k]);
+        if (level != INT_MAX && level > max_level) max_level = level;
+    }
+    for (int level = max_level + 1; level >= 0; level--)
+        for (int rep = 0; rep < study->replicas; rep++)
+            for (int k = 0; k < study->case_count; k++) {
+                const rcdStudyCase *c = &study->cases[k];
+                const int l = case_level(c);
+                const bool here = level > max_level ? l == INT_MAX : l == level;
+                if (here && c->replica == rep) study->run_order[placed++] = k;
+            }
+}
+
 static rcdStatus build_cases(rcdStudy *study, char *message, size_t capacity) {
     study->case_count = study->mu_s.count * study->mu_r.count * study->replicas;
     study->cases = calloc((size_t)study->case_count, sizeof *study->cases);
-    if (!study->cases) return RCD_ERR_OUT_OF_MEMORY;
+    study->run_order = calloc((size_t)study->case_count, sizeof *study->run_order);
+    if (!study->cases || !study->run_order) return RCD_ERR_OUT_OF_MEMORY;
     int index = 0;
     for (int s = 0; s < study->mu_s.count; s++)
         for (int r = 0; r < study->mu_r.count; r++)
@@ -352,6 +392,7 @@ static rcdStatus build_cases(rcdStudy *study, char *message, size_t capacity) {
                 snprintf(c->name, sizeof c->name, "mus%.*f_mur%.*f_r%d", study->mu_s.decimals, c->mu_s,
                          study->mu_r.decimals, c->mu_r, rep);
             }
+    build_run_order(study);
     /* Names are folder names: two cases in one folder would share results. */
     if (!axis_names_apart(study, &study->mu_s, "mu_s", message, capacity) ||
         !axis_names_apart(study, &study->mu_r, "mu_r", message, capacity))
@@ -453,6 +494,7 @@ void rcdStudy_Destroy(rcdStudy *study) {
     free(study->mu_s.values);
     free(study->mu_r.values);
     free(study->cases);
+    free(study->run_order);
     memset(study, 0, sizeof *study);
 }
 

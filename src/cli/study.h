@@ -44,6 +44,11 @@ typedef struct rcdStudy {
     double figure_mu_s, figure_mu_r; /* the cuts of the partial-coefficient figure */
     rcdStudyCase *cases;
     int case_count;
+    /* The order in which the local pool and the MPI coordinator start the
+     * cases: coarse grids first (rcdStudy_Load), so that a study stopped
+     * part-way has covered the whole (mu_s, mu_r) range at a coarser step.
+     * Case indices, a permutation of 0..case_count-1. */
+    int *run_order;
 } rcdStudy;
 
 /* Reads and checks the whole study: the [study] section, the base shear

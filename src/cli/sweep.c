@@ -199,7 +199,7 @@ int rcdSweep_RunPool(const rcdStudy *study, const char *self, int jobs) {
         }
         bool changed = false;
         while (!signal_number && active < jobs && next < study->case_count) {
-            const rcdStudyCase *c = &study->cases[next++];
+            const rcdStudyCase *c = &study->cases[study->run_order[next++]];
             if (rcdStudy_CaseState(study, c, NULL, 0) == RCD_CASE_DONE) continue;
             int slot = 0;
             while (busy[slot]) slot++;

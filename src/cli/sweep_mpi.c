@@ -101,7 +101,7 @@ static int coordinate(const rcdStudy *study, int size) {
         assigned[worker] = -1;
         int give = -1;
         while (!stopping && next < study->case_count) {
-            const rcdStudyCase *c = &study->cases[next++];
+            const rcdStudyCase *c = &study->cases[study->run_order[next++]];
             if (rcdStudy_CaseState(study, c, NULL, 0) == RCD_CASE_DONE) continue;
             give = c->index;
             break;
