@@ -2,9 +2,9 @@
  * is the base shear configuration (rcdConfig), and each case is the base
  * with its own mu_s, mu_r and seed. Everything is checked before anything
  * is written, so that bad input never leaves a half-made study folder. */
-#include <limits.h>
 #include <errno.h>
 #include <ini.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>

@@ -22,8 +22,8 @@
  * t = 1, so no momentum at all, for hundreds of sweeps of such steps (a
  * per-sweep trace of a 300-disk step at (0.8, 0.6) ending at the sweep
  * limit; docs/MODEL.md, "Restarts"). The stop is tested right after a
- * sweep, so the final impulses are a Gauss-Seidel sweep's output and the sliding and rolling
- * statuses are those of its local solves. Because momentum can make the
+ * sweep, so the final impulses are a Gauss-Seidel sweep's output and the
+ * sliding and rolling statuses are those of its local solves. Because momentum can make the
  * change per sweep small while the impulses still move together, a sweep
  * that passes the change test stops the solve only if the natural-map
  * residual is below the tolerance as well (one extra pass, only then).
