@@ -13,7 +13,7 @@ of 100 disks, strain 0.1):
   * the Slurm path: every array task run by its script (--case), then
     --collect, gives the same table and the figures;
   * the run order: on a 3 x 3 grid with -j 1 the cases finish coarse grid
-    first (the corners and middles of the 0, 2 indices, then the rest).
+    first (both indices 0 or 2, then the rest, each in grid order).
 
 Tables are compared without wall_time_s, the only column that measures the
 machine rather than the run. Run by ctest (ROLLCD_BIN, ROLLCD_SOURCE_DIR,

@@ -4,7 +4,6 @@
  * is written, so that bad input never leaves a half-made study folder. */
 #include <errno.h>
 #include <ini.h>
-#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -334,22 +333,16 @@ static bool axis_names_apart(const rcdStudy *study, const rcdStudyAxis *axis, co
     return true;
 }
 
-/* How coarse a grid index is: the number of times 2 divides it (0 divides
- * any number of times). A case's level is the lower of its two axes', so
- * level L holds the grid of every 2^L-th value on both axes. */
+/* How coarse a grid index is: the number of times 2 divides it. 0 is
+ * divisible any number of times; 31 is more than any int index reaches. A
+ * case's level is the lower of its two axes', so level L holds the grid of
+ * every 2^L-th value on both axes. */
+#define GRID_LEVEL_TOP 31
 static int grid_level(int index) {
-    if (index == 0) return INT_MAX;
+    if (index == 0) return GRID_LEVEL_TOP;
     int level = 0;
-    while (index % 2 == 0) {
-        index /= 2;
-        level++;
-    }
+    for (; index % 2 == 0; index /= 2) level++;
     return level;
-}
-
-static int case_level(const rcdStudyCase *c) {
-    const int s = grid_level(c->mu_s_index), r = grid_level(c->mu_r_index);
-    return s < r ? s : r;
 }
 
 /* Coarsest level first, then replica 0 of every (mu_s, mu_r) before
@@ -357,18 +350,13 @@ static int case_level(const rcdStudyCase *c) {
  * first 20 cases are the corners and the 0.2 steps, the first 63 the 0.1
  * steps. The results do not depend on it: each case is its own run. */
 static void build_run_order(rcdStudy *study) {
-    int placed = 0, max_level = 0;
-    for (int k = 0; k < study->case_count; k++) {
-        const int level = case_level(&study->cases[k]);
-        if (level != INT_MAX && level > max_level) max_level = level;
-    }
-    for (int level = max_level + 1; level >= 0; level--)
+    int placed = 0;
+    for (int level = GRID_LEVEL_TOP; level >= 0; level--)
         for (int rep = 0; rep < study->replicas; rep++)
             for (int k = 0; k < study->case_count; k++) {
                 const rcdStudyCase *c = &study->cases[k];
-                const int l = case_level(c);
-                const bool here = level > max_level ? l == INT_MAX : l == level;
-                if (here && c->replica == rep) study->run_order[placed++] = k;
+                const int s = grid_level(c->mu_s_index), r = grid_level(c->mu_r_index);
+                if ((s < r ? s : r) == level && c->replica == rep) study->run_order[placed++] = k;
             }
 }
 
