@@ -62,9 +62,17 @@ else()
 endif()
 
 file(GLOB ROLLCD_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.c)
+# The source revision (git commit, "-modified" with local changes) that
+# `rollcd --version`, summary.json and a study case's log name.
+add_custom_target(rollcd_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DOUTPUT=${PROJECT_BINARY_DIR}/generated/rollcd_revision.h -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/rollcd_revision.h)
 add_executable(rollcd_cli ${ROLLCD_CLI_SOURCES})
+add_dependencies(rollcd_cli rollcd_revision)
 set_target_properties(rollcd_cli PROPERTIES OUTPUT_NAME rollcd)
-target_include_directories(rollcd_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(rollcd_cli PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/generated)
+target_compile_definitions(rollcd_cli PRIVATE ROLLCD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(rollcd_cli PRIVATE rollcd)
 # MPI is optional: without it `rollcd sweep` runs its local pool and Slurm
 # arrays, and only `mpirun ... rollcd sweep` is refused (src/cli/sweep_mpi.c).

@@ -22,6 +22,7 @@ ROLLCD_HAVE_MPI); Python standard library only.
 import csv
 import glob
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -120,6 +121,12 @@ def test_pool(work):
     for column in ["mu_star", "mu_star_error", "k", "k_error", "nu", "nu_star", "xi0", "mu_s_nr", "mu_ns_r_error"]:
         check(column in rows[0] and rows[0][column] != "", f"pool: column {column} filled")
     check(float(rows[3]["mu_star"]) > 0.0, "pool: mu* > 0")
+    # Every case names the binary that ran it, as `rollcd --version` does.
+    version = subprocess.run([BIN, "--version"], capture_output=True, text=True)
+    check(version.returncode == 0 and re.fullmatch(r"rollcd \d+\.\d+\.\d+ \((\w+(-modified)?)\)\n", version.stdout),
+          f"--version: 'rollcd X.Y.Z (revision)', got {version.stdout!r}")
+    check(all("rollcd " + r["rollcd_version"] + "\n" == version.stdout for r in rows),
+          f"pool: rollcd_version of every case is {version.stdout!r}: {[r['rollcd_version'] for r in rows]}")
     for name in ["mu_star_map", "mu_star_cuts", "partial_coefficients", "k_map", "nu_map", "nu_star_map",
                  "xi0_map"]:
         for suffix in [".dat", ".gp", ".png", ".svg"]:

@@ -12,6 +12,9 @@ int rcdCommand_Analyze(int argc, char **argv);
 int rcdCommand_Resume(int argc, char **argv);
 int rcdCommand_Sweep(int argc, char **argv);
 
+/* "0.1.0 (git revision)": the release and the source it was built from. */
+const char *rcdCli_Version(void);
+
 /* One "key": value line of a flat JSON object (null when not finite). */
 void rcdJson_Number(FILE *f, const char *key, double value, bool comma);
 /* "key" (mean) and "key_error" (standard error) of a running average. */

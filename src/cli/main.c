@@ -30,7 +30,8 @@ static void usage(FILE *out) {
             "  resume DIR       continue a shear test from its last checkpoint (rollcd resume --help)\n"
             "  analyze DIR      recompute the measurements of a run from its stored snapshots\n"
             "  config-reference print every configuration key with its default (Markdown)\n"
-            "  demo [options]   a settled packing and its force balance (below)\n");
+            "  demo [options]   a settled packing and its force balance (below)\n"
+            "  --version        the release and the source revision it was built from\n");
     rcdCommand_SolveUsage(out);
     fprintf(out,
             "\n"
@@ -174,6 +175,10 @@ int main(int argc, char **argv) {
     if (strcmp(argv[1], "sweep") == 0) return rcdCommand_Sweep(argc - 2, argv + 2);
     if (strcmp(argv[1], "config-reference") == 0) {
         rcdConfig_PrintReference(stdout);
+        return 0;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("rollcd %s\n", rcdCli_Version());
         return 0;
     }
     if (strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {

@@ -571,7 +571,8 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume) {
     fprintf(js, "  \"steps\": %lld,\n", (long long)sum.steps);
     fprintf(js, "  \"nonconverged_steps\": %lld,\n", (long long)sum.nonconverged_steps);
     fprintf(js, "  \"settled\": %s,\n", rep.settled ? "true" : "false");
-    rcdJson_Number(js, "wall_time_s", wall_time, false);
+    rcdJson_Number(js, "wall_time_s", wall_time, true);
+    fprintf(js, "  \"rollcd_version\": \"%s\"\n", rcdCli_Version());
     fprintf(js, "}\n");
     if (commit_temporary(js, summary_temporary, dir, "summary.json") != 0) {
         fprintf(stderr, "%s: cannot write %s/summary.json\n", command, dir);

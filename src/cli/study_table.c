@@ -16,7 +16,7 @@
 
 typedef struct SummaryValue {
     char key[64];
-    char text[40]; /* as written: the table copies numbers verbatim */
+    char text[48]; /* as written: the table copies numbers verbatim, strings quoted */
     double value;  /* NaN for null */
 } SummaryValue;
 
@@ -78,8 +78,19 @@ static bool summary_add(Summary *s, const char *key, const char *text, double va
     return true;
 }
 
-/* The top-level "key": number (true, false, null) pairs of a JSON object;
- * strings and nested values are passed over. */
+/* A short string of plain characters (rollcd_version) as a quoted CSV
+ * field; anything else is passed over. */
+static bool summary_add_string(Summary *s, const char *key, const char *string) {
+    char quoted[sizeof s->values[0].text];
+    for (const char *c = string; *c; c++)
+        if (!isalnum((unsigned char)*c) && !strchr(" .-_()+", *c)) return true;
+    const int length = snprintf(quoted, sizeof quoted, "\"%s\"", string);
+    if (length < 0 || (size_t)length >= sizeof quoted) return true;
+    return summary_add(s, key, quoted, NAN);
+}
+
+/* The top-level "key": number (true, false, null) pairs of a JSON object
+ * and its short plain strings; nested values are passed over. */
 static bool summary_read(const char *path, Summary *s, char *message, size_t capacity) {
     memset(s, 0, sizeof *s);
     char *text = rcdSweep_ReadFile(path, NULL);
@@ -110,7 +121,8 @@ static bool summary_read(const char *path, Summary *s, char *message, size_t cap
         if (*p == '{' || *p == '[') {
             ok = skip_nested(&p);
         } else if (*p == '"') {
-            ok = skip_string(&p, NULL, 0);
+            char string[sizeof s->values[0].text];
+            ok = skip_string(&p, string, sizeof string) && summary_add_string(s, key, string);
         } else if (strncmp(p, "true", 4) == 0 || strncmp(p, "false", 5) == 0) {
             const bool yes = *p == 't';
             p += yes ? 4 : 5;

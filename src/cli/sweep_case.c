@@ -14,6 +14,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cli/commands.h"
 #include "cli/study.h"
 
 extern char **environ;
@@ -55,8 +56,8 @@ static void log_line(int fd, const char *format, const char *a, const char *b) {
     host[sizeof host - 1] = '\0';
     int length = snprintf(line, sizeof line, "== rollcd sweep %s: ", when);
     length += snprintf(line + length, sizeof line - (size_t)length, format, a, b);
-    length += snprintf(line + length, sizeof line - (size_t)length, " (host %s, sweep pid %ld) ==\n", host,
-                       (long)getpid());
+    length += snprintf(line + length, sizeof line - (size_t)length, " (host %s, sweep pid %ld, rollcd %s) ==\n",
+                       host, (long)getpid(), rcdCli_Version());
     if (length > (int)sizeof line - 1) length = (int)sizeof line - 1;
     ssize_t ignored = write(fd, line, (size_t)length);
     (void)ignored;
