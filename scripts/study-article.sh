@@ -41,8 +41,13 @@ if [ "$(git -C "$source_dir" rev-parse HEAD)" != "$(git rev-parse "$engine^{comm
   exit 2
 fi
 bash scripts/setup.sh
-bash scripts/build.sh build-study/build -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake -S "$source_dir" -B build-study/build -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake --build build-study/build -j"$(nproc)" --target rollcd_cli > /dev/null
 rollcd=build-study/build/rollcd
+case "$($rollcd --version)" in
+  *"($(git -C "$source_dir" rev-parse --short=12 HEAD))") ;;
+  *) echo "study-article.sh: $rollcd is not the pinned engine: $($rollcd --version)" >&2; exit 2 ;;
+esac
 study=$source_dir/examples/study_article.ini
 out=out/article
 echo "study-article.sh: $($rollcd --version), $study -> $out, -j $jobs${hours:+, at most $hours h}"
