@@ -1,0 +1,241 @@
+#!/usr/bin/python3
+"""The article's claims measured on a study table (docs/REPRODUCTION.md).
+
+    /usr/bin/python3 scripts/reproduction.py STUDY.csv > claims.md
+
+Reads a `rollcd sweep` table (`study.csv`, finished or not), averages the
+replicas of each (mu_s, mu_r), and prints Markdown: the mu* map, then one
+section per claim of Estrada, Taboada & Radjai (2008) with the numbers it
+rests on. Missing cases are skipped and counted, so a part-finished grid
+gives a part-filled report. Every threshold used is printed with its
+result; the definitions are in the docstrings below. Standard library only.
+"""
+import csv
+import math
+import sys
+
+# A saturated cut stays within this of its plateau (the mean of its values
+# at the largest third of the axis): about twice the typical standard error
+# of mu* in a 1,000-disk case at gamma = 2 (docs/STUDY.md).
+SATURATION_BAND = 0.03
+# The transition stripe: the band where neither mode dominates, |k| < 0.5.
+STRIPE_K = 0.5
+
+
+def number(text):
+    try:
+        value = float(text)
+    except (TypeError, ValueError):
+        return math.nan
+    return value
+
+
+def load(path):
+    """{(mu_s, mu_r): {key: mean over the finished replicas}}, and counts."""
+    sums, counts, versions = {}, {}, set()
+    total = done = 0
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            total += 1
+            if row.get("status") != "done":
+                continue
+            done += 1
+            point = (round(number(row["mu_s"]), 9), round(number(row["mu_r"]), 9))
+            versions.add(row.get("rollcd_version", ""))
+            entry = sums.setdefault(point, {})
+            counts[point] = counts.get(point, 0) + 1
+            for key, text in row.items():
+                value = number(text)
+                if key in ("mu_s", "mu_r") or math.isnan(value):
+                    continue
+                entry.setdefault(key, []).append(value)
+    grid = {point: {key: sum(v) / len(v) for key, v in entry.items()} for point, entry in sums.items()}
+    return grid, total, done, sorted(v for v in versions if v)
+
+
+def axes(grid):
+    return sorted({p[0] for p in grid}), sorted({p[1] for p in grid})
+
+
+def value(grid, mu_s, mu_r, key):
+    return grid.get((round(mu_s, 9), round(mu_r, 9)), {}).get(key, math.nan)
+
+
+def fmt(x, digits=3):
+    return "—" if x is None or math.isnan(x) else f"{x:.{digits}f}"
+
+
+def saturation(cut):
+    """Plateau and onset of a cut [(x, mu*)], sorted by x.
+
+    Plateau: the mean mu* over the largest third of the cut's x values.
+    Onset: the smallest x from which every mu* of the cut stays within
+    SATURATION_BAND of the plateau. None when the cut has under 3 points."""
+    cut = [(x, y) for x, y in cut if not math.isnan(y)]
+    if len(cut) < 3:
+        return None
+    top = cut[-max(1, len(cut) // 3):]
+    plateau = sum(y for _, y in top) / len(top)
+    onset = cut[-1][0]
+    for x, y in reversed(cut):
+        if abs(y - plateau) > SATURATION_BAND:
+            break
+        onset = x
+    return plateau, onset, len(cut)
+
+
+def crossings(cut, level):
+    """The x where a cut [(x, y)] crosses y = level, linearly interpolated."""
+    cut = [(x, y) for x, y in cut if not math.isnan(y)]
+    found = []
+    for (x0, y0), (x1, y1) in zip(cut, cut[1:]):
+        if y0 == level:
+            found.append(x0)
+        elif (y0 - level) * (y1 - level) < 0:
+            found.append(x0 + (level - y0) * (x1 - x0) / (y1 - y0))
+    if cut and cut[-1][1] == level:
+        found.append(cut[-1][0])
+    return found
+
+
+def map_table(grid, key, digits=3):
+    mu_s, mu_r = axes(grid)
+    lines = ["| μr \\ μs | " + " | ".join(f"{s:g}" for s in mu_s) + " |",
+             "|---" * (len(mu_s) + 1) + "|"]
+    for r in reversed(mu_r):
+        lines.append(f"| {r:g} | " + " | ".join(fmt(value(grid, s, r, key), digits) for s in mu_s) + " |")
+    return "\n".join(lines)
+
+
+def report(path):
+    grid, total, done, versions = load(path)
+    out = []
+    say = out.append
+    say(f"From `{path}`: {done} of {total} cases finished, {len(grid)} grid points"
+        f" (replicas averaged); engine{'s' if len(versions) != 1 else ''}: "
+        + (", ".join(f"`{v}`" for v in versions) or "not recorded") + ".")
+    if not grid:
+        return "\n".join(out) + "\n"
+    mu_s, mu_r = axes(grid)
+
+    say("\n### μ* map\n")
+    say(map_table(grid, "mu_star"))
+
+    say("\n### Saturation of μ* with μs at each μr, and with μr at each μs\n")
+    say(f"Plateau: mean μ* over the largest third of the cut; onset: the smallest value from which μ* stays"
+        f" within {SATURATION_BAND} of it.\n")
+    say("| cut | points | plateau | saturated from |")
+    say("|---|---|---|---|")
+    for r in mu_r:
+        s = saturation([(x, value(grid, x, r, "mu_star")) for x in mu_s])
+        if s:
+            say(f"| μr = {r:g}, along μs | {s[2]} | {s[0]:.3f} | μs = {s[1]:g} |")
+    for x in mu_s:
+        s = saturation([(r, value(grid, x, r, "mu_star")) for r in mu_r])
+        if s:
+            say(f"| μs = {x:g}, along μr | {s[2]} | {s[0]:.3f} | μr = {s[1]:g} |")
+
+    say("\n### μ* without rolling resistance (article: cannot exceed about 0.3)\n")
+    row = [(x, value(grid, x, 0.0, "mu_star")) for x in mu_s if not math.isnan(value(grid, x, 0.0, "mu_star"))]
+    if row:
+        top = max(row, key=lambda p: p[1])
+        say(f"μr = 0: largest μ* = {top[1]:.3f} (at μs = {top[0]:g}), over {len(row)} values of μs.")
+    else:
+        say("No case at μr = 0 yet.")
+
+    say("\n### μ* at μs = 0 (article: a constant 0.15 whatever μr)\n")
+    column = [value(grid, 0.0, r, "mu_star") for r in mu_r if not math.isnan(value(grid, 0.0, r, "mu_star"))]
+    if column:
+        say(f"μs = 0: μ* from {min(column):.3f} to {max(column):.3f}, mean {sum(column) / len(column):.3f},"
+            f" over {len(column)} values of μr.")
+    else:
+        say("No case at μs = 0 yet.")
+
+    say("\n### Symmetry about μs = μr\n")
+    pairs = []
+    for (s, r) in grid:
+        if s < r and (r, s) in grid:
+            a, b = value(grid, s, r, "mu_star"), value(grid, r, s, "mu_star")
+            ea, eb = value(grid, s, r, "mu_star_error"), value(grid, r, s, "mu_star_error")
+            if not (math.isnan(a) or math.isnan(b)):
+                pairs.append((s, r, a, b, math.hypot(ea, eb) if not (math.isnan(ea) or math.isnan(eb)) else math.nan))
+    if pairs:
+        for label, chosen in (("all mirrored pairs", pairs), ("both coefficients ≥ 0.1",
+                                                              [p for p in pairs if p[0] >= 0.1 - 1e-9])):
+            if not chosen:
+                continue
+            differences = [p[3] - p[2] for p in chosen]
+            mean_abs = sum(abs(d) for d in differences) / len(differences)
+            within = sum(1 for p, d in zip(chosen, differences) if not math.isnan(p[4]) and abs(d) <= 2 * p[4])
+            say(f"- {label}: {len(chosen)}; mean |μ*(μs, μr) − μ*(μr, μs)| = {mean_abs:.3f}, mean signed"
+                f" (larger μs minus larger μr) {sum(differences) / len(differences):+.3f}; {within} within two"
+                f" combined standard errors.")
+    else:
+        say("No mirrored pair finished yet.")
+
+    say("\n### The k = 0 line and the transition stripe\n")
+    say(f"Along each μr, where k crosses 0 and the band where |k| < {STRIPE_K} (its width in μs);"
+        " the article's stripe is about 0.15 wide and k = 0 follows it, near μs = μr.\n")
+    say("| μr | k = 0 at μs | band \\|k\\| < %g: μs from – to | width |" % STRIPE_K)
+    say("|---|---|---|---|")
+    for r in mu_r:
+        cut = [(x, value(grid, x, r, "k")) for x in mu_s]
+        known = [(x, y) for x, y in cut if not math.isnan(y)]
+        if len(known) < 2:
+            continue
+        zero = crossings(known, 0.0)
+        inside = [x for x, y in known if abs(y) < STRIPE_K]
+        edges = sorted(crossings(known, STRIPE_K) + crossings(known, -STRIPE_K))
+        if len(edges) >= 2:
+            band, width = f"{edges[0]:.3f} – {edges[-1]:.3f}", f"{edges[-1] - edges[0]:.3f}"
+        else:
+            band, width = ("edge of the grid" if inside else "none"), "—"
+        say(f"| {r:g} | {', '.join(f'{z:.3f}' for z in zero) or 'none'} | {band} | {width} |")
+
+    say("\n### ν* (article: as low as 0.3 and lower)\n")
+    low = [(value(grid, s, r, "nu_star"), s, r) for (s, r) in grid if not math.isnan(value(grid, s, r, "nu_star"))]
+    if low:
+        v, s, r = min(low)
+        say(f"Lowest ν* = {v:.3f} at (μs, μr) = ({s:g}, {r:g}); {sum(1 for x in low if x[0] <= 0.3)} of"
+            f" {len(low)} points at 0.3 or below.\n")
+        say(map_table(grid, "nu_star"))
+
+    say("\n### The ξ0 = 0 region (article: from μs ≈ 0.6 and μr ≈ 0.25; never without rolling resistance)\n")
+    zero = sorted((s, r) for (s, r) in grid if value(grid, s, r, "xi0") == 0.0)
+    say(f"{len(zero)} of {len(grid)} points have ξ0 = 0."
+        + (f" Without rolling resistance (μr = 0): {sum(1 for s, r in zero if r == 0)} of them." if zero else ""))
+    for r in mu_r:
+        at = [s for s, rr in zero if rr == r]
+        if at:
+            say(f"- μr = {r:g}: ξ0 = 0 at μs = {', '.join(f'{s:g}' for s in at)}")
+    say("")
+    say(map_table(grid, "xi0", 2))
+
+    say("\n### Solver\n")
+    overlaps = [(value(grid, s, r, "max_overlap"), s, r) for (s, r) in grid]
+    overlaps = [o for o in overlaps if not math.isnan(o[0])]
+    if overlaps:
+        worst = max(overlaps)
+        say(f"Largest overlap {worst[0]:.2e} ⟨d⟩ at ({worst[1]:g}, {worst[2]:g});"
+            f" {sum(1 for o in overlaps if o[0] > 1e-3)} points above the 10⁻³⟨d⟩ target.")
+    times = [value(grid, s, r, "wall_time_s") for (s, r) in grid]
+    times = [t for t in times if not math.isnan(t)]
+    if times:
+        say(f"Wall time per case: {min(times):.0f}–{max(times):.0f} s, mean {sum(times) / len(times):.0f} s.")
+    return "\n".join(out) + "\n"
+
+
+def main():
+    if len(sys.argv) != 2:
+        print("usage: reproduction.py STUDY.csv", file=sys.stderr)
+        return 2
+    try:
+        sys.stdout.write(report(sys.argv[1]))
+    except (OSError, KeyError) as error:
+        print(f"reproduction.py: {sys.argv[1]}: {error}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

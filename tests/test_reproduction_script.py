@@ -1,0 +1,91 @@
+#!/usr/bin/python3
+"""scripts/reproduction.py on a synthetic study table whose answers are known.
+
+The table has the article's grid (mu_s 0..0.8, mu_r 0..0.6, steps 0.05),
+with mu* = 0.15 + 0.5 min(mu_s, 0.3) + min(mu_r, 0.2), k = 4 (mu_r - mu_s)
+clamped to [-1, 1], nu* = 0.8 - 0.5 mu_s - 0.4 mu_r, xi0 = 0 where
+mu_s >= 0.6 and mu_r >= 0.25, and two cases left pending. Run by ctest;
+standard library only.
+"""
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+
+SOURCE = os.environ.get("ROLLCD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), ".."))
+SCRIPT = os.path.join(SOURCE, "scripts", "reproduction.py")
+failures = []
+
+
+def check(condition, what):
+    if not condition:
+        failures.append(what)
+        print(f"FAIL: {what}", file=sys.stderr)
+
+
+def write_table(path):
+    columns = ["case", "mu_s", "mu_r", "replica", "seed", "status", "mu_star", "mu_star_error", "k", "nu_star",
+               "xi0", "max_overlap", "wall_time_s", "rollcd_version", "error"]
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(columns)
+        for i in range(17):
+            for j in range(13):
+                s, r = round(0.05 * i, 12), round(0.05 * j, 12)
+                pending = (i, j) in ((16, 12), (3, 7))
+                mu = 0.15 + 0.5 * min(s, 0.3) + min(r, 0.2)
+                k = max(-1.0, min(1.0, 4.0 * (r - s)))
+                xi0 = 0.0 if s >= 0.6 - 1e-9 and r >= 0.25 - 1e-9 else 0.5
+                row = [f"mus{s:.2f}_mur{r:.2f}_r0", s, r, 0, 1, "pending" if pending else "done"]
+                row += [""] * 8 if pending else [mu, 0.01, k, 0.8 - 0.5 * s - 0.4 * r, xi0, 1e-4 * (1 + i), 600, "0.1.0 (abc)"]
+                w.writerow(row + [""])
+
+
+def main():
+    work = tempfile.mkdtemp(prefix="rollcd-reproduction-")
+    table = os.path.join(work, "study.csv")
+    write_table(table)
+    result = subprocess.run(["/usr/bin/python3", SCRIPT, table], capture_output=True, text=True)
+    check(result.returncode == 0, f"exit 0, got {result.returncode}: {result.stderr}")
+    text = result.stdout
+    expected = [
+        "219 of 221 cases finished, 219 grid points",
+        "engine: `0.1.0 (abc)`",
+        # mu_r = 0: mu* = 0.15 + 0.5 min(mu_s, 0.3): plateau 0.3, within 0.03 from mu_s = 0.25.
+        "| μr = 0, along μs | 17 | 0.300 | μs = 0.25 |",
+        # mu_s = 0: 0.15 + min(mu_r, 0.2): plateau 0.35, within 0.03 from mu_r = 0.2 (0.15 off by 0.05).
+        "| μs = 0, along μr | 13 | 0.350 | μr = 0.2 |",
+        "μr = 0: largest μ* = 0.300 (at μs = 0.3), over 17 values of μs.",
+        "μs = 0: μ* from 0.150 to 0.350",
+        # k = 0 on the diagonal; |k| < 0.5 for |mu_r - mu_s| < 0.125, so 0.25 wide inside the grid.
+        "| 0.3 | 0.300 | 0.175 – 0.425 | 0.250 |",
+        # (0.8, 0.6) is pending: 0.8 - 0.4 - 0.22.
+        "Lowest ν* = 0.180 at (μs, μr) = (0.8, 0.55)",
+        # 5 x 8 points at mu_s >= 0.6, mu_r >= 0.25, less the pending (0.8, 0.6).
+        "39 of 219 points have ξ0 = 0. Without rolling resistance (μr = 0): 0 of them.",
+        "- μr = 0.25: ξ0 = 0 at μs = 0.6, 0.65, 0.7, 0.75, 0.8",
+        # 1e-4 (1 + i) at the i-th mu_s: above 1e-3 from i = 10, 7 x 13 points less the pending one.
+        "Largest overlap 1.70e-03 ⟨d⟩ at (0.8, 0.55); 90 points above the 10⁻³⟨d⟩ target.",
+    ]
+    for line in expected:
+        check(line in text, f"report has {line!r}")
+    # Symmetry: mu*(a, b) - mu*(b, a) is known for every mirrored pair.
+    check("mean signed (larger μs minus larger μr)" in text, "symmetry section filled")
+    bad = subprocess.run(["/usr/bin/python3", SCRIPT, os.path.join(work, "missing.csv")], capture_output=True,
+                         text=True)
+    check(bad.returncode == 2 and "missing.csv" in bad.stderr and bad.stderr.count("\n") == 1,
+          f"a missing table: one line, exit 2, got {bad.returncode}: {bad.stderr!r}")
+    if failures:
+        print(text)
+        print(f"{len(failures)} checks failed (work folder kept: {work})", file=sys.stderr)
+        return 1
+    for name in os.listdir(work):
+        os.remove(os.path.join(work, name))
+    os.rmdir(work)
+    print("test_reproduction_script: all checks passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
