@@ -4,6 +4,7 @@
 # keep nothing between them. Not part of the test suite.
 #
 #   bash scripts/study-article.sh [--hours H] [-j N]
+#   bash scripts/study-article.sh --save      only the last step below
 #
 # - The engine is pinned: results/estrada2008-reduced/ENGINE names one
 #   commit, checked out (git worktree) and built in build-study/, so that
@@ -12,21 +13,26 @@
 # - Finished cases committed under results/estrada2008-reduced/cases/ are
 #   copied into out/article/cases/ first; the sweep never reruns a case with
 #   a summary.json, so it goes on with the next ones (coarse grid first).
-# - After H hours (default: no limit) the sweep is stopped with SIGTERM;
-#   the cases still running are lost (their checkpoints are not kept).
+# - After H hours (default: no limit) the sweep is stopped with SIGTERM,
+#   and the running cases write their checkpoints.
 # - Every finished case's small files (case.ini, config.ini, summary.json,
 #   timeseries.csv, log.txt: about 45 kB) are copied back into
-#   results/estrada2008-reduced/cases/, and the table of all finished cases
-#   into results/estrada2008-reduced/study.csv: commit that folder.
+#   results/estrada2008-reduced/cases/, and an interrupted case's resume
+#   files (case.ini, config.ini, log.txt, checkpoint.h5,
+#   timeseries.csv.partial: about 340 kB), so that the next piece resumes
+#   it with the same binary; the table of all finished cases goes into
+#   results/estrada2008-reduced/study.csv. Commit that folder.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 hours=""
 jobs=$(nproc)
+save_only=false
 while [ $# -gt 0 ]; do
   case $1 in
     --hours) hours=$2; shift 2 ;;
     -j) jobs=$2; shift 2 ;;
-    *) echo "study-article.sh: unknown option '$1' (usage: --hours H, -j N)" >&2; exit 2 ;;
+    --save) save_only=true; shift ;;
+    *) echo "study-article.sh: unknown option '$1' (usage: --hours H, -j N, --save)" >&2; exit 2 ;;
   esac
 done
 results=results/estrada2008-reduced
@@ -52,11 +58,41 @@ study=$source_dir/examples/study_article.ini
 out=out/article
 echo "study-article.sh: $($rollcd --version), $study -> $out, -j $jobs${hours:+, at most $hours h}"
 
+save() {
+  for dir in "$out"/cases/*/; do
+    [ -d "$dir" ] || continue
+    name=$(basename "$dir")
+    keep="$results/cases/$name"
+    if [ -f "$dir/summary.json" ]; then
+      files="case.ini config.ini summary.json timeseries.csv log.txt"
+      rm -f "$keep/checkpoint.h5" "$keep/timeseries.csv.partial"
+    elif [ -f "$dir/checkpoint.h5" ]; then
+      files="case.ini config.ini log.txt checkpoint.h5 timeseries.csv.partial"
+    else
+      continue
+    fi
+    mkdir -p "$keep"
+    for file in $files; do
+      [ -f "$dir/$file" ] && cp "$dir/$file" "$keep/$file"
+    done
+  done
+  "$rollcd" sweep "$study" -o "$out" --collect > /dev/null || true
+  cp "$out/study.csv" "$results/study.csv"
+  echo "study-article.sh: $(ls "$results"/cases/*/summary.json 2> /dev/null | wc -l) of 221 cases finished," \
+    "$(ls "$results"/cases/*/checkpoint.h5 2> /dev/null | wc -l) interrupted; table in $results/study.csv," \
+    "figures in $out/figures/"
+}
+if $save_only; then
+  save
+  exit 0
+fi
+
 mkdir -p "$out/cases" "$results/cases"
 for dir in "$results"/cases/*/; do
   [ -d "$dir" ] || continue
   name=$(basename "$dir")
-  [ -f "$out/cases/$name/summary.json" ] && continue
+  # A folder here that is finished or has its own checkpoint is as far on.
+  [ -f "$out/cases/$name/summary.json" ] || [ -f "$out/cases/$name/checkpoint.h5" ] && continue
   rm -rf "$out/cases/$name"
   cp -r "$dir" "$out/cases/$name"
 done
@@ -68,16 +104,4 @@ else
   "$rollcd" sweep "$study" -o "$out" -j "$jobs" || status=$?
 fi
 echo "study-article.sh: the sweep ended with status $status"
-
-for dir in "$out"/cases/*/; do
-  name=$(basename "$dir")
-  [ -f "$dir/summary.json" ] || continue
-  mkdir -p "$results/cases/$name"
-  for file in case.ini config.ini summary.json timeseries.csv log.txt; do
-    [ -f "$dir/$file" ] && cp "$dir/$file" "$results/cases/$name/$file"
-  done
-done
-"$rollcd" sweep "$study" -o "$out" --collect > /dev/null || true
-cp "$out/study.csv" "$results/study.csv"
-echo "study-article.sh: $(ls "$results/cases" | wc -l) of 221 cases finished; table in $results/study.csv," \
-  "figures in $out/figures/"
+save
