@@ -186,6 +186,22 @@ def main():
                 else:
                     check(code == 2 and len(lines) == 1, f"flip at {offset}: exit {code}, {lines}")
                 print(f"flip at byte {offset}: exit {code}")
+            # A checkpoint of another format (an older rollcd's): named as
+            # such, with the format it has and the one this rollcd reads.
+            for part, offset in (("world", 8), ("run", 8)):
+                with open(checkpoint, "wb") as f:
+                    f.write(pristine)
+                with h5py.File(checkpoint, "r+") as f:
+                    image = bytearray(f[part][()])
+                    image[offset:offset + 8] = (1).to_bytes(8, "little")
+                    chunks = f[part].chunks
+                    del f[part]
+                    f.create_dataset(part, data=image, chunks=chunks, fletcher32=True)
+                code = run(["resume", folder], folder + ".log")
+                lines = open(folder + ".log").read().strip().splitlines()
+                check(code == 2 and len(lines) == 1 and "written by another rollcd" in lines[0]
+                      and ("world state format 1," if part == "world" else "run state format 1;") in lines[0],
+                      f"{part} state of another format: exit {code}, {lines}")
             with open(checkpoint, "wb") as f:
                 f.write(pristine)
             with open(os.path.join(folder, "config.ini"), "a") as f:

@@ -104,6 +104,26 @@ static void test_resume_is_exact(void) {
         rcdWorld_Destroy(again);
     }
 
+    /* The header names the format; an image of another format is refused
+     * but still named, and what is no image has none. */
+    CHECK(rcdWorld_GetStateVersion(saver.image, saver.size) == RCD_WORLD_STATE_VERSION);
+    CHECK(rcdWorld_GetStateVersion(saver.image, 15) == -1);
+    CHECK(rcdWorld_GetStateVersion(NULL, 0) == -1);
+    {
+        uint8_t *older = malloc(saver.size);
+        if (older) {
+            memcpy(older, saver.image, saver.size);
+            const int64_t version = RCD_WORLD_STATE_VERSION - 1;
+            memcpy(older + 8, &version, sizeof version);
+            CHECK(rcdWorld_GetStateVersion(older, saver.size) == RCD_WORLD_STATE_VERSION - 1);
+            rcdWorld *w = NULL;
+            CHECK(rcdWorld_CreateFromState(older, saver.size, &w) == RCD_ERR_INVALID_ARGUMENT && w == NULL);
+            older[0] ^= 1;
+            CHECK(rcdWorld_GetStateVersion(older, saver.size) == -1);
+            free(older);
+        }
+    }
+
     /* Every truncation and a flipped byte at many offsets are refused. */
     int accepted = 0;
     for (size_t cut = 0; cut < saver.size; cut += 1 + cut / 64) {

@@ -223,8 +223,16 @@ size_t rcdWorld_GetMemoryBytes(const rcdWorld *world);
  * *image is allocated; release it with free(). */
 rcdStatus rcdWorld_SaveState(const rcdWorld *world, uint8_t **image, size_t *size);
 /* Rebuilds a world from rcdWorld_SaveState's image. A truncated, corrupted
- * or inconsistent image gives RCD_ERR_INVALID_ARGUMENT and *out = NULL. */
+ * or inconsistent image, or one of another format version, gives
+ * RCD_ERR_INVALID_ARGUMENT and *out = NULL. */
 rcdStatus rcdWorld_CreateFromState(const uint8_t *image, size_t size, rcdWorld **out);
+/* The format this library writes and reads; it changes whenever the image
+ * layout does. */
+enum { RCD_WORLD_STATE_VERSION = 3 };
+/* The format version an image declares, read from its header alone: -1
+ * when it is not a world image. Tells an image of another rollcd from a
+ * corrupt one. */
+int rcdWorld_GetStateVersion(const uint8_t *image, size_t size);
 
 #ifdef __cplusplus
 }

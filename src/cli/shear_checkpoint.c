@@ -10,6 +10,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cli/commands.h"
 #include "cli/shear_run.h"
 #include "rollcd/checkpoint.h"
 #include "util/byte_image.h"
@@ -297,6 +298,19 @@ int rcdShearRun_ReadCheckpoint(ShearRun *run, rcdWorld **world, rcdShearState *s
     rcdCheckpointPart parts[2] = {{"world", NULL, 0}, {"run", NULL, 0}};
     if (rcdCheckpoint_Read(path, parts, 2, run->message, sizeof run->message) != RCD_OK) return 1;
     int failed = 1;
+    const int world_version = rcdWorld_GetStateVersion(parts[0].data, parts[0].size);
+    const int64_t run_version = rcdBytes_PeekVersion(parts[1].data, parts[1].size, RUN_MAGIC);
+    /* Another rollcd's checkpoint is not corrupt: say which one can read it. */
+    if ((world_version >= 0 && world_version != RCD_WORLD_STATE_VERSION) ||
+        (run_version >= 0 && run_version != RUN_VERSION)) {
+        snprintf(run->message, sizeof run->message,
+                 "%s was written by another rollcd (world state format %d, run state format %lld; this rollcd, "
+                 "%s, reads %d and %d): resume it with the rollcd that wrote it (a study case's log.txt names it), or remove "
+                 "it to start again",
+                 path, world_version, (long long)run_version, rcdCli_Version(), RCD_WORLD_STATE_VERSION,
+                 RUN_VERSION);
+        goto done;
+    }
     if (rcdWorld_CreateFromState(parts[0].data, parts[0].size, world) != RCD_OK) {
         snprintf(run->message, sizeof run->message, "%s: the world state is corrupt or inconsistent", path);
         goto done;

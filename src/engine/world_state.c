@@ -13,10 +13,11 @@
 #include "util/byte_image.h"
 
 static const char STATE_MAGIC[8] = {'R', 'C', 'D', 'W', 'O', 'R', 'L', 'D'};
-/* 2: the contact rule, the solver variant and the thread count in the
- * definition. Version 1 images, which lack them, are refused rather than
- * read with guessed settings. 3: solver.closing_rounds in the definition. */
-enum { STATE_VERSION = 3 };
+/* RCD_WORLD_STATE_VERSION: 2 put the contact rule, the solver variant and
+ * the thread count in the definition (version 1 images, which lack them,
+ * are refused rather than read with guessed settings); 3 put
+ * solver.closing_rounds there. */
+enum { STATE_VERSION = RCD_WORLD_STATE_VERSION };
 
 static void put_def(rcdByteWriter *w, const rcdWorldDef *d) {
     const double values[] = {d->box_width,         d->bottom_wall_y,     d->top_wall_y,  d->top_wall_mass,
@@ -251,6 +252,11 @@ static rcdStatus load(rcdWorld **out, rcdByteReader *r) {
     if (status == RCD_OK) status = load_pairs(world, r);
     if (status == RCD_OK && !rcdBytes_Done(r)) status = RCD_ERR_INVALID_ARGUMENT;
     return status;
+}
+
+int rcdWorld_GetStateVersion(const uint8_t *image, size_t size) {
+    const int64_t version = rcdBytes_PeekVersion(image, size, STATE_MAGIC);
+    return version >= 0 && version <= INT32_MAX ? (int)version : -1;
 }
 
 rcdStatus rcdWorld_CreateFromState(const uint8_t *image, size_t size, rcdWorld **out) {

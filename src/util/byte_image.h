@@ -69,6 +69,17 @@ static inline void rcdBytes_Free(rcdByteWriter *w) {
     memset(w, 0, sizeof *w);
 }
 
+/* The format version written after an image's 8-byte magic, read without
+ * the checksum (so that an image of another format, whose layout may differ
+ * anywhere, is named as such rather than as corrupt); -1 when the image is
+ * too short or does not start with the magic. */
+static inline int64_t rcdBytes_PeekVersion(const void *data, size_t size, const char magic[8]) {
+    int64_t version;
+    if (!data || size < 8 + sizeof version || memcmp(data, magic, 8) != 0) return -1;
+    memcpy(&version, (const uint8_t *)data + 8, sizeof version);
+    return version;
+}
+
 /* Starts reading a sealed image; false when it is too short or its checksum
  * does not match. */
 static inline bool rcdBytes_Open(rcdByteReader *r, const void *data, size_t size) {
