@@ -21,7 +21,9 @@
 #   files (case.ini, config.ini, log.txt, checkpoint.h5,
 #   timeseries.csv.partial: about 340 kB), so that the next piece resumes
 #   it with the same binary; the table of all finished cases goes into
-#   results/estrada2008-reduced/study.csv. Commit that folder.
+#   results/estrada2008-reduced/study.csv, the study figures (PNG, data and
+#   gnuplot scripts) into figures/, and scripts/reproduction.py's account of
+#   the article's claims into claims.md. Commit that folder.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 hours=""
@@ -78,9 +80,12 @@ save() {
   done
   "$rollcd" sweep "$study" -o "$out" --collect > /dev/null || true
   cp "$out/study.csv" "$results/study.csv"
+  mkdir -p "$results/figures"
+  cp "$out"/figures/*.png "$out"/figures/*.dat "$out"/figures/*.gp "$results/figures/" 2> /dev/null || true
+  /usr/bin/python3 scripts/reproduction.py "$results/study.csv" > "$results/claims.md"
   echo "study-article.sh: $(ls "$results"/cases/*/summary.json 2> /dev/null | wc -l) of 221 cases finished," \
-    "$(ls "$results"/cases/*/checkpoint.h5 2> /dev/null | wc -l) interrupted; table in $results/study.csv," \
-    "figures in $out/figures/"
+    "$(ls "$results"/cases/*/checkpoint.h5 2> /dev/null | wc -l) interrupted; $results/study.csv, claims.md" \
+    "(scripts/reproduction.py) and figures/ (PNG, data, gnuplot scripts)"
 }
 if $save_only; then
   save
