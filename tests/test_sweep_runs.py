@@ -114,6 +114,10 @@ def test_pool(work):
     out = os.path.join(work, "pool")
     result = sweep(out, "-j", "2")
     check(result.returncode == 0, f"pool: exit 0, got {result.returncode}: {result.stderr}")
+    # Off a terminal the progress line follows each case as a line.
+    progress = [line for line in result.stdout.splitlines() if line.startswith("sweep: ")]
+    check(len(progress) == 4 and progress[-1].startswith("sweep: 4/4 done, 0 running, 0 failed, ")
+          and "left" in progress[-1], f"pool: a progress line after each case: {progress}")
     rows = table(out)
     check(len(rows) == 4 and all(r["status"] == "done" for r in rows), f"pool: 4 done cases: {rows}")
     check([r["case"] for r in rows] == ["mus0.20_mur0.05_r0", "mus0.20_mur0.10_r0", "mus0.40_mur0.05_r0",

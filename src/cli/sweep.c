@@ -72,11 +72,7 @@ static void clear_line(rcdSweepProgress *progress) {
     progress->line_shown = false;
 }
 
-void rcdSweepProgress_Draw(rcdSweepProgress *progress, bool force) {
-    if (!progress->tty) return;
-    const double now = rcdSweep_Now();
-    if (!force && now - progress->drawn < 1.0) return;
-    progress->drawn = now;
+static void progress_text(const rcdSweepProgress *progress, double now, char *text, size_t capacity) {
     const double elapsed = now - progress->started;
     char elapsed_text[32], left_text[48] = "time left unknown";
     format_duration(elapsed, elapsed_text, sizeof elapsed_text);
@@ -86,8 +82,18 @@ void rcdSweepProgress_Draw(rcdSweepProgress *progress, bool force) {
         format_duration(elapsed / progress->finished_here * left, t, sizeof t);
         snprintf(left_text, sizeof left_text, "about %s left", t);
     }
-    fprintf(stderr, "\r\033[Ksweep: %d/%d done, %d running, %d failed, %s elapsed, %s", progress->done,
-            progress->study->case_count, progress->running, progress->failed, elapsed_text, left_text);
+    snprintf(text, capacity, "sweep: %d/%d done, %d running, %d failed, %s elapsed, %s", progress->done,
+             progress->study->case_count, progress->running, progress->failed, elapsed_text, left_text);
+}
+
+void rcdSweepProgress_Draw(rcdSweepProgress *progress, bool force) {
+    if (!progress->tty) return;
+    const double now = rcdSweep_Now();
+    if (!force && now - progress->drawn < 1.0) return;
+    progress->drawn = now;
+    char text[256];
+    progress_text(progress, now, text, sizeof text);
+    fprintf(stderr, "\r\033[K%s", text);
     fflush(stderr);
     progress->line_shown = true;
 }
@@ -128,6 +134,13 @@ void rcdSweepProgress_Report(rcdSweepProgress *progress, const rcdStudyCase *c, 
                seconds);
         break;
     case RCD_CASE_OUTCOME_RUNNING: break;
+    }
+    /* Off a terminal (a batch job's log, nohup) the progress line is a
+     * line of its own after each case, so the log shows the time left. */
+    if (!progress->tty) {
+        char text[256];
+        progress_text(progress, rcdSweep_Now(), text, sizeof text);
+        printf("%s\n", text);
     }
     fflush(stdout);
     rcdSweepProgress_Draw(progress, true);
