@@ -15,7 +15,7 @@
  * t_{k+1} = (1 + sqrt(1 + 4 t_k^2)) / 2, projected onto each contact's
  * admissible set and applied to the bodies; a restart (t = 1, no
  * extrapolation) whenever a sweep changed the impulses more than
- * RESTART_GROWTH times the one before it (O'Donoghue and Candes' gradient
+ * RCD_RESTART_GROWTH times the one before it (O'Donoghue and Candes' gradient
  * restart, the change per sweep as the monitor). The margin matters: while
  * a whole force network unloads along a slow mode the change per sweep
  * creeps up by well under 1 % a sweep, and restarting on any growth kept
@@ -42,11 +42,11 @@
  * With relaxation the final impulses lie half-way between the last two
  * local solutions; at the stop they differ by less than the tolerance. */
 #define FALLBACK_RELAXATION 0.5
-#define RESTART_GROWTH 1.05
 #include <stdlib.h>
 #include <string.h>
 
 #include "engine/contact_kernel.h"
+#include "engine/momentum.h"
 
 rcdStatus rcdAcceleratedSweep_Reserve(rcdAcceleratedSweep *s, int contacts) {
     if (contacts <= s->capacity) return RCD_OK;
@@ -127,7 +127,7 @@ void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
         converged = sum_change <= tol2 * sum_impulse && rcdContacts_Residual(w) <= w->def.tolerance;
         if (converged || sweep >= w->def.max_sweeps) break;
 
-        if (!have_previous || change > RESTART_GROWTH * change_previous) {
+        if (!have_previous || change > RCD_RESTART_GROWTH * change_previous) {
             t = 1.0;
             for (int c = 0; c < count; c++) s->previous[c] = w->rows[c].impulse;
             have_previous = true;

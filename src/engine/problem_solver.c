@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "engine/local_coupled.h"
+#include "engine/momentum.h"
 #include "rollcd/problem.h"
 
 rcdProblemSolverOptions rcdDefaultProblemSolverOptions(void) {
@@ -170,8 +171,11 @@ rcdStatus rcdFrictionProblem_Solve(const rcdFrictionProblem *p, const rcdProblem
             if (!converged) change_threshold = change * tol / residual;
         }
         if (options->momentum && !converged && sweep < options->max_sweeps) {
-            /* Restart when a sweep changed r more than the one before. */
-            if (!have_previous || change > change_before) {
+            /* The engine's restart rule, margin included: on rollcd's own
+             * packings restarting on any growth left the 1,000-disk
+             * rolling export unconverged at 10^-4 after 20,000 sweeps;
+             * with the margin it converges in 10,815 (docs/PERFORMANCE.md). */
+            if (!have_previous || change > RCD_RESTART_GROWTH * change_before) {
                 t = 1.0;
                 memcpy(previous, r, (size_t)n * sizeof *r);
                 have_previous = true;
