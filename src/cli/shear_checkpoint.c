@@ -304,9 +304,9 @@ int rcdShearRun_ReadCheckpoint(ShearRun *run, rcdWorld **world, rcdShearState *s
     if ((world_version >= 0 && world_version != RCD_WORLD_STATE_VERSION) ||
         (run_version >= 0 && run_version != RUN_VERSION)) {
         snprintf(run->message, sizeof run->message,
-                 "%s was written by another rollcd (world state format %d, run state format %lld; this rollcd, "
-                 "%s, reads %d and %d): resume it with the rollcd that wrote it (a study case's log.txt names it), or remove "
-                 "it to start again",
+                 "%s was written by another rollcd (world state format %d, run state format %lld; this "
+                 "rollcd, %s, reads %d and %d): resume it with the rollcd that wrote it (a study case's "
+                 "log.txt names it), or remove it to start again",
                  path, world_version, (long long)run_version, rcdCli_Version(), RCD_WORLD_STATE_VERSION,
                  RUN_VERSION);
         goto done;

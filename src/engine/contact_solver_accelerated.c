@@ -15,8 +15,8 @@
  * t_{k+1} = (1 + sqrt(1 + 4 t_k^2)) / 2, projected onto each contact's
  * admissible set and applied to the bodies; a restart (t = 1, no
  * extrapolation) whenever a sweep changed the impulses more than
- * RCD_RESTART_GROWTH times the one before it (O'Donoghue and Candes' gradient
- * restart, the change per sweep as the monitor). The margin matters: while
+ * RCD_RESTART_GROWTH (momentum.h) times the one before it (O'Donoghue and
+ * Candes' gradient restart, the change per sweep as the monitor). The margin matters: while
  * a whole force network unloads along a slow mode the change per sweep
  * creeps up by well under 1 % a sweep, and restarting on any growth kept
  * t = 1, so no momentum at all, for hundreds of sweeps of such steps (a
