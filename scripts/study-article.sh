@@ -5,6 +5,9 @@
 #
 #   bash scripts/study-article.sh [--hours H] [-j N]
 #   bash scripts/study-article.sh --save      only the last step below
+#   [--study FILE] [--results DIR] [--out DIR]  another study (FILE relative to
+#                     the pinned tree; defaults examples/study_article.ini,
+#                     results/estrada2008-reduced, out/article)
 #
 # - The engine is pinned: results/estrada2008-reduced/ENGINE names one
 #   commit, checked out (git worktree) and built in build-study/, so that
@@ -29,15 +32,21 @@ cd "$(dirname "$0")/.."
 hours=""
 jobs=$(nproc)
 save_only=false
+study_file=examples/study_article.ini
+results=results/estrada2008-reduced
+out=out/article
 while [ $# -gt 0 ]; do
   case $1 in
     --hours) hours=$2; shift 2 ;;
     -j) jobs=$2; shift 2 ;;
     --save) save_only=true; shift ;;
-    *) echo "study-article.sh: unknown option '$1' (usage: --hours H, -j N, --save)" >&2; exit 2 ;;
+    --study) study_file=$2; shift 2 ;;
+    --results) results=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    *) echo "study-article.sh: unknown option '$1' (usage: --hours H, -j N, --save, --study FILE," \
+         "--results DIR, --out DIR)" >&2; exit 2 ;;
   esac
 done
-results=results/estrada2008-reduced
 engine=$(tr -d ' \n' < "$results/ENGINE")
 source_dir=build-study/src
 if [ ! -d "$source_dir" ]; then
@@ -56,8 +65,7 @@ case "$($rollcd --version)" in
   *"($(git -C "$source_dir" rev-parse --short=12 HEAD))") ;;
   *) echo "study-article.sh: $rollcd is not the pinned engine: $($rollcd --version)" >&2; exit 2 ;;
 esac
-study=$source_dir/examples/study_article.ini
-out=out/article
+study=$source_dir/$study_file
 echo "study-article.sh: $($rollcd --version), $study -> $out, -j $jobs${hours:+, at most $hours h}"
 
 save() {
@@ -83,7 +91,8 @@ save() {
   mkdir -p "$results/figures"
   cp "$out"/figures/*.png "$out"/figures/*.dat "$out"/figures/*.gp "$results/figures/" 2> /dev/null || true
   /usr/bin/python3 scripts/reproduction.py "$results/study.csv" > "$results/claims.md"
-  echo "study-article.sh: $(ls "$results"/cases/*/summary.json 2> /dev/null | wc -l) of 221 cases finished," \
+  echo "study-article.sh: $(ls "$results"/cases/*/summary.json 2> /dev/null | wc -l) of" \
+    "$(($(wc -l < "$results/study.csv") - 1)) cases finished," \
     "$(ls "$results"/cases/*/checkpoint.h5 2> /dev/null | wc -l) interrupted; $results/study.csv, claims.md" \
     "(scripts/reproduction.py) and figures/ (PNG, data, gnuplot scripts)"
 }
