@@ -6,8 +6,9 @@
 #   bash scripts/study-article.sh [--hours H] [-j N]
 #   bash scripts/study-article.sh --save      only the last step below
 #   [--study FILE] [--results DIR] [--out DIR]  another study (FILE relative to
-#                     the pinned tree; defaults examples/study_article.ini,
-#                     results/estrada2008-reduced, out/article)
+#                     the pinned tree unless absolute; defaults
+#                     examples/study_article.ini, results/estrada2008-reduced,
+#                     out/article)
 #
 # - The engine is pinned: results/estrada2008-reduced/ENGINE names one
 #   commit, checked out (git worktree) and built in build-study/, so that
@@ -65,7 +66,10 @@ case "$($rollcd --version)" in
   *"($(git -C "$source_dir" rev-parse --short=12 HEAD))") ;;
   *) echo "study-article.sh: $rollcd is not the pinned engine: $($rollcd --version)" >&2; exit 2 ;;
 esac
-study=$source_dir/$study_file
+case $study_file in
+  /*) study=$study_file ;;
+  *) study=$source_dir/$study_file ;;
+esac
 echo "study-article.sh: $($rollcd --version), $study -> $out, -j $jobs${hours:+, at most $hours h}"
 
 save() {
