@@ -25,6 +25,18 @@ static bool exists(const char *folder, const char *name, const char *suffix) {
     return stat(path, &info) == 0 && info.st_size > 0;
 }
 
+static bool file_has(const char *folder, const char *name, const char *text) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", folder, name);
+    FILE *f = fopen(path, "r");
+    if (!f) return false;
+    static char content[1 << 16];
+    const size_t length = fread(content, 1, sizeof content - 1, f);
+    fclose(f);
+    content[length] = '\0';
+    return strstr(content, text) != NULL;
+}
+
 /* The rows "x y level" of block 1 (contours) or 2 (zero line) of a map. */
 static int block_rows(const char *folder, const char *name, int wanted, double *max_residual,
                       double (*field)(double, double)) {
@@ -110,6 +122,43 @@ int main(void) {
     def.render = false;
     CHECK_OK(rcdStudyFigure_RenderAll(&def, &line, &drawn, message, sizeof message));
     CHECK(drawn == 2);
+
+    /* A study still running: no case yet at mu_r = 0.1 (index 2). The cuts
+     * leave that curve out, the partial figure draws its mu_s = 0.4 panel
+     * alone, which gnuplot would refuse with every point undefined. */
+    double open_value[NS * NR], open_parts[4][NS * NR];
+    for (int n = 0; n < NS * NR; n++) {
+        const bool missing = n % NR == 2;
+        open_value[n] = missing ? NAN : value[n];
+        for (int p = 0; p < 4; p++) open_parts[p][n] = missing ? NAN : parts[p][n];
+    }
+    value[2 * NR + 1] = plane(mu_s[2], mu_r[1]);
+    open_value[2 * NR + 1] = value[2 * NR + 1];
+    const rcdStudyQuantity open_q = {"mu_star", "μ^*", open_value, error};
+    rcdStudyQuantity open_pq[4];
+    for (int p = 0; p < 4; p++) open_pq[p] = (rcdStudyQuantity){"part", "part", open_parts[p], NULL};
+    def.render = true;
+    CHECK_OK(rcdStudyFigure_Cuts(&def, "open_cuts", &grid, &open_q, 3, message, sizeof message));
+    CHECK(exists(folder, "open_cuts", ".png"));
+    CHECK(!file_has(folder, "open_cuts.dat", "mu_r = 0.1\n"));
+    CHECK(file_has(folder, "open_cuts.dat", "mu_r = 0.05\n") && file_has(folder, "open_cuts.dat", "mu_r = 0.2\n"));
+    CHECK_OK(rcdStudyFigure_Partial(&def, "open_partial", &grid, open_pq, 4, &open_q, 0.4, 0.1, message,
+                                    sizeof message));
+    CHECK(exists(folder, "open_partial", ".png"));
+    CHECK(!file_has(folder, "open_partial.gp", "multiplot"));
+    CHECK(file_has(folder, "open_partial.gp", "index 0 ") && !file_has(folder, "open_partial.gp", "index 1 "));
+    /* Nor at mu_s = 0.4: no panel left, refused alone, skipped in the set. */
+    for (int j = 0; j < NR; j++) {
+        open_value[2 * NR + j] = NAN;
+        for (int p = 0; p < 4; p++) open_parts[p][2 * NR + j] = NAN;
+    }
+    CHECK(rcdStudyFigure_Partial(&def, "none", &grid, open_pq, 4, &open_q, 0.4, 0.1, message, sizeof message) ==
+          RCD_ERR_INVALID_ARGUMENT);
+    CHECK(strstr(message, "no value on the cuts") != NULL);
+    const rcdStudyFigureSet open_set = {grid, &open_q, &kq, &q, &q, &kq, open_pq, 4, 0.4, 0.1};
+    def.render = false;
+    CHECK_OK(rcdStudyFigure_RenderAll(&def, &open_set, &drawn, message, sizeof message));
+    CHECK(drawn == 6);
 
     /* Refusals. */
     const double descending[2] = {0.4, 0.2};

@@ -53,9 +53,9 @@ rcdStatus rcdStudyFigure_Map(const rcdFigureDef *def, const char *name, const rc
 
 /* NAME (Fig. 7): (a) the quantity against mu_s, one curve per mu_r, (b)
  * against mu_r, one curve per mu_s, with error bars; at most max_curves
- * curves a panel, spread evenly over the values (<= 0: 7). Blocks (gnuplot
- * index): the curves of (a), then those of (b); columns: abscissa value
- * error. */
+ * curves a panel, spread evenly over the values whose cut has a case (<= 0:
+ * 7); a panel without any is left out. Blocks (gnuplot index): the curves of
+ * (a), then those of (b); columns: abscissa value error. */
 rcdStatus rcdStudyFigure_Cuts(const rcdFigureDef *def, const char *name, const rcdStudyGrid *grid,
                               const rcdStudyQuantity *quantity, int max_curves, char *message,
                               size_t message_size);
@@ -64,7 +64,10 @@ rcdStatus rcdStudyFigure_Cuts(const rcdFigureDef *def, const char *name, const r
  * grid's mu_s nearest to at_mu_s (a), and against mu_s at the mu_r nearest
  * to at_mu_r (b). parts: part_count quantities (e.g. the four contact
  * classes), total: their sum (mu*; may be NULL). Block 0: (a), block 1:
- * (b); columns: abscissa, then value and error of each part, then total. */
+ * (b); columns: abscissa, then value and error of each part, then total.
+ * A panel whose cut has no case yet is not drawn (its block stays, NaN);
+ * with neither, RCD_ERR_INVALID_ARGUMENT, and rcdStudyFigure_RenderAll
+ * skips the figure. */
 rcdStatus rcdStudyFigure_Partial(const rcdFigureDef *def, const char *name, const rcdStudyGrid *grid,
                                  const rcdStudyQuantity *parts, int part_count, const rcdStudyQuantity *total,
                                  double at_mu_s, double at_mu_r, char *message, size_t message_size);

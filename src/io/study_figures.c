@@ -175,6 +175,16 @@ static double error_at(const rcdStudyQuantity *q, const rcdStudyGrid *g, int i, 
     return q && q->error ? q->error[i * g->mu_r_count + j] : NAN;
 }
 
+/* Whether a cut has a value: along mu_s at the mu_r of index `fixed`, or
+ * along mu_r at the mu_s of index `fixed`. gnuplot refuses a plot whose
+ * curves are all undefined, which a study still running has on its cuts. */
+static bool cut_filled(const rcdStudyQuantity *q, const rcdStudyGrid *g, bool along_mu_s, int fixed) {
+    const int count = along_mu_s ? g->mu_s_count : g->mu_r_count;
+    for (int k = 0; k < count; k++)
+        if (isfinite(along_mu_s ? at(q, g, k, fixed) : at(q, g, fixed, k))) return true;
+    return false;
+}
+
 /* Cell edges: halfway to the neighbours, half a spacing past the ends. */
 static void cell(const double *values, int count, int k, double *low, double *high) {
     const double left = k > 0 ? values[k] - values[k - 1] : count > 1 ? values[1] - values[0] : 0.1;
@@ -336,15 +346,21 @@ rcdStatus rcdStudyFigure_Map(const rcdFigureDef *def, const char *name, const rc
 /* ----------------------------------------------------------------- cuts */
 
 /* count indices spread evenly over 0..total-1, ends included. */
-static int spread(int total, int wanted, int *indices) {
+/* The cuts to draw (along mu_s at each mu_r if along_mu_s, else along mu_r
+ * at each mu_s): those with a value, at most `wanted` (<= 0: 7) spread
+ * evenly over them. Indices go into `indices`; returns their count. */
+static int spread_cuts(const rcdStudyGrid *grid, const rcdStudyQuantity *quantity, bool along_mu_s, int wanted,
+                       int *indices) {
     if (wanted <= 0) wanted = 7;
-    if (total <= wanted) {
-        for (int k = 0; k < total; k++) indices[k] = k;
-        return total;
-    }
-    int count = 0;
+    const int total = along_mu_s ? grid->mu_r_count : grid->mu_s_count;
+    int filled = 0;
+    for (int k = 0; k < total; k++)
+        if (cut_filled(quantity, grid, along_mu_s, k)) indices[filled++] = k;
+    if (filled <= wanted) return filled;
+    const double stride = wanted > 1 ? (double)(filled - 1) / (wanted - 1) : 0.0;
+    int count = 0; /* picks in place: the k-th pick is at position >= k */
     for (int k = 0; k < wanted; k++) {
-        const int index = (int)lround((double)k * (total - 1) / (wanted - 1));
+        const int index = indices[lround(k * stride)];
         if (count == 0 || indices[count - 1] != index) indices[count++] = index;
     }
     return count;
@@ -389,8 +405,8 @@ rcdStatus rcdStudyFigure_Cuts(const rcdFigureDef *def, const char *name, const r
         return fail(message, message_size, RCD_ERR_OUT_OF_MEMORY, "figure '%s': out of memory", name);
     }
     /* Curves of (a) run along mu_s, one per chosen mu_r; (b) the other way. */
-    const int curves_a = panel_a ? spread(grid->mu_r_count, max_curves, along_s) : 0;
-    const int curves_b = panel_b ? spread(grid->mu_s_count, max_curves, along_r) : 0;
+    const int curves_a = panel_a ? spread_cuts(grid, quantity, true, max_curves, along_s) : 0;
+    const int curves_b = panel_b ? spread_cuts(grid, quantity, false, max_curves, along_r) : 0;
     const char *label = quantity->label ? quantity->label : quantity->key;
     FILE *f = dat.file;
     fprintf(f, "# %s.dat: %s against mu_s at fixed mu_r (blocks 0..%d) and against mu_r at fixed mu_s "
@@ -403,7 +419,7 @@ rcdStatus rcdStudyFigure_Cuts(const rcdFigureDef *def, const char *name, const r
     for (int c = 0; c < curves_a; c++) write_cut(f, grid, quantity, true, along_s[c], block++);
     for (int c = 0; c < curves_b; c++) write_cut(f, grid, quantity, false, along_r[c], block++);
     FILE *g = gp.file;
-    const int panels = (panel_a ? 1 : 0) + (panel_b ? 1 : 0);
+    const int panels = (curves_a > 0 ? 1 : 0) + (curves_b > 0 ? 1 : 0);
     char what[192];
     snprintf(what, sizeof what, "%s against mu_s at fixed mu_r and against mu_r at fixed mu_s (Estrada et al. "
                                 "2008, Fig. 7)",
@@ -445,6 +461,19 @@ static int nearest(const double *values, int count, double wanted) {
     return best;
 }
 
+/* Which panels have a case: (a) along mu_r at mu_s[fixed_s], (b) along mu_s
+ * at mu_r[fixed_r]. A panel without one is left out; its block stays in the
+ * data. */
+static void partial_panels(const rcdStudyGrid *grid, const rcdStudyQuantity *parts, int part_count,
+                           const rcdStudyQuantity *total, int fixed_s, int fixed_r, bool *panel_a, bool *panel_b) {
+    *panel_a = *panel_b = false;
+    for (int p = -1; p < part_count; p++) {
+        const rcdStudyQuantity *q = p < 0 ? total : &parts[p];
+        *panel_a = *panel_a || (grid->mu_r_count >= 2 && cut_filled(q, grid, false, fixed_s));
+        *panel_b = *panel_b || (grid->mu_s_count >= 2 && cut_filled(q, grid, true, fixed_r));
+    }
+}
+
 rcdStatus rcdStudyFigure_Partial(const rcdFigureDef *def, const char *name, const rcdStudyGrid *grid,
                                  const rcdStudyQuantity *parts, int part_count, const rcdStudyQuantity *total,
                                  double at_mu_s, double at_mu_r, char *message, size_t message_size) {
@@ -458,12 +487,17 @@ rcdStatus rcdStudyFigure_Partial(const rcdFigureDef *def, const char *name, cons
         if (!parts[p].value || !parts[p].key)
             return fail(message, message_size, RCD_ERR_INVALID_ARGUMENT, "figure '%s': part %d has no values", name,
                         p);
-    const bool panel_a = grid->mu_r_count >= 2, panel_b = grid->mu_s_count >= 2;
-    if (!panel_a && !panel_b)
+    if (grid->mu_r_count < 2 && grid->mu_s_count < 2)
         return fail(message, message_size, RCD_ERR_INVALID_ARGUMENT,
                     "figure '%s': needs two values of mu_s or of mu_r at least", name);
     const int fixed_s = nearest(grid->mu_s, grid->mu_s_count, at_mu_s);
     const int fixed_r = nearest(grid->mu_r, grid->mu_r_count, at_mu_r);
+    bool panel_a, panel_b;
+    partial_panels(grid, parts, part_count, total, fixed_s, fixed_r, &panel_a, &panel_b);
+    if (!panel_a && !panel_b)
+        return fail(message, message_size, RCD_ERR_INVALID_ARGUMENT,
+                    "figure '%s': no value on the cuts at mu_s = %.4g and at mu_r = %.4g", name,
+                    grid->mu_s[fixed_s], grid->mu_r[fixed_r]);
     Buffer dat, gp;
     if (!buffer_open(&dat) || !buffer_open(&gp)) {
         buffer_free(&dat);
@@ -567,7 +601,12 @@ rcdStatus rcdStudyFigure_RenderAll(const rcdFigureDef *def, const rcdStudyFigure
                                 sizeof one));
     if (cuts && has_value(grid, set->mu_star))
         DRAW(rcdStudyFigure_Cuts(def, "mu_star_cuts", grid, set->mu_star, 7, one, sizeof one));
-    if (cuts && set->partial && set->partial_count > 0 && has_value(grid, &set->partial[0]))
+    bool partial_a = false, partial_b = false;
+    if (cuts && set->partial && set->partial_count > 0)
+        partial_panels(grid, set->partial, set->partial_count, set->mu_star,
+                       nearest(grid->mu_s, grid->mu_s_count, set->partial_mu_s),
+                       nearest(grid->mu_r, grid->mu_r_count, set->partial_mu_r), &partial_a, &partial_b);
+    if (partial_a || partial_b)
         DRAW(rcdStudyFigure_Partial(def, "partial_coefficients", grid, set->partial, set->partial_count,
                                     set->mu_star, set->partial_mu_s, set->partial_mu_r, one, sizeof one));
     if (maps && k) DRAW(rcdStudyFigure_Map(def, "k_map", grid, k, k, "k = 0", one, sizeof one));
