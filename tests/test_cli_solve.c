@@ -71,6 +71,29 @@ int main(void) {
                  bin, source);
         CHECK(system(check) == 0);
     }
+    {
+        /* --breakdown, unconverged so that the error is not round-off: the
+         * terms add up to the reported error, every contact is in one state,
+         * the shares add up to 1; the rolling problem has five states. */
+        static const char *const cases[2][2] = {{"FrictionContactProblem00237.dat", "3"},
+                                                {"rolling_fc2d_dense_3contacts.dat", "5"}};
+        for (int k = 0; k < 2; k++) {
+            char check[8192];
+            snprintf(check, sizeof check,
+                     "%s solve %s/tests/data/fc2d/%s --json --max-sweeps 2 --breakdown | python3 -c "
+                     "\"import json,sys; d=json.load(sys.stdin); b=d['breakdown']; s=b['states']; "
+                     "total=sum(v for x in s for key,v in x.items() if key.endswith('_share')); "
+                     "ok=len(s)==%s and sum(x['contacts'] for x in s)==d['contacts'] and abs(total-1)<1e-12 and "
+                     "d['siconos_error']>1e-4 and abs(b['error_from_terms']/d['siconos_error']-1)<1e-9; "
+                     "sys.exit(0 if ok else 1)\"",
+                     bin, source, cases[k][0], cases[k][1]);
+            CHECK(system(check) == 0);
+        }
+        snprintf(args, sizeof args,
+                 "solve %s/tests/data/fc2d/FrictionContactProblem00237.dat --max-sweeps 5 --breakdown", source);
+        CHECK(run(args, out, sizeof out) == 1);
+        CHECK(strstr(out, "Siconos error by contact state") && strstr(out, "slide") && !strstr(out, "slide-roll"));
+    }
     /* The solution file: one contact a line, Siconos's solution (PROVENANCE.txt). */
     char path[512];
     snprintf(path, sizeof path, "%s/r.txt", dir);

@@ -99,6 +99,13 @@ double rcdFrictionProblem_NaturalMapResidual(const rcdFrictionProblem *p, const 
  * does not take, counts as the half-plane r_n >= 0 in that component. */
 double rcdFrictionProblem_SiconosError(const rcdFrictionProblem *p, const double *r, const double *u);
 
+/* The same error contact by contact, to see where it sits:
+ * terms[c d + k] = (r_c - proj_K(r_c - u~_c))_k (caller-owned, d per
+ * contact). Returns the divisor (1 where Siconos does not divide), so that
+ * the error is sqrt(sum of terms^2) / divisor. */
+double rcdFrictionProblem_SiconosErrorTerms(const rcdFrictionProblem *p, const double *r, const double *u,
+                                            double *terms);
+
 /* ------------------------------------------------------------------ files */
 
 /* Reads a Siconos .dat problem (dimension 2 or 3, any of the three

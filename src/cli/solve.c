@@ -19,9 +19,10 @@ void rcdCommand_SolveUsage(FILE *out) {
     fprintf(out,
             "  solve FILE.dat [--tolerance X] [--max-sweeps N] [--stop siconos|natural-map|change]\n"
             "        [--check-interval K] [--order forward|symmetric|shuffle] [--seed S] [--momentum]\n"
-            "        [--json] [--solution OUT]\n"
+            "        [--json] [--solution OUT] [--breakdown]\n"
             "                   solve a stored Siconos 2D (rolling) frictional contact problem with\n"
-            "                   rollcd's NLGS; exit 0 converged, 1 not converged, 2 bad input\n"
+            "                   rollcd's NLGS; exit 0 converged, 1 not converged, 2 bad input;\n"
+            "                   --breakdown: Siconos's error split by contact state and component\n"
             "  export-problem -o FILE.dat [--disks N] [--seed S] [--mu-s X] [--mu-r X]\n"
             "        [--wall-mu-s X] [--wall-mu-r X] [--steps K] [--dimension 2|3]\n"
             "        [--infinite-mu X] [--infinite-mu-r X] [--storage dense|sparse-block|sparse]\n"
@@ -92,6 +93,92 @@ static void json_string(FILE *f, const char *key, const char *value) {
     fprintf(f, "\",\n");
 }
 
+/* Where Siconos's error sits (--breakdown): its squared terms summed by the
+ * contact's state in the solution and by component, as shares of the whole.
+ * A slow mode shows as a large share on contacts that should be converged
+ * (stuck, with a residual velocity), which one number cannot tell. */
+enum { STATE_COUNT = 5 };
+static const char *const state_names[STATE_COUNT] = {"open", "stick", "slide", "stick-roll", "slide-roll"};
+static const char *const component_names[3] = {"normal", "tangential", "rolling"};
+
+typedef struct ErrorBreakdown {
+    double divisor, norm_r, norm_u, norm_q, squares_total;
+    int contacts[STATE_COUNT];
+    double squares[STATE_COUNT][3];
+} ErrorBreakdown;
+
+static double vector_norm(const double *x, int64_t n) {
+    double s = 0.0;
+    for (int64_t i = 0; i < n; i++) s += x[i] * x[i];
+    return sqrt(s);
+}
+
+/* A bound counts as reached to a relative 1e-9, as the local solver leaves it. */
+static bool at_bound(double value, double coefficient, double normal) {
+    return !isinf(coefficient) && fabs(value) >= coefficient * normal * (1.0 - 1e-9);
+}
+
+static bool error_breakdown(const rcdFrictionProblem *p, const double *r, ErrorBreakdown *b) {
+    const int d = p->dimension;
+    const int64_t n = (int64_t)d * p->contact_count;
+    double *u = malloc((size_t)n * sizeof *u + 1), *terms = malloc((size_t)n * sizeof *terms + 1);
+    if (!u || !terms) {
+        free(u);
+        free(terms);
+        return false;
+    }
+    *b = (ErrorBreakdown){0};
+    rcdFrictionProblem_Velocity(p, r, u);
+    b->divisor = rcdFrictionProblem_SiconosErrorTerms(p, r, u, terms);
+    b->norm_r = vector_norm(r, n);
+    b->norm_u = vector_norm(u, n);
+    b->norm_q = vector_norm(p->q, n);
+    for (int c = 0; c < p->contact_count; c++) {
+        const double *rc = r + (int64_t)c * d, *ec = terms + (int64_t)c * d;
+        int state = 0;
+        if (rc[0] > 0.0)
+            state = 1 + (at_bound(rc[1], p->mu[c], rc[0]) ? 1 : 0) +
+                    (d == 3 && at_bound(rc[2], p->mu_r[c], rc[0]) ? 2 : 0);
+        b->contacts[state]++;
+        for (int k = 0; k < d; k++) {
+            b->squares[state][k] += ec[k] * ec[k];
+            b->squares_total += ec[k] * ec[k];
+        }
+    }
+    free(u);
+    free(terms);
+    return true;
+}
+
+static double share(double part, double total) { return total > 0.0 ? part / total : 0.0; }
+
+static void print_breakdown(const ErrorBreakdown *b, int dimension, bool json) {
+    const int states = dimension == 3 ? STATE_COUNT : 3;
+    if (json) {
+        printf("  \"breakdown\": {\"divisor\": %.17g, \"norm_r\": %.17g, \"norm_u\": %.17g, \"norm_q\": %.17g, "
+               "\"error_from_terms\": %.17g, \"states\": [\n",
+               b->divisor, b->norm_r, b->norm_u, b->norm_q, sqrt(b->squares_total) / b->divisor);
+        for (int s = 0; s < states; s++) {
+            printf("    {\"state\": \"%s\", \"contacts\": %d", state_names[s], b->contacts[s]);
+            for (int k = 0; k < dimension; k++)
+                printf(", \"%s_share\": %.17g", component_names[k], share(b->squares[s][k], b->squares_total));
+            printf("}%s\n", s + 1 < states ? "," : "");
+        }
+        printf("  ]},\n");
+        return;
+    }
+    printf("Siconos error by contact state: shares of its square; divided by %.3e (|r| %.3e, |u| %.3e, |q| %.3e)\n",
+           b->divisor, b->norm_r, b->norm_u, b->norm_q);
+    printf("  %-11s %9s", "state", "contacts");
+    for (int k = 0; k < dimension; k++) printf(" %11s", component_names[k]);
+    printf("\n");
+    for (int s = 0; s < states; s++) {
+        printf("  %-11s %9d", state_names[s], b->contacts[s]);
+        for (int k = 0; k < dimension; k++) printf(" %10.2f%%", 100.0 * share(b->squares[s][k], b->squares_total));
+        printf("\n");
+    }
+}
+
 /* r, one contact a line, written to a temporary file then renamed. */
 static bool write_solution(const char *path, const double *r, int contacts, int dimension) {
     const size_t size = strlen(path) + 32;
@@ -118,7 +205,7 @@ static bool write_solution(const char *path, const double *r, int contacts, int 
 int rcdCommand_Solve(int argc, char **argv) {
     const char *command = "solve";
     const char *path = NULL, *solution_path = NULL;
-    bool json = false;
+    bool json = false, breakdown = false;
     rcdProblemSolverOptions o = rcdDefaultProblemSolverOptions();
     for (int a = 0; a < argc; a++) {
         const char *opt = argv[a];
@@ -133,6 +220,10 @@ int rcdCommand_Solve(int argc, char **argv) {
         }
         if (strcmp(opt, "--momentum") == 0) {
             o.momentum = true;
+            continue;
+        }
+        if (strcmp(opt, "--breakdown") == 0) {
+            breakdown = true;
             continue;
         }
         if (opt[0] != '-') {
@@ -206,6 +297,13 @@ int rcdCommand_Solve(int argc, char **argv) {
         return 1;
     }
     const long long blocks = (long long)rcdBlockMatrix_BlockCount(&p.W);
+    ErrorBreakdown parts;
+    if (breakdown && !error_breakdown(&p, r, &parts)) {
+        fprintf(stderr, "rollcd solve: %s: out of memory\n", path);
+        free(r);
+        rcdFrictionProblem_Free(&p);
+        return 1;
+    }
     if (json) {
         printf("{\n");
         json_string(stdout, "file", path);
@@ -225,6 +323,7 @@ int rcdCommand_Solve(int argc, char **argv) {
         rcdJson_Number(stdout, "siconos_error", rep.siconos_error, true);
         rcdJson_Number(stdout, "natural_map", rep.natural_map, true);
         rcdJson_Number(stdout, "change", rep.change, true);
+        if (breakdown) print_breakdown(&parts, p.dimension, true);
         rcdJson_Number(stdout, "inexact_local_solves", (double)rep.inexact_local_solves, false);
         printf("}\n");
     } else {
@@ -249,6 +348,7 @@ int rcdCommand_Solve(int argc, char **argv) {
         if (rep.inexact_local_solves > 0)
             printf("local problems without an exact solution: %lld (least violation kept)\n",
                    (long long)rep.inexact_local_solves);
+        if (breakdown) print_breakdown(&parts, p.dimension, false);
     }
     bool ok = true;
     if (solution_path) ok = write_solution(solution_path, r, p.contact_count, p.dimension);

@@ -263,33 +263,47 @@ static double norm2(const double *x, int64_t n) {
     return sqrt(s);
 }
 
-double rcdFrictionProblem_SiconosError(const rcdFrictionProblem *p, const double *r, const double *u) {
+/* Contact c's share of Siconos's error: e = r_c - proj_K(r_c - u~_c). */
+static void siconos_contact_term(const rcdFrictionProblem *p, int c, const double *r, const double *u, double *e) {
     const int d = p->dimension;
-    const int64_t n = (int64_t)d * p->contact_count;
+    const double *rc = r + (int64_t)c * d, *uc = u + (int64_t)c * d;
+    const double mu = p->mu[c];
+    /* De Saxce's modified velocity; an infinite coefficient contributes
+     * nothing (its component's velocity is in the residual directly). */
+    /* Evaluated in Siconos's order, so that the number is Siconos's to
+     * the last bit as far as possible. */
+    double x[3];
+    x[0] = rc[0] - uc[0];
+    if (!isinf(mu)) x[0] -= mu * fabs(uc[1]);
+    if (d == 3 && !isinf(p->mu_r[c])) x[0] -= p->mu_r[c] * fabs(uc[2]);
+    for (int k = 1; k < d; k++) x[k] = rc[k] - uc[k];
+    if (d == 2) project_friction_cone(x, mu);
+    else project_rolling_cone(x, mu, p->mu_r[c]);
+    for (int k = 0; k < d; k++) e[k] = rc[k] - x[k];
+}
+
+/* fc2d_compute_error divides by max(|r|, |u|, |q|) (fc2d_nsgs passes |q| as
+ * its norm); rolling_fc2d_compute_error by the norm alone, |q|. 1 when that
+ * is not above DBL_EPSILON, where Siconos does not divide. */
+static double siconos_divisor(const rcdFrictionProblem *p, const double *r, const double *u) {
+    const int64_t n = (int64_t)p->dimension * p->contact_count;
+    const double scale =
+        p->dimension == 2 ? fmax(norm2(r, n), fmax(norm2(u, n), norm2(p->q, n))) : norm2(p->q, n);
+    return scale > DBL_EPSILON ? scale : 1.0;
+}
+
+double rcdFrictionProblem_SiconosError(const rcdFrictionProblem *p, const double *r, const double *u) {
     double sum = 0.0;
     for (int c = 0; c < p->contact_count; c++) {
-        const double *rc = r + (int64_t)c * d, *uc = u + (int64_t)c * d;
-        const double mu = p->mu[c];
-        /* De Saxce's modified velocity; an infinite coefficient contributes
-         * nothing (its component's velocity is in the residual directly). */
-        /* Evaluated in Siconos's order, so that the number is Siconos's to
-         * the last bit as far as possible. */
-        double x[3];
-        x[0] = rc[0] - uc[0];
-        if (!isinf(mu)) x[0] -= mu * fabs(uc[1]);
-        if (d == 3 && !isinf(p->mu_r[c])) x[0] -= p->mu_r[c] * fabs(uc[2]);
-        for (int k = 1; k < d; k++) x[k] = rc[k] - uc[k];
-        if (d == 2) project_friction_cone(x, mu);
-        else project_rolling_cone(x, mu, p->mu_r[c]);
-        for (int k = 0; k < d; k++) {
-            const double e = rc[k] - x[k];
-            sum += e * e;
-        }
+        double e[3];
+        siconos_contact_term(p, c, r, u, e);
+        for (int k = 0; k < p->dimension; k++) sum += e[k] * e[k];
     }
-    double error = sqrt(sum);
-    /* fc2d_compute_error divides by max(|r|, |u|, |q|) (fc2d_nsgs passes |q|
-     * as its norm); rolling_fc2d_compute_error by the norm alone, |q|. */
-    const double scale = d == 2 ? fmax(norm2(r, n), fmax(norm2(u, n), norm2(p->q, n))) : norm2(p->q, n);
-    if (scale > DBL_EPSILON) error /= scale;
-    return error;
+    return sqrt(sum) / siconos_divisor(p, r, u);
+}
+
+double rcdFrictionProblem_SiconosErrorTerms(const rcdFrictionProblem *p, const double *r, const double *u,
+                                            double *terms) {
+    for (int c = 0; c < p->contact_count; c++) siconos_contact_term(p, c, r, u, terms + (int64_t)c * p->dimension);
+    return siconos_divisor(p, r, u);
 }
