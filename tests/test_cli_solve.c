@@ -1,7 +1,8 @@
 /* rollcd solve and rollcd export-problem: a stored problem solved with the
  * residuals reported (text and JSON), the solution written; bad files and
- * options refused with one line and exit status 2; a small packing's step
- * exported and solved again by rollcd solve. */
+ * options refused with one line and exit status 2 (rollcd demo's too: the
+ * same parsers); a small packing's step exported and solved again by rollcd
+ * solve. */
 #include "check.h"
 #include "io_helpers.h"
 #include "rollcd/problem.h"
@@ -134,6 +135,10 @@ int main(void) {
     check_refused("export-problem --disks 10", "missing -o");
     check_refused("export-problem -o x.dat --dimension 2", "--mu-r 0 --wall-mu-r 0");
     check_refused("export-problem -o x.dat --mu-s -1", "--mu-s");
+    /* rollcd demo reads its options with the same parsers. */
+    check_refused("demo --disks 0", "rollcd demo: option --disks: '0' is not an integer in [1, ");
+    check_refused("demo --seed 1.5", "option --seed: '1.5' is not an integer");
+    check_refused("demo --mu-s abc", "rollcd demo: option --mu-s: 'abc' is not a finite number");
 
     /* A small packing's step, exported and solved again. */
     snprintf(args, sizeof args, "export-problem -o %s/step.dat --disks 40 --seed 2", dir);

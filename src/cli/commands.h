@@ -12,6 +12,12 @@ int rcdCommand_Analyze(int argc, char **argv);
 int rcdCommand_Resume(int argc, char **argv);
 int rcdCommand_Sweep(int argc, char **argv);
 
+/* An option's value: false, with a one-line message "rollcd COMMAND: option
+ * OPTION: 'TEXT' is not ..." on stderr, when TEXT is not a number (finite
+ * unless allow_inf) or not a decimal integer in [min, max]. */
+bool rcdCli_OptionNumber(const char *command, const char *option, const char *text, bool allow_inf, double *out);
+bool rcdCli_OptionInt(const char *command, const char *option, const char *text, long min, long max, long *out);
+
 /* "0.1.0 (git revision)": the release and the source it was built from. */
 const char *rcdCli_Version(void);
 

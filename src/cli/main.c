@@ -1,5 +1,4 @@
 /* The rollcd command. */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -47,28 +46,6 @@ static void usage(FILE *out) {
             "  --tolerance X    NLGS tolerance (default 1e-4)\n");
 }
 
-/* Parses a number option value; exits with status 2 and a one-line message
- * naming the option when it is not one. */
-static double parse_number(const char *option, const char *text) {
-    char *end = NULL;
-    errno = 0;
-    const double value = strtod(text, &end);
-    if (errno != 0 || end == text || *end != '\0' || !isfinite(value)) {
-        fprintf(stderr, "rollcd: option %s: '%s' is not a finite number\n", option, text);
-        exit(2);
-    }
-    return value;
-}
-
-static int parse_int(const char *option, const char *text, int min) {
-    const double value = parse_number(option, text);
-    if (value != floor(value) || value < min || value > 1e9) {
-        fprintf(stderr, "rollcd: option %s: '%s' is not an integer >= %d\n", option, text, min);
-        exit(2);
-    }
-    return (int)value;
-}
-
 static int run_demo(int argc, char **argv) {
     rcdPackingDef pdef = rcdDefaultPackingDef();
     pdef.disk_count = 500;
@@ -87,16 +64,25 @@ static int run_demo(int argc, char **argv) {
             return 2;
         }
         const char *val = argv[++a];
-        if (strcmp(opt, "--disks") == 0) pdef.disk_count = parse_int(opt, val, 1);
-        else if (strcmp(opt, "--seed") == 0) pdef.seed = (uint64_t)parse_int(opt, val, 0);
-        else if (strcmp(opt, "--mu-s") == 0) wdef.mu_s = parse_number(opt, val);
-        else if (strcmp(opt, "--mu-r") == 0) wdef.mu_r = parse_number(opt, val);
-        else if (strcmp(opt, "--steps") == 0) extra_steps = parse_int(opt, val, 0);
-        else if (strcmp(opt, "--tolerance") == 0) wdef.tolerance = parse_number(opt, val);
+        long n = 0;
+        bool ok = true;
+        if (strcmp(opt, "--disks") == 0) {
+            ok = rcdCli_OptionInt("demo", opt, val, 1, 1000000000, &n);
+            pdef.disk_count = (int)n;
+        } else if (strcmp(opt, "--seed") == 0) {
+            ok = rcdCli_OptionInt("demo", opt, val, 0, 2147483647, &n);
+            pdef.seed = (uint64_t)n;
+        } else if (strcmp(opt, "--steps") == 0) {
+            ok = rcdCli_OptionInt("demo", opt, val, 0, 1000000000, &n);
+            extra_steps = (int)n;
+        } else if (strcmp(opt, "--mu-s") == 0) ok = rcdCli_OptionNumber("demo", opt, val, false, &wdef.mu_s);
+        else if (strcmp(opt, "--mu-r") == 0) ok = rcdCli_OptionNumber("demo", opt, val, false, &wdef.mu_r);
+        else if (strcmp(opt, "--tolerance") == 0) ok = rcdCli_OptionNumber("demo", opt, val, false, &wdef.tolerance);
         else {
             fprintf(stderr, "rollcd demo: unknown option: %s\n", opt);
             return 2;
         }
+        if (!ok) return 2;
     }
     if (wdef.mu_s < 0.0 || wdef.mu_r < 0.0 || !(wdef.tolerance > 0.0)) {
         fprintf(stderr, "rollcd demo: coefficients must be >= 0 and the tolerance > 0\n");

@@ -30,34 +30,6 @@ void rcdCommand_SolveUsage(FILE *out) {
             "                   (docs/PROBLEMS.md)\n");
 }
 
-/* A number option's value (inf allowed where the option says so); false
- * with a one-line message naming the option otherwise. */
-static bool option_number(const char *command, const char *option, const char *text, bool allow_inf, double *out) {
-    char *end = NULL;
-    errno = 0;
-    const double value = strtod(text, &end);
-    if (errno != 0 || end == text || *end != '\0' || isnan(value) || (!allow_inf && isinf(value))) {
-        fprintf(stderr, "rollcd %s: option %s: '%s' is not a %snumber\n", command, option, text,
-                allow_inf ? "" : "finite ");
-        return false;
-    }
-    *out = value;
-    return true;
-}
-
-static bool option_int(const char *command, const char *option, const char *text, long min, long max, long *out) {
-    char *end = NULL;
-    errno = 0;
-    const long value = strtol(text, &end, 10);
-    if (errno != 0 || end == text || *end != '\0' || value < min || value > max) {
-        fprintf(stderr, "rollcd %s: option %s: '%s' is not an integer in [%ld, %ld]\n", command, option, text, min,
-                max);
-        return false;
-    }
-    *out = value;
-    return true;
-}
-
 /* The index of value among names, -1 with a one-line message otherwise. */
 static int option_choice(const char *command, const char *option, const char *value, const char *const *names,
                          int count) {
@@ -241,19 +213,19 @@ int rcdCommand_Solve(int argc, char **argv) {
         const char *val = argv[++a];
         long n;
         if (strcmp(opt, "--tolerance") == 0) {
-            if (!option_number(command, opt, val, false, &o.tolerance)) return 2;
+            if (!rcdCli_OptionNumber(command, opt, val, false, &o.tolerance)) return 2;
             if (!(o.tolerance > 0.0)) {
                 fprintf(stderr, "rollcd solve: option --tolerance: '%s' is not > 0\n", val);
                 return 2;
             }
         } else if (strcmp(opt, "--max-sweeps") == 0) {
-            if (!option_int(command, opt, val, 1, 1000000000, &n)) return 2;
+            if (!rcdCli_OptionInt(command, opt, val, 1, 1000000000, &n)) return 2;
             o.max_sweeps = (int)n;
         } else if (strcmp(opt, "--check-interval") == 0) {
-            if (!option_int(command, opt, val, 0, 1000000000, &n)) return 2;
+            if (!rcdCli_OptionInt(command, opt, val, 0, 1000000000, &n)) return 2;
             o.check_interval = (int)n;
         } else if (strcmp(opt, "--seed") == 0) {
-            if (!option_int(command, opt, val, 0, 2147483647, &n)) return 2;
+            if (!rcdCli_OptionInt(command, opt, val, 0, 2147483647, &n)) return 2;
             o.seed = (uint64_t)n;
         } else if (strcmp(opt, "--stop") == 0) {
             const int k = option_choice(command, opt, val, stop_names, 3);
@@ -386,15 +358,15 @@ int rcdCommand_ExportProblem(int argc, char **argv) {
         if (strcmp(opt, "-o") == 0) {
             out = val;
         } else if (strcmp(opt, "--disks") == 0) {
-            if (!option_int(command, opt, val, 1, 10000000, &n)) return 2;
+            if (!rcdCli_OptionInt(command, opt, val, 1, 10000000, &n)) return 2;
             pdef.disk_count = (int)n;
         } else if (strcmp(opt, "--seed") == 0) {
-            if (!option_int(command, opt, val, 0, 2147483647, &n)) return 2;
+            if (!rcdCli_OptionInt(command, opt, val, 0, 2147483647, &n)) return 2;
             pdef.seed = (uint64_t)n;
         } else if (strcmp(opt, "--steps") == 0) {
-            if (!option_int(command, opt, val, 1, 1000000, &steps)) return 2;
+            if (!rcdCli_OptionInt(command, opt, val, 1, 1000000, &steps)) return 2;
         } else if (strcmp(opt, "--dimension") == 0) {
-            if (!option_int(command, opt, val, 2, 3, &n)) return 2;
+            if (!rcdCli_OptionInt(command, opt, val, 2, 3, &n)) return 2;
             edef.dimension = (int)n;
         } else if (strcmp(opt, "--storage") == 0) {
             const int k = option_choice(command, opt, val, storage_names, 3);
@@ -404,7 +376,7 @@ int rcdCommand_ExportProblem(int argc, char **argv) {
                    strcmp(opt, "--wall-mu-r") == 0 || strcmp(opt, "--infinite-mu") == 0 ||
                    strcmp(opt, "--infinite-mu-r") == 0) {
             const bool wall = strncmp(opt, "--wall", 6) == 0;
-            if (!option_number(command, opt, val, wall, &x)) return 2;
+            if (!rcdCli_OptionNumber(command, opt, val, wall, &x)) return 2;
             if (!(x >= 0.0)) {
                 fprintf(stderr, "rollcd export-problem: option %s: '%s' is not >= 0\n", opt, val);
                 return 2;

@@ -400,14 +400,8 @@ int rcdCommand_Sweep(int argc, char **argv) {
                 out_dir = value;
             } else if (strcmp(arg, "--case") == 0) {
                 case_name = value;
-            } else {
-                char *end = NULL;
-                errno = 0;
-                jobs = strtol(value, &end, 10);
-                if (errno != 0 || *end != '\0' || jobs < 1 || jobs > 4096) {
-                    fprintf(stderr, "rollcd sweep: -j: '%s' is not a number of jobs from 1 to 4096\n", value);
-                    return 2;
-                }
+            } else if (!rcdCli_OptionInt("sweep", "-j", value, 1, 4096, &jobs)) {
+                return 2;
             }
         } else if (strcmp(arg, "--emit-slurm") == 0) {
             emit = true;
