@@ -1,7 +1,7 @@
 /* rollcd benchmark: named scenes, repeat counts, CSV output.
  *
  *   rollcd_bench [--scene NAME]... [--repeat R] [--steps K] [--csv FILE]
- *                [--solver serial|coloured|accelerated] [--threads N]
+ *                [--solver serial|coloured|accelerated|coloured-accelerated] [--threads N]
  *
  * A scene builds a polydisperse packing (geometric deposition, then settling
  * under sigma = 1 with the lab's protocol, capped at a number of steps for
@@ -174,7 +174,8 @@ static int run_scene(const Scene *scene, const SolverChoice *solver_choice, int 
 
 static void usage(FILE *out) {
     fprintf(out, "usage: rollcd_bench [--scene NAME]... [--repeat R] [--steps K] [--csv FILE]\n"
-                 "                    [--solver serial|coloured|accelerated] [--threads N (0: OpenMP's default)]\nscenes:");
+                 "                    [--solver serial|coloured|accelerated|coloured-accelerated]\n"
+                 "                    [--threads N (0: OpenMP's default)]\nscenes:");
     for (int s = 0; s < SCENE_COUNT; s++) fprintf(out, " %s", scenes[s].name);
     fprintf(out, "\n(default: every scene)\n");
 }

@@ -1,12 +1,14 @@
-/* The coloured and accelerated NLGS variants against the serial reference,
- * on a settled packing and on the same packing under shear:
+/* The coloured, accelerated and coloured-accelerated NLGS variants against
+ * the serial reference, on a settled packing and on the same packing under
+ * shear:
  *   - from the same state, one step of each at a tight tolerance solves the
  *     contact laws (natural-map residual) and gives the same wall forces;
  *   - the colouring is a valid greedy colouring: no two contacts of a colour
  *     share a disk, the top wall's contacts are left to the serial phase;
  *   - runs repeated with 1 and with 2 threads end in the same bits, and so
- *     do runs with 1 and 2 threads, as the variant promises; repeated
- *     accelerated runs end in the same bits too, other than serial's.
+ *     do runs with 1 and 2 threads, as the coloured variants promise;
+ *     repeated accelerated runs end in the same bits too, other than
+ *     serial's.
  * Worlds are copied through their state image, so every comparison starts
  * from the same bits. */
 #include <string.h>
@@ -58,10 +60,12 @@ static uint64_t state_hash(const rcdWorld *world) {
  * each with a barrier per colour that a loaded test machine makes slow. */
 static void compare_one_step(const rcdWorld *start, const char *label) {
     const double tolerance = 1e-10;
-    const rcdSolverVariant variants[3] = {RCD_SOLVER_SERIAL, RCD_SOLVER_COLOURED, RCD_SOLVER_ACCELERATED};
-    rcdWallState walls[3];
-    rcdStepStats stats[3];
-    for (int v = 0; v < 3; v++) {
+    enum { VARIANTS = 4 };
+    const rcdSolverVariant variants[VARIANTS] = {RCD_SOLVER_SERIAL, RCD_SOLVER_COLOURED, RCD_SOLVER_ACCELERATED,
+                                                 RCD_SOLVER_COLOURED_ACCELERATED};
+    rcdWallState walls[VARIANTS];
+    rcdStepStats stats[VARIANTS];
+    for (int v = 0; v < VARIANTS; v++) {
         rcdWorld *world = copy_world(start);
         if (!world) return;
         CHECK_OK(rcdWorld_SetSolverVariant(world, variants[v], 1));
@@ -73,7 +77,7 @@ static void compare_one_step(const rcdWorld *start, const char *label) {
         rcdWorld_Destroy(world);
     }
     const double load = fabs(rcdWorld_GetDef(start)->top_wall_force_y);
-    for (int v = 1; v < 3; v++) {
+    for (int v = 1; v < VARIANTS; v++) {
         CHECK(stats[0].contact_count == stats[v].contact_count);
         CHECK_REL(walls[v].top_force_y, walls[0].top_force_y, 1e-6, load);
         CHECK_REL(walls[v].bottom_force_y, walls[0].bottom_force_y, 1e-6, load);
@@ -81,11 +85,11 @@ static void compare_one_step(const rcdWorld *start, const char *label) {
         CHECK_REL(walls[v].top_force_x, walls[0].top_force_x, 1e-3, load);
         CHECK_REL(walls[v].bottom_force_x, walls[0].bottom_force_x, 1e-3, load);
     }
-    printf("%s: %d contacts; serial %d sweeps, residual %.2g; coloured %d sweeps, residual %.2g; "
-           "accelerated %d sweeps, residual %.2g; top force (%.9g, %.9g), (%.9g, %.9g), (%.9g, %.9g)\n",
-           label, stats[0].contact_count, stats[0].sweeps, stats[0].residual, stats[1].sweeps, stats[1].residual,
-           stats[2].sweeps, stats[2].residual, walls[0].top_force_x, walls[0].top_force_y, walls[1].top_force_x,
-           walls[1].top_force_y, walls[2].top_force_x, walls[2].top_force_y);
+    printf("%s: %d contacts; sweeps, residual and top force (x, y) of each variant:\n", label,
+           stats[0].contact_count);
+    for (int v = 0; v < VARIANTS; v++)
+        printf("  %-20s %6d %9.2g (%.9g, %.9g)\n", rcdSolverVariant_String(variants[v]), stats[v].sweeps,
+               stats[v].residual, walls[v].top_force_x, walls[v].top_force_y);
 }
 
 /* Checks world->coloured against the rows it was built from. */
@@ -167,7 +171,8 @@ static uint64_t run(const rcdWorld *start, rcdSolverVariant variant, int threads
     if (!world) return 0;
     CHECK_OK(rcdWorld_SetSolverVariant(world, variant, threads));
     for (int s = 0; s < steps; s++) CHECK_OK(rcdWorld_Step(world, NULL));
-    if (variant == RCD_SOLVER_COLOURED && threads == 1) check_colouring(world);
+    if ((variant == RCD_SOLVER_COLOURED || variant == RCD_SOLVER_COLOURED_ACCELERATED) && threads == 1)
+        check_colouring(world);
     const uint64_t hash = state_hash(world);
     *sweeps = rcdWorld_GetCounters(world).sweeps - rcdWorld_GetCounters(start).sweeps;
     rcdWorld_Destroy(world);
@@ -178,7 +183,7 @@ static void determinism(const rcdWorld *start) {
     /* Few steps: with 2 threads every sweep has a barrier per colour, which
      * a test machine whose cores are busy with other tests makes slow. */
     const int steps = 4;
-    int64_t sweeps[7];
+    int64_t sweeps[11];
     const uint64_t one_a = run(start, RCD_SOLVER_COLOURED, 1, steps, &sweeps[0]);
     const uint64_t one_b = run(start, RCD_SOLVER_COLOURED, 1, steps, &sweeps[1]);
     const uint64_t two_a = run(start, RCD_SOLVER_COLOURED, 2, steps, &sweeps[2]);
@@ -186,6 +191,17 @@ static void determinism(const rcdWorld *start) {
     const uint64_t serial = run(start, RCD_SOLVER_SERIAL, 0, steps, &sweeps[4]);
     const uint64_t accelerated_a = run(start, RCD_SOLVER_ACCELERATED, 0, steps, &sweeps[5]);
     const uint64_t accelerated_b = run(start, RCD_SOLVER_ACCELERATED, 0, steps, &sweeps[6]);
+    /* The coloured-accelerated variant too: the same bits for 1 and 2
+     * threads, and other bits than the coloured sweeps without momentum
+     * and than the accelerated variant's height order. */
+    const uint64_t momentum_one_a = run(start, RCD_SOLVER_COLOURED_ACCELERATED, 1, steps, &sweeps[7]);
+    const uint64_t momentum_one_b = run(start, RCD_SOLVER_COLOURED_ACCELERATED, 1, steps, &sweeps[8]);
+    const uint64_t momentum_two_a = run(start, RCD_SOLVER_COLOURED_ACCELERATED, 2, steps, &sweeps[9]);
+    const uint64_t momentum_two_b = run(start, RCD_SOLVER_COLOURED_ACCELERATED, 2, steps, &sweeps[10]);
+    CHECK(momentum_one_a == momentum_one_b && sweeps[7] == sweeps[8]);
+    CHECK(momentum_two_a == momentum_two_b && sweeps[9] == sweeps[10]);
+    CHECK(momentum_one_a == momentum_two_a && sweeps[7] == sweeps[9]);
+    CHECK(momentum_one_a != one_a && momentum_one_a != accelerated_a);
     CHECK(accelerated_a == accelerated_b && sweeps[5] == sweeps[6]);
     CHECK(accelerated_a != serial);
     CHECK(one_a == one_b && sweeps[0] == sweeps[1]);
@@ -195,8 +211,8 @@ static void determinism(const rcdWorld *start) {
      * variant was never used. */
     CHECK(serial != one_a);
     printf("determinism over %d sheared steps: coloured %lld sweeps (1 and 2 threads, twice each), serial %lld, "
-           "accelerated %lld (twice)\n",
-           steps, (long long)sweeps[0], (long long)sweeps[4], (long long)sweeps[5]);
+           "accelerated %lld (twice), coloured-accelerated %lld (1 and 2 threads, twice each)\n",
+           steps, (long long)sweeps[0], (long long)sweeps[4], (long long)sweeps[5], (long long)sweeps[7]);
 }
 
 static void test_settings(void) {
@@ -207,6 +223,7 @@ static void test_settings(void) {
     CHECK(strcmp(rcdContactRule_String(RCD_CONTACT_RULE_PLAIN), "plain") == 0);
     CHECK(rcdContactRule_String((rcdContactRule)2) == NULL);
     CHECK(strcmp(rcdSolverVariant_String(RCD_SOLVER_COLOURED), "coloured") == 0);
+    CHECK(strcmp(rcdSolverVariant_String(RCD_SOLVER_COLOURED_ACCELERATED), "coloured-accelerated") == 0);
     CHECK(rcdSolverVariant_String(RCD_SOLVER_VARIANT_COUNT) == NULL);
     rcdWorld *world = NULL;
     def.solver_threads = -1;

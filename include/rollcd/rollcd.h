@@ -66,10 +66,15 @@ typedef enum rcdSolverVariant {
      * tolerance: 3-4 times fewer sweeps in shear (bench/convergence/). The
      * default. */
     RCD_SOLVER_ACCELERATED = 2,
+    /* The coloured sweeps with the accelerated variant's momentum, restart,
+     * residual stop and fallback: threads and fewer sweeps together; the
+     * same bits for every thread count. */
+    RCD_SOLVER_COLOURED_ACCELERATED = 3,
     RCD_SOLVER_VARIANT_COUNT
 } rcdSolverVariant;
 
-/* "serial", "coloured", "accelerated"; NULL for a value that is not a variant. */
+/* "serial", "coloured", "accelerated", "coloured-accelerated"; NULL for a
+ * value that is not a variant. */
 const char *rcdSolverVariant_String(rcdSolverVariant variant);
 
 /* More threads than this for one world is a mistake, not a machine. */
@@ -94,7 +99,7 @@ typedef struct rcdWorldDef {
     bool warm_start;             /* start each step from the last impulses (default) */
     rcdContactRule contact_rule; /* which contacts are enforced, and how (default speculative) */
     rcdSolverVariant solver_variant; /* default RCD_SOLVER_ACCELERATED */
-    int solver_threads;          /* coloured variant: 0 = OpenMP's default, else 1..RCD_SOLVER_MAX_THREADS */
+    int solver_threads;          /* coloured variants: 0 = OpenMP's default, else 1..RCD_SOLVER_MAX_THREADS */
     int closing_rounds;          /* speculative rule: solves redone per step with the contacts the step
                                   * closed (default 8; 0: the first solve stands) */
 } rcdWorldDef;

@@ -1,7 +1,8 @@
 /* The per-contact work of a Gauss-Seidel sweep, shared by the serial sweep
- * (contact_solver.c) and the coloured one (contact_solver_coloured.c), so
- * that both variants solve the very same local problem with the very same
- * arithmetic and differ only in the order of the contacts. */
+ * (contact_solver.c), the coloured ones (contact_solver_coloured.c) and the
+ * accelerated one, so that the variants solve the very same local problem
+ * with the very same arithmetic and differ only in the order of the
+ * contacts (and, for the accelerated ones, the momentum step below). */
 #ifndef ROLLCD_ENGINE_CONTACT_KERNEL_H
 #define ROLLCD_ENGINE_CONTACT_KERNEL_H
 
@@ -121,6 +122,26 @@ static inline double clamp_bound(double value, double bound) {
     if (value > bound) return bound;
     if (value < -bound) return -bound;
     return value;
+}
+
+/* The momentum step of the accelerated variants: y = r + beta (r - previous)
+ * for one contact, projected onto its admissible set (r_n >= 0, |r_t| <=
+ * mu_s r_n, |m| <= mu_r l r_n) and applied to its bodies (body i not
+ * written with body_i_fixed, as in update_contact_relaxed); previous
+ * becomes r. */
+static inline void extrapolate_row(rcdVelocity *restrict v, rcdContactRow *restrict row,
+                                   rcdImpulse *restrict previous, double beta, bool body_i_fixed) {
+    const rcdImpulse r = row->impulse, p = *previous;
+    *previous = r;
+    double rn = r.normal + beta * (r.normal - p.normal);
+    double rt = r.tangential + beta * (r.tangential - p.tangential);
+    double rm = r.rolling + beta * (r.rolling - p.rolling);
+    if (!(rn > 0.0)) rn = 0.0;
+    if (!isinf(row->mu_s)) rt = clamp_bound(rt, row->mu_s * rn);
+    if (!isinf(row->mu_r)) rm = clamp_bound(rm, row->mu_r * row->lever * rn);
+    if (body_i_fixed) apply_impulse_to_j(&v[row->j], row, rn - r.normal, rt - r.tangential, rm - r.rolling);
+    else apply_impulse(v, row, rn - r.normal, rt - r.tangential, rm - r.rolling);
+    row->impulse = (rcdImpulse){rn, rt, rm};
 }
 
 /* The stopping rule's relative change from a sweep's sums. */

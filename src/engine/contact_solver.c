@@ -242,7 +242,8 @@ rcdStatus rcdContacts_Build(rcdWorld *w) {
     rcdStatus status = ensure_contacts(w, needed);
     if (status == RCD_OK && w->def.solver_variant == RCD_SOLVER_ACCELERATED)
         status = rcdAcceleratedSweep_Reserve(&w->accelerated, needed);
-    if (status == RCD_OK && w->def.solver_variant == RCD_SOLVER_COLOURED)
+    if (status == RCD_OK && (w->def.solver_variant == RCD_SOLVER_COLOURED ||
+                             w->def.solver_variant == RCD_SOLVER_COLOURED_ACCELERATED))
         status = rcdColouredSweep_Reserve(&w->coloured, needed, w->body_count);
     if (status != RCD_OK) return status;
 
@@ -310,6 +311,7 @@ void rcdContacts_Solve(rcdWorld *w, rcdStepStats *stats) {
     switch (w->def.solver_variant) {
     case RCD_SOLVER_COLOURED: rcdContacts_SolveColoured(w, stats); return;
     case RCD_SOLVER_ACCELERATED: rcdContacts_SolveAccelerated(w, stats); return;
+    case RCD_SOLVER_COLOURED_ACCELERATED: rcdContacts_SolveColouredAccelerated(w, stats); return;
     case RCD_SOLVER_SERIAL:
     case RCD_SOLVER_VARIANT_COUNT: break;
     }

@@ -138,19 +138,7 @@ void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
         const double beta = (t - 1.0) / t_next;
         t = t_next;
         change_previous = change;
-        for (int c = 0; c < count; c++) {
-            rcdContactRow *row = &w->rows[c];
-            const rcdImpulse r = row->impulse, p = s->previous[c];
-            s->previous[c] = r;
-            double rn = r.normal + beta * (r.normal - p.normal);
-            double rt = r.tangential + beta * (r.tangential - p.tangential);
-            double rm = r.rolling + beta * (r.rolling - p.rolling);
-            if (!(rn > 0.0)) rn = 0.0;
-            if (!isinf(row->mu_s)) rt = clamp_bound(rt, row->mu_s * rn);
-            if (!isinf(row->mu_r)) rm = clamp_bound(rm, row->mu_r * row->lever * rn);
-            apply_impulse(v, row, rn - r.normal, rt - r.tangential, rm - r.rolling);
-            row->impulse = (rcdImpulse){rn, rt, rm};
-        }
+        for (int c = 0; c < count; c++) extrapolate_row(v, &w->rows[c], &s->previous[c], beta, false);
     }
     record_solve(w, stats, sweep, converged, change);
 }

@@ -24,11 +24,25 @@
  * contacts by the one thread that sweeps it, then the blocks in order, then
  * the serial phase. Colours, blocks and that order do not depend on the
  * number of threads, and neither do the iterates: every thread count gives
- * the same bits. */
+ * the same bits.
+ *
+ * The coloured-accelerated variant adds the accelerated variant's scheme
+ * (contact_solver_accelerated.c, where the reasons are) to these sweeps:
+ * Nesterov momentum on the impulses between sweeps with the restart margin
+ * of momentum.h, the natural-map residual as a second stop test, and
+ * half-relaxed sweeps after half of the sweep limit. The extrapolation of a
+ * contact writes its two bodies' velocities as an update does, so it runs
+ * colour by colour on the same blocks, and the serial phase's contacts last
+ * on one thread: the bits again do not depend on the thread count. Only the
+ * order differs from the accelerated variant (colours, not height). */
 #include <stdlib.h>
 #include <string.h>
 
 #include "engine/contact_kernel.h"
+#include "engine/momentum.h"
+
+/* As in the accelerated variant: the fallback's relaxation. */
+#define FALLBACK_RELAXATION 0.5
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -56,7 +70,7 @@ static rcdStatus grow_rows(rcdColouredSweep *cs, int needed) {
     if (!p) return RCD_ERR_OUT_OF_MEMORY;                               \
     cs->field = p;
     GROW(rows, capacity) GROW(source_row, capacity) GROW(status, capacity) GROW(row_colour, capacity)
-    GROW(serial_rows, capacity)
+    GROW(serial_rows, capacity) GROW(previous, capacity)
     /* Every colour's last block may be short: at most one extra each. */
     const int blocks = capacity / SUM_BLOCK + RCD_COLOUR_LIMIT;
     GROW(block_first, blocks + 1) GROW(block_change, blocks) GROW(block_impulse, blocks)
@@ -137,11 +151,11 @@ void rcdContacts_Colour(rcdWorld *w) {
     cs->block_count = block;
 }
 
-static void sweep_block(rcdColouredSweep *cs, rcdVelocity *v, int block) {
+static void sweep_block(rcdColouredSweep *cs, rcdVelocity *v, int block, double relaxation) {
     double change = 0.0, impulse = 0.0;
     for (int r = cs->block_first[block]; r < cs->block_first[block + 1]; r++) {
         rcdContactRow *row = &cs->rows[r];
-        const rcdContactUpdate u = update_contact(v, row, row->i == BODY_BOTTOM_WALL);
+        const rcdContactUpdate u = update_contact_relaxed(v, row, row->i == BODY_BOTTOM_WALL, relaxation);
         cs->status[r] = (uint8_t)(u.sliding | u.rolling << 1);
         change += u.change;
         impulse += u.impulse;
@@ -150,22 +164,36 @@ static void sweep_block(rcdColouredSweep *cs, rcdVelocity *v, int block) {
     cs->block_impulse[block] = impulse;
 }
 
+static void extrapolate_block(rcdColouredSweep *cs, rcdVelocity *v, int block, double beta) {
+    for (int r = cs->block_first[block]; r < cs->block_first[block + 1]; r++)
+        extrapolate_row(v, &cs->rows[r], &cs->previous[r], beta, cs->rows[r].i == BODY_BOTTOM_WALL);
+}
+
+/* The coloured copies' impulses back into the world's rows, which the
+ * residual and everything after the solve read. */
+static void copy_impulses_back(rcdWorld *w) {
+    const rcdColouredSweep *cs = &w->coloured;
+    for (int r = 0; r < cs->coloured_count; r++) w->rows[cs->source_row[r]].impulse = cs->rows[r].impulse;
+}
+
 #ifdef _OPENMP
 static int thread_count(const rcdWorld *w) {
     return w->def.solver_threads > 0 ? w->def.solver_threads : omp_get_max_threads();
 }
 #endif
 
-void rcdContacts_SolveColoured(rcdWorld *w, rcdStepStats *stats) {
+static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
     rcdContacts_Colour(w);
     rcdColouredSweep *cs = &w->coloured;
     rcdVelocity *v = w->velocity;
     const bool nothing_to_solve = w->contact_count == 0;
     const double tol2 = w->def.tolerance * w->def.tolerance;
-    /* Written by the one thread of each sweep's serial phase only. */
+    const int fallback_sweep = momentum ? w->def.max_sweeps / 2 : w->def.max_sweeps;
+    /* Written by the one thread of each sweep's serial phase only, read by
+     * all after its barrier. */
     int sweep = 0;
-    double change = 0.0;
-    bool converged = nothing_to_solve;
+    double change = 0.0, change_previous = INFINITY, t = 1.0, beta = 0.0;
+    bool converged = nothing_to_solve, have_previous = false;
     OMP(omp parallel num_threads(thread_count(w)))
     {
         /* Each thread's own copy of the loop condition, handed out by
@@ -173,10 +201,11 @@ void rcdContacts_SolveColoured(rcdWorld *w, rcdStepStats *stats) {
          * phase before a slow thread had read it. */
         bool done = nothing_to_solve;
         while (!done) {
+            const double relaxation = sweep < fallback_sweep ? 1.0 : FALLBACK_RELAXATION;
             for (int k = 0; k < cs->colour_count; k++) {
                 OMP(omp for schedule(static))
                 for (int b = cs->colour_first_block[k]; b < cs->colour_first_block[k + 1]; b++)
-                    sweep_block(cs, v, b);
+                    sweep_block(cs, v, b, relaxation);
             }
             OMP(omp single copyprivate(done))
             {
@@ -188,7 +217,8 @@ void rcdContacts_SolveColoured(rcdWorld *w, rcdStepStats *stats) {
                 for (int s = 0; s < cs->serial_count; s++) {
                     const int c = cs->serial_rows[s];
                     rcdContactRow *row = &w->rows[c];
-                    const rcdContactUpdate u = update_contact(v, row, row->i == BODY_BOTTOM_WALL);
+                    const rcdContactUpdate u =
+                        update_contact_relaxed(v, row, row->i == BODY_BOTTOM_WALL, relaxation);
                     w->infos[c].sliding = u.sliding;
                     w->infos[c].rolling = u.rolling;
                     sum_change += u.change;
@@ -197,18 +227,52 @@ void rcdContacts_SolveColoured(rcdWorld *w, rcdStepStats *stats) {
                 sweep++;
                 converged = sum_change <= tol2 * sum_impulse;
                 change = sweep_relative_change(sum_change, sum_impulse);
+                if (momentum && converged) {
+                    copy_impulses_back(w);
+                    converged = rcdContacts_Residual(w) <= w->def.tolerance;
+                }
                 done = converged || sweep >= w->def.max_sweeps;
+                beta = 0.0;
+                if (momentum && !done) {
+                    if (!have_previous || change > RCD_RESTART_GROWTH * change_previous) {
+                        t = 1.0;
+                        for (int r = 0; r < cs->coloured_count; r++) cs->previous[r] = cs->rows[r].impulse;
+                        for (int s = 0; s < cs->serial_count; s++)
+                            cs->previous[cs->coloured_count + s] = w->rows[cs->serial_rows[s]].impulse;
+                        have_previous = true;
+                    } else {
+                        const double t_next = 0.5 * (1.0 + sqrt(1.0 + 4.0 * t * t));
+                        beta = (t - 1.0) / t_next;
+                        t = t_next;
+                    }
+                    change_previous = change;
+                }
+            }
+            if (beta > 0.0) {
+                for (int k = 0; k < cs->colour_count; k++) {
+                    OMP(omp for schedule(static))
+                    for (int b = cs->colour_first_block[k]; b < cs->colour_first_block[k + 1]; b++)
+                        extrapolate_block(cs, v, b, beta);
+                }
+                OMP(omp single)
+                for (int s = 0; s < cs->serial_count; s++)
+                    extrapolate_row(v, &w->rows[cs->serial_rows[s]], &cs->previous[cs->coloured_count + s], beta,
+                                    false);
             }
         }
     }
+    copy_impulses_back(w);
     for (int r = 0; r < cs->coloured_count; r++) {
         const int c = cs->source_row[r];
-        w->rows[c].impulse = cs->rows[r].impulse;
         w->infos[c].sliding = cs->status[r] & 1;
         w->infos[c].rolling = (cs->status[r] >> 1) & 1;
     }
     record_solve(w, stats, sweep, converged, change);
 }
+
+void rcdContacts_SolveColoured(rcdWorld *w, rcdStepStats *stats) { solve_coloured(w, stats, false); }
+
+void rcdContacts_SolveColouredAccelerated(rcdWorld *w, rcdStepStats *stats) { solve_coloured(w, stats, true); }
 
 void rcdColouredSweep_Free(rcdColouredSweep *cs) {
     free(cs->rows);
@@ -216,6 +280,7 @@ void rcdColouredSweep_Free(rcdColouredSweep *cs) {
     free(cs->status);
     free(cs->row_colour);
     free(cs->serial_rows);
+    free(cs->previous);
     free(cs->block_first);
     free(cs->block_change);
     free(cs->block_impulse);
@@ -225,7 +290,7 @@ void rcdColouredSweep_Free(rcdColouredSweep *cs) {
 
 size_t rcdColouredSweep_MemoryBytes(const rcdColouredSweep *cs) {
     const size_t per_row = sizeof *cs->rows + sizeof *cs->source_row + sizeof *cs->status +
-                           sizeof *cs->row_colour + sizeof *cs->serial_rows;
+                           sizeof *cs->row_colour + sizeof *cs->serial_rows + sizeof *cs->previous;
     const size_t blocks = cs->row_capacity ? (size_t)(cs->row_capacity / SUM_BLOCK + RCD_COLOUR_LIMIT) : 0;
     return (size_t)cs->row_capacity * per_row + blocks * (sizeof(int) + 2 * sizeof(double)) +
            (cs->row_capacity ? sizeof(int) : 0) + (size_t)cs->body_capacity * sizeof *cs->body_colours;

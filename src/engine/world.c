@@ -57,6 +57,7 @@ const char *rcdSolverVariant_String(rcdSolverVariant variant) {
     case RCD_SOLVER_SERIAL: return "serial";
     case RCD_SOLVER_COLOURED: return "coloured";
     case RCD_SOLVER_ACCELERATED: return "accelerated";
+    case RCD_SOLVER_COLOURED_ACCELERATED: return "coloured-accelerated";
     case RCD_SOLVER_VARIANT_COUNT: break;
     }
     return NULL;

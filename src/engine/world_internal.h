@@ -76,6 +76,8 @@ typedef struct rcdColouredSweep {
     uint8_t *row_colour;  /* colour of each row of rcdWorld.rows; RCD_COLOUR_LIMIT: serial phase */
     int *serial_rows;     /* rows solved one by one after the colours, in row order: the top wall's,
                              and any that found no colour */
+    rcdImpulse *previous; /* coloured-accelerated: the sweep before's impulses, the copies' then the
+                             serial rows' */
     int row_capacity;
     /* Each colour is cut into blocks of consecutive copies; a block's sums
      * are added in order by the one thread that sweeps it, and the block sums
@@ -182,6 +184,7 @@ void rcdContacts_SolveAccelerated(rcdWorld *world, rcdStepStats *stats);
  * calls it for the coloured variant, before the step changes anything. */
 rcdStatus rcdColouredSweep_Reserve(rcdColouredSweep *sweep, int contacts, int bodies);
 void rcdContacts_SolveColoured(rcdWorld *world, rcdStepStats *stats);
+void rcdContacts_SolveColouredAccelerated(rcdWorld *world, rcdStepStats *stats);
 /* Colours the current rows into world->coloured, whose capacity must have
  * been reserved for them: the first part of rcdContacts_SolveColoured,
  * separate so that tests can check it. */

@@ -88,8 +88,9 @@ static const KeySpec keys[] = {
      "broad-phase margin on the gap"},
     {"solver", "variant", KEY_SOLVER_VARIANT, AT(world.solver_variant), 0, 0, false, "-",
      "NLGS variant: serial (contacts in order, the reference), coloured (contacts sharing no disk solved "
-     "in parallel; another Gauss-Seidel order) or accelerated (contacts by height, Nesterov momentum between "
-     "sweeps, also stopped on the natural-map residual)"},
+     "in parallel; another Gauss-Seidel order), accelerated (contacts by height, Nesterov momentum between "
+     "sweeps, also stopped on the natural-map residual) or coloured-accelerated (the coloured sweeps with the "
+     "accelerated variant's momentum and stop)"},
     {"solver", "contacts", KEY_CONTACT_RULE, AT(world.contact_rule), 0, 0, false, "-",
      "contact rule: speculative (predicted closings enforced with u_n >= -g'/dt: no impact overlaps) or plain "
      "(DESIGN's: enforced once the anticipated gap g' <= 0, with u_n >= 0); docs/MODEL.md"},
@@ -97,7 +98,7 @@ static const KeySpec keys[] = {
      "speculative rule: times a step is solved again with the contacts it closed without enforcing them "
      "(0: never, the step as first solved); docs/MODEL.md"},
     {"solver", "threads", KEY_INT, AT(world.solver_threads), 0, RCD_SOLVER_MAX_THREADS, false, "-",
-     "threads of the coloured variant (same results for any count); 0: OpenMP's default (OMP_NUM_THREADS, "
+     "threads of the coloured variants (same results for any count); 0: OpenMP's default (OMP_NUM_THREADS, "
      "else every core)"},
     {"output", "sample_strain", KEY_DOUBLE, AT(sample_strain), 0, 1e6, true, "-",
      "strain between measurements (time series and averages)"},
