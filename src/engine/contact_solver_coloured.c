@@ -189,25 +189,28 @@ static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
     const bool nothing_to_solve = w->contact_count == 0;
     const double tol2 = w->def.tolerance * w->def.tolerance;
     const int fallback_sweep = momentum ? w->def.max_sweeps / 2 : w->def.max_sweeps;
-    /* Written by the one thread of each sweep's serial phase only, read by
-     * all after its barrier. */
+    /* Written and read by the one thread of each sweep's serial phase only. */
     int sweep = 0;
-    double change = 0.0, change_previous = INFINITY, t = 1.0, beta = 0.0;
+    double change = 0.0, change_previous = INFINITY, t = 1.0;
     bool converged = nothing_to_solve, have_previous = false;
     OMP(omp parallel num_threads(thread_count(w)))
     {
-        /* Each thread's own copy of the loop condition, handed out by
-         * copyprivate: a shared flag could be rewritten by the next serial
-         * phase before a slow thread had read it. */
+        /* Each thread's own copy of the loop condition and of the momentum
+         * factor, handed out by copyprivate: a shared one could be rewritten
+         * by the next serial phase before a slow thread had read it (with no
+         * colours there is no barrier in between). Every thread goes round
+         * the loop as often, so each can count the sweeps itself. */
         bool done = nothing_to_solve;
+        double beta = 0.0;
+        int sweeps_here = 0;
         while (!done) {
-            const double relaxation = sweep < fallback_sweep ? 1.0 : FALLBACK_RELAXATION;
+            const double relaxation = sweeps_here++ < fallback_sweep ? 1.0 : FALLBACK_RELAXATION;
             for (int k = 0; k < cs->colour_count; k++) {
                 OMP(omp for schedule(static))
                 for (int b = cs->colour_first_block[k]; b < cs->colour_first_block[k + 1]; b++)
                     sweep_block(cs, v, b, relaxation);
             }
-            OMP(omp single copyprivate(done))
+            OMP(omp single copyprivate(done, beta))
             {
                 double sum_change = 0.0, sum_impulse = 0.0;
                 for (int b = 0; b < cs->block_count; b++) {
