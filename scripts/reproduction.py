@@ -222,6 +222,22 @@ def report(path):
     times = [t for t in times if not math.isnan(t)]
     if times:
         say(f"Wall time per case: {min(times):.0f}–{max(times):.0f} s, mean {sum(times) / len(times):.0f} s.")
+
+    say("\n### The finished cases\n")
+    say("One row per grid point (replicas averaged), rounded; ± is μ*'s standard error.\n")
+    say("| μs | μr | μ* | μ*_wall | k | ν | ν* | ξ0 | largest overlap/⟨d⟩ | steps at the sweep limit |"
+        " sweeps per step | wall time s |")
+    say("|---|---|---|---|---|---|---|---|---|---|---|---|")
+
+    def cell(key, spec):
+        x = value(grid, s, r, key)
+        return "—" if math.isnan(x) else format(x, spec)
+
+    for s, r in sorted(grid):
+        say(f"| {s:g} | {r:g} | {cell('mu_star', '.3f')} ± {cell('mu_star_error', '.3f')} |"
+            f" {cell('mu_star_wall', '.3f')} | {cell('k', '.2f')} | {cell('nu', '.3f')} | {cell('nu_star', '.3f')} |"
+            f" {cell('xi0', '.2f')} | {cell('max_overlap', '.1e')} | {cell('nonconverged_steps', '.0f')} |"
+            f" {cell('sweeps_mean', '.0f')} | {cell('wall_time_s', '.0f')} |")
     return "\n".join(out) + "\n"
 
 

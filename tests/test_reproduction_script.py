@@ -67,11 +67,17 @@ def main():
         "- μr = 0.25: ξ0 = 0 at μs = 0.6, 0.65, 0.7, 0.75, 0.8",
         # 1e-4 (1 + i) at the i-th mu_s: above 1e-3 from i = 10, 7 x 13 points less the pending one.
         "Largest overlap 1.70e-03 ⟨d⟩ at (0.8, 0.55); 90 points above the 10⁻³⟨d⟩ target.",
+        # The case table: (0.4, 0.1) is i = 8, mu* = 0.15 + 0.15 + 0.1, k = 4 (0.1 - 0.4) clamped, nu* = 0.56;
+        # columns the table lacks are dashes.
+        "| 0.4 | 0.1 | 0.400 ± 0.010 | — | -1.00 | — | 0.560 | 0.50 | 9.0e-04 | — | — | 600 |",
     ]
     for line in expected:
         check(line in text, f"report has {line!r}")
     # Symmetry: mu*(a, b) - mu*(b, a) is known for every mirrored pair.
     check("mean signed (larger μs minus larger μr)" in text, "symmetry section filled")
+    # Map rows start with mu_r (at most 0.6), so only case rows start with mu_s = 0.8: 12, (0.8, 0.6) pending.
+    check(sum(1 for line in text.splitlines() if line.startswith("| 0.8 | ")) == 12,
+          "one case row per finished point at mu_s = 0.8")
     bad = subprocess.run(["/usr/bin/python3", SCRIPT, os.path.join(work, "missing.csv")], capture_output=True,
                          text=True)
     check(bad.returncode == 2 and "missing.csv" in bad.stderr and bad.stderr.count("\n") == 1,
