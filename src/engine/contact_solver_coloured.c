@@ -200,7 +200,7 @@ static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
          * by the next serial phase before a slow thread had read it (with no
          * colours there is no barrier in between). Every thread goes round
          * the loop as often, so each can count the sweeps itself. */
-        bool done = nothing_to_solve;
+        bool done = nothing_to_solve, extrapolate = false;
         double beta = 0.0;
         int sweeps_here = 0;
         while (!done) {
@@ -210,7 +210,7 @@ static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
                 for (int b = cs->colour_first_block[k]; b < cs->colour_first_block[k + 1]; b++)
                     sweep_block(cs, v, b, relaxation);
             }
-            OMP(omp single copyprivate(done, beta))
+            OMP(omp single copyprivate(done, extrapolate, beta))
             {
                 double sum_change = 0.0, sum_impulse = 0.0;
                 for (int b = 0; b < cs->block_count; b++) {
@@ -235,7 +235,7 @@ static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
                     converged = rcdContacts_Residual(w) <= w->def.tolerance;
                 }
                 done = converged || sweep >= w->def.max_sweeps;
-                beta = 0.0;
+                extrapolate = false;
                 if (momentum && !done) {
                     if (!have_previous || change > RCD_RESTART_GROWTH * change_previous) {
                         t = 1.0;
@@ -244,14 +244,17 @@ static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
                             cs->previous[cs->coloured_count + s] = w->rows[cs->serial_rows[s]].impulse;
                         have_previous = true;
                     } else {
+                        /* beta is 0 on the first sweep after a restart, and the
+                         * extrapolation then only moves previous on. */
                         const double t_next = 0.5 * (1.0 + sqrt(1.0 + 4.0 * t * t));
                         beta = (t - 1.0) / t_next;
                         t = t_next;
+                        extrapolate = true;
                     }
                     change_previous = change;
                 }
             }
-            if (beta > 0.0) {
+            if (extrapolate) {
                 for (int k = 0; k < cs->colour_count; k++) {
                     OMP(omp for schedule(static))
                     for (int b = cs->colour_first_block[k]; b < cs->colour_first_block[k + 1]; b++)
