@@ -27,12 +27,10 @@ static double clock_seconds(void) {
 uint64_t rcdShearRun_FileChecksum(const char *path) {
     FILE *f = fopen(path, "rb");
     if (!f) return 0;
-    uint64_t hash = 14695981039346656037ull;
-    int c;
-    while ((c = fgetc(f)) != EOF) {
-        hash ^= (uint64_t)(unsigned char)c;
-        hash *= 1099511628211ull;
-    }
+    uint64_t hash = RCD_CHECKSUM_START;
+    uint8_t block[4096];
+    size_t got;
+    while ((got = fread(block, 1, sizeof block, f)) > 0) hash = rcdBytes_ChecksumMore(hash, block, got);
     const bool ok = !ferror(f);
     fclose(f);
     return ok ? hash : 0;

@@ -48,13 +48,19 @@ static inline void rcdBytes_PutDoubles(rcdByteWriter *w, const double *values, s
     rcdBytes_Put(w, values, count * sizeof *values);
 }
 
-static inline uint64_t rcdBytes_Checksum(const uint8_t *data, size_t size) {
-    uint64_t hash = 14695981039346656037ull;
+/* 64-bit FNV-1a, which can be fed in pieces: start from
+ * RCD_CHECKSUM_START and pass each piece's result on. */
+#define RCD_CHECKSUM_START 14695981039346656037ull
+static inline uint64_t rcdBytes_ChecksumMore(uint64_t hash, const uint8_t *data, size_t size) {
     for (size_t k = 0; k < size; k++) {
         hash ^= data[k];
         hash *= 1099511628211ull;
     }
     return hash;
+}
+
+static inline uint64_t rcdBytes_Checksum(const uint8_t *data, size_t size) {
+    return rcdBytes_ChecksumMore(RCD_CHECKSUM_START, data, size);
 }
 
 /* Appends the checksum; the image is then complete. */
