@@ -153,6 +153,12 @@ static void test_resume_is_exact(void) {
         radius = -radius;
         memcpy(copy + radius_offset, &radius, sizeof radius);
         const uint64_t sum = rcdBytes_Checksum(copy, saver.size - 8);
+        /* Fed in two pieces (as the run's config checksum reads a file), the
+         * same FNV-1a; the known value of "a" pins the algorithm. */
+        const size_t half = (saver.size - 8) / 2;
+        CHECK(rcdBytes_ChecksumMore(rcdBytes_ChecksumMore(RCD_CHECKSUM_START, copy, half), copy + half,
+                                    saver.size - 8 - half) == sum);
+        CHECK(rcdBytes_Checksum((const uint8_t *)"a", 1) == UINT64_C(0xaf63dc4c8601ec8c));
         memcpy(copy + saver.size - 8, &sum, 8);
         rcdWorld *w = NULL;
         CHECK(rcdWorld_CreateFromState(copy, saver.size, &w) == RCD_ERR_INVALID_ARGUMENT);
