@@ -27,7 +27,9 @@
 #   it with the same binary; the table of all finished cases goes into
 #   results/estrada2008-reduced/study.csv, the study figures (PNG, data and
 #   gnuplot scripts) into figures/, and scripts/reproduction.py's account of
-#   the article's claims into claims.md. Commit that folder.
+#   the article's claims into claims.md. Commit that folder. The figures are
+#   drawn again by this checkout's build/rollcd when it exists and writes
+#   the same table (drawing fixes after the pinned commit).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 hours=""
@@ -92,6 +94,16 @@ save() {
   done
   "$rollcd" sweep "$study" -o "$out" --collect > /dev/null || true
   cp "$out/study.csv" "$results/study.csv"
+  # The figures are the reader's side, not the engine's: a build of this
+  # checkout (if there is one) draws them again, with the drawing fixes the
+  # pinned engine lacks, provided it writes the very same table.
+  if [ -x build/rollcd ] && build/rollcd sweep "$study" -o "$out" --collect > /dev/null 2>&1 &&
+    cmp -s "$out/study.csv" "$results/study.csv"; then
+    echo "study-article.sh: figures drawn by $(build/rollcd --version)"
+  else
+    rm -rf "$out/figures"
+    "$rollcd" sweep "$study" -o "$out" --collect > /dev/null 2>&1 || true
+  fi
   mkdir -p "$results/figures"
   cp "$out"/figures/*.png "$out"/figures/*.dat "$out"/figures/*.gp "$results/figures/" 2> /dev/null || true
   /usr/bin/python3 scripts/reproduction.py "$results/study.csv" > "$results/claims.md"
