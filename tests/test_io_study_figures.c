@@ -142,6 +142,8 @@ int main(void) {
     CHECK(exists(folder, "open_cuts", ".png"));
     CHECK(!file_has(folder, "open_cuts.dat", "mu_r = 0.1\n"));
     CHECK(file_has(folder, "open_cuts.dat", "mu_r = 0.05\n") && file_has(folder, "open_cuts.dat", "mu_r = 0.2\n"));
+    /* The curves along mu_r have no row at mu_r = 0.1, so they join its neighbours (a NaN row breaks a line). */
+    CHECK(!file_has(folder, "open_cuts.dat", "NaN"));
     CHECK_OK(rcdStudyFigure_Partial(&def, "open_partial", &grid, open_pq, 4, &open_q, 0.4, 0.1, message,
                                     sizeof message));
     CHECK(exists(folder, "open_partial", ".png"));

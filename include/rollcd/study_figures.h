@@ -65,7 +65,8 @@ rcdStatus rcdStudyFigure_Cuts(const rcdFigureDef *def, const char *name, const r
  * to at_mu_r (b). parts: part_count quantities (e.g. the four contact
  * classes), total: their sum (mu*; may be NULL). Block 0: (a), block 1:
  * (b); columns: abscissa, then value and error of each part, then total.
- * A panel whose cut has no case yet is not drawn (its block stays, NaN);
+ * Cases without a value have no row (lines join the cases there are); a
+ * panel whose cut has no case yet is not drawn (its block stays, empty);
  * with neither, RCD_ERR_INVALID_ARGUMENT, and rcdStudyFigure_RenderAll
  * skips the figure. */
 rcdStatus rcdStudyFigure_Partial(const rcdFigureDef *def, const char *name, const rcdStudyGrid *grid,

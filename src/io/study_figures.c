@@ -367,7 +367,10 @@ static int spread_cuts(const rcdStudyGrid *grid, const rcdStudyQuantity *quantit
 }
 
 /* One curve: along mu_s at mu_r[fixed] (along_mu_s) or along mu_r at
- * mu_s[fixed]; "abscissa value error" rows. */
+ * mu_s[fixed]; "abscissa value error" rows. A case without a value has no
+ * row, so that the line joins its neighbours: a NaN row would break it, and
+ * a study still running, its cases every few grid steps, would draw
+ * scattered points. */
 static void write_cut(FILE *f, const rcdStudyGrid *grid, const rcdStudyQuantity *quantity, bool along_mu_s,
                       int fixed, int block) {
     fprintf(f, "%s# block %d: %s = %.10g\n", block ? "\n\n" : "", block, along_mu_s ? "mu_r" : "mu_s",
@@ -375,6 +378,7 @@ static void write_cut(FILE *f, const rcdStudyGrid *grid, const rcdStudyQuantity 
     const int count = along_mu_s ? grid->mu_s_count : grid->mu_r_count;
     for (int k = 0; k < count; k++) {
         const int i = along_mu_s ? k : fixed, j = along_mu_s ? fixed : k;
+        if (!isfinite(at(quantity, grid, i, j))) continue;
         fprintf(f, "%.10g ", along_mu_s ? grid->mu_s[i] : grid->mu_r[j]);
         number(f, at(quantity, grid, i, j));
         fputc(' ', f);
@@ -412,8 +416,8 @@ rcdStatus rcdStudyFigure_Cuts(const rcdFigureDef *def, const char *name, const r
     fprintf(f, "# %s.dat: %s against mu_s at fixed mu_r (blocks 0..%d) and against mu_r at fixed mu_s "
                "(blocks %d..%d)\n",
             name, quantity->key, curves_a - 1, curves_a, curves_a + curves_b - 1);
-    fprintf(f, "# columns: abscissa (mu_s or mu_r) %s %s_error; NaN: no value. Blocks two blank lines apart "
-               "(gnuplot index).\n",
+    fprintf(f, "# columns: abscissa (mu_s or mu_r) %s %s_error; cases without a value left out. Blocks two "
+               "blank lines apart (gnuplot index).\n",
             quantity->key, quantity->key);
     int block = 0;
     for (int c = 0; c < curves_a; c++) write_cut(f, grid, quantity, true, along_s[c], block++);
@@ -463,7 +467,7 @@ static int nearest(const double *values, int count, double wanted) {
 
 /* Which panels have a case: (a) along mu_r at mu_s[fixed_s], (b) along mu_s
  * at mu_r[fixed_r]. A panel without one is left out; its block stays in the
- * data. */
+ * data, empty. */
 static void partial_panels(const rcdStudyGrid *grid, const rcdStudyQuantity *parts, int part_count,
                            const rcdStudyQuantity *total, int fixed_s, int fixed_r, bool *panel_a, bool *panel_b) {
     *panel_a = *panel_b = false;
@@ -508,7 +512,7 @@ rcdStatus rcdStudyFigure_Partial(const rcdFigureDef *def, const char *name, cons
     fprintf(f, "# %s.dat: partial friction coefficients (Estrada et al. 2008, Fig. 9)\n", name);
     fprintf(f, "# block 0: against mu_r at mu_s = %.10g; block 1: against mu_s at mu_r = %.10g\n",
             grid->mu_s[fixed_s], grid->mu_r[fixed_r]);
-    fprintf(f, "# columns: abscissa");
+    fprintf(f, "# (cases without a value left out) columns: abscissa");
     for (int p = 0; p < part_count; p++) fprintf(f, " %s %s_error", parts[p].key, parts[p].key);
     fprintf(f, " %s %s_error\n", total && total->key ? total->key : "total", total && total->key ? total->key : "total");
     for (int panel = 0; panel < 2; panel++) {
@@ -517,6 +521,10 @@ rcdStatus rcdStudyFigure_Partial(const rcdFigureDef *def, const char *name, cons
         const int count = panel == 0 ? grid->mu_r_count : grid->mu_s_count;
         for (int k = 0; k < count; k++) {
             const int i = panel == 0 ? fixed_s : k, j = panel == 0 ? k : fixed_r;
+            /* A case without any value has no row, as in the cuts. */
+            bool any = isfinite(at(total, grid, i, j));
+            for (int p = 0; p < part_count && !any; p++) any = isfinite(at(&parts[p], grid, i, j));
+            if (!any) continue;
             fprintf(f, "%.10g", panel == 0 ? grid->mu_r[j] : grid->mu_s[i]);
             for (int p = 0; p < part_count; p++) {
                 fputc(' ', f);
