@@ -345,7 +345,6 @@ rcdStatus rcdStudyFigure_Map(const rcdFigureDef *def, const char *name, const rc
 
 /* ----------------------------------------------------------------- cuts */
 
-/* count indices spread evenly over 0..total-1, ends included. */
 /* The cuts to draw (along mu_s at each mu_r if along_mu_s, else along mu_r
  * at each mu_s): those with a value, at most `wanted` (<= 0: 7) spread
  * evenly over them. Indices go into `indices`; returns their count. */
