@@ -9,6 +9,18 @@
 #include "engine/local_solver.h"
 #include "engine/world_internal.h"
 
+/* gcc 12 at -O2 kept the update below as an out-of-line call per contact in
+ * the serial-order sweeps (its size heuristics see the whole local solve):
+ * in a perf profile of the quick test 39 % of the accelerated variant's
+ * samples sat on the return, where the 24-byte result comes back through
+ * memory. Inlined, the sums stay in registers: about 10 % more contact
+ * updates a second (docs/PERFORMANCE.md, 2026-12-17), the same bits. */
+#if defined(__GNUC__)
+#define RCD_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define RCD_ALWAYS_INLINE
+#endif
+
 /* The halves of an impulse change (dn, dt, dm) on body j (+r) and body i
  * (-r, +m). */
 static inline void apply_impulse_to_j(rcdVelocity *restrict vj, const rcdContactRow *row, double dn, double dt,
@@ -64,7 +76,7 @@ typedef struct rcdContactUpdate {
  * it does not pass just because the steps are short. With 1 the impulse is
  * the local solution itself, not old + (solution - old), which may differ
  * in the last bit. */
-static inline rcdContactUpdate update_contact_relaxed(rcdVelocity *restrict v, rcdContactRow *restrict row,
+static inline RCD_ALWAYS_INLINE rcdContactUpdate update_contact_relaxed(rcdVelocity *restrict v, rcdContactRow *restrict row,
                                                       bool body_i_fixed, double relaxation) {
     double un, ut, wr;
     local_velocity(v, row, &un, &ut, &wr);
