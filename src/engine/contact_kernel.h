@@ -9,12 +9,16 @@
 #include "engine/local_solver.h"
 #include "engine/world_internal.h"
 
-/* gcc 12 at -O2 kept the update below as an out-of-line call per contact in
- * the serial-order sweeps (its size heuristics see the whole local solve):
- * in a perf profile of the quick test 39 % of the accelerated variant's
- * samples sat on the return, where the 24-byte result comes back through
- * memory. Inlined, the sums stay in registers: about 10 % more contact
- * updates a second (docs/PERFORMANCE.md, 2026-12-17), the same bits. */
+/* gcc 12 at -O2, left to its size heuristics, kept the update below as an
+ * out-of-line call per contact in the serial-order sweeps: in a perf
+ * profile of the quick test 39 % of the accelerated variant's samples sat
+ * on the return, where the 24-byte result comes back through memory.
+ * Forced inline there, the sums stay in registers: about 10 % more contact
+ * updates a second, the same bits (docs/PERFORMANCE.md, 2026-12-17). The
+ * coloured sweeps keep the compiler's choice: forced into their OpenMP body
+ * as well, the update made gcc call the local solver out of line instead,
+ * and the one-thread coloured-accelerated rate looked about 13 % lower in
+ * one run, so their code is left as it was. */
 #if defined(__GNUC__)
 #define RCD_ALWAYS_INLINE __attribute__((always_inline))
 #else
@@ -76,8 +80,9 @@ typedef struct rcdContactUpdate {
  * it does not pass just because the steps are short. With 1 the impulse is
  * the local solution itself, not old + (solution - old), which may differ
  * in the last bit. */
-static inline RCD_ALWAYS_INLINE rcdContactUpdate update_contact_relaxed(rcdVelocity *restrict v, rcdContactRow *restrict row,
-                                                      bool body_i_fixed, double relaxation) {
+static inline RCD_ALWAYS_INLINE rcdContactUpdate update_contact_inlined(rcdVelocity *restrict v,
+                                                                        rcdContactRow *restrict row,
+                                                                        bool body_i_fixed, double relaxation) {
     double un, ut, wr;
     local_velocity(v, row, &un, &ut, &wr);
     const rcdImpulse old = row->impulse;
@@ -109,9 +114,9 @@ static inline RCD_ALWAYS_INLINE rcdContactUpdate update_contact_relaxed(rcdVeloc
     };
 }
 
-static inline rcdContactUpdate update_contact(rcdVelocity *restrict v, rcdContactRow *restrict row,
-                                              bool body_i_fixed) {
-    return update_contact_relaxed(v, row, body_i_fixed, 1.0);
+static inline rcdContactUpdate update_contact_relaxed(rcdVelocity *restrict v, rcdContactRow *restrict row,
+                                                      bool body_i_fixed, double relaxation) {
+    return update_contact_inlined(v, row, body_i_fixed, relaxation);
 }
 
 /* One sweep over the rows in storage order, recording each contact's
@@ -119,7 +124,7 @@ static inline rcdContactUpdate update_contact(rcdVelocity *restrict v, rcdContac
 static inline void sweep_rows(rcdWorld *w, double relaxation, double *sum_change, double *sum_impulse) {
     double change = 0.0, impulse = 0.0;
     for (int c = 0; c < w->contact_count; c++) {
-        const rcdContactUpdate u = update_contact_relaxed(w->velocity, &w->rows[c], false, relaxation);
+        const rcdContactUpdate u = update_contact_inlined(w->velocity, &w->rows[c], false, relaxation);
         w->infos[c].sliding = u.sliding;
         w->infos[c].rolling = u.rolling;
         change += u.change;
