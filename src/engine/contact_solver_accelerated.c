@@ -43,7 +43,6 @@
  * local solutions; at the stop they differ by less than the tolerance. */
 #define FALLBACK_RELAXATION 0.5
 #include <stdlib.h>
-#include <string.h>
 
 #include "engine/contact_kernel.h"
 #include "engine/momentum.h"
@@ -58,12 +57,6 @@ rcdStatus rcdAcceleratedSweep_Reserve(rcdAcceleratedSweep *s, int contacts) {
     p = realloc(s->previous, (size_t)capacity * sizeof *s->previous);
     if (!p) return RCD_ERR_OUT_OF_MEMORY;
     s->previous = p;
-    p = realloc(s->rows, (size_t)capacity * sizeof *s->rows);
-    if (!p) return RCD_ERR_OUT_OF_MEMORY;
-    s->rows = p;
-    p = realloc(s->infos, (size_t)capacity * sizeof *s->infos);
-    if (!p) return RCD_ERR_OUT_OF_MEMORY;
-    s->infos = p;
     s->capacity = capacity;
     return RCD_OK;
 }
@@ -71,8 +64,6 @@ rcdStatus rcdAcceleratedSweep_Reserve(rcdAcceleratedSweep *s, int contacts) {
 void rcdAcceleratedSweep_Free(rcdAcceleratedSweep *s) {
     free(s->keys);
     free(s->previous);
-    free(s->rows);
-    free(s->infos);
     *s = (rcdAcceleratedSweep){0};
 }
 
@@ -82,6 +73,32 @@ static int compare_height(const void *a, const void *b) {
     if (x->height < y->height) return -1;
     if (x->height > y->height) return 1;
     return (x->row > y->row) - (x->row < y->row);
+}
+
+/* Puts row keys[k].row (and its info) at k for every k, in place, one
+ * cycle of the permutation at a time: a copy into a second array and back
+ * cost a row's worth of memory per contact and twice the traffic. Each
+ * key's row is set to its own place once that place is filled, which marks
+ * the cycles already done. */
+static void permute_rows(rcdWorld *w, rcdHeightKey *keys, int count) {
+    for (int start = 0; start < count; start++) {
+        if (keys[start].row == start) continue;
+        const rcdContactRow held_row = w->rows[start];
+        const rcdContactInfo held_info = w->infos[start];
+        int place = start;
+        for (;;) {
+            const int source = keys[place].row;
+            keys[place].row = place;
+            if (source == start) {
+                w->rows[place] = held_row;
+                w->infos[place] = held_info;
+                break;
+            }
+            w->rows[place] = w->rows[source];
+            w->infos[place] = w->infos[source];
+            place = source;
+        }
+    }
 }
 
 void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
@@ -104,12 +121,7 @@ void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
      * which move with them. */
     if (count > 1) {
         qsort(s->keys, (size_t)count, sizeof *s->keys, compare_height);
-        for (int k = 0; k < count; k++) {
-            s->rows[k] = w->rows[s->keys[k].row];
-            s->infos[k] = w->infos[s->keys[k].row];
-        }
-        memcpy(w->rows, s->rows, (size_t)count * sizeof *w->rows);
-        memcpy(w->infos, s->infos, (size_t)count * sizeof *w->infos);
+        permute_rows(w, s->keys, count);
     }
 
     rcdVelocity *v = w->velocity;

@@ -342,7 +342,6 @@ size_t rcdWorld_GetMemoryBytes(const rcdWorld *w) {
     bytes += (size_t)(w->broad.cell_capacity + 1) * sizeof(int) + (size_t)w->broad.item_capacity * sizeof(int);
     bytes += (size_t)w->contact_capacity * (sizeof(rcdContactRow) + sizeof(rcdContactInfo));
     bytes += rcdColouredSweep_MemoryBytes(&w->coloured);
-    bytes += (size_t)w->accelerated.capacity *
-             (sizeof(rcdHeightKey) + sizeof(rcdImpulse) + sizeof(rcdContactRow) + sizeof(rcdContactInfo));
+    bytes += (size_t)w->accelerated.capacity * (sizeof(rcdHeightKey) + sizeof(rcdImpulse));
     return bytes;
 }

@@ -92,9 +92,9 @@ typedef struct rcdColouredSweep {
 } rcdColouredSweep;
 
 /* The accelerated variant's working set (contact_solver_accelerated.c): the
- * height keys that sort the rows into the sweep order, room to permute the
- * rows and their infos into that order, and the impulses of the sweep
- * before, for the extrapolation. */
+ * height keys that sort the rows into the sweep order (the rows and their
+ * infos are permuted in place) and the impulses of the sweep before, for
+ * the extrapolation. */
 typedef struct rcdHeightKey {
     double height;
     int row;
@@ -103,8 +103,6 @@ typedef struct rcdHeightKey {
 typedef struct rcdAcceleratedSweep {
     rcdHeightKey *keys;
     rcdImpulse *previous;
-    rcdContactRow *rows;
-    rcdContactInfo *infos;
     int capacity;
 } rcdAcceleratedSweep;
 
