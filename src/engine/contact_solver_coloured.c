@@ -267,7 +267,9 @@ static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
             }
         }
     }
-    copy_impulses_back(w);
+    /* A step that stopped on the residual test has just copied them, and
+     * nothing has moved since. */
+    if (!(momentum && converged)) copy_impulses_back(w);
     for (int r = 0; r < cs->coloured_count; r++) {
         const int c = cs->source_row[r];
         w->infos[c].sliding = cs->status[r] & 1;
