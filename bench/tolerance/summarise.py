@@ -1,0 +1,80 @@
+#!/usr/bin/python3
+"""The table of bench/tolerance/run.sh's runs, as Markdown.
+
+    /usr/bin/python3 bench/tolerance/summarise.py OUT
+
+One row per run, then per pair and tolerance the mean of mu* over the seeds
+with the standard error of that mean from the spread between seeds, and the
+paired difference (tight minus loose tolerance, same seed)."""
+import json
+import math
+import re
+import sys
+from pathlib import Path
+
+NAME = re.compile(r"mus(?P<mu_s>[^_]+)_mur(?P<mu_r>[^_]+)_tol(?P<tol>[^_]+)_seed(?P<seed>\d+)$")
+
+
+def mean_and_error(values):
+    n = len(values)
+    mean = sum(values) / n
+    if n < 2:
+        return mean, float("nan")
+    var = sum((v - mean) ** 2 for v in values) / (n - 1)
+    return mean, math.sqrt(var / n)
+
+
+def main(argv):
+    if len(argv) != 2:
+        print("usage: summarise.py OUT", file=sys.stderr)
+        return 2
+    runs = []
+    if not Path(argv[1]).is_dir():
+        print(f"summarise.py: {argv[1]} is not a folder", file=sys.stderr)
+        return 2
+    for folder in sorted(Path(argv[1]).iterdir()):
+        match = NAME.match(folder.name)
+        summary = folder / "summary.json"
+        if not match or not summary.is_file():
+            continue
+        s = json.loads(summary.read_text())
+        runs.append({**match.groupdict(), **s})
+    if not runs:
+        print(f"summarise.py: no finished runs in {argv[1]}", file=sys.stderr)
+        return 2
+    print("| μs | μr | tolerance | seed | μ* | steps at the limit | sweeps per step | largest overlap/⟨d⟩ | wall time |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in runs:
+        print(f"| {r['mu_s']} | {r['mu_r']} | {r['tol']} | {r['seed']} | {r['mu_star']:.3f} ± {r['mu_star_error']:.3f} "
+              f"| {r['nonconverged_steps']}/{r['steps']} | {r['sweeps_mean']:.1f} | {r['max_overlap']:.1e} "
+              f"| {r['wall_time_s']:.0f} s |")
+    print()
+    print("| μs | μr | tolerance | seeds | mean μ* ± error between seeds |")
+    print("|---|---|---|---|---|")
+    groups = {}
+    for r in runs:
+        groups.setdefault((r["mu_s"], r["mu_r"], r["tol"]), []).append(r)
+    for (mu_s, mu_r, tol), group in groups.items():
+        mean, error = mean_and_error([r["mu_star"] for r in group])
+        print(f"| {mu_s} | {mu_r} | {tol} | {len(group)} | {mean:.3f} ± {error:.3f} |")
+    pairs = {}
+    for r in runs:
+        pairs.setdefault((r["mu_s"], r["mu_r"], r["seed"]), {})[r["tol"]] = r["mu_star"]
+    differences = {}
+    for (mu_s, mu_r, _), by_tol in pairs.items():
+        if len(by_tol) == 2:
+            loose, tight = sorted(by_tol, key=float, reverse=True)
+            differences.setdefault((mu_s, mu_r, tight, loose), []).append(by_tol[tight] - by_tol[loose])
+    if differences:
+        print()
+        print("| μs | μr | μ*(tight) − μ*(loose), same seed | seeds | mean ± error |")
+        print("|---|---|---|---|---|")
+        for (mu_s, mu_r, tight, loose), d in differences.items():
+            mean, error = mean_and_error(d)
+            listed = ", ".join(f"{x:+.3f}" for x in d)
+            print(f"| {mu_s} | {mu_r} | {tight} − {loose}: {listed} | {len(d)} | {mean:+.3f} ± {error:.3f} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,55 @@
+#!/usr/bin/python3
+"""bench/tolerance/summarise.py on synthetic runs whose statistics are known.
+
+One pair (0.4, 0.5), two seeds at two tolerances: mu* 0.70 and 0.80 at
+1e-4, 0.66 and 0.74 at 2e-5. So the means are 0.750 +- 0.050 and
+0.700 +- 0.040 (standard error between the seeds), and the paired
+differences -0.040 and -0.060 give -0.050 +- 0.010. An unfinished run
+(.part, no summary) and the logs are ignored; a folder without runs is
+refused with status 2. Run by ctest; standard library only.
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+SOURCE = os.environ.get("ROLLCD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), ".."))
+SCRIPT = os.path.join(SOURCE, "bench", "tolerance", "summarise.py")
+failures = []
+
+
+def check(condition, what):
+    if not condition:
+        failures.append(what)
+        print(f"FAIL: {what}", file=sys.stderr)
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    runs = {("1e-4", 1): 0.70, ("1e-4", 2): 0.80, ("2e-5", 1): 0.66, ("2e-5", 2): 0.74}
+    for (tol, seed), mu in runs.items():
+        name = f"mus0.4_mur0.5_tol{tol}_seed{seed}"
+        os.makedirs(os.path.join(tmp, name))
+        with open(os.path.join(tmp, name, "summary.json"), "w") as f:
+            json.dump({"mu_star": mu, "mu_star_error": 0.02, "nonconverged_steps": 5, "steps": 100,
+                       "sweeps_mean": 50.0, "max_overlap": 1e-4, "wall_time_s": 60.0}, f)
+        open(os.path.join(tmp, name + ".log"), "w").close()
+    os.makedirs(os.path.join(tmp, "mus0.8_mur0.5_tol1e-4_seed1.part"))
+    run = subprocess.run([sys.executable, SCRIPT, tmp], capture_output=True, text=True)
+    out = run.stdout
+    print(out)
+    check(run.returncode == 0, f"status {run.returncode}: {run.stderr}")
+    check(out.count("| 0.4 | 0.5 | 1e-4 | ") == 3, "two runs and one mean row at 1e-4")
+    check("| 0.4 | 0.5 | 1e-4 | 2 | 0.750 ± 0.050 |" in out, "mean at 1e-4")
+    check("| 0.4 | 0.5 | 2e-5 | 2 | 0.700 ± 0.040 |" in out, "mean at 2e-5")
+    check("2e-5 − 1e-4: -0.040, -0.060 | 2 | -0.050 ± 0.010 |" in out, "paired differences")
+    check("| 0.8 |" not in out, "the unfinished run is left out")
+    empty = os.path.join(tmp, "empty")
+    os.makedirs(empty)
+    run = subprocess.run([sys.executable, SCRIPT, empty], capture_output=True, text=True)
+    check(run.returncode == 2, f"empty folder: status {run.returncode}")
+    check("no finished runs" in run.stderr, "empty folder: message")
+
+if failures:
+    sys.exit(1)
+print("summarise.py: all checks passed")
