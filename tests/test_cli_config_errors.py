@@ -140,6 +140,8 @@ ACCEPTED = [
     ("[sample]\nseed = +1e3\n[sample]\nd_min = 0.8\n", ["seed = 1000", "d_min = 0.8"]),
     ("[solver]\nvariant = coloured \nthreads = 2\n", ["variant = coloured", "threads = 2"]),
     ("[solver]\nvariant=serial\nthreads = 0\n", ["variant = serial", "threads = 0"]),
+    # One key for the pressure of both the settling and the shear.
+    ("[shear]\npressure = 2.5\n", ["pressure = 2.5"]),
 ]
 
 

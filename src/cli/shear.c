@@ -324,7 +324,6 @@ int rcdCommand_Shear(int argc, char **argv) {
             return 2;
         }
     }
-    config.packing.pressure = config.shear.pressure;
     if (rcdConfig_Validate(&config, message, sizeof message) != RCD_OK) {
         /* The message names the file and line, or --set, of the key. */
         fprintf(stderr, "rollcd shear: %s\n", message);
@@ -721,7 +720,6 @@ int rcdCommand_Resume(int argc, char **argv) {
         fprintf(stderr, "rollcd resume: %s\n", message);
         return 2;
     }
-    config.packing.pressure = config.shear.pressure;
     if (rcdConfig_Validate(&config, message, sizeof message) != RCD_OK) {
         fprintf(stderr, "rollcd resume: %s\n", message);
         return 2;

@@ -423,7 +423,6 @@ rcdStatus rcdStudy_Load(rcdStudy *study, const char *path, const char *out_dir, 
     fclose(text.file);
     study->path = strdup(path);
     if (!study->path) status = RCD_ERR_OUT_OF_MEMORY;
-    study->base.packing.pressure = study->base.shear.pressure;
     if (status == RCD_OK) status = read_study_section(study, &text, message, capacity);
     for (int k = 0; k < KEY_COUNT; k++) free(text.value[k]);
     if (status == RCD_OK) {
@@ -537,7 +536,6 @@ static bool same_case(const char *path, const char *wanted) {
     rcdConfig existing = rcdDefaultConfig();
     char ignored[RCD_STUDY_MESSAGE_CAPACITY];
     if (rcdConfig_LoadFile(&existing, path, ignored, sizeof ignored) != RCD_OK) return false;
-    existing.packing.pressure = existing.shear.pressure;
     char *text = print_config(&existing);
     const bool same = text && strcmp(text, wanted) == 0;
     free(text);

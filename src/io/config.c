@@ -311,7 +311,12 @@ static rcdStatus set_value(rcdConfig *c, const KeySpec *key, const char *text, c
     }
     switch (key->type) {
     case KEY_DOUBLE:
-    case KEY_COEFFICIENT: *(double *)field = value; break;
+    case KEY_COEFFICIENT:
+        *(double *)field = value;
+        /* The lab's packing and shear definitions each carry the pressure,
+         * so that each stands alone; the file has one key for both. */
+        if ((void *)field == (void *)&c->shear.pressure) c->packing.pressure = value;
+        break;
     case KEY_INT: *(int *)field = (int)value; break;
     case KEY_SEED: *(uint64_t *)field = (uint64_t)value; break;
     case KEY_SOLVER_VARIANT:
