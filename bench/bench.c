@@ -36,13 +36,19 @@ typedef struct Scene {
     int disks;
     double mu_s, mu_r;
     int settle_max_steps;
+    int startup_steps; /* sheared before the shear workload is measured */
+    bool on_request;   /* left out of the default "every scene" */
 } Scene;
 
+/* packing_100k shows the cost per update at 10^5 disks (issue 5 asks for
+ * 10^3 to 10^5): each of its steps costs about 10^8 updates, so it settles
+ * and starts up for fewer steps, and runs only when named. */
 static const Scene scenes[] = {
-    {"packing_1k", 1000, 0.4, 0.1, 30000},
-    {"packing_10k", 10000, 0.4, 0.1, 300},
-    {"packing_50k", 50000, 0.4, 0.1, 150},
-    {"packing_1k_frictionless", 1000, 0.0, 0.0, 30000},
+    {"packing_1k", 1000, 0.4, 0.1, 30000, 100, false},
+    {"packing_10k", 10000, 0.4, 0.1, 300, 100, false},
+    {"packing_50k", 50000, 0.4, 0.1, 150, 100, false},
+    {"packing_1k_frictionless", 1000, 0.0, 0.0, 30000, 100, false},
+    {"packing_100k", 100000, 0.4, 0.1, 30, 10, true},
 };
 enum { SCENE_COUNT = sizeof scenes / sizeof scenes[0] };
 
@@ -186,7 +192,7 @@ static int run_scene(const Scene *scene, const SolverChoice *solver_choice, int 
     const double inertial_number = 1e-3;
     const double shear_rate = inertial_number * sqrt(pdef.pressure) / rep.mean_diameter;
     rcdWorld_SetTopWallDrive(world, shear_rate * (walls.top_y - walls.bottom_y), -pdef.pressure * rep.box_width);
-    for (int k = 0; k < 100; k++) rcdWorld_Step(world, NULL); /* leave the start-up transient */
+    for (int k = 0; k < scene->startup_steps; k++) rcdWorld_Step(world, NULL); /* leave the start-up transient */
     failures += measure(world, scene, &rep, "shear", solver_choice, repeat, steps, build_seconds, csv);
     rcdWorld_Destroy(world);
     return failures;
@@ -197,7 +203,7 @@ static void usage(FILE *out) {
                  "                    [--solver serial|coloured|accelerated|coloured-accelerated]\n"
                  "                    [--threads N (0: OpenMP's default)]\nscenes:");
     for (int s = 0; s < SCENE_COUNT; s++) fprintf(out, " %s", scenes[s].name);
-    fprintf(out, "\n(default: every scene)\n");
+    fprintf(out, "\n(default: every scene but packing_100k)\n");
 }
 
 int main(int argc, char **argv) {
@@ -272,7 +278,7 @@ int main(int argc, char **argv) {
                  "rolling_fraction\n");
     int failures = 0;
     for (int s = 0; s < SCENE_COUNT; s++)
-        if (!any || selected[s]) failures += run_scene(&scenes[s], &solver_choice, repeat, steps, csv);
+        if (any ? selected[s] : !scenes[s].on_request) failures += run_scene(&scenes[s], &solver_choice, repeat, steps, csv);
     if (csv != stdout) fclose(csv);
     return failures ? 1 : 0;
 }
