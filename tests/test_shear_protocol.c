@@ -9,6 +9,7 @@
 typedef struct Trace {
     int calls;
     double last_strain;
+    int64_t closing_rounds; /* every step's, when observed every step */
 } Trace;
 
 static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user) {
@@ -17,6 +18,7 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
     t->calls++;
     CHECK(p->strain >= t->last_strain);
     t->last_strain = p->strain;
+    t->closing_rounds += p->stats.contact_rounds;
     return 0;
 }
 
@@ -36,7 +38,8 @@ static rcdShearSummary shear(double mu_s, double mu_r, double *x_over_h) {
     sdef.inertial_number = 1e-2;
     sdef.strain = 0.2;
     sdef.mean_diameter = rep.mean_diameter;
-    Trace trace = {0, 0.0};
+    sdef.observe_interval = 1;
+    Trace trace = {0, 0.0, 0};
     CHECK_OK(rcdShear_Run(world, &sdef, observe, &trace, &sum));
     const rcdWallState walls = rcdWorld_GetWallState(world);
     *x_over_h = walls.top_x_displacement / sum.height_mean;
@@ -44,6 +47,8 @@ static rcdShearSummary shear(double mu_s, double mu_r, double *x_over_h) {
     const double per_step = sdef.inertial_number / rep.mean_diameter * wdef.time_step;
     CHECK(sum.strain < sdef.strain + 1.5 * per_step);
     CHECK(trace.calls == (int)(sum.steps / sdef.observe_interval) + (sum.steps % sdef.observe_interval != 0));
+    /* The summary's closing rounds are the steps' own, averaged. */
+    CHECK_REL(sum.closing_rounds_mean * (double)sum.steps, (double)trace.closing_rounds, 1e-12, 1e-12);
     /* The wall velocity is fixed from h0, so the rate follows 1/h (to the
      * difference between <1/h> and 1/<h>), and a dilating sample is sheared
      * a little slower than the target. */
@@ -51,9 +56,9 @@ static rcdShearSummary shear(double mu_s, double mu_r, double *x_over_h) {
     CHECK(sum.inertial_number_mean <= sdef.inertial_number * 1.01);
     CHECK(sum.inertial_number_mean > 0.8 * sdef.inertial_number);
     printf("mu_s=%g mu_r=%g: %lld steps, strain %.4f (x/h %.4f), tau/sigma %.3f, I %.4g, sweeps %.1f, "
-           "nonconverged %lld, overlap %.2e\n",
+           "closing rounds %lld, nonconverged %lld, overlap %.2e\n",
            mu_s, mu_r, (long long)sum.steps, sum.strain, *x_over_h, sum.wall_ratio_mean, sum.inertial_number_mean,
-           sum.sweeps_mean, (long long)sum.nonconverged_steps, sum.max_overlap);
+           sum.sweeps_mean, (long long)trace.closing_rounds, (long long)sum.nonconverged_steps, sum.max_overlap);
     rcdWorld_Destroy(world);
     return sum;
 }

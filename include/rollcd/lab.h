@@ -133,6 +133,7 @@ typedef struct rcdShearSummary {
     double inertial_number_mean; /* achieved, over the steady-state window */
     double height_mean;          /* over the steady-state window */
     double sweeps_mean;
+    double closing_rounds_mean;  /* solves redone per step with the contacts a step closed (speculative rule) */
     int64_t nonconverged_steps;
     double max_overlap;          /* over the whole run */
     double max_residual;
@@ -157,6 +158,7 @@ typedef struct rcdShearState {
     double max_overlap, max_residual;
     int64_t sweeps_at_start, nonconverged_at_start; /* world counters when the shear began */
     int64_t nonconverged_streak, detached_streak;    /* steps in a row, for the fault checks */
+    int64_t closing_rounds;                          /* over the shear, rcdStepStats.contact_rounds summed */
     /* Set when rcdShear_Continue stops on a fault, at step `steps`. */
     rcdShearFault fault;
     double fault_value, fault_limit;

@@ -567,6 +567,7 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume) {
     fprintf(js, "  \"pdf_frames\": %lld,\n", (long long)run.pooled_frames);
     rcdJson_Number(js, "max_overlap", sum.max_overlap / rep.mean_diameter, true);
     rcdJson_Number(js, "sweeps_mean", sum.sweeps_mean, true);
+    rcdJson_Number(js, "closing_rounds_mean", sum.closing_rounds_mean, true);
     fprintf(js, "  \"steps\": %lld,\n", (long long)sum.steps);
     fprintf(js, "  \"nonconverged_steps\": %lld,\n", (long long)sum.nonconverged_steps);
     fprintf(js, "  \"settled\": %s,\n", rep.settled ? "true" : "false");

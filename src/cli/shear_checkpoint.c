@@ -16,7 +16,10 @@
 #include "util/byte_image.h"
 
 static const char RUN_MAGIC[8] = {'R', 'C', 'D', 'S', 'H', 'E', 'A', 'R'};
-enum { RUN_VERSION = 2 };
+/* RUN_VERSION 3 added the shear's closing-round count; a version 2 run is
+ * refused (with the versions named) rather than resumed with a count that
+ * would leave out its first part. */
+enum { RUN_VERSION = 3 };
 
 static double clock_seconds(void) {
     struct timespec ts;
@@ -68,22 +71,23 @@ static void put_state(rcdByteWriter *w, const rcdShearState *s) {
                              s->rate_sum,      s->height_sum,     s->max_overlap, s->max_residual};
     rcdBytes_PutDoubles(w, values, 8);
     const int64_t counts[] = {s->steps,           s->steady_steps,        s->sweeps_at_start,
-                              s->nonconverged_at_start, s->nonconverged_streak, s->detached_streak};
-    for (int k = 0; k < 6; k++) rcdBytes_PutInt(w, counts[k]);
+                              s->nonconverged_at_start, s->nonconverged_streak, s->detached_streak,
+                              s->closing_rounds};
+    for (int k = 0; k < 7; k++) rcdBytes_PutInt(w, counts[k]);
 }
 
 static bool get_state(rcdByteReader *r, rcdShearState *s) {
     double v[8];
     rcdBytes_GetDoubles(r, v, 8);
-    int64_t c[6];
-    for (int k = 0; k < 6; k++) c[k] = rcdBytes_GetInt(r);
+    int64_t c[7];
+    for (int k = 0; k < 7; k++) c[k] = rcdBytes_GetInt(r);
     *s = (rcdShearState){.wall_velocity = v[0], .initial_height = v[1], .strain = v[2], .ratio_sum = v[3],
                          .rate_sum = v[4], .height_sum = v[5], .max_overlap = v[6], .max_residual = v[7],
                          .steps = c[0], .steady_steps = c[1], .sweeps_at_start = c[2], .nonconverged_at_start = c[3],
-                         .nonconverged_streak = c[4], .detached_streak = c[5]};
+                         .nonconverged_streak = c[4], .detached_streak = c[5], .closing_rounds = c[6]};
     bool ok = true;
     for (int k = 0; k < 8; k++) ok = ok && isfinite(v[k]);
-    for (int k = 0; k < 6; k++) ok = ok && c[k] >= 0;
+    for (int k = 0; k < 7; k++) ok = ok && c[k] >= 0;
     return ok && v[1] > 0.0;
 }
 

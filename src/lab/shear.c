@@ -112,6 +112,7 @@ rcdStatus rcdShear_Continue(rcdWorld *world, const rcdShearDef *def, rcdShearSta
          * wall is along -x when the sample resists the shear. */
         const double ratio = walls.top_force_y != 0.0 ? -walls.top_force_x / walls.top_force_y : 0.0;
         state->steps++;
+        state->closing_rounds += stats.contact_rounds;
         status = check_faults(world, def, state, &stats, &walls);
         if (status != RCD_OK) return status;
         state->max_overlap = fmax(state->max_overlap, stats.max_overlap);
@@ -140,7 +141,10 @@ rcdStatus rcdShear_Continue(rcdWorld *world, const rcdShearDef *def, rcdShearSta
         sum.inertial_number_mean = state->rate_sum / state->steady_steps * def->mean_diameter / sqrt(def->pressure);
         sum.height_mean = state->height_sum / state->steady_steps;
     }
-    if (state->steps > 0) sum.sweeps_mean = (double)(counters.sweeps - state->sweeps_at_start) / (double)state->steps;
+    if (state->steps > 0) {
+        sum.sweeps_mean = (double)(counters.sweeps - state->sweeps_at_start) / (double)state->steps;
+        sum.closing_rounds_mean = (double)state->closing_rounds / (double)state->steps;
+    }
     sum.nonconverged_steps = counters.nonconverged_steps - state->nonconverged_at_start;
     if (summary_out) *summary_out = sum;
     return RCD_OK;
