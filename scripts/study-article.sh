@@ -96,9 +96,15 @@ save() {
   cp "$out/study.csv" "$results/study.csv"
   # The figures are the reader's side, not the engine's: a build of this
   # checkout (if there is one) draws them again, with the drawing fixes the
-  # pinned engine lacks, provided it writes the very same table.
-  if [ -x build/rollcd ] && build/rollcd sweep "$study" -o "$out" --collect > /dev/null 2>&1 &&
-    cmp -s "$out/study.csv" "$results/study.csv"; then
+  # pinned engine lacks, provided it writes the very same table. Its status
+  # is 1 while cases are left to run (the table and figures are written all
+  # the same), so only a status above 1 means it failed.
+  collected=2
+  if [ -x build/rollcd ]; then
+    collected=0
+    build/rollcd sweep "$study" -o "$out" --collect > /dev/null 2>&1 || collected=$?
+  fi
+  if [ "$collected" -le 1 ] && cmp -s "$out/study.csv" "$results/study.csv"; then
     echo "study-article.sh: figures drawn by $(build/rollcd --version)"
   else
     rm -rf "$out/figures"
