@@ -32,7 +32,7 @@ for pair in $pairs; do
         --set solver.tolerance="${tol%%:*}" --set solver.max_sweeps="${tol##*:}" \
         -o "$out/$name.part" > "$out/$name.log" 2>&1
       mv "$out/$name.part" "$out/$name"
-      echo "$name: $(tail -1 "$out/$name.log")"
+      echo "$name: $(grep -h 'steady state' "$out/$name.log")"
     done
   done
 done
