@@ -9,17 +9,12 @@ import subprocess
 import sys
 import tempfile
 
+from checks import check, failures
+
 BIN = os.environ["ROLLCD_BIN"]
 BASE = ["--set", "sample.n_particles=60", "--set", "shear.inertial_number=1e-2", "--set", "shear.strain=0.2",
         "--set", "output.snapshot_strain=0.02"]
 RESULTS = ["summary.json", "timeseries.csv"]
-failures = []
-
-
-def check(condition, what):
-    if not condition:
-        failures.append(what)
-        print("FAIL:", what)
 
 
 def shear(folder, extra, environment=None):

@@ -16,17 +16,12 @@ import time
 import h5py
 import numpy
 
+from checks import check, failures
+
 BIN = os.environ["ROLLCD_BIN"]
 SETTINGS = ["--set", "sample.n_particles=100", "--set", "sample.seed=4", "--set", "shear.inertial_number=1e-2",
             "--set", "shear.strain=0.25", "--set", "output.checkpoint_strain=0.02",
             "--set", "output.snapshot_strain=0.05"]
-failures = []
-
-
-def check(condition, what):
-    if not condition:
-        failures.append(what)
-        print("FAIL:", what)
 
 
 def start(args, log):

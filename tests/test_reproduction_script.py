@@ -13,15 +13,10 @@ import subprocess
 import sys
 import tempfile
 
+from checks import check, failures
+
 SOURCE = os.environ.get("ROLLCD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), ".."))
 SCRIPT = os.path.join(SOURCE, "scripts", "reproduction.py")
-failures = []
-
-
-def check(condition, what):
-    if not condition:
-        failures.append(what)
-        print(f"FAIL: {what}", file=sys.stderr)
 
 
 def write_table(path):

@@ -14,15 +14,10 @@ import subprocess
 import sys
 import tempfile
 
+from checks import check, failures
+
 SOURCE = os.environ.get("ROLLCD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), ".."))
 SCRIPT = os.path.join(SOURCE, "bench", "study_cost.py")
-failures = []
-
-
-def check(condition, what):
-    if not condition:
-        failures.append(what)
-        print(f"FAIL: {what}", file=sys.stderr)
 
 
 with tempfile.TemporaryDirectory() as tmp:

@@ -11,15 +11,10 @@ import subprocess
 import sys
 import tempfile
 
+from checks import check, failures
+
 BIN = os.environ["ROLLCD_BIN"]
 SOURCE = os.environ["ROLLCD_SOURCE_DIR"]
-failures = []
-
-
-def check(condition, what):
-    if not condition:
-        failures.append(what)
-        print("FAIL:", what, file=sys.stderr)
 
 
 def run(args, cwd):

@@ -30,19 +30,13 @@ import sys
 import tempfile
 import time
 
+from checks import check, failures
+
 BIN = os.environ["ROLLCD_BIN"]
 SOURCE = os.environ["ROLLCD_SOURCE_DIR"]
 HAVE_MPI = os.environ.get("ROLLCD_HAVE_MPI", "0") == "1"
 STUDY = os.path.join(SOURCE, "examples", "study_tiny.ini")
 TIMING_COLUMNS = {"wall_time_s"}
-failures = []
-
-
-def check(condition, what):
-    if not condition:
-        failures.append(what)
-        print("FAIL:", what, file=sys.stderr)
-    return condition
 
 
 def sweep(out, *args, timeout=300):
