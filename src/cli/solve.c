@@ -12,6 +12,7 @@
 
 #include "cli/commands.h"
 #include "cli/solve.h"
+#include "util/vector.h"
 #include "rollcd/lab.h"
 #include "rollcd/problem.h"
 
@@ -79,12 +80,6 @@ typedef struct ErrorBreakdown {
     double squares[STATE_COUNT][3];
 } ErrorBreakdown;
 
-static double vector_norm(const double *x, int64_t n) {
-    double s = 0.0;
-    for (int64_t i = 0; i < n; i++) s += x[i] * x[i];
-    return sqrt(s);
-}
-
 /* A bound counts as reached to a relative 1e-9, as the local solver leaves it. */
 static bool at_bound(double value, double coefficient, double normal) {
     return !isinf(coefficient) && fabs(value) >= coefficient * normal * (1.0 - 1e-9);
@@ -102,9 +97,9 @@ static bool error_breakdown(const rcdFrictionProblem *p, const double *r, ErrorB
     *b = (ErrorBreakdown){0};
     rcdFrictionProblem_Velocity(p, r, u);
     b->divisor = rcdFrictionProblem_SiconosErrorTerms(p, r, u, terms);
-    b->norm_r = vector_norm(r, n);
-    b->norm_u = vector_norm(u, n);
-    b->norm_q = vector_norm(p->q, n);
+    b->norm_r = rcdVector_Norm(r, n);
+    b->norm_u = rcdVector_Norm(u, n);
+    b->norm_q = rcdVector_Norm(p->q, n);
     for (int c = 0; c < p->contact_count; c++) {
         const double *rc = r + (int64_t)c * d, *ec = terms + (int64_t)c * d;
         int state = 0;

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "rollcd/problem.h"
+#include "util/vector.h"
 
 void rcdBlockMatrix_Free(rcdBlockMatrix *m) {
     if (!m) return;
@@ -257,12 +258,6 @@ static void project_rolling_cone(double x[3], double mu, double mu_r) {
     }
 }
 
-static double norm2(const double *x, int64_t n) {
-    double s = 0.0;
-    for (int64_t i = 0; i < n; i++) s += x[i] * x[i];
-    return sqrt(s);
-}
-
 /* Contact c's share of Siconos's error: e = r_c - proj_K(r_c - u~_c). */
 static void siconos_contact_term(const rcdFrictionProblem *p, int c, const double *r, const double *u, double *e) {
     const int d = p->dimension;
@@ -288,7 +283,8 @@ static void siconos_contact_term(const rcdFrictionProblem *p, int c, const doubl
 static double siconos_divisor(const rcdFrictionProblem *p, const double *r, const double *u) {
     const int64_t n = (int64_t)p->dimension * p->contact_count;
     const double scale =
-        p->dimension == 2 ? fmax(norm2(r, n), fmax(norm2(u, n), norm2(p->q, n))) : norm2(p->q, n);
+        p->dimension == 2 ? fmax(rcdVector_Norm(r, n), fmax(rcdVector_Norm(u, n), rcdVector_Norm(p->q, n)))
+                           : rcdVector_Norm(p->q, n);
     return scale > DBL_EPSILON ? scale : 1.0;
 }
 
