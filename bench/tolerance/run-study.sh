@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The tolerance question of run.sh at the study's own size: a finished case
+# of the reduced study (1,000 disks, gamma = 2, results/estrada2008-reduced)
+# run again from the same seed, the same settled packing and every other
+# key the same, at a tighter NLGS tolerance. The study's run is the loose
+# member of the pair. A run takes 4-5 h of one core at (0.4, 0.5), longer
+# than a session, so it resumes from its checkpoint: commit OUT/NAME.part's
+# resume files (config.ini, checkpoint.h5, timeseries.csv.partial) and run
+# this again.
+#
+#   bash bench/tolerance/run-study.sh OUT [ROLLCD]
+#
+# CASES (default mus0.40_mur0.50_r0) names study cases, TIGHT the tight
+# tolerance and its sweep limit (default 2e-5:5000, as run.sh). Folders are
+# named as run.sh's, so bench/tolerance/summarise.py OUT pairs them.
+set -euo pipefail
+out=${1:?usage: run-study.sh OUT [ROLLCD]}
+rollcd=${2:-./build/rollcd}
+cases=${CASES:-mus0.40_mur0.50_r0}
+tight=${TIGHT:-2e-5:5000}
+study=results/estrada2008-reduced/cases
+mkdir -p "$out"
+value() { sed -n "s/^$1 = //p" "$2" | head -1; }
+for case in $cases; do
+  config=$study/$case/config.ini
+  [[ -f $study/$case/summary.json ]] || { echo "run-study.sh: $study/$case is not a finished case" >&2; exit 2; }
+  stem="mus$(value mu_s "$config")_mur$(value mu_r "$config")"
+  seed=$(value seed "$config")
+  loose="${stem}_tol$(value tolerance "$config")_seed$seed"
+  mkdir -p "$out/$loose"
+  cp "$study/$case/summary.json" "$study/$case/config.ini" "$out/$loose/"
+  name="${stem}_tol${tight%%:*}_seed$seed"
+  [[ -f "$out/$name/summary.json" ]] && continue
+  if [[ -f "$out/$name.part/checkpoint.h5" ]]; then
+    "$rollcd" resume "$out/$name.part" >> "$out/$name.log" 2>&1
+  else
+    rm -rf "$out/$name.part"
+    "$rollcd" shear "$config" --set solver.tolerance="${tight%%:*}" --set solver.max_sweeps="${tight##*:}" \
+      -o "$out/$name.part" > "$out/$name.log" 2>&1
+  fi
+  mv "$out/$name.part" "$out/$name"
+  echo "$name: $(grep -h 'steady state' "$out/$name.log")"
+done
