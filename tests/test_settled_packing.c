@@ -9,6 +9,8 @@
  * window equals the momentum gained: that identity must hold to round-off.
  * The misfit itself measures how far the solver is from a static solution;
  * it must be within the tolerance once the tolerance is tightened. */
+#include <string.h>
+
 #include "check.h"
 #include "rollcd/lab.h"
 #include "rollcd/rollcd.h"
@@ -84,7 +86,54 @@ static void settle(int disks, double mu_s, double mu_r, uint64_t seed) {
     rcdWorld_Destroy(world);
 }
 
+/* sample.settle_max_sweeps: settling with its own sweep limit lands on the
+ * very packing that settling under a world with that limit does, and leaves
+ * the world with its own settings; a limit that bites changes the packing
+ * (so the comparison means something). Not settled: 600 steps of 60 disks. */
+static void create_short(int world_max_sweeps, int settle_max_sweeps, rcdDiskState *out, int n, int64_t *limited) {
+    rcdPackingDef pdef = rcdDefaultPackingDef();
+    pdef.disk_count = n;
+    pdef.seed = 2;
+    pdef.settle_max_steps = 600;
+    pdef.settle_max_sweeps = settle_max_sweeps;
+    rcdWorldDef wdef = rcdDefaultWorldDef();
+    wdef.max_sweeps = world_max_sweeps;
+    rcdWorld *world = NULL;
+    rcdPackingReport rep;
+    CHECK_OK(rcdPacking_Create(&pdef, wdef, &world, &rep));
+    if (!world) return;
+    CHECK(rcdWorld_GetDef(world)->max_sweeps == world_max_sweeps);
+    CHECK(rcdWorld_GetDef(world)->tolerance == wdef.tolerance);
+    CHECK(rcdWorld_GetDisks(world, 0, n, out) == n);
+    *limited = rcdWorld_GetCounters(world).nonconverged_steps;
+    rcdWorld_Destroy(world);
+}
+
+static void test_settle_sweep_limit(void) {
+    enum { N = 60 };
+    rcdDiskState limited_world[N], limited_settling[N], unlimited[N];
+    int64_t limited_a = 0, limited_b = 0, limited_c = 0;
+    create_short(15, 0, limited_world, N, &limited_a);
+    create_short(1000, 15, limited_settling, N, &limited_b);
+    create_short(1000, 0, unlimited, N, &limited_c);
+    CHECK(limited_a > 0);
+    CHECK(limited_b == limited_a);
+    CHECK(memcmp(limited_world, limited_settling, sizeof limited_world) == 0);
+    CHECK(memcmp(limited_world, unlimited, sizeof limited_world) != 0);
+    printf("settling with 15 sweeps: %lld steps at the limit, the same packing from either setting\n",
+           (long long)limited_a);
+
+    rcdPackingDef pdef = rcdDefaultPackingDef();
+    pdef.disk_count = N;
+    pdef.settle_max_sweeps = -1;
+    rcdWorld *world = NULL;
+    rcdPackingReport rep;
+    CHECK(rcdPacking_Create(&pdef, rcdDefaultWorldDef(), &world, &rep) == RCD_ERR_INVALID_ARGUMENT);
+    CHECK(world == NULL);
+}
+
 int main(void) {
+    test_settle_sweep_limit();
     /* Frictionless packings are left out: at this size they keep creeping
      * long after the settling criterion is met (see the issue notes). */
     settle(300, 0.4, 0.1, 1);

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # The tolerance question of run.sh at the study's own size: a finished case
 # of the reduced study (1,000 disks, gamma = 2, results/estrada2008-reduced)
-# run again from the same seed, the same settled packing and every other
-# key the same, at a tighter NLGS tolerance. The study's run is the loose
-# member of the pair. A run takes 4-5 h of one core at (0.4, 0.5), longer
-# than a session, so it resumes from its checkpoint: commit OUT/NAME.part's
+# run again from the same seed and every other key the same, at a tighter
+# NLGS tolerance and sweep limit. The study's run is the loose member of the
+# pair; the tight run settles with the study's sweep limit
+# (sample.settle_max_sweeps, which needs a rollcd from 2026-12-17 on), so
+# both shear the same packing. A run takes 1.4 h of one core at (0.4, 0.5)
+# (3.5 times the study's case), and may outlast a session, so it resumes
+# from its checkpoint: commit OUT/NAME.part's
 # resume files (config.ini, checkpoint.h5, timeseries.csv.partial) and run
 # this again.
 #
@@ -35,8 +38,11 @@ for case in $cases; do
     "$rollcd" resume "$out/$name.part" >> "$out/$name.log" 2>&1
   else
     rm -rf "$out/$name.part"
+    # Settling with the study's own sweep limit, so that both members of
+    # the pair shear the same packing (settling uses the solver's limit
+    # unless sample.settle_max_sweeps is set).
     "$rollcd" shear "$config" --set solver.tolerance="${tight%%:*}" --set solver.max_sweeps="${tight##*:}" \
-      -o "$out/$name.part" > "$out/$name.log" 2>&1
+      --set sample.settle_max_sweeps="$(value max_sweeps "$config")" -o "$out/$name.part" > "$out/$name.log" 2>&1
   fi
   mv "$out/$name.part" "$out/$name"
   echo "$name: $(grep -h 'steady state' "$out/$name.log")"

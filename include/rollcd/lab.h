@@ -55,6 +55,8 @@ typedef struct rcdPackingDef {
     double settle_displacement;  /* default 1e-4 (units of d) */
     int settle_max_steps;        /* default 30000 */
     double settle_tolerance;     /* NLGS tolerance while settling (default 1e-5); 0: the world's */
+    int settle_max_sweeps;       /* NLGS sweep limit while settling (default 0: the world's), so that a
+                                  * run with another sweep limit can start from the same packing */
 } rcdPackingDef;
 
 rcdPackingDef rcdDefaultPackingDef(void);

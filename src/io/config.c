@@ -58,6 +58,8 @@ static const KeySpec keys[] = {
      "kinetic energy removed every this many steps while settling"},
     {"sample", "settle_tolerance", KEY_DOUBLE, AT(packing.settle_tolerance), 0, 1, false, "-",
      "NLGS tolerance while settling; 0: solver.tolerance"},
+    {"sample", "settle_max_sweeps", KEY_INT, AT(packing.settle_max_sweeps), 0, 1e9, false, "-",
+     "NLGS sweep limit while settling; 0: solver.max_sweeps"},
     {"sample", "settle_speed_cap", KEY_DOUBLE, AT(packing.settle_speed_cap), 0, 1e3, true, "sqrt(sigma/rho)",
      "speed limit while settling (impact overlaps are below dt times the speed)"},
     {"material", "mu_s", KEY_DOUBLE, AT(world.mu_s), 0, 1e6, false, "-", "sliding friction coefficient"},

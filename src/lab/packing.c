@@ -31,6 +31,7 @@ static rcdStatus validate(const rcdPackingDef *d) {
     if (!(d->top_wall_mass_per_width > 0.0 && isfinite(d->top_wall_mass_per_width))) return RCD_ERR_INVALID_ARGUMENT;
     if (!(d->settle_speed_cap > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (!(d->settle_tolerance >= 0.0 && isfinite(d->settle_tolerance))) return RCD_ERR_INVALID_ARGUMENT;
+    if (d->settle_max_sweeps < 0) return RCD_ERR_INVALID_ARGUMENT;
     if (d->settle_quench_interval < 1 || !(d->settle_displacement > 0.0) || d->settle_max_steps < 0)
         return RCD_ERR_INVALID_ARGUMENT;
     return RCD_OK;
@@ -100,8 +101,10 @@ rcdStatus rcdPacking_Create(const rcdPackingDef *def, rcdWorldDef wdef, rcdWorld
         status = rcdWorld_AddDisk(world, &d, NULL);
         if (status != RCD_OK) goto fail;
     }
-    if (def->settle_tolerance > 0.0) {
-        status = rcdWorld_SetSolverSettings(world, def->settle_tolerance, wdef.max_sweeps, wdef.warm_start);
+    if (def->settle_tolerance > 0.0 || def->settle_max_sweeps > 0) {
+        const double tolerance = def->settle_tolerance > 0.0 ? def->settle_tolerance : wdef.tolerance;
+        const int max_sweeps = def->settle_max_sweeps > 0 ? def->settle_max_sweeps : wdef.max_sweeps;
+        status = rcdWorld_SetSolverSettings(world, tolerance, max_sweeps, wdef.warm_start);
         if (status != RCD_OK) goto fail;
     }
     int step = 0;
