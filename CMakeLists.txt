@@ -15,8 +15,11 @@ add_compile_definitions(_DEFAULT_SOURCE _POSIX_C_SOURCE=200809L)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O2)
 endif()
+# The sanitizer build optimises at -O1, as AddressSanitizer's documentation
+# advises for usable speed: at the Debug type's -O0 its suite took up to
+# 13 minutes of the 15 the whole suite may take on 2 cores.
 if(ROLLCD_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # libFuzzer harnesses (fuzz/fuzz_*.c, scripts/fuzz.sh): everything is built
