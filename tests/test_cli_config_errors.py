@@ -59,6 +59,7 @@ CASES = [
     ("[sample]\nsettle_quench_interval = 0\n", [], "t.ini:2: key 'sample.settle_quench_interval': 0 is out of range"),
     ("[sample]\nsettle_speed_cap = nan\n", [], "t.ini:2: key 'sample.settle_speed_cap': 'nan' is not a finite number"),
     ("[sample]\nsettle_max_sweeps = -1\n", [], "t.ini:2: key 'sample.settle_max_sweeps': -1 is out of range"),
+    ("[sample]\nsettle_time_step = -0.01\n", [], "t.ini:2: key 'sample.settle_time_step': -0.01 is out of range"),
     ("[material]\nmu_r = -inf\n", [], "t.ini:2: key 'material.mu_r': '-inf' is not a finite number"),
     ("[material]\nwall_mu_s = nan\n", [], "t.ini:2: key 'material.wall_mu_s': 'nan' is not a number or inf"),
     ("[material]\nwall_mu_r = -1\n", [], "t.ini:2: key 'material.wall_mu_r': -1 is out of range"),

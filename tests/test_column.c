@@ -87,8 +87,51 @@ static void warm_start_and_nonconvergence(void) {
     rcdWorld_Destroy(world);
 }
 
+/* A change of time step keeps the warm start: the impulses are rescaled to
+ * the same forces, so the column in equilibrium still takes a sweep or two
+ * a step, and carries the same forces. Bad steps are refused. */
+static void time_step_change(void) {
+    rcdWorldDef def = rcdDefaultWorldDef();
+    def.box_width = 4.5;
+    const int count = 30;
+    def.top_wall_y = count;
+    def.top_wall_force_y = -4.5;
+    def.tolerance = 1e-10;
+    def.max_sweeps = 100000;
+    rcdWorld *world = NULL;
+    CHECK_OK(rcdWorld_Create(&def, &world));
+    if (!world) return;
+    for (int k = 0; k < count; k++) {
+        rcdDiskDef d = rcdDefaultDiskDef();
+        d.x = 1.0;
+        d.y = 0.5 + k;
+        CHECK_OK(rcdWorld_AddDisk(world, &d, NULL));
+    }
+    rcdStepStats stats;
+    for (int s = 0; s < 6; s++) CHECK_OK(rcdWorld_Step(world, &stats));
+    CHECK(stats.sweeps <= 2);
+    CHECK_OK(rcdWorld_SetTimeStep(world, 2.5 * def.time_step));
+    CHECK(rcdWorld_GetDef(world)->time_step == 2.5 * def.time_step);
+    rcdStepStats after;
+    CHECK_OK(rcdWorld_Step(world, &after));
+    CHECK(after.converged);
+    CHECK(after.sweeps <= 2);
+    printf("column of %d: %d sweeps a step before the time step changes, %d after\n", count, stats.sweeps,
+           after.sweeps);
+    rcdContactData contacts[64];
+    const int n = rcdWorld_GetContacts(world, 0, 64, contacts);
+    CHECK(n == count + 1);
+    for (int c = 0; c < n; c++) CHECK_REL(contacts[c].normal_force, 4.5, 1e-6, 0.0);
+    CHECK(rcdWorld_SetTimeStep(world, 0.0) == RCD_ERR_INVALID_ARGUMENT);
+    CHECK(rcdWorld_SetTimeStep(world, -0.01) == RCD_ERR_INVALID_ARGUMENT);
+    CHECK(rcdWorld_SetTimeStep(world, NAN) == RCD_ERR_INVALID_ARGUMENT);
+    CHECK(rcdWorld_GetDef(world)->time_step == 2.5 * def.time_step);
+    rcdWorld_Destroy(world);
+}
+
 int main(void) {
     warm_start_and_nonconvergence();
+    time_step_change();
     run_column(1, 1.0, 0.0, 0.0);
     run_column(10, 1.0, 0.4, 0.2);
     run_column(30, 2.5, 0.0, 0.0);

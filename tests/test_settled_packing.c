@@ -86,24 +86,33 @@ static void settle(int disks, double mu_s, double mu_r, uint64_t seed) {
     rcdWorld_Destroy(world);
 }
 
-/* sample.settle_max_sweeps: settling with its own sweep limit lands on the
- * very packing that settling under a world with that limit does, and leaves
- * the world with its own settings; a limit that bites changes the packing
- * (so the comparison means something). Not settled: 600 steps of 60 disks. */
-static void create_short(int world_max_sweeps, int settle_max_sweeps, rcdDiskState *out, int n, int64_t *limited) {
+/* sample.settle_max_sweeps and settle_time_step: settling with its own
+ * sweep limit or time step lands on the very packing that settling under a
+ * world with that limit or step does, and leaves the world with its own
+ * settings; a limit or step that matters changes the packing (so the
+ * comparison means something). Not settled: 600 steps of 60 disks. */
+typedef struct ShortSettling {
+    int world_max_sweeps, settle_max_sweeps;
+    double world_time_step, settle_time_step;
+} ShortSettling;
+
+static void create_short(ShortSettling how, rcdDiskState *out, int n, int64_t *limited) {
     rcdPackingDef pdef = rcdDefaultPackingDef();
     pdef.disk_count = n;
     pdef.seed = 2;
     pdef.settle_max_steps = 600;
-    pdef.settle_max_sweeps = settle_max_sweeps;
+    pdef.settle_max_sweeps = how.settle_max_sweeps;
+    pdef.settle_time_step = how.settle_time_step;
     rcdWorldDef wdef = rcdDefaultWorldDef();
-    wdef.max_sweeps = world_max_sweeps;
+    wdef.max_sweeps = how.world_max_sweeps;
+    wdef.time_step = how.world_time_step;
     rcdWorld *world = NULL;
     rcdPackingReport rep;
     CHECK_OK(rcdPacking_Create(&pdef, wdef, &world, &rep));
     if (!world) return;
-    CHECK(rcdWorld_GetDef(world)->max_sweeps == world_max_sweeps);
+    CHECK(rcdWorld_GetDef(world)->max_sweeps == how.world_max_sweeps);
     CHECK(rcdWorld_GetDef(world)->tolerance == wdef.tolerance);
+    CHECK(rcdWorld_GetDef(world)->time_step == how.world_time_step);
     CHECK(rcdWorld_GetDisks(world, 0, n, out) == n);
     *limited = rcdWorld_GetCounters(world).nonconverged_steps;
     rcdWorld_Destroy(world);
@@ -113,9 +122,9 @@ static void test_settle_sweep_limit(void) {
     enum { N = 60 };
     rcdDiskState limited_world[N], limited_settling[N], unlimited[N];
     int64_t limited_a = 0, limited_b = 0, limited_c = 0;
-    create_short(15, 0, limited_world, N, &limited_a);
-    create_short(1000, 15, limited_settling, N, &limited_b);
-    create_short(1000, 0, unlimited, N, &limited_c);
+    create_short((ShortSettling){15, 0, 0.01, 0}, limited_world, N, &limited_a);
+    create_short((ShortSettling){1000, 15, 0.01, 0}, limited_settling, N, &limited_b);
+    create_short((ShortSettling){1000, 0, 0.01, 0}, unlimited, N, &limited_c);
     CHECK(limited_a > 0);
     CHECK(limited_b == limited_a);
     CHECK(memcmp(limited_world, limited_settling, sizeof limited_world) == 0);
@@ -132,8 +141,29 @@ static void test_settle_sweep_limit(void) {
     CHECK(world == NULL);
 }
 
+static void test_settle_time_step(void) {
+    enum { N = 60 };
+    rcdDiskState small_step[N], small_settling[N], large_step[N];
+    int64_t limited = 0;
+    create_short((ShortSettling){1000, 0, 0.01, 0}, small_step, N, &limited);
+    create_short((ShortSettling){1000, 0, 0.02, 0.01}, small_settling, N, &limited);
+    create_short((ShortSettling){1000, 0, 0.02, 0}, large_step, N, &limited);
+    CHECK(memcmp(small_step, small_settling, sizeof small_step) == 0);
+    CHECK(memcmp(small_step, large_step, sizeof small_step) != 0);
+    printf("settling at dt 0.01 under a world of dt 0.02: the packing of a world of dt 0.01\n");
+
+    rcdPackingDef pdef = rcdDefaultPackingDef();
+    pdef.disk_count = N;
+    pdef.settle_time_step = -0.01;
+    rcdWorld *world = NULL;
+    rcdPackingReport rep;
+    CHECK(rcdPacking_Create(&pdef, rcdDefaultWorldDef(), &world, &rep) == RCD_ERR_INVALID_ARGUMENT);
+    CHECK(world == NULL);
+}
+
 int main(void) {
     test_settle_sweep_limit();
+    test_settle_time_step();
     /* Frictionless packings are left out: at this size they keep creeping
      * long after the settling criterion is met (see the issue notes). */
     settle(300, 0.4, 0.1, 1);

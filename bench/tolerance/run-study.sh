@@ -4,7 +4,7 @@
 # run again from the same seed and every other key the same, at a tighter
 # NLGS tolerance and sweep limit. The study's run is the loose member of the
 # pair; the tight run settles with the study's sweep limit
-# (sample.settle_max_sweeps, which needs a rollcd from 2026-12-17 on), so
+# (sample.settle_max_sweeps, which needs a rollcd from 8f810ee on), so
 # both shear the same packing. A run takes 1.4 h of one core at (0.4, 0.5)
 # (3.5 times the study's case), and may outlast a session, so it resumes
 # from its checkpoint: commit OUT/NAME.part's

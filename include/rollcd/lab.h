@@ -57,6 +57,8 @@ typedef struct rcdPackingDef {
     double settle_tolerance;     /* NLGS tolerance while settling (default 1e-5); 0: the world's */
     int settle_max_sweeps;       /* NLGS sweep limit while settling (default 0: the world's), so that a
                                   * run with another sweep limit can start from the same packing */
+    double settle_time_step;     /* time step while settling (default 0: the world's), so that a run
+                                  * with another time step can start from the same packing */
 } rcdPackingDef;
 
 rcdPackingDef rcdDefaultPackingDef(void);

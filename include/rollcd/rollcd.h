@@ -176,6 +176,11 @@ rcdStatus rcdWorld_SetDiskVelocity(rcdWorld *world, int index, double vx, double
 /* Changes the NLGS stopping tolerance, sweep limit and warm start. */
 rcdStatus rcdWorld_SetSolverSettings(rcdWorld *world, double tolerance, int max_sweeps, bool warm_start);
 
+/* Changes the time step. The warm-start impulses are rescaled by the ratio
+ * of the steps, so that they stand for the same forces and the next solve
+ * starts as close as it did. */
+rcdStatus rcdWorld_SetTimeStep(rcdWorld *world, double time_step);
+
 /* Changes the NLGS variant and its thread count (as in rcdWorldDef), e.g. to
  * compare variants on one packing. */
 rcdStatus rcdWorld_SetSolverVariant(rcdWorld *world, rcdSolverVariant variant, int threads);

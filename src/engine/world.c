@@ -242,6 +242,26 @@ rcdStatus rcdWorld_SetSolverSettings(rcdWorld *w, double tolerance, int max_swee
     return RCD_OK;
 }
 
+static void scale_impulse(rcdImpulse *impulse, double factor) {
+    impulse->normal *= factor;
+    impulse->tangential *= factor;
+    impulse->rolling *= factor;
+}
+
+rcdStatus rcdWorld_SetTimeStep(rcdWorld *w, double time_step) {
+    if (!w || !(isfinite(time_step) && time_step > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
+    const double factor = time_step / w->def.time_step;
+    for (int p = 0; p < w->broad.pair_count; p++) scale_impulse(&w->broad.pairs[p].impulse, factor);
+    for (int b = BODY_FIRST_DISK; b < w->body_count; b++) {
+        scale_impulse(&w->bottom_impulse[b], factor);
+        scale_impulse(&w->top_impulse[b], factor);
+    }
+    w->def.time_step = time_step;
+    /* The broad phase's reach and the speculative margins scale with dt. */
+    w->detection_valid = false;
+    return RCD_OK;
+}
+
 rcdStatus rcdWorld_SetSolverVariant(rcdWorld *w, rcdSolverVariant variant, int threads) {
     if (!w || !rcdSolverSettings_Valid(variant, threads)) return RCD_ERR_INVALID_ARGUMENT;
     w->def.solver_variant = variant;

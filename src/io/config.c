@@ -60,6 +60,8 @@ static const KeySpec keys[] = {
      "NLGS tolerance while settling; 0: solver.tolerance"},
     {"sample", "settle_max_sweeps", KEY_INT, AT(packing.settle_max_sweeps), 0, 1e9, false, "-",
      "NLGS sweep limit while settling; 0: solver.max_sweeps"},
+    {"sample", "settle_time_step", KEY_DOUBLE, AT(packing.settle_time_step), 0, 1e3, false, "d sqrt(rho/sigma)",
+     "time step while settling; 0: solver.time_step"},
     {"sample", "settle_speed_cap", KEY_DOUBLE, AT(packing.settle_speed_cap), 0, 1e3, true, "sqrt(sigma/rho)",
      "speed limit while settling (impact overlaps are below dt times the speed)"},
     {"material", "mu_s", KEY_DOUBLE, AT(world.mu_s), 0, 1e6, false, "-", "sliding friction coefficient"},

@@ -32,6 +32,7 @@ static rcdStatus validate(const rcdPackingDef *d) {
     if (!(d->settle_speed_cap > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (!(d->settle_tolerance >= 0.0 && isfinite(d->settle_tolerance))) return RCD_ERR_INVALID_ARGUMENT;
     if (d->settle_max_sweeps < 0) return RCD_ERR_INVALID_ARGUMENT;
+    if (!(d->settle_time_step >= 0.0 && isfinite(d->settle_time_step))) return RCD_ERR_INVALID_ARGUMENT;
     if (d->settle_quench_interval < 1 || !(d->settle_displacement > 0.0) || d->settle_max_steps < 0)
         return RCD_ERR_INVALID_ARGUMENT;
     return RCD_OK;
@@ -91,6 +92,10 @@ rcdStatus rcdPacking_Create(const rcdPackingDef *def, rcdWorldDef wdef, rcdWorld
     wdef.top_wall_mass = def->top_wall_mass_per_width * L;
     wdef.top_wall_velocity_x = 0.0;
     wdef.top_wall_force_y = -def->pressure * L;
+    /* The world is born with settling's step, so that settling is the very
+     * one a world with that step would do; the run's own step comes after. */
+    const double run_time_step = wdef.time_step;
+    if (def->settle_time_step > 0.0) wdef.time_step = def->settle_time_step;
     status = rcdWorld_Create(&wdef, &world);
     if (status != RCD_OK) goto fail;
     for (int k = 0; k < n; k++) {
@@ -132,6 +137,10 @@ rcdStatus rcdPacking_Create(const rcdPackingDef *def, rcdWorldDef wdef, rcdWorld
     }
     status = rcdWorld_SetSolverSettings(world, wdef.tolerance, wdef.max_sweeps, wdef.warm_start);
     if (status != RCD_OK) goto fail;
+    if (run_time_step != wdef.time_step) {
+        status = rcdWorld_SetTimeStep(world, run_time_step);
+        if (status != RCD_OK) goto fail;
+    }
     /* Whatever stopped it, the sample leaves at rest. */
     status = rcdWorld_ScaleVelocities(world, 0.0);
     if (status != RCD_OK) goto fail;
