@@ -1,18 +1,24 @@
 #!/usr/bin/python3
-"""The table of bench/tolerance/run.sh's runs, as Markdown.
+"""The table of bench/tolerance/run.sh's and run-study.sh's runs, as Markdown.
 
     /usr/bin/python3 bench/tolerance/summarise.py OUT
 
 One row per run, then per pair and tolerance the mean of mu* over the seeds
 with the standard error of that mean from the spread between seeds, and the
-paired difference (tight minus loose tolerance, same seed)."""
+paired difference (tight minus loose tolerance, same seed). A folder of
+time-step pairs (run-study.sh with DT, folders named _dtDT_) gives the same
+tables by time step, the difference being the larger step's mu* minus the
+smaller's. One folder holds one kind of pair."""
 import json
 import math
 import re
 import sys
 from pathlib import Path
 
-NAME = re.compile(r"mus(?P<mu_s>[^_]+)_mur(?P<mu_r>[^_]+)_tol(?P<tol>[^_]+)_seed(?P<seed>\d+)$")
+NAME = re.compile(r"mus(?P<mu_s>[^_]+)_mur(?P<mu_r>[^_]+)_(?P<kind>tol|dt)(?P<tol>[^_]+)_seed(?P<seed>\d+)$")
+# Per kind of pair: the column's name, whether the setting under test is the
+# larger value, and how the difference is named.
+KINDS = {"tol": ("tolerance", False, "μ*(tight) − μ*(loose)"), "dt": ("Δt", True, "μ*(larger Δt) − μ*(smaller Δt)")}
 
 
 def mean_and_error(values):
@@ -42,14 +48,19 @@ def main(argv):
     if not runs:
         print(f"summarise.py: no finished runs in {argv[1]}", file=sys.stderr)
         return 2
-    print("| μs | μr | tolerance | seed | μ* | steps at the limit | sweeps per step | largest overlap/⟨d⟩ | wall time |")
+    kinds = {r["kind"] for r in runs}
+    if len(kinds) > 1:
+        print(f"summarise.py: {argv[1]} mixes tolerance and time-step pairs", file=sys.stderr)
+        return 2
+    column, tested_is_larger, difference_name = KINDS[kinds.pop()]
+    print(f"| μs | μr | {column} | seed | μ* | steps at the limit | sweeps per step | largest overlap/⟨d⟩ | wall time |")
     print("|---|---|---|---|---|---|---|---|---|")
     for r in runs:
         print(f"| {r['mu_s']} | {r['mu_r']} | {r['tol']} | {r['seed']} | {r['mu_star']:.3f} ± {r['mu_star_error']:.3f} "
               f"| {r['nonconverged_steps']}/{r['steps']} | {r['sweeps_mean']:.1f} | {r['max_overlap']:.1e} "
               f"| {r['wall_time_s']:.0f} s |")
     print()
-    print("| μs | μr | tolerance | seeds | mean μ* ± error between seeds |")
+    print(f"| μs | μr | {column} | seeds | mean μ* ± error between seeds |")
     print("|---|---|---|---|---|")
     groups = {}
     for r in runs:
@@ -63,11 +74,11 @@ def main(argv):
     differences = {}
     for (mu_s, mu_r, _), by_tol in pairs.items():
         if len(by_tol) == 2:
-            loose, tight = sorted(by_tol, key=float, reverse=True)
+            loose, tight = sorted(by_tol, key=float, reverse=not tested_is_larger)
             differences.setdefault((mu_s, mu_r, tight, loose), []).append(by_tol[tight] - by_tol[loose])
     if differences:
         print()
-        print("| μs | μr | μ*(tight) − μ*(loose), same seed | seeds | mean ± error |")
+        print(f"| μs | μr | {difference_name}, same seed | seeds | mean ± error |")
         print("|---|---|---|---|---|")
         for (mu_s, mu_r, tight, loose), d in differences.items():
             mean, error = mean_and_error(d)
