@@ -7,8 +7,9 @@ One pair (0.4, 0.5), two seeds at two tolerances: mu* 0.70 and 0.80 at
 differences -0.040 and -0.060 give -0.050 +- 0.010. An unfinished run
 (.part, no summary) and the logs are ignored; a folder without runs is
 refused with status 2. A folder of time-step pairs (mu* 0.70 at dt 0.01,
-0.72 at dt 0.02) gives the larger step's minus the smaller's, +0.020; a
-folder that mixes both kinds is refused. Run by ctest; standard library only.
+0.72 at dt 0.02, errors 0.02) gives the larger step's minus the smaller's,
++0.020, 0.7 times the combined error; a folder that mixes both kinds is
+refused. Run by ctest; standard library only.
 """
 import json
 import os
@@ -58,6 +59,8 @@ with tempfile.TemporaryDirectory() as tmp:
     check(run.returncode == 0, f"time steps: status {run.returncode}: {run.stderr}")
     check("| μs | μr | Δt | seed |" in run.stdout, "time steps: the column is Δt")
     check("0.02 − 0.01: +0.020 | 1 | +0.020 ± nan |" in run.stdout, "time steps: larger minus smaller")
+    check("| 0.4 | 0.5 | 1 | mu_star | 0.7000 ± 0.0200 (0.01) | 0.7200 ± 0.0200 (0.02) | +0.0200 | +0.7 |"
+          in run.stdout, "time steps: the pair side by side, in combined errors")
     write_run(steps, "mus0.4_mur0.5_tol1e-4_seed1", 0.70)
     run = subprocess.run([sys.executable, SCRIPT, steps], capture_output=True, text=True)
     check(run.returncode == 2, f"mixed kinds: status {run.returncode}")

@@ -18,6 +18,8 @@ from pathlib import Path
 NAME = re.compile(r"mus(?P<mu_s>[^_]+)_mur(?P<mu_r>[^_]+)_(?P<kind>tol|dt)(?P<tol>[^_]+)_seed(?P<seed>\d+)$")
 # Per kind of pair: the column's name, whether the setting under test is the
 # larger value, and how the difference is named.
+# The steady-state quantities set side by side for each pair.
+QUANTITIES = ["mu_star", "mu_star_wall", "mu_ns_nr", "nu", "nu_star", "z", "anisotropy", "k"]
 KINDS = {"tol": ("tolerance", False, "μ*(tight) − μ*(loose)"), "dt": ("Δt", True, "μ*(larger Δt) − μ*(smaller Δt)")}
 
 
@@ -70,12 +72,15 @@ def main(argv):
         print(f"| {mu_s} | {mu_r} | {tol} | {len(group)} | {mean:.3f} ± {error:.3f} |")
     pairs = {}
     for r in runs:
-        pairs.setdefault((r["mu_s"], r["mu_r"], r["seed"]), {})[r["tol"]] = r["mu_star"]
+        pairs.setdefault((r["mu_s"], r["mu_r"], r["seed"]), {})[r["tol"]] = r
     differences = {}
-    for (mu_s, mu_r, _), by_tol in pairs.items():
+    structure = []
+    for (mu_s, mu_r, seed), by_tol in pairs.items():
         if len(by_tol) == 2:
             loose, tight = sorted(by_tol, key=float, reverse=not tested_is_larger)
-            differences.setdefault((mu_s, mu_r, tight, loose), []).append(by_tol[tight] - by_tol[loose])
+            differences.setdefault((mu_s, mu_r, tight, loose), []).append(
+                by_tol[tight]["mu_star"] - by_tol[loose]["mu_star"])
+            structure.append((mu_s, mu_r, seed, by_tol[loose], by_tol[tight]))
     if differences:
         print()
         print(f"| μs | μr | {difference_name}, same seed | seeds | mean ± error |")
@@ -84,6 +89,23 @@ def main(argv):
             mean, error = mean_and_error(d)
             listed = ", ".join(f"{x:+.3f}" for x in d)
             print(f"| {mu_s} | {mu_r} | {tight} − {loose}: {listed} | {len(d)} | {mean:+.3f} ± {error:.3f} |")
+        # Each pair's steady state beside each other, the difference in units
+        # of the two batch-means errors combined (which understate the spread
+        # between samples, so the ratio overstates the significance).
+        print()
+        print(f"| μs | μr | seed | quantity | reference ({column}) | under test ({column}) | difference "
+              "| / combined error |")
+        print("|---|---|---|---|---|---|---|---|")
+        for mu_s, mu_r, seed, loose, tight in structure:
+            for key in QUANTITIES:
+                if key not in loose or key not in tight:
+                    continue
+                a, b = loose[key], tight[key]
+                ea, eb = loose.get(key + "_error", 0.0), tight.get(key + "_error", 0.0)
+                combined = math.hypot(ea, eb)
+                ratio = f"{(b - a) / combined:+.1f}" if combined > 0 else "-"
+                print(f"| {mu_s} | {mu_r} | {seed} | {key} | {a:.4f} ± {ea:.4f} ({loose['tol']}) "
+                      f"| {b:.4f} ± {eb:.4f} ({tight['tol']}) | {b - a:+.4f} | {ratio} |")
     return 0
 
 
