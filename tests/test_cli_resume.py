@@ -148,6 +148,24 @@ def main():
         compare(reference, folder, "SIGTERM")
         check(run(["resume", folder], folder + ".again.log") == 0, "resume of a finished run exits 0")
 
+        # A folder carried elsewhere with only the resume files (as git
+        # carries one: no empty snapshots/ or vtk/) resumes to the same end;
+        # it used to fail at its first snapshot, here the run's last.
+        source = os.path.join(work, "carried_source")
+        stop_at(["shear"] + SETTINGS + ["-o", source], source, total_rows // 2, source + ".log", signal.SIGTERM)
+        folder = os.path.join(work, "carried")
+        os.makedirs(folder)
+        for name in ["config.ini", "checkpoint.h5", "timeseries.csv.partial"]:
+            shutil.copy(os.path.join(source, name), folder)
+        code = run(["resume", folder], folder + ".resume.log")
+        check(code == 0, f"carried folder: resume exits 0 (got {code})")
+        check(os.path.exists(os.path.join(folder, "summary.json")) and summary(reference) == summary(folder),
+              "carried folder: summary.json equals the uninterrupted run's")
+        if os.path.exists(os.path.join(folder, "snapshots")):
+            check(same_hdf5(last_snapshot(reference), last_snapshot(folder)), "carried folder: last snapshot equal")
+        else:
+            check(False, "carried folder: snapshots/ made again")
+
         # Bad resumes: no folder, a corrupt checkpoint, a changed config.
         check(run(["resume", os.path.join(work, "missing")], os.path.join(work, "missing.log")) == 2,
               "resume of a missing folder exits 2")

@@ -336,13 +336,22 @@ int rcdCommand_Shear(int argc, char **argv) {
 static volatile sig_atomic_t stop_signal = 0;
 static void request_stop(int signal_number) { stop_signal = signal_number; }
 
-static int make_run_folder(const rcdConfig *config, const char *dir) {
+/* The run folder and its snapshots/ and vtk/; errno, or 0. A resumed run
+ * makes them again: a folder carried without its empty subfolders (git
+ * carries none) would otherwise fail at its first snapshot, possibly the
+ * last one after hours of shear. */
+static int make_output_folders(const char *dir) {
     int mkdir_error = rcdCli_MakeDirectories(dir);
     char subdir[4200];
     snprintf(subdir, sizeof subdir, "%s/snapshots", dir);
     if (mkdir_error == 0) mkdir_error = rcdCli_MakeDirectories(subdir);
     snprintf(subdir, sizeof subdir, "%s/vtk", dir);
     if (mkdir_error == 0) mkdir_error = rcdCli_MakeDirectories(subdir);
+    return mkdir_error;
+}
+
+static int make_run_folder(const rcdConfig *config, const char *dir) {
+    const int mkdir_error = make_output_folders(dir);
     if (mkdir_error != 0) {
         fprintf(stderr, "rollcd shear: cannot create output folder '%s': %s\n", dir, strerror(mkdir_error));
         return 2;
@@ -406,6 +415,12 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume) {
         if (rcdShearRun_ReadCheckpoint(&run, &world, &shear_state) != 0) {
             fprintf(stderr, "%s: %s\n", command, run.message);
             exit_code = 2;
+            goto done;
+        }
+        const int mkdir_error = make_output_folders(dir);
+        if (mkdir_error != 0) {
+            fprintf(stderr, "%s: cannot create the output folders of '%s': %s\n", command, dir,
+                    strerror(mkdir_error));
             goto done;
         }
         sdef.mean_diameter = run.packing.mean_diameter;
