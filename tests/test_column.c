@@ -46,26 +46,38 @@ static void run_column(int count, double sigma, double mu_s, double mu_r) {
     rcdWorld_Destroy(world);
 }
 
-/* Warm start: once the column is in equilibrium, the impulses carried over
- * from the last step solve the next one in a single sweep; from zero they
- * take many. A sweep limit that is too small is reported, never hidden. */
-static void warm_start_and_nonconvergence(void) {
+/* A column of count unit disks under a unit pressure, solved to 1e-10. */
+static rcdWorldDef tight_column_def(int count) {
     rcdWorldDef def = rcdDefaultWorldDef();
     def.box_width = 4.5;
-    const int count = 30;
     def.top_wall_y = count;
     def.top_wall_force_y = -4.5;
     def.tolerance = 1e-10;
     def.max_sweeps = 100000;
+    return def;
+}
+
+static rcdWorld *tight_column(const rcdWorldDef *def, int count) {
     rcdWorld *world = NULL;
-    CHECK_OK(rcdWorld_Create(&def, &world));
-    if (!world) return;
+    CHECK_OK(rcdWorld_Create(def, &world));
+    if (!world) return NULL;
     for (int k = 0; k < count; k++) {
         rcdDiskDef d = rcdDefaultDiskDef();
         d.x = 1.0;
         d.y = 0.5 + k;
         CHECK_OK(rcdWorld_AddDisk(world, &d, NULL));
     }
+    return world;
+}
+
+/* Warm start: once the column is in equilibrium, the impulses carried over
+ * from the last step solve the next one in a single sweep; from zero they
+ * take many. A sweep limit that is too small is reported, never hidden. */
+static void warm_start_and_nonconvergence(void) {
+    const int count = 30;
+    const rcdWorldDef def = tight_column_def(count);
+    rcdWorld *world = tight_column(&def, count);
+    if (!world) return;
     rcdStepStats first, later;
     CHECK_OK(rcdWorld_Step(world, &first));
     for (int s = 0; s < 5; s++) CHECK_OK(rcdWorld_Step(world, &later));
@@ -91,22 +103,10 @@ static void warm_start_and_nonconvergence(void) {
  * the same forces, so the column in equilibrium still takes a sweep or two
  * a step, and carries the same forces. Bad steps are refused. */
 static void time_step_change(void) {
-    rcdWorldDef def = rcdDefaultWorldDef();
-    def.box_width = 4.5;
     const int count = 30;
-    def.top_wall_y = count;
-    def.top_wall_force_y = -4.5;
-    def.tolerance = 1e-10;
-    def.max_sweeps = 100000;
-    rcdWorld *world = NULL;
-    CHECK_OK(rcdWorld_Create(&def, &world));
+    const rcdWorldDef def = tight_column_def(count);
+    rcdWorld *world = tight_column(&def, count);
     if (!world) return;
-    for (int k = 0; k < count; k++) {
-        rcdDiskDef d = rcdDefaultDiskDef();
-        d.x = 1.0;
-        d.y = 0.5 + k;
-        CHECK_OK(rcdWorld_AddDisk(world, &d, NULL));
-    }
     rcdStepStats stats;
     for (int s = 0; s < 6; s++) CHECK_OK(rcdWorld_Step(world, &stats));
     CHECK(stats.sweeps <= 2);

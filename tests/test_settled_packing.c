@@ -118,6 +118,13 @@ static void create_short(ShortSettling how, rcdDiskState *out, int n, int64_t *l
     rcdWorld_Destroy(world);
 }
 
+static void check_refused(const rcdPackingDef *pdef) {
+    rcdWorld *world = NULL;
+    rcdPackingReport rep;
+    CHECK(rcdPacking_Create(pdef, rcdDefaultWorldDef(), &world, &rep) == RCD_ERR_INVALID_ARGUMENT);
+    CHECK(world == NULL);
+}
+
 static void test_settle_sweep_limit(void) {
     enum { N = 60 };
     rcdDiskState limited_world[N], limited_settling[N], unlimited[N];
@@ -135,10 +142,7 @@ static void test_settle_sweep_limit(void) {
     rcdPackingDef pdef = rcdDefaultPackingDef();
     pdef.disk_count = N;
     pdef.settle_max_sweeps = -1;
-    rcdWorld *world = NULL;
-    rcdPackingReport rep;
-    CHECK(rcdPacking_Create(&pdef, rcdDefaultWorldDef(), &world, &rep) == RCD_ERR_INVALID_ARGUMENT);
-    CHECK(world == NULL);
+    check_refused(&pdef);
 }
 
 static void test_settle_time_step(void) {
@@ -155,10 +159,7 @@ static void test_settle_time_step(void) {
     rcdPackingDef pdef = rcdDefaultPackingDef();
     pdef.disk_count = N;
     pdef.settle_time_step = -0.01;
-    rcdWorld *world = NULL;
-    rcdPackingReport rep;
-    CHECK(rcdPacking_Create(&pdef, rcdDefaultWorldDef(), &world, &rep) == RCD_ERR_INVALID_ARGUMENT);
-    CHECK(world == NULL);
+    check_refused(&pdef);
 }
 
 int main(void) {
