@@ -23,11 +23,12 @@ SOURCE = os.environ.get("ROLLCD_SOURCE_DIR", os.path.join(os.path.dirname(__file
 SCRIPT = os.path.join(SOURCE, "bench", "tolerance", "summarise.py")
 
 
-def write_run(folder, name, mu):
+def write_run(folder, name, mu, k=0.1):
     os.makedirs(os.path.join(folder, name))
     with open(os.path.join(folder, name, "summary.json"), "w") as f:
-        json.dump({"mu_star": mu, "mu_star_error": 0.02, "nonconverged_steps": 5, "steps": 100,
-                   "sweeps_mean": 50.0, "max_overlap": 1e-4, "wall_time_s": 60.0}, f)
+        json.dump({"mu_star": mu, "mu_star_error": 0.02, "k": k, "k_error": None if k is None else 0.01,
+                   "nonconverged_steps": 5, "steps": 100, "sweeps_mean": 50.0, "max_overlap": 1e-4,
+                   "wall_time_s": 60.0}, f)
     open(os.path.join(folder, name + ".log"), "w").close()
 
 
@@ -54,6 +55,9 @@ with tempfile.TemporaryDirectory() as tmp:
     steps = os.path.join(tmp, "steps")
     write_run(steps, "mus0.4_mur0.5_dt0.01_seed1", 0.70)
     write_run(steps, "mus0.4_mur0.5_dt0.02_seed1", 0.72)
+    # k of a frictionless sample is undefined (null in summary.json).
+    write_run(steps, "mus0_mur0_dt0.01_seed1", 0.14, k=None)
+    write_run(steps, "mus0_mur0_dt0.02_seed1", 0.15, k=None)
     run = subprocess.run([sys.executable, SCRIPT, steps], capture_output=True, text=True)
     print(run.stdout)
     check(run.returncode == 0, f"time steps: status {run.returncode}: {run.stderr}")
@@ -61,6 +65,8 @@ with tempfile.TemporaryDirectory() as tmp:
     check("0.02 − 0.01: +0.020 | 1 | +0.020 ± nan |" in run.stdout, "time steps: larger minus smaller")
     check("| 0.4 | 0.5 | 1 | mu_star | 0.7000 ± 0.0200 (0.01) | 0.7200 ± 0.0200 (0.02) | +0.0200 | +0.7 |"
           in run.stdout, "time steps: the pair side by side, in combined errors")
+    check("| 0 | 0 | 1 | mu_star | 0.1400" in run.stdout and "| 0 | 0 | 1 | k |" not in run.stdout,
+          "time steps: an undefined k is left out, the rest of its pair kept")
     write_run(steps, "mus0.4_mur0.5_tol1e-4_seed1", 0.70)
     run = subprocess.run([sys.executable, SCRIPT, steps], capture_output=True, text=True)
     check(run.returncode == 2, f"mixed kinds: status {run.returncode}")

@@ -98,10 +98,11 @@ def main(argv):
         print("|---|---|---|---|---|---|---|---|")
         for mu_s, mu_r, seed, loose, tight in structure:
             for key in QUANTITIES:
-                if key not in loose or key not in tight:
+                # Undefined values (k of a frictionless sample: null) are left out.
+                if loose.get(key) is None or tight.get(key) is None:
                     continue
                 a, b = loose[key], tight[key]
-                ea, eb = loose.get(key + "_error", 0.0), tight.get(key + "_error", 0.0)
+                ea, eb = loose.get(key + "_error") or 0.0, tight.get(key + "_error") or 0.0
                 combined = math.hypot(ea, eb)
                 ratio = f"{(b - a) / combined:+.1f}" if combined > 0 else "-"
                 print(f"| {mu_s} | {mu_r} | {seed} | {key} | {a:.4f} ± {ea:.4f} ({loose['tol']}) "
