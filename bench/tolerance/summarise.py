@@ -15,7 +15,7 @@ import re
 import sys
 from pathlib import Path
 
-NAME = re.compile(r"mus(?P<mu_s>[^_]+)_mur(?P<mu_r>[^_]+)_(?P<kind>tol|dt)(?P<tol>[^_]+)_seed(?P<seed>\d+)$")
+NAME = re.compile(r"mus(?P<mu_s>[^_]+)_mur(?P<mu_r>[^_]+)_(?P<kind>tol|dt)(?P<setting>[^_]+)_seed(?P<seed>\d+)$")
 # Per kind of pair: the column's name, whether the setting under test is the
 # larger value, and how the difference is named.
 # The steady-state quantities set side by side for each pair.
@@ -58,7 +58,7 @@ def main(argv):
     print(f"| μs | μr | {column} | seed | μ* | steps at the limit | sweeps per step | largest overlap/⟨d⟩ | wall time |")
     print("|---|---|---|---|---|---|---|---|---|")
     for r in runs:
-        print(f"| {r['mu_s']} | {r['mu_r']} | {r['tol']} | {r['seed']} | {r['mu_star']:.3f} ± {r['mu_star_error']:.3f} "
+        print(f"| {r['mu_s']} | {r['mu_r']} | {r['setting']} | {r['seed']} | {r['mu_star']:.3f} ± {r['mu_star_error']:.3f} "
               f"| {r['nonconverged_steps']}/{r['steps']} | {r['sweeps_mean']:.1f} | {r['max_overlap']:.1e} "
               f"| {r['wall_time_s']:.0f} s |")
     print()
@@ -66,29 +66,29 @@ def main(argv):
     print("|---|---|---|---|---|")
     groups = {}
     for r in runs:
-        groups.setdefault((r["mu_s"], r["mu_r"], r["tol"]), []).append(r)
-    for (mu_s, mu_r, tol), group in groups.items():
+        groups.setdefault((r["mu_s"], r["mu_r"], r["setting"]), []).append(r)
+    for (mu_s, mu_r, setting), group in groups.items():
         mean, error = mean_and_error([r["mu_star"] for r in group])
-        print(f"| {mu_s} | {mu_r} | {tol} | {len(group)} | {mean:.3f} ± {error:.3f} |")
+        print(f"| {mu_s} | {mu_r} | {setting} | {len(group)} | {mean:.3f} ± {error:.3f} |")
     pairs = {}
     for r in runs:
-        pairs.setdefault((r["mu_s"], r["mu_r"], r["seed"]), {})[r["tol"]] = r
+        pairs.setdefault((r["mu_s"], r["mu_r"], r["seed"]), {})[r["setting"]] = r
     differences = {}
     structure = []
-    for (mu_s, mu_r, seed), by_tol in pairs.items():
-        if len(by_tol) == 2:
-            loose, tight = sorted(by_tol, key=float, reverse=not tested_is_larger)
-            differences.setdefault((mu_s, mu_r, tight, loose), []).append(
-                by_tol[tight]["mu_star"] - by_tol[loose]["mu_star"])
-            structure.append((mu_s, mu_r, seed, by_tol[loose], by_tol[tight]))
+    for (mu_s, mu_r, seed), by_setting in pairs.items():
+        if len(by_setting) == 2:
+            reference, tested = sorted(by_setting, key=float, reverse=not tested_is_larger)
+            differences.setdefault((mu_s, mu_r, tested, reference), []).append(
+                by_setting[tested]["mu_star"] - by_setting[reference]["mu_star"])
+            structure.append((mu_s, mu_r, seed, by_setting[reference], by_setting[tested]))
     if differences:
         print()
         print(f"| μs | μr | {difference_name}, same seed | seeds | mean ± error |")
         print("|---|---|---|---|---|")
-        for (mu_s, mu_r, tight, loose), d in differences.items():
+        for (mu_s, mu_r, tested, reference), d in differences.items():
             mean, error = mean_and_error(d)
             listed = ", ".join(f"{x:+.3f}" for x in d)
-            print(f"| {mu_s} | {mu_r} | {tight} − {loose}: {listed} | {len(d)} | {mean:+.3f} ± {error:.3f} |")
+            print(f"| {mu_s} | {mu_r} | {tested} − {reference}: {listed} | {len(d)} | {mean:+.3f} ± {error:.3f} |")
         # Each pair's steady state beside each other, the difference in units
         # of the two batch-means errors combined (which understate the spread
         # between samples, so the ratio overstates the significance).
@@ -96,17 +96,17 @@ def main(argv):
         print(f"| μs | μr | seed | quantity | reference ({column}) | under test ({column}) | difference "
               "| / combined error |")
         print("|---|---|---|---|---|---|---|---|")
-        for mu_s, mu_r, seed, loose, tight in structure:
+        for mu_s, mu_r, seed, reference, tested in structure:
             for key in QUANTITIES:
                 # Undefined values (k of a frictionless sample: null) are left out.
-                if loose.get(key) is None or tight.get(key) is None:
+                if reference.get(key) is None or tested.get(key) is None:
                     continue
-                a, b = loose[key], tight[key]
-                ea, eb = loose.get(key + "_error") or 0.0, tight.get(key + "_error") or 0.0
+                a, b = reference[key], tested[key]
+                ea, eb = reference.get(key + "_error") or 0.0, tested.get(key + "_error") or 0.0
                 combined = math.hypot(ea, eb)
                 ratio = f"{(b - a) / combined:+.1f}" if combined > 0 else "-"
-                print(f"| {mu_s} | {mu_r} | {seed} | {key} | {a:.4f} ± {ea:.4f} ({loose['tol']}) "
-                      f"| {b:.4f} ± {eb:.4f} ({tight['tol']}) | {b - a:+.4f} | {ratio} |")
+                print(f"| {mu_s} | {mu_r} | {seed} | {key} | {a:.4f} ± {ea:.4f} ({reference['setting']}) "
+                      f"| {b:.4f} ± {eb:.4f} ({tested['setting']}) | {b - a:+.4f} | {ratio} |")
     return 0
 
 
