@@ -2,7 +2,10 @@
 status, keep the last good checkpoint, and never leave a result file under
 its final name: a runaway disk and a stuck solver (the fault checks with
 tight limits), a full disk and a read-only folder (small tmpfs mounts; those
-cases are skipped where mounting is not allowed)."""
+cases are skipped where mounting is not allowed), and figures that cannot
+be drawn at the very end (no gnuplot on the PATH): that run leaves no
+summary.json, which is what marks a case finished for a sweep, and resumes
+from its checkpoint to the results of an uninterrupted run."""
 import os
 import shutil
 import subprocess
@@ -51,6 +54,31 @@ def main():
                   f"{name}: one line naming the fault, the step and the quantity")
             check(os.path.exists(os.path.join(folder, "checkpoint.h5")), f"{name}: the checkpoint is kept")
             no_results(folder, name)
+
+        folder = os.path.join(work, "figures")
+        empty_path = os.path.join(work, "no-gnuplot")
+        os.makedirs(empty_path)
+        code, lines = shear(folder, [], dict(os.environ, PATH=empty_path))
+        print("figures", code, lines)
+        check(code == 1, f"figures: exit status 1 (got {code})")
+        check(len(lines) == 1 and "figures" in lines[0] and "gnuplot" in lines[0],
+              f"figures: one line naming the figures and gnuplot: {lines}")
+        check(os.path.exists(os.path.join(folder, "checkpoint.h5")), "figures: the checkpoint is kept")
+        no_results(folder, "figures")
+        resumed = subprocess.run([BIN, "resume", folder], capture_output=True, text=True)
+        reference = os.path.join(work, "reference")
+        code_reference, _ = shear(reference, [])
+        check(resumed.returncode == 0 and code_reference == 0,
+              f"figures: resumed ({resumed.returncode}: {resumed.stderr.strip()}) and reference ({code_reference}) finish")
+        for name in RESULTS:
+            def content(run):
+                path = os.path.join(run, name)
+                if not os.path.exists(path):
+                    return None
+                with open(path) as f:
+                    return [line for line in f if "wall_time_s" not in line]
+            check(content(folder) is not None and content(folder) == content(reference),
+                  f"figures: the resumed {name} equals the uninterrupted run's")
 
         full = os.path.join(work, "full")
         if mount_tmpfs(full, "size=96k"):

@@ -510,10 +510,8 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume) {
     {
         FILE *series = run.series;
         run.series = NULL;
-        char final_path[4200];
-        snprintf(final_path, sizeof final_path, "%s/timeseries.csv", dir);
         const bool ok = fflush(series) == 0 && !ferror(series) && fsync(fileno(series)) == 0;
-        if (fclose(series) != 0 || !ok || rename(series_path, final_path) != 0) {
+        if (fclose(series) != 0 || !ok) {
             fprintf(stderr, "%s: cannot write %s/timeseries.csv\n", command, dir);
             goto done;
         }
@@ -551,48 +549,6 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume) {
 
     const double mu_star = rcdMeasure_Mean(&run.averages, RCD_MEASURE_MU_STAR);
     const double wall_time = run.elapsed_before + (now_seconds() - run.started_clock);
-    char summary_temporary[4200];
-    FILE *js = open_temporary(dir, "summary.json", summary_temporary, sizeof summary_temporary);
-    if (!js) {
-        fprintf(stderr, "%s: cannot write %s/summary.json\n", command, dir);
-        goto done;
-    }
-    fprintf(js, "{\n");
-    rcdJson_Number(js, "mu_s", config.world.mu_s, true);
-    rcdJson_Number(js, "mu_r", config.world.mu_r, true);
-    rcdJson_Averages(js, &run.averages);
-    rcdJson_Number(js, "pressure", config.shear.pressure, true);
-    rcdJson_Number(js, "alpha_n", pdf_alpha[RCD_QUANTITY_NORMAL], true);
-    rcdJson_Number(js, "beta_n", pdf_beta[RCD_QUANTITY_NORMAL], true);
-    rcdJson_Number(js, "alpha_t", pdf_alpha[RCD_QUANTITY_TANGENTIAL], true);
-    rcdJson_Number(js, "beta_t", pdf_beta[RCD_QUANTITY_TANGENTIAL], true);
-    rcdJson_Number(js, "alpha_m", pdf_alpha[RCD_QUANTITY_TORQUE], true);
-    rcdJson_Number(js, "beta_m", pdf_beta[RCD_QUANTITY_TORQUE], true);
-    rcdJson_Number(js, "xi0", xi0, true);
-    fprintf(js, "  \"xi0_crossed\": %s,\n", crossed ? "true" : "false");
-    rcdJson_Number(js, "inertial_number", sum.inertial_number_mean, true);
-    rcdJson_Number(js, "dissipation_rate", mu_star * sum.inertial_number_mean / rep.mean_diameter *
-                                             sqrt(config.shear.pressure) *
-                                             rcdMeasure_Mean(&run.averages, RCD_MEASURE_PRESSURE), true);
-    rcdJson_Number(js, "mean_diameter", rep.mean_diameter, true);
-    rcdJson_Number(js, "box_width", rep.box_width, true);
-    fprintf(js, "  \"n_particles\": %d,\n", rep.disk_count);
-    rcdJson_Number(js, "strain", sum.strain, true);
-    fprintf(js, "  \"steady_snapshots\": %lld,\n", (long long)run.averages.snapshot_count);
-    fprintf(js, "  \"pdf_frames\": %lld,\n", (long long)run.pooled_frames);
-    rcdJson_Number(js, "max_overlap", sum.max_overlap / rep.mean_diameter, true);
-    rcdJson_Number(js, "sweeps_mean", sum.sweeps_mean, true);
-    rcdJson_Number(js, "closing_rounds_mean", sum.closing_rounds_mean, true);
-    fprintf(js, "  \"steps\": %lld,\n", (long long)sum.steps);
-    fprintf(js, "  \"nonconverged_steps\": %lld,\n", (long long)sum.nonconverged_steps);
-    fprintf(js, "  \"settled\": %s,\n", rep.settled ? "true" : "false");
-    rcdJson_Number(js, "wall_time_s", wall_time, true);
-    fprintf(js, "  \"rollcd_version\": \"%s\"\n", rcdCli_Version());
-    fprintf(js, "}\n");
-    if (commit_temporary(js, summary_temporary, dir, "summary.json") != 0) {
-        fprintf(stderr, "%s: cannot write %s/summary.json\n", command, dir);
-        goto done;
-    }
     printf("steady state (last %.0f%% of gamma = %.3g, %lld snapshots): mu* = %.4f (wall %.4f), nu = %.4f, "
            "nu* = %.4f, k = %.3f, xi0 = %.3f\n",
            100.0 * config.shear.steady_fraction, sum.strain, (long long)run.averages.snapshot_count, mu_star,
@@ -676,6 +632,60 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume) {
         }
         printf("figures: %d in %s/ (PNG and SVG, with their gnuplot scripts and data)\n", figure_count,
                figures_dir);
+    }
+    /* The series and the summary get their final names last, after the final
+     * snapshot and the figures: a sweep takes a case with summary.json for
+     * finished, so a run that fails at its end must not leave one (it
+     * resumes from its last checkpoint instead). */
+    {
+        char final_path[4200];
+        snprintf(final_path, sizeof final_path, "%s/timeseries.csv", dir);
+        if (rename(series_path, final_path) != 0) {
+            fprintf(stderr, "%s: cannot write %s/timeseries.csv\n", command, dir);
+            goto done;
+        }
+    }
+    char summary_temporary[4200];
+    FILE *js = open_temporary(dir, "summary.json", summary_temporary, sizeof summary_temporary);
+    if (!js) {
+        fprintf(stderr, "%s: cannot write %s/summary.json\n", command, dir);
+        goto done;
+    }
+    fprintf(js, "{\n");
+    rcdJson_Number(js, "mu_s", config.world.mu_s, true);
+    rcdJson_Number(js, "mu_r", config.world.mu_r, true);
+    rcdJson_Averages(js, &run.averages);
+    rcdJson_Number(js, "pressure", config.shear.pressure, true);
+    rcdJson_Number(js, "alpha_n", pdf_alpha[RCD_QUANTITY_NORMAL], true);
+    rcdJson_Number(js, "beta_n", pdf_beta[RCD_QUANTITY_NORMAL], true);
+    rcdJson_Number(js, "alpha_t", pdf_alpha[RCD_QUANTITY_TANGENTIAL], true);
+    rcdJson_Number(js, "beta_t", pdf_beta[RCD_QUANTITY_TANGENTIAL], true);
+    rcdJson_Number(js, "alpha_m", pdf_alpha[RCD_QUANTITY_TORQUE], true);
+    rcdJson_Number(js, "beta_m", pdf_beta[RCD_QUANTITY_TORQUE], true);
+    rcdJson_Number(js, "xi0", xi0, true);
+    fprintf(js, "  \"xi0_crossed\": %s,\n", crossed ? "true" : "false");
+    rcdJson_Number(js, "inertial_number", sum.inertial_number_mean, true);
+    rcdJson_Number(js, "dissipation_rate", mu_star * sum.inertial_number_mean / rep.mean_diameter *
+                                             sqrt(config.shear.pressure) *
+                                             rcdMeasure_Mean(&run.averages, RCD_MEASURE_PRESSURE), true);
+    rcdJson_Number(js, "mean_diameter", rep.mean_diameter, true);
+    rcdJson_Number(js, "box_width", rep.box_width, true);
+    fprintf(js, "  \"n_particles\": %d,\n", rep.disk_count);
+    rcdJson_Number(js, "strain", sum.strain, true);
+    fprintf(js, "  \"steady_snapshots\": %lld,\n", (long long)run.averages.snapshot_count);
+    fprintf(js, "  \"pdf_frames\": %lld,\n", (long long)run.pooled_frames);
+    rcdJson_Number(js, "max_overlap", sum.max_overlap / rep.mean_diameter, true);
+    rcdJson_Number(js, "sweeps_mean", sum.sweeps_mean, true);
+    rcdJson_Number(js, "closing_rounds_mean", sum.closing_rounds_mean, true);
+    fprintf(js, "  \"steps\": %lld,\n", (long long)sum.steps);
+    fprintf(js, "  \"nonconverged_steps\": %lld,\n", (long long)sum.nonconverged_steps);
+    fprintf(js, "  \"settled\": %s,\n", rep.settled ? "true" : "false");
+    rcdJson_Number(js, "wall_time_s", wall_time, true);
+    fprintf(js, "  \"rollcd_version\": \"%s\"\n", rcdCli_Version());
+    fprintf(js, "}\n");
+    if (commit_temporary(js, summary_temporary, dir, "summary.json") != 0) {
+        fprintf(stderr, "%s: cannot write %s/summary.json\n", command, dir);
+        goto done;
     }
     printf("results in %s/ (config.ini, timeseries.csv, summary.json, figures/, %d snapshots in snapshots/ "
            "and vtk/ with particles.pvd and contacts.pvd)\n", dir, run.snapshot_count);

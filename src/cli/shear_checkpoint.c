@@ -334,8 +334,8 @@ int rcdShearRun_ReadCheckpoint(ShearRun *run, rcdWorld **world, rcdShearState *s
         goto done;
     }
     /* The rows written after the checkpoint are written again. A run killed
-     * after its last step has already renamed the series to its final name
-     * (summary.json, written next, is what marks it finished): that file
+     * just before writing summary.json (what marks it finished) has already
+     * renamed the series to its final name: that file
      * holds every row the checkpoint records, so it becomes the partial
      * series again. */
     char series[4300], final_series[4300];
