@@ -2,6 +2,7 @@
  *
  *   rollcd_bench [--scene NAME]... [--repeat R] [--steps K] [--csv FILE]
  *                [--solver serial|coloured|accelerated|coloured-accelerated] [--threads N]
+ *                [--settle-steps K] [--startup-steps K]
  *
  * A scene builds a polydisperse packing (geometric deposition, then settling
  * under sigma = 1 with the lab's protocol, capped at a number of steps for
@@ -16,7 +17,9 @@
  * CSV has one row per scene and workload with the minimum and median over
  * repeats, and the solver variant and thread count it ran with. The packing
  * is always settled with the serial solver, so that every variant is
- * measured on the same sample. */
+ * measured on the same sample. --settle-steps and --startup-steps replace
+ * every chosen scene's caps on settling and on the shear start-up: a run
+ * under valgrind (cache simulation) cannot afford the scenes' own. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -201,7 +204,8 @@ static int run_scene(const Scene *scene, const SolverChoice *solver_choice, int 
 static void usage(FILE *out) {
     fprintf(out, "usage: rollcd_bench [--scene NAME]... [--repeat R] [--steps K] [--csv FILE]\n"
                  "                    [--solver serial|coloured|accelerated|coloured-accelerated]\n"
-                 "                    [--threads N (0: OpenMP's default)]\nscenes:");
+                 "                    [--threads N (0: OpenMP's default)] [--settle-steps K] [--startup-steps K]\n"
+                 "scenes:");
     for (int s = 0; s < SCENE_COUNT; s++) fprintf(out, " %s", scenes[s].name);
     fprintf(out, "\n(default: every scene but packing_100k)\n");
 }
@@ -212,6 +216,7 @@ int main(int argc, char **argv) {
     const char *csv_path = NULL;
     bool selected[SCENE_COUNT] = {false};
     bool any = false;
+    int settle_steps = -1, startup_steps = -1; /* -1: the scene's own */
     for (int a = 1; a < argc; a++) {
         if (strcmp(argv[a], "--help") == 0 || strcmp(argv[a], "-h") == 0) {
             usage(stdout);
@@ -248,6 +253,15 @@ int main(int argc, char **argv) {
                 fprintf(stderr, "bench: unknown solver '%s' (serial, coloured or accelerated)\n", val);
                 return 2;
             }
+        } else if (strcmp(opt, "--settle-steps") == 0 || strcmp(opt, "--startup-steps") == 0) {
+            char *end = NULL;
+            const long count = strtol(val, &end, 10);
+            if (end == val || *end != '\0' || count < 0 || count > 1000000) {
+                fprintf(stderr, "bench: %s must be an integer from 0 to 1000000\n", opt);
+                return 2;
+            }
+            if (opt[2] == 's' && opt[3] == 'e') settle_steps = (int)count;
+            else startup_steps = (int)count;
         } else if (strcmp(opt, "--threads") == 0) {
             char *end = NULL;
             const long threads = strtol(val, &end, 10);
@@ -277,8 +291,13 @@ int main(int argc, char **argv) {
                  "bytes_per_disk,nonconverged_steps,max_overlap,build_s,settle_steps,settled,sliding_fraction,"
                  "rolling_fraction\n");
     int failures = 0;
-    for (int s = 0; s < SCENE_COUNT; s++)
-        if (any ? selected[s] : !scenes[s].on_request) failures += run_scene(&scenes[s], &solver_choice, repeat, steps, csv);
+    for (int s = 0; s < SCENE_COUNT; s++) {
+        if (!(any ? selected[s] : !scenes[s].on_request)) continue;
+        Scene scene = scenes[s];
+        if (settle_steps >= 0) scene.settle_max_steps = settle_steps;
+        if (startup_steps >= 0) scene.startup_steps = startup_steps;
+        failures += run_scene(&scene, &solver_choice, repeat, steps, csv);
+    }
     if (csv != stdout) fclose(csv);
     return failures ? 1 : 0;
 }
