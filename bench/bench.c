@@ -260,7 +260,7 @@ int main(int argc, char **argv) {
                 fprintf(stderr, "bench: %s must be an integer from 0 to 1000000\n", opt);
                 return 2;
             }
-            if (opt[2] == 's' && opt[3] == 'e') settle_steps = (int)count;
+            if (strcmp(opt, "--settle-steps") == 0) settle_steps = (int)count;
             else startup_steps = (int)count;
         } else if (strcmp(opt, "--threads") == 0) {
             char *end = NULL;
