@@ -12,7 +12,11 @@
 # cache is simulated as a 512 kB 8-way one, the size of one core's L2 on
 # the development VM, so that "LL" misses are the misses of a core's own
 # caches. Writes OUT/SCENE.cachegrind, OUT/SCENE.csv and prints
-# per_update.py's table for each scene.
+# per_update.py's table for each scene, for the functions named in
+# FUNCTIONS (default: per_update.py's, the accelerated variant's sweep and
+# the rest of its solve; a build that inlines its sweep, as
+# bench/layout/rows-112-fused.patch does, needs
+# FUNCTIONS=rcdContacts_SolveAccelerated).
 set -euo pipefail
 out=${1:?usage: run.sh OUT [BUILD] [SCENE ...]}
 build=${2:-./build}
@@ -26,5 +30,6 @@ for scene in "${scenes[@]}"; do
     --cachegrind-out-file="$out/$scene.cachegrind" \
     "$build/rollcd_bench" --scene "$scene" --solver accelerated --settle-steps 3 --startup-steps 0 \
     --repeat 1 --steps 2 --csv "$out/$scene.csv" > "$out/$scene.log" 2>&1
-  /usr/bin/python3 "$here/per_update.py" "$out/$scene.cachegrind" "$out/$scene.csv"
+  # shellcheck disable=SC2086  # FUNCTIONS is a list of names
+  /usr/bin/python3 "$here/per_update.py" "$out/$scene.cachegrind" "$out/$scene.csv" ${FUNCTIONS:-}
 done
