@@ -34,6 +34,7 @@ set yrange [-0.025:0.625]
 set key below
 set tics out
 plot datafile index 0 using 1:2:6:7:8:9:3 with boxxyerror fs solid 1.0 noborder lc palette notitle, \
-     datafile index 1 using 1:2 with lines lc rgb iso_colour lw iso_width notitle
+     datafile index 1 using 1:2 with lines lc rgb iso_colour lw iso_width notitle, \
+     datafile index 2 using 1:2 with lines lc rgb boundary_colour lw boundary_width title 'k = 0'
 set output
 }
