@@ -31,6 +31,15 @@ def no_results(folder, label):
         check(not os.path.exists(os.path.join(folder, name)), f"{label}: no {name}")
 
 
+def result_lines(folder, name):
+    """A result file's lines but its wall time, or None without the file."""
+    path = os.path.join(folder, name)
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return [line for line in f if "wall_time_s" not in line]
+
+
 def mount_tmpfs(path, options):
     os.makedirs(path, exist_ok=True)
     return subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", path],
@@ -71,13 +80,8 @@ def main():
         check(resumed.returncode == 0 and code_reference == 0,
               f"figures: resumed ({resumed.returncode}: {resumed.stderr.strip()}) and reference ({code_reference}) finish")
         for name in RESULTS:
-            def content(run):
-                path = os.path.join(run, name)
-                if not os.path.exists(path):
-                    return None
-                with open(path) as f:
-                    return [line for line in f if "wall_time_s" not in line]
-            check(content(folder) is not None and content(folder) == content(reference),
+            resumed_lines = result_lines(folder, name)
+            check(resumed_lines is not None and resumed_lines == result_lines(reference, name),
                   f"figures: the resumed {name} equals the uninterrupted run's")
 
         full = os.path.join(work, "full")
