@@ -5,7 +5,8 @@ Case A: 100 s, 1,000 steps, 10 sweeps a step (1e-2 s a sweep), 5 steps at
 the limit of 100 sweeps; case B: 300 s, 2,000 steps, 30 sweeps a step
 (5e-3 s a sweep), 10 at the limit. Mean 200 s a case,
 so a 36-case grid on 2 cores takes 1 h, and half an hour needs 2 times
-less. A folder without cases is refused with status 2. Run by ctest;
+less. A folder without cases is refused with status 2. Then the time left on a
+small grid (--study), worked out by hand below. Run by ctest;
 standard library only.
 """
 import json
@@ -47,6 +48,51 @@ with tempfile.TemporaryDirectory() as tmp:
     run = subprocess.run([sys.executable, SCRIPT, empty], capture_output=True, text=True)
     check(run.returncode == 2, f"empty folder: status {run.returncode}")
     check("no cases/*/summary.json" in run.stderr, "empty folder: message")
+
+# The time left on a grid (--study): mu_s 0, 0.5, 1 by list, mu_r 0 to 0.1
+# by step. Finished: A (0, 0) 3600 s and 1e6 sweeps, B (1, 0) 10800 s and
+# 3e6, C (0, 0.1) 7200 s and 4e6, C placed by its config.ini rather than its
+# summary. (0.5, 0) and (0.5, 0.1) are one grid step from all three: 7200 s
+# and 8/3e6 sweeps each; (1, 0.1) is one step from B only: 10800 s, 3e6.
+# Left: 3 cases, 25200 s on 2 cores = 3.5 h; 8.33e6 sweeps at the finished
+# cases' 21600 s / 8e6 = 2700 us a sweep = 3.1 h. The whole-map mean would
+# give 3 x 7200 s / 2 = 3.0 h instead.
+with tempfile.TemporaryDirectory() as tmp:
+    cases = (("a", 0.0, 0.0, 3600.0, 1000, True), ("b", 1.0, 0.0, 10800.0, 3000, True),
+             ("c", 0.0, 0.1, 7200.0, 4000, False))
+    for name, mu_s, mu_r, wall, steps, in_summary in cases:
+        os.makedirs(os.path.join(tmp, "cases", name))
+        summary = {"wall_time_s": wall, "steps": steps, "sweeps_mean": 1000.0}
+        if in_summary:
+            summary.update(mu_s=mu_s, mu_r=mu_r)
+        with open(os.path.join(tmp, "cases", name, "summary.json"), "w") as f:
+            json.dump(summary, f)
+        with open(os.path.join(tmp, "cases", name, "config.ini"), "w") as f:
+            f.write("[material]\nwall_mu_s = 10\n" + ("" if in_summary else f"mu_s = {mu_s}\nmu_r = {mu_r}\n"))
+    study = os.path.join(tmp, "study.ini")
+    with open(study, "w") as f:
+        f.write("[study]\nname = grid\nmu_s_list = 0, 0.5, 1\nmu_r_from = 0\nmu_r_to = 0.1\nmu_r_step = 0.1\n"
+                "[material]\nmu_s = 9\n")
+    run = subprocess.run([sys.executable, SCRIPT, tmp, "--study", study], capture_output=True, text=True)
+    out = run.stdout
+    print(out)
+    check(run.returncode == 0, f"grid: status {run.returncode}: {run.stderr}")
+    check("grid of 6 cases on 2 cores: 6.0 h" in out, "grid: its size from the study file")
+    check("mu_s = 0: 2 cases, mean 5400 s, 2.50 million sweeps, 2160 us" in out, "grid: the mu_s = 0 line")
+    check("mu_s = 1: 1 case, mean 10800 s, 3.00 million sweeps, 3600 us" in out, "grid: the mu_s = 1 line")
+    check("left: 3 cases, 3.5 h on 2 cores" in out, "grid: wall time left by nearest cases")
+    check("8 million sweeps, 3.1 h at 2700 us a sweep" in out, "grid: sweeps left at the overall rate")
+    # A study file without the mu_r axis, and a finished case off the grid.
+    with open(study, "w") as f:
+        f.write("[study]\nmu_s_list = 0, 0.5, 1\nmu_r_from = 0\nmu_r_step = 0.1\n")
+    run = subprocess.run([sys.executable, SCRIPT, tmp, "--study", study], capture_output=True, text=True)
+    check(run.returncode == 2, f"no mu_r_to: status {run.returncode}")
+    check(f"{study}: [study] has no mu_r_list and no mu_r_to" in run.stderr, f"no mu_r_to: message {run.stderr!r}")
+    with open(study, "w") as f:
+        f.write("[study]\nmu_s_list = 0, 1\nmu_r_list = 0\n")
+    run = subprocess.run([sys.executable, SCRIPT, tmp, "--study", study], capture_output=True, text=True)
+    check(run.returncode == 2, f"off the grid: status {run.returncode}")
+    check("mu_s = 0, mu_r = 0.1 is not on its grid" in run.stderr, f"off the grid: message {run.stderr!r}")
 
 if failures:
     sys.exit(1)
