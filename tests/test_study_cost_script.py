@@ -21,6 +21,10 @@ SOURCE = os.environ.get("ROLLCD_SOURCE_DIR", os.path.join(os.path.dirname(__file
 SCRIPT = os.path.join(SOURCE, "bench", "study_cost.py")
 
 
+def run_script(*args):
+    return subprocess.run([sys.executable, SCRIPT, *args], capture_output=True, text=True)
+
+
 with tempfile.TemporaryDirectory() as tmp:
     for name, wall, steps, sweeps, limited in (("a", 100.0, 1000, 10.0, 5), ("b", 300.0, 2000, 30.0, 10)):
         os.makedirs(os.path.join(tmp, "cases", name))
@@ -30,8 +34,7 @@ with tempfile.TemporaryDirectory() as tmp:
             f.write("# resolved\n[solver]\ntime_step = 0.01\nmax_sweeps = 100 ; limit\n[output]\nmax_sweeps_x = 3\n")
     # An interrupted case has no summary.json and must not count.
     os.makedirs(os.path.join(tmp, "cases", "pending"))
-    run = subprocess.run([sys.executable, SCRIPT, tmp, "--cores", "2", "--hours", "0.5", "--grid", "36"],
-                         capture_output=True, text=True)
+    run = run_script(tmp, "--cores", "2", "--hours", "0.5", "--grid", "36")
     out = run.stdout
     print(out)
     check(run.returncode == 0, f"status {run.returncode}: {run.stderr}")
@@ -45,7 +48,7 @@ with tempfile.TemporaryDirectory() as tmp:
     check("steps at the sweep limit: 0.5 % of the steps, at least 2.1 % of the sweeps" in out, "sweep-limit share")
     empty = os.path.join(tmp, "empty")
     os.makedirs(empty)
-    run = subprocess.run([sys.executable, SCRIPT, empty], capture_output=True, text=True)
+    run = run_script(empty)
     check(run.returncode == 2, f"empty folder: status {run.returncode}")
     check("no cases/*/summary.json" in run.stderr, "empty folder: message")
 
@@ -73,7 +76,7 @@ with tempfile.TemporaryDirectory() as tmp:
     with open(study, "w") as f:
         f.write("[study]\nname = grid\nmu_s_list = 0, 0.5, 1\nmu_r_from = 0\nmu_r_to = 0.1\nmu_r_step = 0.1\n"
                 "[material]\nmu_s = 9\n")
-    run = subprocess.run([sys.executable, SCRIPT, tmp, "--study", study], capture_output=True, text=True)
+    run = run_script(tmp, "--study", study)
     out = run.stdout
     print(out)
     check(run.returncode == 0, f"grid: status {run.returncode}: {run.stderr}")
@@ -85,12 +88,12 @@ with tempfile.TemporaryDirectory() as tmp:
     # A study file without the mu_r axis, and a finished case off the grid.
     with open(study, "w") as f:
         f.write("[study]\nmu_s_list = 0, 0.5, 1\nmu_r_from = 0\nmu_r_step = 0.1\n")
-    run = subprocess.run([sys.executable, SCRIPT, tmp, "--study", study], capture_output=True, text=True)
+    run = run_script(tmp, "--study", study)
     check(run.returncode == 2, f"no mu_r_to: status {run.returncode}")
     check(f"{study}: [study] has no mu_r_list and no mu_r_to" in run.stderr, f"no mu_r_to: message {run.stderr!r}")
     with open(study, "w") as f:
         f.write("[study]\nmu_s_list = 0, 1\nmu_r_list = 0\n")
-    run = subprocess.run([sys.executable, SCRIPT, tmp, "--study", study], capture_output=True, text=True)
+    run = run_script(tmp, "--study", study)
     check(run.returncode == 2, f"off the grid: status {run.returncode}")
     check("mu_s = 0, mu_r = 0.1 is not on its grid" in run.stderr, f"off the grid: message {run.stderr!r}")
 
