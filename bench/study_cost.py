@@ -116,11 +116,10 @@ def main():
         sweeps.append(s["sweeps_mean"])
         per_sweep.append(s["wall_time_s"] / (s["steps"] * s["sweeps_mean"]))
         config = os.path.join(os.path.dirname(f), "config.ini")
-        material = ini_values(config, "material")
-        if "mu_s" in s and "mu_r" in s:
-            material = {"mu_s": s["mu_s"], "mu_r": s["mu_r"]}
-        if "mu_s" in material and "mu_r" in material:
-            located.append((float(material["mu_s"]), float(material["mu_r"]), s["wall_time_s"],
+        # Older summaries lack the coefficients; their config.ini has them.
+        place = s if "mu_s" in s and "mu_r" in s else ini_values(config, "material")
+        if "mu_s" in place and "mu_r" in place:
+            located.append((float(place["mu_s"]), float(place["mu_r"]), s["wall_time_s"],
                             s["steps"] * s["sweeps_mean"]))
         limit = max_sweeps(config)
         if limit is None or "nonconverged_steps" not in s:
@@ -147,7 +146,8 @@ def main():
     mean_wall = statistics.mean(wall)
     grid_hours = args.grid * mean_wall / args.cores / 3600.0
     print(f"finished cases: {len(files)}")
-    print(f"wall time a case: mean {mean_wall:.0f} s, {min(wall):.0f}-{max(wall):.0f} s")
+    print(f"wall time a case: mean {mean_wall:.0f} s, {min(wall):.0f}-{max(wall):.0f} s; "
+          f"all of them {sum(wall) / args.cores / 3600.0:.1f} h on {args.cores} cores")
     print(f"steps a case: mean {statistics.mean(steps):.0f}")
     print(f"sweeps a step: mean {statistics.mean(sweeps):.1f}, {min(sweeps):.1f}-{max(sweeps):.1f}")
     print(f"wall time a sweep, all costs of a step included: mean {statistics.mean(per_sweep):.3g} s")
