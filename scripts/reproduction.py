@@ -20,6 +20,9 @@ import sys
 SATURATION_BAND = 0.03
 # The transition stripe: the band where neither mode dominates, |k| < 0.5.
 STRIPE_K = 0.5
+# Mirrored pairs closer than this count as level in the sign test: below the
+# report's printed precision of mu*.
+LEVEL = 5e-4
 
 
 def number(text):
@@ -82,6 +85,16 @@ def saturation(cut):
             break
         onset = x
     return plateau, onset, len(cut)
+
+
+def sign_test(ups, downs):
+    """Two-sided sign test: the chance of a split at least this uneven among
+    ups + downs fair coin tosses (level pairs are left out beforehand)."""
+    n = ups + downs
+    if n == 0:
+        return 1.0
+    tail = sum(math.comb(n, j) for j in range(max(ups, downs), n + 1)) / 2 ** n
+    return min(1.0, 2 * tail)
 
 
 def crossings(cut, level):
@@ -170,6 +183,19 @@ def report(path):
             say(f"- {label}: {len(chosen)}; mean |μ*(μs, μr) − μ*(μr, μs)| = {mean_abs:.3f}, mean signed"
                 f" (larger μs minus larger μr) {sum(differences) / len(differences):+.3f}; {within} within two"
                 f" combined standard errors.")
+        # Pairs next to the diagonal, where a symmetric map would put a pair's
+        # difference within its spread: whether they lean one way.
+        for gap in (0.05, 0.1):
+            near = [p for p in pairs if p[0] >= 0.1 - 1e-9 and abs(p[1] - p[0] - gap) < 1e-9]
+            if not near:
+                continue
+            ups = sum(1 for p in near if p[3] - p[2] >= LEVEL)
+            downs = sum(1 for p in near if p[2] - p[3] >= LEVEL)
+            say(f"- {gap:g} apart, both coefficients ≥ 0.1: {len(near)}; larger μs higher in {ups}, larger μr"
+                f" higher in {downs}, level (within {LEVEL:g}) in {len(near) - ups - downs}; two-sided sign test"
+                f" p = {sign_test(ups, downs):.2f}.")
+            say("  " + "; ".join(f"({p[1]:g}, {p[0]:g}) {p[3]:.3f} against {p[2]:.3f}: {p[3] - p[2]:+.3f}"
+                                 for p in near))
     else:
         say("No mirrored pair finished yet.")
 

@@ -70,6 +70,23 @@ def main():
         check(line in text, f"report has {line!r}")
     # Symmetry: mu*(a, b) - mu*(b, a) is known for every mirrored pair.
     check("mean signed (larger μs minus larger μr)" in text, "symmetry section filled")
+    # 0.05 apart: mu*(s + 0.05, s) - mu*(s, s + 0.05) = 0.5 [min(s + 0.05, 0.3) - min(s, 0.3)]
+    # - [min(s + 0.05, 0.2) - min(s, 0.2)]: -0.025 at s = 0.1 and 0.15, +0.025 at 0.2 and 0.25,
+    # 0 from 0.3 to 0.55; a 2-2 split is p = 1.
+    check("- 0.05 apart, both coefficients ≥ 0.1: 10; larger μs higher in 2, larger μr higher in 2, level"
+          " (within 0.0005) in 6; two-sided sign test p = 1.00." in text, "0.05-apart pairs counted")
+    check("(0.15, 0.1) 0.325 against 0.350: -0.025; (0.2, 0.15) 0.400 against 0.425: -0.025;" in text,
+          "0.05-apart pairs listed")
+    # 0.1 apart, s = 0.1 to 0.5: -0.05 at s = 0.1, 0 at 0.15, +0.05 at 0.2, +0.025 at 0.25, 0 beyond;
+    # 2 against 1: p = 2 (3 + 1) / 8 = 1.
+    check("- 0.1 apart, both coefficients ≥ 0.1: 9; larger μs higher in 2, larger μr higher in 1" in text,
+          "0.1-apart pairs counted")
+    # The sign test itself: 7 of 8 one way is 2 (8 + 1) / 256; 5 of 5 is 2 / 32.
+    sys.path.insert(0, os.path.dirname(SCRIPT))
+    import reproduction
+    check(abs(reproduction.sign_test(7, 1) - 18 / 256) < 1e-12, "sign test, 7 of 8")
+    check(abs(reproduction.sign_test(0, 5) - 2 / 32) < 1e-12, "sign test, 0 of 5")
+    check(reproduction.sign_test(0, 0) == 1.0 and reproduction.sign_test(3, 3) == 1.0, "sign test, even splits")
     # Map rows start with mu_r (at most 0.6), so only case rows start with mu_s = 0.8: 12, (0.8, 0.6) pending.
     check(sum(1 for line in text.splitlines() if line.startswith("| 0.8 | ")) == 12,
           "one case row per finished point at mu_s = 0.8")
