@@ -173,8 +173,8 @@ def report(path):
             if not (math.isnan(a) or math.isnan(b)):
                 pairs.append((s, r, a, b, math.hypot(ea, eb) if not (math.isnan(ea) or math.isnan(eb)) else math.nan))
     if pairs:
-        for label, chosen in (("all mirrored pairs", pairs), ("both coefficients ≥ 0.1",
-                                                              [p for p in pairs if p[0] >= 0.1 - 1e-9])):
+        interior = [p for p in pairs if p[0] >= 0.1 - 1e-9]
+        for label, chosen in (("all mirrored pairs", pairs), ("both coefficients ≥ 0.1", interior)):
             if not chosen:
                 continue
             differences = [p[3] - p[2] for p in chosen]
@@ -186,7 +186,7 @@ def report(path):
         # Pairs next to the diagonal, where a symmetric map would put a pair's
         # difference within its spread: whether they lean one way.
         for gap in (0.05, 0.1):
-            near = [p for p in pairs if p[0] >= 0.1 - 1e-9 and abs(p[1] - p[0] - gap) < 1e-9]
+            near = [p for p in interior if abs(p[1] - p[0] - gap) < 1e-9]
             if not near:
                 continue
             ups = sum(1 for p in near if p[3] - p[2] >= LEVEL)

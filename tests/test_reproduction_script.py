@@ -79,7 +79,8 @@ def main():
           "0.05-apart pairs listed")
     # 0.1 apart, s = 0.1 to 0.5: -0.05 at s = 0.1, 0 at 0.15, +0.05 at 0.2, +0.025 at 0.25, 0 beyond;
     # 2 against 1: p = 2 (3 + 1) / 8 = 1.
-    check("- 0.1 apart, both coefficients ≥ 0.1: 9; larger μs higher in 2, larger μr higher in 1" in text,
+    check("- 0.1 apart, both coefficients ≥ 0.1: 9; larger μs higher in 2, larger μr higher in 1, level"
+          " (within 0.0005) in 6; two-sided sign test p = 1.00." in text,
           "0.1-apart pairs counted")
     # The sign test itself: 7 of 8 one way is 2 (8 + 1) / 256; 5 of 5 is 2 / 32.
     sys.path.insert(0, os.path.dirname(SCRIPT))
