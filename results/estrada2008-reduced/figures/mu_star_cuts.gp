@@ -39,11 +39,11 @@ plot datafile index 0 using 1:2:3 with yerrorlines lt 1 title 'μ_r = 0', \
 set label 1 '(b)' at graph 0, graph 1 offset character -2, character 1 front
 set xlabel 'μ_r'
 plot datafile index 7 using 1:2:3 with yerrorlines lt 1 title 'μ_s = 0', \
-     datafile index 8 using 1:2:3 with yerrorlines lt 2 title 'μ_s = 0.1', \
+     datafile index 8 using 1:2:3 with yerrorlines lt 2 title 'μ_s = 0.15', \
      datafile index 9 using 1:2:3 with yerrorlines lt 3 title 'μ_s = 0.25', \
-     datafile index 10 using 1:2:3 with yerrorlines lt 4 title 'μ_s = 0.35', \
-     datafile index 11 using 1:2:3 with yerrorlines lt 5 title 'μ_s = 0.45', \
-     datafile index 12 using 1:2:3 with yerrorlines lt 6 title 'μ_s = 0.6', \
+     datafile index 10 using 1:2:3 with yerrorlines lt 4 title 'μ_s = 0.4', \
+     datafile index 11 using 1:2:3 with yerrorlines lt 5 title 'μ_s = 0.5', \
+     datafile index 12 using 1:2:3 with yerrorlines lt 6 title 'μ_s = 0.65', \
      datafile index 13 using 1:2:3 with yerrorlines lt 7 title 'μ_s = 0.8'
 unset multiplot
 set output
