@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Would a warm start predicted from the last two steps need fewer sweeps
+# than the last step's impulses alone? predict.patch (an experiment, not
+# in the engine) warm-starts each contact that carried a load in both of
+# the last two steps from r + alpha (r - r_prev), projected onto its
+# admissible set, alpha read from RCD_EXP_PREDICT (0: the engine's warm
+# start, bit for bit). Closing rounds restart from the step's own
+# solution, as in the engine. Results: docs/PERFORMANCE.md, 2026-12-21.
+#
+#   bash bench/warm_start/run.sh OUT
+#
+# Builds the patched rollcd_step_log in a detached worktree of HEAD (under
+# OUT, removed after the build), then runs the quick test to gamma = 0.6 (one trajectory each) at
+# each pair of PAIRS and each alpha of ALPHAS, two runs at a time, and
+# prints each log's summary line. About 8 minutes on 2 cores.
+set -euo pipefail
+out=$(realpath -m "${1:?usage: run.sh OUT}")
+pairs=${PAIRS:-"0.4:0.3 0.8:0.6 0.4:0.1 0.6:0.2 0.2:0.5 0:0"}
+alphas=${ALPHAS:-"0 -0.5 1"}
+root=$(git rev-parse --show-toplevel)
+mkdir -p "$out"
+if [[ ! -x "$out/build/rollcd_step_log" ]]; then
+  rm -rf "$out/tree"
+  git -C "$root" worktree add --detach "$out/tree" HEAD
+  git -C "$out/tree" apply "$root/bench/warm_start/predict.patch"
+  cmake -S "$out/tree" -B "$out/build" -DCMAKE_BUILD_TYPE=Release > "$out/cmake.log"
+  cmake --build "$out/build" --target rollcd_step_log -j2 >> "$out/cmake.log"
+  git -C "$root" worktree remove --force "$out/tree" # the binary needs no sources
+fi
+jobs=()
+for alpha in $alphas; do
+  for pair in $pairs; do
+    mus=${pair%%:*} mur=${pair##*:}
+    log="$out/alpha${alpha}_mus${mus}_mur${mur}.log"
+    [[ -f "$log.done" ]] && continue
+    ( cd "$root" && RCD_EXP_PREDICT="$alpha" "$out/build/rollcd_step_log" examples/quick.ini "$log" \
+        material.mu_s="$mus" material.mu_r="$mur" shear.strain=0.6 && touch "$log.done" ) &
+    jobs+=($!)
+    if (( ${#jobs[@]} == 2 )); then wait "${jobs[@]}"; jobs=(); fi
+  done
+done
+(( ${#jobs[@]} )) && wait "${jobs[@]}"
+for alpha in $alphas; do
+  for pair in $pairs; do
+    mus=${pair%%:*} mur=${pair##*:}
+    echo "alpha $alpha (mu_s, mu_r) = ($mus, $mur): $(tail -n 1 "$out/alpha${alpha}_mus${mus}_mur${mur}.log")"
+  done
+done
