@@ -224,6 +224,19 @@ def report(path):
         v, s, r = min(low)
         say(f"Lowest ν* = {v:.3f} at (μs, μr) = ({s:g}, {r:g}); {sum(1 for x in low if x[0] <= 0.3)} of"
             f" {len(low)} points at 0.3 or below.\n")
+        at_most = sorted(x for x in low if x[0] <= 0.3)
+        if at_most:
+            say("At 0.3 or below, lowest first: " + ", ".join(f"{v:.3f} at ({s:g}, {r:g})" for v, s, r in at_most)
+                + ".\n")
+        say("Along μr at each μs: the range with rolling resistance, and the value without.\n")
+        for x in mu_s:
+            rolling = [v for v, s, r in low if s == x and r > 0]
+            plain = value(grid, x, 0.0, "nu_star")
+            if rolling or not math.isnan(plain):
+                span = (f"{min(rolling):.3f}–{max(rolling):.3f} at μr > 0 ({len(rolling)} points)" if rolling
+                        else "none at μr > 0")
+                say(f"- μs = {x:g}: {span}; {fmt(plain)} at μr = 0")
+        say("")
         say(map_table(grid, "nu_star"))
 
     say("\n### The ξ0 = 0 region (article: from μs ≈ 0.6 and μr ≈ 0.25; never without rolling resistance)\n")

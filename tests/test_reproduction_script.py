@@ -57,6 +57,11 @@ def main():
         "| 0.3 | 0.300 | 0.175 – 0.425 | 0.250 |",
         # (0.8, 0.6) is pending: 0.8 - 0.4 - 0.22.
         "Lowest ν* = 0.180 at (μs, μr) = (0.8, 0.55)",
+        # 0.8 - 0.5 mu_s - 0.4 mu_r, lowest first; (0.8, 0.6) is pending.
+        "At 0.3 or below, lowest first: 0.180 at (0.8, 0.55), 0.185 at (0.75, 0.6), 0.200 at (0.8, 0.5),",
+        # mu_s = 0.8: 0.38 at mu_r = 0.05 down to 0.18 at 0.55, 0.4 at 0; mu_s = 0.15: (0.15, 0.35) is pending.
+        "- μs = 0.8: 0.180–0.380 at μr > 0 (11 points); 0.400 at μr = 0",
+        "- μs = 0.15: 0.485–0.705 at μr > 0 (11 points); 0.725 at μr = 0",
         # 5 x 8 points at mu_s >= 0.6, mu_r >= 0.25, less the pending (0.8, 0.6).
         "39 of 219 points have ξ0 = 0. Without rolling resistance (μr = 0): 0 of them.",
         "- μr = 0.25: ξ0 = 0 at μs = 0.6, 0.65, 0.7, 0.75, 0.8",
