@@ -10,8 +10,8 @@
 #   bash bench/warm_start/run.sh OUT
 #
 # Builds the patched rollcd_step_log in a detached worktree of HEAD (under
-# OUT, removed after the build), then runs the quick test to gamma = 0.6 (one trajectory each) at
-# each pair of PAIRS and each alpha of ALPHAS, two runs at a time, and
+# OUT, removed after the build), then runs the quick test to gamma = 0.6
+# (one trajectory each) at each pair of PAIRS and each alpha of ALPHAS, two runs at a time, and
 # prints each log's summary line. About 8 minutes on 2 cores.
 set -euo pipefail
 out=$(realpath -m "${1:?usage: run.sh OUT}")
@@ -36,10 +36,13 @@ for alpha in $alphas; do
     ( cd "$root" && RCD_EXP_PREDICT="$alpha" "$out/build/rollcd_step_log" examples/quick.ini "$log" \
         material.mu_s="$mus" material.mu_r="$mur" shear.strain=0.6 && touch "$log.done" ) &
     jobs+=($!)
-    if (( ${#jobs[@]} == 2 )); then wait "${jobs[@]}"; jobs=(); fi
+    if (( ${#jobs[@]} == 2 )); then
+      for job in "${jobs[@]}"; do wait "$job"; done # each, so that a failed run stops the script
+      jobs=()
+    fi
   done
 done
-(( ${#jobs[@]} )) && wait "${jobs[@]}"
+for job in "${jobs[@]}"; do wait "$job"; done
 for alpha in $alphas; do
   for pair in $pairs; do
     mus=${pair%%:*} mur=${pair##*:}
