@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Can a Krylov step on the face that the sweeps have found (the contacts'
+# open / sticking / sliding / rolling statuses held, the contact laws then
+# linear) cut the sweeps a step? face_krylov.patch (an experiment, not in
+# the engine; its header lists the knobs) adds such a step to the default
+# (accelerated) variant every PERIOD sweeps, kept only where it lowers the
+# natural-map residual. Results: docs/PERFORMANCE.md, 2026-12-21.
+#
+#   bash bench/subspace/run.sh OUT
+#
+# Builds the patched rollcd_step_log in a detached worktree of HEAD (under
+# OUT, removed after the build), then runs the quick test to gamma = 0.1 at
+# each pair of PAIRS with each variant below, two runs at a time, and prints
+# each run's summary line, its Krylov counts and its wall time. "control"
+# takes a step of no Krylov iterations (so kept only where the projection
+# alone lowers the residual): what the schedule costs by itself. About 8
+# minutes on 2 cores.
+set -euo pipefail
+out=$(realpath -m "${1:?usage: run.sh OUT}")
+pairs=${PAIRS:-"0.4:0.1 0.8:0.6"}
+# name and environment of each variant; "engine" is the engine bit for bit.
+variants=(
+  "engine RCD_EXP_PERIOD=0"
+  "control RCD_EXP_PERIOD=20 RCD_EXP_ITER=0"
+  "cg10 RCD_EXP_PERIOD=20 RCD_EXP_ITER=10"
+  "cg10-unbounded RCD_EXP_PERIOD=20 RCD_EXP_ITER=10 RCD_EXP_NOBOUND=1"
+  "minres10 RCD_EXP_PERIOD=20 RCD_EXP_ITER=10 RCD_EXP_MINRES=1"
+  "minres3 RCD_EXP_PERIOD=20 RCD_EXP_ITER=3 RCD_EXP_MINRES=1"
+  "minres3-momentum RCD_EXP_PERIOD=20 RCD_EXP_ITER=3 RCD_EXP_MINRES=1 RCD_EXP_KEEPMOMENTUM=1"
+)
+root=$(git rev-parse --show-toplevel)
+mkdir -p "$out"
+if [[ ! -x "$out/build/rollcd_step_log" ]]; then
+  rm -rf "$out/tree"
+  git -C "$root" worktree add --detach "$out/tree" HEAD
+  git -C "$out/tree" apply "$root/bench/subspace/face_krylov.patch"
+  cmake -S "$out/tree" -B "$out/build" -DCMAKE_BUILD_TYPE=Release > "$out/cmake.log"
+  cmake --build "$out/build" --target rollcd_step_log -j2 >> "$out/cmake.log"
+  git -C "$root" worktree remove --force "$out/tree" # the binary needs no sources
+fi
+jobs=()
+for variant in "${variants[@]}"; do
+  read -r name settings <<< "$variant"
+  for pair in $pairs; do
+    mus=${pair%%:*} mur=${pair##*:}
+    log="$out/${name}_mus${mus}_mur${mur}.log"
+    [[ -f "$log.done" ]] && continue
+    # shellcheck disable=SC2086 # settings is a list of NAME=VALUE words
+    ( cd "$root" && /usr/bin/time -f "wall %e s" -o "$log.time" env $settings "$out/build/rollcd_step_log" \
+        examples/quick.ini "$log" material.mu_s="$mus" material.mu_r="$mur" shear.strain=0.1 2> "$log.err" \
+        && touch "$log.done" ) &
+    jobs+=($!)
+    if (( ${#jobs[@]} == 2 )); then
+      for job in "${jobs[@]}"; do wait "$job"; done # each, so that a failed run stops the script
+      jobs=()
+    fi
+  done
+done
+for job in "${jobs[@]}"; do wait "$job"; done
+for variant in "${variants[@]}"; do
+  read -r name settings <<< "$variant"
+  for pair in $pairs; do
+    mus=${pair%%:*} mur=${pair##*:}
+    log="$out/${name}_mus${mus}_mur${mur}.log"
+    echo "$name (mu_s, mu_r) = ($mus, $mur): $(tail -n 1 "$log")"
+    echo "    $(tail -n 1 "$log.err"); $(cat "$log.time")"
+  done
+done
