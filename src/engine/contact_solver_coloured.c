@@ -39,6 +39,7 @@
 #include <string.h>
 
 #include "engine/contact_kernel.h"
+#include "engine/contact_kernel_wide.h"
 #include "engine/momentum.h"
 
 /* As in the accelerated variant: the fallback's relaxation. */
@@ -151,22 +152,17 @@ void rcdContacts_Colour(rcdWorld *w) {
     cs->block_count = block;
 }
 
+/* A block lies within one colour, so its rows write disjoint bodies and the
+ * wide kernel may take them four at a time. */
 static void sweep_block(rcdColouredSweep *cs, rcdVelocity *v, int block, double relaxation) {
-    double change = 0.0, impulse = 0.0;
-    for (int r = cs->block_first[block]; r < cs->block_first[block + 1]; r++) {
-        rcdContactRow *row = &cs->rows[r];
-        const rcdContactUpdate u = update_contact_relaxed(v, row, row->i == BODY_BOTTOM_WALL, relaxation);
-        cs->status[r] = (uint8_t)(u.sliding | u.rolling << 1);
-        change += u.change;
-        impulse += u.impulse;
-    }
-    cs->block_change[block] = change;
-    cs->block_impulse[block] = impulse;
+    const int first = cs->block_first[block];
+    rcdWide_SweepRows(v, &cs->rows[first], &cs->status[first], cs->block_first[block + 1] - first, relaxation,
+                      &cs->block_change[block], &cs->block_impulse[block]);
 }
 
 static void extrapolate_block(rcdColouredSweep *cs, rcdVelocity *v, int block, double beta) {
-    for (int r = cs->block_first[block]; r < cs->block_first[block + 1]; r++)
-        extrapolate_row(v, &cs->rows[r], &cs->previous[r], beta, cs->rows[r].i == BODY_BOTTOM_WALL);
+    const int first = cs->block_first[block];
+    rcdWide_ExtrapolateRows(v, &cs->rows[first], &cs->previous[first], cs->block_first[block + 1] - first, beta);
 }
 
 /* The coloured copies' impulses back into the world's rows, which the

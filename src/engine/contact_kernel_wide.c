@@ -1,0 +1,224 @@
+/* The per-contact update of contact_kernel.h, four contacts at a time, for
+ * the coloured sweeps: the contacts of a colour share no body that is
+ * written (the bottom wall, body i of its contacts, never is), so four
+ * consecutive ones can be updated at once.
+ *
+ * Why: in the serial-order sweep an update is about 240 instructions with
+ * 1.5 mispredicted branches, most in the local solver's state tests, whose
+ * outcomes follow the contacts' states (docs/PERFORMANCE.md, cachegrind).
+ * Here the local problem is solved for all four lanes along every branch at
+ * once and the answers are selected lane by lane, so nothing mispredicts
+ * and the arithmetic runs four wide.
+ *
+ * The result is the scalar update's, bit for bit: every lane does the same
+ * IEEE operations in the same order as update_contact_inlined and
+ * rcdLocal_Solve (no contraction into fused multiply-adds: ISO C mode, and
+ * the AVX2 clone is not given FMA), the candidates of the box problem are
+ * taken in the scalar order with the same strict comparison, and the sums
+ * of the stopping rule are added lane after lane. tests/test_solver_wide.c
+ * checks this against the scalar kernel, and the coloured variants' own
+ * tests check their bits. */
+#include "engine/contact_kernel_wide.h"
+
+#include <string.h>
+
+#include "engine/contact_kernel.h"
+
+/* The helpers below take and return 32-byte vectors; gcc warns that their
+ * calling convention differs with and without AVX, which cannot matter for
+ * static functions that are always inlined. */
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+typedef double d4 __attribute__((vector_size(32)));
+typedef long long m4 __attribute__((vector_size(32)));
+
+static inline RCD_ALWAYS_INLINE d4 select4(m4 mask, d4 yes, d4 no) { return (d4)(((m4)yes & mask) | ((m4)no & ~mask)); }
+
+static inline RCD_ALWAYS_INLINE d4 abs4(d4 x) {
+    const m4 magnitude = {INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX};
+    return (d4)((m4)x & magnitude);
+}
+
+static inline RCD_ALWAYS_INLINE d4 splat4(double x) { return (d4){x, x, x, x}; }
+
+/* clamp_bound, lane by lane: bound where above, -bound where below, the
+ * value otherwise (a NaN stays a NaN, as in the scalar test order). */
+static inline RCD_ALWAYS_INLINE d4 clamp4(d4 value, d4 bound) {
+    return select4(value > bound, bound, select4(value < -bound, -bound, value));
+}
+
+#define LANES(field) (d4){rows[0].field, rows[1].field, rows[2].field, rows[3].field}
+
+/* One candidate of the box problem with component t (pass 0) or m (pass 1)
+ * held at sign * its bound, as in rcdLocal_SolveBox; where that bound is
+ * not finite the candidate is skipped there (violation +inf never wins the
+ * strict comparison, as the scalar loop's continue). */
+static inline RCD_ALWAYS_INLINE void take_candidate(d4 violation, d4 xt, d4 xm, d4 *best_violation, d4 *best_t, d4 *best_m) {
+    const m4 better = violation < *best_violation;
+    *best_violation = select4(better, violation, *best_violation);
+    *best_t = select4(better, xt, *best_t);
+    *best_m = select4(better, xm, *best_m);
+}
+
+__attribute__((target_clones("avx2", "default"))) void rcdWide_SweepRows(rcdVelocity *restrict v,
+                                                                         rcdContactRow *restrict rows_all,
+                                                                         uint8_t *restrict status, int count,
+                                                                         double relaxation, double *sum_change,
+                                                                         double *sum_impulse) {
+    double change = 0.0, impulse = 0.0;
+    const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
+    int base = 0;
+    for (; base + 4 <= count; base += 4) {
+        rcdContactRow *rows = &rows_all[base];
+        rcdVelocity vi[4], vj[4];
+        for (int l = 0; l < 4; l++) {
+            vi[l] = v[rows[l].i];
+            vj[l] = v[rows[l].j];
+        }
+        const d4 vix = {vi[0].vx, vi[1].vx, vi[2].vx, vi[3].vx}, viy = {vi[0].vy, vi[1].vy, vi[2].vy, vi[3].vy};
+        const d4 viw = {vi[0].w, vi[1].w, vi[2].w, vi[3].w};
+        const d4 vjx = {vj[0].vx, vj[1].vx, vj[2].vx, vj[3].vx}, vjy = {vj[0].vy, vj[1].vy, vj[2].vy, vj[3].vy};
+        const d4 vjw = {vj[0].w, vj[1].w, vj[2].w, vj[3].w};
+        const d4 nx = LANES(nx), ny = LANES(ny), radius_i = LANES(radius_i), radius_j = LANES(radius_j);
+
+        /* local_velocity */
+        const d4 dvx = vjx - vix, dvy = vjy - viy;
+        const d4 un = dvx * nx + dvy * ny;
+        const d4 ut = -dvx * ny + dvy * nx - viw * radius_i - vjw * radius_j;
+        const d4 wr = viw - vjw;
+
+        const d4 old_n = LANES(impulse.normal), old_t = LANES(impulse.tangential), old_m = LANES(impulse.rolling);
+        const d4 w_nn = LANES(w_nn), a = LANES(w_tt), c = LANES(w_tm), d = LANES(w_mm);
+        const d4 free_n = un + LANES(normal_bias) - w_nn * old_n;
+        const d4 bt = ut - a * old_t - c * old_m;
+        const d4 bm = wr - c * old_t - d * old_m;
+
+        /* rcdLocal_Solve: Signorini, then the box problem. */
+        const d4 rn_trial = -free_n / w_nn;
+        const m4 closed = rn_trial > zero;
+        const d4 mu_s = LANES(mu_s), mu_r = LANES(mu_r), lever = LANES(lever);
+        const d4 Bt = select4(abs4(mu_s) == infinity, infinity, mu_s * rn_trial);
+        const d4 Bm = select4(abs4(mu_r) == infinity, infinity, mu_r * lever * rn_trial);
+        const m4 finite_t = abs4(Bt) < infinity, finite_m = abs4(Bm) < infinity;
+
+        const d4 det = a * d - c * c;
+        const d4 xt_free = (c * bm - d * bt) / det;
+        const d4 xm_free = (c * bt - a * bm) / det;
+        const m4 inside = (abs4(xt_free) <= Bt) & (abs4(xm_free) <= Bm);
+
+        d4 best_violation = infinity, best_t = zero, best_m = zero;
+        for (int sign = 1; sign >= -1; sign -= 2) {
+            const d4 s = splat4((double)sign);
+            const d4 xt = s * Bt;
+            const d4 xm = clamp4(-(bm + c * xt) / d, Bm);
+            const d4 yt = a * xt + c * xm + bt;
+            const d4 pushed = s * yt;
+            const d4 violation = select4(pushed > zero, pushed, zero) / a;
+            take_candidate(select4(finite_t, violation, infinity), xt, xm, &best_violation, &best_t, &best_m);
+        }
+        for (int sign = 1; sign >= -1; sign -= 2) {
+            const d4 s = splat4((double)sign);
+            const d4 xm = s * Bm;
+            const d4 xt = clamp4(-(bt + c * xm) / a, Bt);
+            const d4 ym = c * xt + d * xm + bm;
+            const d4 pushed = s * ym;
+            const d4 violation = select4(pushed > zero, pushed, zero) / d;
+            take_candidate(select4(finite_m, violation, infinity), xt, xm, &best_violation, &best_t, &best_m);
+        }
+        const d4 box_t = select4(inside, xt_free, best_t), box_m = select4(inside, xm_free, best_m);
+        const d4 new_n = select4(closed, rn_trial, zero);
+        const d4 new_t = select4(closed, box_t, zero), new_m = select4(closed, box_m, zero);
+        const m4 sliding = closed & finite_t & (abs4(box_t) >= Bt);
+        const m4 rolling = closed & finite_m & (abs4(box_m) >= Bm);
+
+        const d4 dn = new_n - old_n, dt = new_t - old_t, dm = new_m - old_m;
+        const d4 relax = splat4(relaxation);
+        const d4 rdn = relax * dn, rdt = relax * dt, rdm = relax * dm;
+        const d4 tx = -ny, ty = nx;
+        const d4 mnj = LANES(inv_mass_n_j), mtj = LANES(inv_mass_t_j), ij = LANES(inv_inertia_j);
+        const d4 mni = LANES(inv_mass_n_i), mti = LANES(inv_mass_t_i), ii = LANES(inv_inertia_i);
+        const d4 dvjx = mnj * rdn * nx + mtj * rdt * tx, dvjy = mnj * rdn * ny + mtj * rdt * ty;
+        const d4 dvjw = ij * (-radius_j * rdt - rdm);
+        const d4 dvix = mni * rdn * nx + mti * rdt * tx, dviy = mni * rdn * ny + mti * rdt * ty;
+        const d4 dviw = ii * (-radius_i * rdt + rdm);
+        const bool full = relaxation == 1.0;
+        const d4 stored_n = full ? new_n : old_n + rdn, stored_t = full ? new_t : old_t + rdt;
+        const d4 stored_m = full ? new_m : old_m + rdm;
+
+        const d4 inv_lever = splat4(1.0) / lever;
+        const d4 lane_change = dn * dn + dt * dt + dm * dm * inv_lever * inv_lever;
+        const d4 lane_impulse = new_n * new_n + new_t * new_t + new_m * new_m * inv_lever * inv_lever;
+        for (int l = 0; l < 4; l++) {
+            rcdContactRow *row = &rows[l];
+            rcdVelocity *pj = &v[row->j];
+            pj->vx += dvjx[l];
+            pj->vy += dvjy[l];
+            pj->w += dvjw[l];
+            if (row->i != BODY_BOTTOM_WALL) {
+                rcdVelocity *pi = &v[row->i];
+                pi->vx -= dvix[l];
+                pi->vy -= dviy[l];
+                pi->w += dviw[l];
+            }
+            row->impulse = (rcdImpulse){stored_n[l], stored_t[l], stored_m[l]};
+            status[base + l] = (uint8_t)((sliding[l] != 0) | (rolling[l] != 0) << 1);
+            change += lane_change[l];
+            impulse += lane_impulse[l];
+        }
+    }
+    for (; base < count; base++) {
+        rcdContactRow *row = &rows_all[base];
+        const rcdContactUpdate u = update_contact_relaxed(v, row, row->i == BODY_BOTTOM_WALL, relaxation);
+        status[base] = (uint8_t)(u.sliding | u.rolling << 1);
+        change += u.change;
+        impulse += u.impulse;
+    }
+    *sum_change = change;
+    *sum_impulse = impulse;
+}
+
+__attribute__((target_clones("avx2", "default"))) void rcdWide_ExtrapolateRows(rcdVelocity *restrict v,
+                                                                               rcdContactRow *restrict rows_all,
+                                                                               rcdImpulse *restrict previous,
+                                                                               int count, double beta) {
+    const d4 zero = splat4(0.0), infinity = splat4(INFINITY), b = splat4(beta);
+    int base = 0;
+    for (; base + 4 <= count; base += 4) {
+        rcdContactRow *rows = &rows_all[base];
+        rcdImpulse *p = &previous[base];
+        const d4 r_n = LANES(impulse.normal), r_t = LANES(impulse.tangential), r_m = LANES(impulse.rolling);
+        const d4 p_n = {p[0].normal, p[1].normal, p[2].normal, p[3].normal};
+        const d4 p_t = {p[0].tangential, p[1].tangential, p[2].tangential, p[3].tangential};
+        const d4 p_m = {p[0].rolling, p[1].rolling, p[2].rolling, p[3].rolling};
+        d4 rn = r_n + b * (r_n - p_n), rt = r_t + b * (r_t - p_t), rm = r_m + b * (r_m - p_m);
+        rn = select4(rn > zero, rn, zero);
+        const d4 mu_s = LANES(mu_s), mu_r = LANES(mu_r);
+        rt = select4(abs4(mu_s) == infinity, rt, clamp4(rt, mu_s * rn));
+        rm = select4(abs4(mu_r) == infinity, rm, clamp4(rm, mu_r * LANES(lever) * rn));
+        const d4 dn = rn - r_n, dt = rt - r_t, dm = rm - r_m;
+        const d4 nx = LANES(nx), ny = LANES(ny), tx = -ny, ty = nx;
+        const d4 mnj = LANES(inv_mass_n_j), mtj = LANES(inv_mass_t_j), ij = LANES(inv_inertia_j);
+        const d4 mni = LANES(inv_mass_n_i), mti = LANES(inv_mass_t_i), ii = LANES(inv_inertia_i);
+        const d4 dvjx = mnj * dn * nx + mtj * dt * tx, dvjy = mnj * dn * ny + mtj * dt * ty;
+        const d4 dvjw = ij * (-LANES(radius_j) * dt - dm);
+        const d4 dvix = mni * dn * nx + mti * dt * tx, dviy = mni * dn * ny + mti * dt * ty;
+        const d4 dviw = ii * (-LANES(radius_i) * dt + dm);
+        for (int l = 0; l < 4; l++) {
+            rcdContactRow *row = &rows[l];
+            p[l] = row->impulse;
+            rcdVelocity *pj = &v[row->j];
+            pj->vx += dvjx[l];
+            pj->vy += dvjy[l];
+            pj->w += dvjw[l];
+            if (row->i != BODY_BOTTOM_WALL) {
+                rcdVelocity *pi = &v[row->i];
+                pi->vx -= dvix[l];
+                pi->vy -= dviy[l];
+                pi->w += dviw[l];
+            }
+            row->impulse = (rcdImpulse){rn[l], rt[l], rm[l]};
+        }
+    }
+    for (; base < count; base++)
+        extrapolate_row(v, &rows_all[base], &previous[base], beta, rows_all[base].i == BODY_BOTTOM_WALL);
+}

@@ -1,0 +1,146 @@
+/* The coloured sweeps' four-wide update and momentum step
+ * (contact_kernel_wide.c) against the scalar ones they stand in for
+ * (contact_kernel.h), bit for bit: on random
+ * "colours" of contacts (no two share a disk; some against the fixed bottom
+ * wall, which many share) whose impulses, velocities and coefficients put
+ * the contacts in every state (opening, sticking, sliding either way,
+ * rolling, both, mu = 0 and mu = inf, speculative contacts with a normal
+ * bias), at full and half relaxation and at counts that are not multiples
+ * of four. Velocities, impulses, statuses, the previous impulses and the two
+ * sums of the stopping rule must all be the same doubles. */
+#include <string.h>
+
+#include "check.h"
+#include "engine/contact_kernel.h"
+#include "engine/contact_kernel_wide.h"
+#include "lab/random.h"
+
+static double uniform(rcdRandom *rng, double lo, double hi) { return lo + (hi - lo) * rcdRandom_Uniform(rng); }
+
+typedef struct Disk {
+    double inv_mass, inv_inertia, radius;
+} Disk;
+
+static Disk random_disk(rcdRandom *rng) {
+    const double radius = uniform(rng, 0.3, 1.2);
+    const double mass = M_PI * radius * radius;
+    return (Disk){1.0 / mass, 2.0 / (mass * radius * radius), radius};
+}
+
+static double random_coefficient(rcdRandom *rng) {
+    const double u = rcdRandom_Uniform(rng);
+    if (u < 0.1) return 0.0;
+    if (u < 0.25) return INFINITY;
+    return uniform(rng, 0.01, 1.0);
+}
+
+/* Contact k joins disk 2k+2 (or the bottom wall, body 0) and disk 2k+3, with
+ * the Delassus entries rcdContacts_Build would give it. */
+static void random_colour(rcdRandom *rng, rcdContactRow *rows, int count, rcdVelocity *v, int bodies) {
+    v[0] = (rcdVelocity){0.0, 0.0, 0.0};
+    for (int b = 1; b < bodies; b++)
+        v[b] = (rcdVelocity){uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -2, 2)};
+    for (int k = 0; k < count; k++) {
+        const bool wall = rcdRandom_Uniform(rng) < 0.25;
+        const Disk di = random_disk(rng), dj = random_disk(rng);
+        const double angle = uniform(rng, 0, 2 * M_PI);
+        rcdContactRow *row = &rows[k];
+        *row = (rcdContactRow){0};
+        row->i = wall ? 0 : 2 * k + 2;
+        row->j = 2 * k + 3;
+        row->nx = wall ? 0.0 : cos(angle);
+        row->ny = wall ? 1.0 : sin(angle);
+        row->radius_i = wall ? 0.0 : di.radius;
+        row->radius_j = dj.radius;
+        row->inv_mass_n_i = row->inv_mass_t_i = wall ? 0.0 : di.inv_mass;
+        row->inv_inertia_i = wall ? 0.0 : di.inv_inertia;
+        row->inv_mass_n_j = row->inv_mass_t_j = dj.inv_mass;
+        row->inv_inertia_j = dj.inv_inertia;
+        const double ri = row->radius_i, rj = row->radius_j, Ii = row->inv_inertia_i, Ij = row->inv_inertia_j;
+        row->w_nn = row->inv_mass_n_i + row->inv_mass_n_j;
+        row->w_tt = row->inv_mass_t_i + row->inv_mass_t_j + ri * ri * Ii + rj * rj * Ij;
+        row->w_tm = rj * Ij - ri * Ii;
+        row->w_mm = Ii + Ij;
+        row->mu_s = random_coefficient(rng);
+        row->mu_r = random_coefficient(rng);
+        row->lever = ri + rj;
+        row->normal_bias = rcdRandom_Uniform(rng) < 0.2 ? uniform(rng, 0.0, 0.5) : 0.0;
+        /* Impulses on both sides of their bounds, so that the local solves
+         * land in every state. */
+        const double rn = rcdRandom_Uniform(rng) < 0.15 ? 0.0 : uniform(rng, 0.0, 1.0);
+        row->impulse = (rcdImpulse){rn, uniform(rng, -1, 1) * rn, uniform(rng, -1, 1) * rn * row->lever};
+    }
+}
+
+static void scalar_sweep(rcdVelocity *v, rcdContactRow *rows, uint8_t *status, int count, double relaxation,
+                         double *change, double *impulse) {
+    *change = *impulse = 0.0;
+    for (int k = 0; k < count; k++) {
+        const rcdContactUpdate u = update_contact_relaxed(v, &rows[k], rows[k].i == BODY_BOTTOM_WALL, relaxation);
+        status[k] = (uint8_t)(u.sliding | u.rolling << 1);
+        *change += u.change;
+        *impulse += u.impulse;
+    }
+}
+
+enum { MAX_CONTACTS = 203, BODIES = 2 * MAX_CONTACTS + 4 };
+
+int main(void) {
+    rcdRandom rng;
+    rcdRandom_Seed(&rng, 7);
+    static rcdContactRow rows_scalar[MAX_CONTACTS], rows_wide[MAX_CONTACTS];
+    static rcdVelocity v_scalar[BODIES], v_wide[BODIES];
+    static uint8_t status_scalar[MAX_CONTACTS], status_wide[MAX_CONTACTS];
+    static rcdImpulse previous_scalar[MAX_CONTACTS], previous_wide[MAX_CONTACTS];
+    const int counts[] = {1, 3, 4, 5, 32, 37, MAX_CONTACTS};
+    int states[4] = {0}, opening = 0, mismatched_trials = 0;
+    for (int trial = 0; trial < 400; trial++) {
+        const int count = counts[trial % (int)(sizeof counts / sizeof counts[0])];
+        const double relaxation = trial % 3 == 2 ? 0.5 : 1.0;
+        random_colour(&rng, rows_scalar, count, v_scalar, BODIES);
+        memcpy(rows_wide, rows_scalar, sizeof rows_scalar);
+        memcpy(v_wide, v_scalar, sizeof v_scalar);
+        /* Several sweeps, so that later ones start from solved impulses. */
+        for (int sweep = 0; sweep < 3; sweep++) {
+            double change_s, impulse_s, change_w, impulse_w;
+            scalar_sweep(v_scalar, rows_scalar, status_scalar, count, relaxation, &change_s, &impulse_s);
+            rcdWide_SweepRows(v_wide, rows_wide, status_wide, count, relaxation, &change_w, &impulse_w);
+            const bool same = memcmp(&change_s, &change_w, sizeof change_s) == 0 &&
+                              memcmp(&impulse_s, &impulse_w, sizeof impulse_s) == 0 &&
+                              memcmp(v_scalar, v_wide, sizeof v_scalar) == 0 &&
+                              memcmp(rows_scalar, rows_wide, (size_t)count * sizeof *rows_scalar) == 0 &&
+                              memcmp(status_scalar, status_wide, (size_t)count) == 0;
+            CHECK(same);
+            if (!same) mismatched_trials++;
+            /* The momentum step between sweeps, with a factor that pushes
+             * some impulses out of their cones, so that the projection acts. */
+            const double beta = 0.3 + 0.6 * rcdRandom_Uniform(&rng);
+            for (int k = 0; k < count; k++) {
+                const rcdImpulse r = rows_scalar[k].impulse;
+                previous_scalar[k] = (rcdImpulse){r.normal * uniform(&rng, 0.0, 2.0), uniform(&rng, -1, 1),
+                                                  uniform(&rng, -1, 1)};
+            }
+            memcpy(previous_wide, previous_scalar, sizeof previous_scalar);
+            for (int k = 0; k < count; k++)
+                extrapolate_row(v_scalar, &rows_scalar[k], &previous_scalar[k], beta,
+                                rows_scalar[k].i == BODY_BOTTOM_WALL);
+            rcdWide_ExtrapolateRows(v_wide, rows_wide, previous_wide, count, beta);
+            const bool same_extrapolation = memcmp(v_scalar, v_wide, sizeof v_scalar) == 0 &&
+                                            memcmp(rows_scalar, rows_wide, (size_t)count * sizeof *rows_scalar) == 0 &&
+                                            memcmp(previous_scalar, previous_wide, (size_t)count * sizeof *previous_scalar) == 0;
+            CHECK(same_extrapolation);
+            if (!same_extrapolation) mismatched_trials++;
+        }
+        for (int k = 0; k < count; k++) {
+            states[status_scalar[k]]++;
+            if (rows_scalar[k].impulse.normal == 0.0) opening++;
+        }
+    }
+    /* The random colours must reach every state, or the test proves less
+     * than it says. */
+    CHECK(states[0] > 100 && states[1] > 100 && states[2] > 100 && states[3] > 100);
+    CHECK(opening > 100);
+    printf("states (stick, slide, roll, both): %d %d %d %d; opening %d; trials with a mismatch %d\n", states[0],
+           states[1], states[2], states[3], opening, mismatched_trials);
+    return check_report("test_solver_wide");
+}
