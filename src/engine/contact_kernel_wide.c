@@ -60,6 +60,31 @@ static inline RCD_ALWAYS_INLINE void take_candidate(d4 violation, d4 xt, d4 xm, 
     *best_m = select4(better, xm, *best_m);
 }
 
+/* Adds four impulse changes (dn, dt, dm) to their contacts' bodies as
+ * apply_impulse does, body i left alone where it is the fixed bottom wall. */
+static inline RCD_ALWAYS_INLINE void apply_to_lanes(rcdVelocity *restrict v, const rcdContactRow *rows, d4 dn, d4 dt,
+                                                    d4 dm) {
+    const d4 nx = LANES(nx), ny = LANES(ny), tx = -ny, ty = nx;
+    const d4 mnj = LANES(inv_mass_n_j), mtj = LANES(inv_mass_t_j), ij = LANES(inv_inertia_j);
+    const d4 mni = LANES(inv_mass_n_i), mti = LANES(inv_mass_t_i), ii = LANES(inv_inertia_i);
+    const d4 dvjx = mnj * dn * nx + mtj * dt * tx, dvjy = mnj * dn * ny + mtj * dt * ty;
+    const d4 dvjw = ij * (-LANES(radius_j) * dt - dm);
+    const d4 dvix = mni * dn * nx + mti * dt * tx, dviy = mni * dn * ny + mti * dt * ty;
+    const d4 dviw = ii * (-LANES(radius_i) * dt + dm);
+    for (int l = 0; l < 4; l++) {
+        rcdVelocity *pj = &v[rows[l].j];
+        pj->vx += dvjx[l];
+        pj->vy += dvjy[l];
+        pj->w += dvjw[l];
+        if (rows[l].i != BODY_BOTTOM_WALL) {
+            rcdVelocity *pi = &v[rows[l].i];
+            pi->vx -= dvix[l];
+            pi->vy -= dviy[l];
+            pi->w += dviw[l];
+        }
+    }
+}
+
 __attribute__((target_clones("avx2", "default"))) void rcdWide_SweepRows(rcdVelocity *restrict v,
                                                                          rcdContactRow *restrict rows_all,
                                                                          uint8_t *restrict status, int count,
@@ -134,13 +159,7 @@ __attribute__((target_clones("avx2", "default"))) void rcdWide_SweepRows(rcdVelo
         const d4 dn = new_n - old_n, dt = new_t - old_t, dm = new_m - old_m;
         const d4 relax = splat4(relaxation);
         const d4 rdn = relax * dn, rdt = relax * dt, rdm = relax * dm;
-        const d4 tx = -ny, ty = nx;
-        const d4 mnj = LANES(inv_mass_n_j), mtj = LANES(inv_mass_t_j), ij = LANES(inv_inertia_j);
-        const d4 mni = LANES(inv_mass_n_i), mti = LANES(inv_mass_t_i), ii = LANES(inv_inertia_i);
-        const d4 dvjx = mnj * rdn * nx + mtj * rdt * tx, dvjy = mnj * rdn * ny + mtj * rdt * ty;
-        const d4 dvjw = ij * (-radius_j * rdt - rdm);
-        const d4 dvix = mni * rdn * nx + mti * rdt * tx, dviy = mni * rdn * ny + mti * rdt * ty;
-        const d4 dviw = ii * (-radius_i * rdt + rdm);
+        apply_to_lanes(v, rows, rdn, rdt, rdm);
         const bool full = relaxation == 1.0;
         const d4 stored_n = full ? new_n : old_n + rdn, stored_t = full ? new_t : old_t + rdt;
         const d4 stored_m = full ? new_m : old_m + rdm;
@@ -149,18 +168,7 @@ __attribute__((target_clones("avx2", "default"))) void rcdWide_SweepRows(rcdVelo
         const d4 lane_change = dn * dn + dt * dt + dm * dm * inv_lever * inv_lever;
         const d4 lane_impulse = new_n * new_n + new_t * new_t + new_m * new_m * inv_lever * inv_lever;
         for (int l = 0; l < 4; l++) {
-            rcdContactRow *row = &rows[l];
-            rcdVelocity *pj = &v[row->j];
-            pj->vx += dvjx[l];
-            pj->vy += dvjy[l];
-            pj->w += dvjw[l];
-            if (row->i != BODY_BOTTOM_WALL) {
-                rcdVelocity *pi = &v[row->i];
-                pi->vx -= dvix[l];
-                pi->vy -= dviy[l];
-                pi->w += dviw[l];
-            }
-            row->impulse = (rcdImpulse){stored_n[l], stored_t[l], stored_m[l]};
+            rows[l].impulse = (rcdImpulse){stored_n[l], stored_t[l], stored_m[l]};
             status[base + l] = (uint8_t)((sliding[l] != 0) | (rolling[l] != 0) << 1);
             change += lane_change[l];
             impulse += lane_impulse[l];
@@ -196,27 +204,10 @@ __attribute__((target_clones("avx2", "default"))) void rcdWide_ExtrapolateRows(r
         rt = select4(abs4(mu_s) == infinity, rt, clamp4(rt, mu_s * rn));
         rm = select4(abs4(mu_r) == infinity, rm, clamp4(rm, mu_r * LANES(lever) * rn));
         const d4 dn = rn - r_n, dt = rt - r_t, dm = rm - r_m;
-        const d4 nx = LANES(nx), ny = LANES(ny), tx = -ny, ty = nx;
-        const d4 mnj = LANES(inv_mass_n_j), mtj = LANES(inv_mass_t_j), ij = LANES(inv_inertia_j);
-        const d4 mni = LANES(inv_mass_n_i), mti = LANES(inv_mass_t_i), ii = LANES(inv_inertia_i);
-        const d4 dvjx = mnj * dn * nx + mtj * dt * tx, dvjy = mnj * dn * ny + mtj * dt * ty;
-        const d4 dvjw = ij * (-LANES(radius_j) * dt - dm);
-        const d4 dvix = mni * dn * nx + mti * dt * tx, dviy = mni * dn * ny + mti * dt * ty;
-        const d4 dviw = ii * (-LANES(radius_i) * dt + dm);
+        apply_to_lanes(v, rows, dn, dt, dm);
         for (int l = 0; l < 4; l++) {
-            rcdContactRow *row = &rows[l];
-            p[l] = row->impulse;
-            rcdVelocity *pj = &v[row->j];
-            pj->vx += dvjx[l];
-            pj->vy += dvjy[l];
-            pj->w += dvjw[l];
-            if (row->i != BODY_BOTTOM_WALL) {
-                rcdVelocity *pi = &v[row->i];
-                pi->vx -= dvix[l];
-                pi->vy -= dviy[l];
-                pi->w += dviw[l];
-            }
-            row->impulse = (rcdImpulse){rn[l], rt[l], rm[l]};
+            p[l] = rows[l].impulse;
+            rows[l].impulse = (rcdImpulse){rn[l], rt[l], rm[l]};
         }
     }
     for (; base < count; base++)
