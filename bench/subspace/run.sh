@@ -8,8 +8,8 @@
 #
 #   bash bench/subspace/run.sh OUT
 #
-# Builds the patched rollcd_step_log in a detached worktree of HEAD (under
-# OUT, removed after the build), then runs the quick test to gamma = 0.1 at
+# Builds the patched rollcd_step_log (bench/build_patched.sh, on the
+# commit the patch was made on), then runs the quick test to gamma = 0.1 at
 # each pair of PAIRS with each variant below, two runs at a time, and prints
 # each run's summary line, its Krylov counts and its wall time. "control"
 # takes a step of no Krylov iterations (so kept only where the projection
@@ -29,15 +29,7 @@ variants=(
   "minres3-momentum RCD_EXP_PERIOD=20 RCD_EXP_ITER=3 RCD_EXP_MINRES=1 RCD_EXP_KEEPMOMENTUM=1"
 )
 root=$(git rev-parse --show-toplevel)
-mkdir -p "$out"
-if [[ ! -x "$out/build/rollcd_step_log" ]]; then
-  rm -rf "$out/tree"
-  git -C "$root" worktree add --detach "$out/tree" HEAD
-  git -C "$out/tree" apply "$root/bench/subspace/face_krylov.patch"
-  cmake -S "$out/tree" -B "$out/build" -DCMAKE_BUILD_TYPE=Release > "$out/cmake.log"
-  cmake --build "$out/build" --target rollcd_step_log -j2 >> "$out/cmake.log"
-  git -C "$root" worktree remove --force "$out/tree" # the binary needs no sources
-fi
+bash "$root/bench/build_patched.sh" "$root/bench/subspace/face_krylov.patch" 712e7b3 "$out" rollcd_step_log
 jobs=()
 for variant in "${variants[@]}"; do
   read -r name settings <<< "$variant"

@@ -9,8 +9,8 @@
 #
 #   bash bench/warm_start/run.sh OUT
 #
-# Builds the patched rollcd_step_log in a detached worktree of HEAD (under
-# OUT, removed after the build), then runs the quick test to gamma = 0.6
+# Builds the patched rollcd_step_log (bench/build_patched.sh, on the
+# commit the patch was made on), then runs the quick test to gamma = 0.6
 # (one trajectory each) at each pair of PAIRS and each alpha of ALPHAS, two runs at a time, and
 # prints each log's summary line. About 8 minutes on 2 cores.
 set -euo pipefail
@@ -18,15 +18,7 @@ out=$(realpath -m "${1:?usage: run.sh OUT}")
 pairs=${PAIRS:-"0.4:0.3 0.8:0.6 0.4:0.1 0.6:0.2 0.2:0.5 0:0"}
 alphas=${ALPHAS:-"0 -0.5 1"}
 root=$(git rev-parse --show-toplevel)
-mkdir -p "$out"
-if [[ ! -x "$out/build/rollcd_step_log" ]]; then
-  rm -rf "$out/tree"
-  git -C "$root" worktree add --detach "$out/tree" HEAD
-  git -C "$out/tree" apply "$root/bench/warm_start/predict.patch"
-  cmake -S "$out/tree" -B "$out/build" -DCMAKE_BUILD_TYPE=Release > "$out/cmake.log"
-  cmake --build "$out/build" --target rollcd_step_log -j2 >> "$out/cmake.log"
-  git -C "$root" worktree remove --force "$out/tree" # the binary needs no sources
-fi
+bash "$root/bench/build_patched.sh" "$root/bench/warm_start/predict.patch" c72eb52 "$out" rollcd_step_log
 jobs=()
 for alpha in $alphas; do
   for pair in $pairs; do

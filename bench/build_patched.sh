@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Builds one target of COMMIT with PATCH applied, into OUT/build, for the
+# experiments kept as patches outside the engine (bench/warm_start,
+# bench/subspace). The sources go into a detached worktree under OUT that
+# is removed after the build (the binary needs none of them); nothing is
+# done if OUT/build already has the target. The commit is the one the
+# patch was made on, so that later changes to the engine cannot stop it
+# from applying.
+#
+#   bash bench/build_patched.sh PATCH COMMIT OUT TARGET
+set -euo pipefail
+patch=$(realpath "${1:?usage: build_patched.sh PATCH COMMIT OUT TARGET}")
+commit=${2:?usage: build_patched.sh PATCH COMMIT OUT TARGET}
+out=$(realpath -m "${3:?usage: build_patched.sh PATCH COMMIT OUT TARGET}")
+target=${4:?usage: build_patched.sh PATCH COMMIT OUT TARGET}
+root=$(git rev-parse --show-toplevel)
+mkdir -p "$out"
+[[ -x "$out/build/$target" ]] && exit 0
+rm -rf "$out/tree"
+git -C "$root" worktree add --detach "$out/tree" "$commit"
+git -C "$out/tree" apply "$patch"
+cmake -S "$out/tree" -B "$out/build" -DCMAKE_BUILD_TYPE=Release > "$out/cmake.log"
+cmake --build "$out/build" --target "$target" -j2 >> "$out/cmake.log"
+git -C "$root" worktree remove --force "$out/tree"
