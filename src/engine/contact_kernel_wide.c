@@ -49,15 +49,36 @@ static inline RCD_ALWAYS_INLINE d4 clamp4(d4 value, d4 bound) {
 
 #define LANES(field) (d4){rows[0].field, rows[1].field, rows[2].field, rows[3].field}
 
-/* One candidate of the box problem with component t (pass 0) or m (pass 1)
- * held at sign * its bound, as in rcdLocal_SolveBox; where that bound is
- * not finite the candidate is skipped there (violation +inf never wins the
- * strict comparison, as the scalar loop's continue). */
-static inline RCD_ALWAYS_INLINE void take_candidate(d4 violation, d4 xt, d4 xm, d4 *best_violation, d4 *best_t, d4 *best_m) {
-    const m4 better = violation < *best_violation;
-    *best_violation = select4(better, violation, *best_violation);
-    *best_t = select4(better, xt, *best_t);
-    *best_m = select4(better, xm, *best_m);
+/* The box problem's candidates with component t (hold_t) or m held at +
+ * and then - its bound, as in rcdLocal_SolveBox, each kept where its
+ * violation is strictly below the best so far. Where the held bound is not
+ * finite the candidates are skipped there (violation +inf never wins, as
+ * the scalar loop's continue). The sums keep the scalar order, the t term
+ * before the m term. */
+static inline RCD_ALWAYS_INLINE void box_candidates(bool hold_t, d4 a, d4 c, d4 d, d4 bt, d4 bm, d4 Bt, d4 Bm,
+                                                    d4 *best_violation, d4 *best_t, d4 *best_m) {
+    const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
+    const m4 finite = abs4(hold_t ? Bt : Bm) < infinity;
+    for (int sign = 1; sign >= -1; sign -= 2) {
+        const d4 s = splat4((double)sign);
+        d4 xt, xm, held_velocity;
+        if (hold_t) {
+            xt = s * Bt;
+            xm = clamp4(-(bm + c * xt) / d, Bm);
+            held_velocity = a * xt + c * xm + bt;
+        } else {
+            xm = s * Bm;
+            xt = clamp4(-(bt + c * xm) / a, Bt);
+            held_velocity = c * xt + d * xm + bm;
+        }
+        const d4 pushed = s * held_velocity;
+        const d4 violation = select4(pushed > zero, pushed, zero) / (hold_t ? a : d);
+        const d4 candidate = select4(finite, violation, infinity);
+        const m4 better = candidate < *best_violation;
+        *best_violation = select4(better, candidate, *best_violation);
+        *best_t = select4(better, xt, *best_t);
+        *best_m = select4(better, xm, *best_m);
+    }
 }
 
 /* Adds four impulse changes (dn, dt, dm) to their contacts' bodies as
@@ -132,24 +153,8 @@ __attribute__((target_clones("avx2", "default"))) void rcdWide_SweepRows(rcdVelo
         const m4 inside = (abs4(xt_free) <= Bt) & (abs4(xm_free) <= Bm);
 
         d4 best_violation = infinity, best_t = zero, best_m = zero;
-        for (int sign = 1; sign >= -1; sign -= 2) {
-            const d4 s = splat4((double)sign);
-            const d4 xt = s * Bt;
-            const d4 xm = clamp4(-(bm + c * xt) / d, Bm);
-            const d4 yt = a * xt + c * xm + bt;
-            const d4 pushed = s * yt;
-            const d4 violation = select4(pushed > zero, pushed, zero) / a;
-            take_candidate(select4(finite_t, violation, infinity), xt, xm, &best_violation, &best_t, &best_m);
-        }
-        for (int sign = 1; sign >= -1; sign -= 2) {
-            const d4 s = splat4((double)sign);
-            const d4 xm = s * Bm;
-            const d4 xt = clamp4(-(bt + c * xm) / a, Bt);
-            const d4 ym = c * xt + d * xm + bm;
-            const d4 pushed = s * ym;
-            const d4 violation = select4(pushed > zero, pushed, zero) / d;
-            take_candidate(select4(finite_m, violation, infinity), xt, xm, &best_violation, &best_t, &best_m);
-        }
+        box_candidates(true, a, c, d, bt, bm, Bt, Bm, &best_violation, &best_t, &best_m);
+        box_candidates(false, a, c, d, bt, bm, Bt, Bm, &best_violation, &best_t, &best_m);
         const d4 box_t = select4(inside, xt_free, best_t), box_m = select4(inside, xm_free, best_m);
         const d4 new_n = select4(closed, rn_trial, zero);
         const d4 new_t = select4(closed, box_t, zero), new_m = select4(closed, box_m, zero);
