@@ -30,7 +30,8 @@ variants=(
 )
 root=$(git rev-parse --show-toplevel)
 bash "$root/bench/build_patched.sh" "$root/bench/subspace/face_krylov.patch" 712e7b3 "$out" rollcd_step_log
-jobs=()
+# shellcheck source=bench/two_at_a_time.sh
+source "$root/bench/two_at_a_time.sh"
 for variant in "${variants[@]}"; do
   read -r name settings <<< "$variant"
   for pair in $pairs; do
@@ -41,14 +42,10 @@ for variant in "${variants[@]}"; do
     ( cd "$root" && /usr/bin/time -f "wall %e s" -o "$log.time" env $settings "$out/build/rollcd_step_log" \
         examples/quick.ini "$log" material.mu_s="$mus" material.mu_r="$mur" shear.strain=0.1 2> "$log.err" \
         && touch "$log.done" ) &
-    jobs+=($!)
-    if (( ${#jobs[@]} == 2 )); then
-      for job in "${jobs[@]}"; do wait "$job"; done # each, so that a failed run stops the script
-      jobs=()
-    fi
+    two_at_a_time_started $!
   done
 done
-for job in "${jobs[@]}"; do wait "$job"; done
+two_at_a_time_finish
 for variant in "${variants[@]}"; do
   read -r name settings <<< "$variant"
   for pair in $pairs; do

@@ -19,7 +19,8 @@ pairs=${PAIRS:-"0.4:0.3 0.8:0.6 0.4:0.1 0.6:0.2 0.2:0.5 0:0"}
 alphas=${ALPHAS:-"0 -0.5 1"}
 root=$(git rev-parse --show-toplevel)
 bash "$root/bench/build_patched.sh" "$root/bench/warm_start/predict.patch" c72eb52 "$out" rollcd_step_log
-jobs=()
+# shellcheck source=bench/two_at_a_time.sh
+source "$root/bench/two_at_a_time.sh"
 for alpha in $alphas; do
   for pair in $pairs; do
     mus=${pair%%:*} mur=${pair##*:}
@@ -27,14 +28,10 @@ for alpha in $alphas; do
     [[ -f "$log.done" ]] && continue
     ( cd "$root" && RCD_EXP_PREDICT="$alpha" "$out/build/rollcd_step_log" examples/quick.ini "$log" \
         material.mu_s="$mus" material.mu_r="$mur" shear.strain=0.6 && touch "$log.done" ) &
-    jobs+=($!)
-    if (( ${#jobs[@]} == 2 )); then
-      for job in "${jobs[@]}"; do wait "$job"; done # each, so that a failed run stops the script
-      jobs=()
-    fi
+    two_at_a_time_started $!
   done
 done
-for job in "${jobs[@]}"; do wait "$job"; done
+two_at_a_time_finish
 for alpha in $alphas; do
   for pair in $pairs; do
     mus=${pair%%:*} mur=${pair##*:}
