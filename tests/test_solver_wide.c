@@ -93,7 +93,7 @@ int main(void) {
     static uint8_t status_scalar[MAX_CONTACTS], status_wide[MAX_CONTACTS];
     static rcdImpulse previous_scalar[MAX_CONTACTS], previous_wide[MAX_CONTACTS];
     const int counts[] = {1, 3, 4, 5, 32, 37, MAX_CONTACTS};
-    int states[4] = {0}, opening = 0, mismatched_trials = 0;
+    int states[4] = {0}, opening = 0, clipped = 0, mismatched_trials = 0;
     for (int trial = 0; trial < 400; trial++) {
         const int count = counts[trial % (int)(sizeof counts / sizeof counts[0])];
         const double relaxation = trial % 3 == 2 ? 0.5 : 1.0;
@@ -112,13 +112,18 @@ int main(void) {
                               memcmp(status_scalar, status_wide, (size_t)count) == 0;
             CHECK(same);
             if (!same) mismatched_trials++;
+            if (sweep == 2)
+                for (int k = 0; k < count; k++) {
+                    if (status_scalar[k] == 0 && rows_scalar[k].impulse.normal == 0.0) opening++;
+                    else states[status_scalar[k]]++;
+                }
             /* The momentum step between sweeps, with a factor that pushes
              * some impulses out of their cones, so that the projection acts. */
             const double beta = 0.3 + 0.6 * rcdRandom_Uniform(&rng);
             for (int k = 0; k < count; k++) {
                 const rcdImpulse r = rows_scalar[k].impulse;
-                previous_scalar[k] = (rcdImpulse){r.normal * uniform(&rng, 0.0, 2.0), uniform(&rng, -1, 1),
-                                                  uniform(&rng, -1, 1)};
+                previous_scalar[k] = (rcdImpulse){r.normal * uniform(&rng, 0.0, 4.0) + uniform(&rng, 0.0, 0.2),
+                                                  uniform(&rng, -1, 1), uniform(&rng, -1, 1)};
             }
             memcpy(previous_wide, previous_scalar, sizeof previous_scalar);
             for (int k = 0; k < count; k++)
@@ -130,17 +135,18 @@ int main(void) {
                                             memcmp(previous_scalar, previous_wide, (size_t)count * sizeof *previous_scalar) == 0;
             CHECK(same_extrapolation);
             if (!same_extrapolation) mismatched_trials++;
-        }
-        for (int k = 0; k < count; k++) {
-            states[status_scalar[k]]++;
-            if (rows_scalar[k].impulse.normal == 0.0) opening++;
+            for (int k = 0; k < count; k++)
+                if (rows_scalar[k].impulse.normal == 0.0 && previous_scalar[k].normal > 0.0) clipped++;
         }
     }
     /* The random colours must reach every state, or the test proves less
      * than it says. */
     CHECK(states[0] > 100 && states[1] > 100 && states[2] > 100 && states[3] > 100);
     CHECK(opening > 100);
-    printf("states (stick, slide, roll, both): %d %d %d %d; opening %d; trials with a mismatch %d\n", states[0],
-           states[1], states[2], states[3], opening, mismatched_trials);
+    /* ...and the momentum step must clip some normal impulses to 0. */
+    CHECK(clipped > 100);
+    printf("states after the last sweep (stick, slide, roll, both): %d %d %d %d; opening %d; normals clipped by "
+           "the momentum step %d; trials with a mismatch %d\n",
+           states[0], states[1], states[2], states[3], opening, clipped, mismatched_trials);
     return check_report("test_solver_wide");
 }

@@ -28,7 +28,7 @@ variants=(
   "minres3 RCD_EXP_PERIOD=20 RCD_EXP_ITER=3 RCD_EXP_MINRES=1"
   "minres3-momentum RCD_EXP_PERIOD=20 RCD_EXP_ITER=3 RCD_EXP_MINRES=1 RCD_EXP_KEEPMOMENTUM=1"
 )
-root=$(git rev-parse --show-toplevel)
+root=$(git -C "$(dirname "${BASH_SOURCE[0]}")" rev-parse --show-toplevel)
 bash "$root/bench/build_patched.sh" "$root/bench/subspace/face_krylov.patch" 712e7b3 "$out" rollcd_step_log
 # shellcheck source=bench/two_at_a_time.sh
 source "$root/bench/two_at_a_time.sh"

@@ -17,7 +17,7 @@ set -euo pipefail
 out=$(realpath -m "${1:?usage: run.sh OUT}")
 pairs=${PAIRS:-"0.4:0.3 0.8:0.6 0.4:0.1 0.6:0.2 0.2:0.5 0:0"}
 alphas=${ALPHAS:-"0 -0.5 1"}
-root=$(git rev-parse --show-toplevel)
+root=$(git -C "$(dirname "${BASH_SOURCE[0]}")" rev-parse --show-toplevel)
 bash "$root/bench/build_patched.sh" "$root/bench/warm_start/predict.patch" c72eb52 "$out" rollcd_step_log
 # shellcheck source=bench/two_at_a_time.sh
 source "$root/bench/two_at_a_time.sh"
