@@ -15,10 +15,9 @@
  * on the return, where the 24-byte result comes back through memory.
  * Forced inline there, the sums stay in registers: about 10 % more contact
  * updates a second, the same bits (docs/PERFORMANCE.md, 2026-12-17). The
- * coloured sweeps keep the compiler's choice: forced into their OpenMP body
- * as well, the update made gcc call the local solver out of line instead,
- * and the one-thread coloured-accelerated rate looked about 13 % lower in
- * one run, so their code is left as it was. */
+ * coloured sweeps' colours go through contact_kernel_wide.c instead, four
+ * contacts at a time; they call the update below only for their serial
+ * phase and for the last few contacts of a block. */
 #if defined(__GNUC__)
 #define RCD_ALWAYS_INLINE __attribute__((always_inline))
 #else

@@ -7,8 +7,9 @@
  * 1.5 mispredicted branches, most in the local solver's state tests, whose
  * outcomes follow the contacts' states (docs/PERFORMANCE.md, cachegrind).
  * Here the local problem is solved for all four lanes along every branch at
- * once and the answers are selected lane by lane, so nothing mispredicts
- * and the arithmetic runs four wide.
+ * once and the answers are selected lane by lane, so the local solve has no
+ * branch that follows the contacts' states, and the arithmetic runs four
+ * wide.
  *
  * The result is the scalar update's, bit for bit: every lane does the same
  * IEEE operations in the same order as update_contact_inlined and
@@ -16,8 +17,7 @@
  * the AVX2 clone is not given FMA), the candidates of the box problem are
  * taken in the scalar order with the same strict comparison, and the sums
  * of the stopping rule are added lane after lane. tests/test_solver_wide.c
- * checks this against the scalar kernel, and the coloured variants' own
- * tests check their bits. */
+ * checks this against the scalar kernel with memcmp. */
 #include "engine/contact_kernel_wide.h"
 
 #include <string.h>

@@ -1,6 +1,7 @@
 /* The coloured NLGS variant: the same per-contact update as the serial sweep
- * (contact_kernel.h), with the contacts of a step reordered so that the
- * update can run on several threads.
+ * (contact_kernel.h, run four contacts at a time within a colour by
+ * contact_kernel_wide.c, with the same bits), with the contacts of a step
+ * reordered so that the update can run on several threads.
  *
  * Each step the contacts are coloured greedily in row order so that no two
  * contacts of a colour share a disk. A colour's contacts then touch disjoint
