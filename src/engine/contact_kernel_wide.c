@@ -6,10 +6,11 @@
  * Why: in the serial-order sweep an update is about 240 instructions with
  * 1.5 mispredicted branches, most in the local solver's state tests, whose
  * outcomes follow the contacts' states (docs/PERFORMANCE.md, cachegrind).
- * Here the local problem is solved for all four lanes along every branch at
- * once and the answers are selected lane by lane, so the local solve has no
- * branch that follows the contacts' states, and the arithmetic runs four
- * wide.
+ * Here the local problem is solved four lanes at a time and the answers are
+ * selected lane by lane, so the local solve has no branch that follows one
+ * contact's state, and the arithmetic runs four wide. Only the box
+ * problem's candidates are skipped for the contacts that do not need them:
+ * those lanes are packed together first (rcdWide_SweepRows).
  *
  * The result is the scalar update's, bit for bit: every lane does the same
  * IEEE operations in the same order as update_contact_inlined and
@@ -59,6 +60,7 @@ static inline RCD_ALWAYS_INLINE void box_candidates(bool hold_t, d4 a, d4 c, d4 
                                                     d4 *best_violation, d4 *best_t, d4 *best_m) {
     const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
     const m4 finite = abs4(hold_t ? Bt : Bm) < infinity;
+#pragma GCC unroll 2
     for (int sign = 1; sign >= -1; sign -= 2) {
         const d4 s = splat4((double)sign);
         d4 xt, xm, held_velocity;
@@ -106,80 +108,170 @@ static inline RCD_ALWAYS_INLINE void apply_to_lanes(rcdVelocity *restrict v, con
     }
 }
 
+/* Rows solved per pass of the sweep below: a multiple of 4, and the
+ * coloured sweeps' block size, so that a block is one chunk. */
+enum { CHUNK = 32 };
+
+/* What the first pass over a chunk leaves for the box problem and for the
+ * last pass, lane by lane. */
+typedef struct ChunkLanes {
+    double a[CHUNK], c[CHUNK], d[CHUNK], bt[CHUNK], bm[CHUNK], Bt[CHUNK], Bm[CHUNK];
+    double rn_trial[CHUNK], box_t[CHUNK], box_m[CHUNK];
+    long long closed[CHUNK], needs_box[CHUNK];
+} ChunkLanes;
+
+static inline RCD_ALWAYS_INLINE d4 load4(const double *p) {
+    d4 x;
+    memcpy(&x, p, sizeof x);
+    return x;
+}
+
+static inline RCD_ALWAYS_INLINE void store4(double *p, d4 x) { memcpy(p, &x, sizeof x); }
+
+static inline RCD_ALWAYS_INLINE m4 load_mask4(const long long *p) {
+    m4 x;
+    memcpy(&x, p, sizeof x);
+    return x;
+}
+
+static inline RCD_ALWAYS_INLINE void store_mask4(long long *p, m4 x) { memcpy(p, &x, sizeof x); }
+
+/* First pass, lanes [first, first + 4) of the chunk: the local velocity,
+ * Signorini's trial impulse and the box problem's free solution. */
+static inline RCD_ALWAYS_INLINE void solve_free_lanes(const rcdVelocity *restrict v, const rcdContactRow *rows,
+                                                      ChunkLanes *lanes, int first) {
+    const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
+    rcdVelocity vi[4], vj[4];
+    for (int l = 0; l < 4; l++) {
+        vi[l] = v[rows[l].i];
+        vj[l] = v[rows[l].j];
+    }
+    const d4 vix = {vi[0].vx, vi[1].vx, vi[2].vx, vi[3].vx}, viy = {vi[0].vy, vi[1].vy, vi[2].vy, vi[3].vy};
+    const d4 viw = {vi[0].w, vi[1].w, vi[2].w, vi[3].w};
+    const d4 vjx = {vj[0].vx, vj[1].vx, vj[2].vx, vj[3].vx}, vjy = {vj[0].vy, vj[1].vy, vj[2].vy, vj[3].vy};
+    const d4 vjw = {vj[0].w, vj[1].w, vj[2].w, vj[3].w};
+    const d4 nx = LANES(nx), ny = LANES(ny), radius_i = LANES(radius_i), radius_j = LANES(radius_j);
+
+    /* local_velocity */
+    const d4 dvx = vjx - vix, dvy = vjy - viy;
+    const d4 un = dvx * nx + dvy * ny;
+    const d4 ut = -dvx * ny + dvy * nx - viw * radius_i - vjw * radius_j;
+    const d4 wr = viw - vjw;
+
+    const d4 old_n = LANES(impulse.normal), old_t = LANES(impulse.tangential), old_m = LANES(impulse.rolling);
+    const d4 w_nn = LANES(w_nn), a = LANES(w_tt), c = LANES(w_tm), d = LANES(w_mm);
+    const d4 free_n = un + LANES(normal_bias) - w_nn * old_n;
+    const d4 bt = ut - a * old_t - c * old_m;
+    const d4 bm = wr - c * old_t - d * old_m;
+
+    /* rcdLocal_Solve: Signorini, then the box problem's free solution. */
+    const d4 rn_trial = -free_n / w_nn;
+    const m4 closed = rn_trial > zero;
+    const d4 mu_s = LANES(mu_s), mu_r = LANES(mu_r), lever = LANES(lever);
+    const d4 Bt = select4(abs4(mu_s) == infinity, infinity, mu_s * rn_trial);
+    const d4 Bm = select4(abs4(mu_r) == infinity, infinity, mu_r * lever * rn_trial);
+    const d4 det = a * d - c * c;
+    const d4 xt_free = (c * bm - d * bt) / det;
+    const d4 xm_free = (c * bt - a * bm) / det;
+    const m4 inside = (abs4(xt_free) <= Bt) & (abs4(xm_free) <= Bm);
+
+    store4(&lanes->a[first], a);
+    store4(&lanes->c[first], c);
+    store4(&lanes->d[first], d);
+    store4(&lanes->bt[first], bt);
+    store4(&lanes->bm[first], bm);
+    store4(&lanes->Bt[first], Bt);
+    store4(&lanes->Bm[first], Bm);
+    store4(&lanes->rn_trial[first], rn_trial);
+    store4(&lanes->box_t[first], xt_free);
+    store4(&lanes->box_m[first], xm_free);
+    store_mask4(&lanes->closed[first], closed);
+    /* An opening contact's box solution is never used. */
+    store_mask4(&lanes->needs_box[first], closed & ~inside);
+}
+
+#define PICK(field) (d4){lanes->field[pick[0]], lanes->field[pick[1]], lanes->field[pick[2]], lanes->field[pick[3]]}
+
+/* Second pass: the four candidates with a component at a bound, for four of
+ * the lanes whose free solution left the box (pick may repeat a lane). */
+static inline RCD_ALWAYS_INLINE void solve_box_lanes(ChunkLanes *lanes, const int pick[4]) {
+    const d4 a = PICK(a), c = PICK(c), d = PICK(d), bt = PICK(bt), bm = PICK(bm), Bt = PICK(Bt), Bm = PICK(Bm);
+    d4 best_violation = splat4(INFINITY), best_t = splat4(0.0), best_m = splat4(0.0);
+    box_candidates(true, a, c, d, bt, bm, Bt, Bm, &best_violation, &best_t, &best_m);
+    box_candidates(false, a, c, d, bt, bm, Bt, Bm, &best_violation, &best_t, &best_m);
+    for (int l = 0; l < 4; l++) {
+        lanes->box_t[pick[l]] = best_t[l];
+        lanes->box_m[pick[l]] = best_m[l];
+    }
+}
+
+/* Last pass, lanes [first, first + 4): the new impulses, applied to the
+ * bodies and stored, with their statuses and their terms of the sums. */
+static inline RCD_ALWAYS_INLINE void finish_lanes(rcdVelocity *restrict v, rcdContactRow *rows,
+                                                  const ChunkLanes *lanes, int first, uint8_t *restrict status,
+                                                  double relaxation, double *change, double *impulse) {
+    const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
+    const m4 closed = load_mask4(&lanes->closed[first]);
+    const d4 Bt = load4(&lanes->Bt[first]), Bm = load4(&lanes->Bm[first]);
+    const d4 box_t = load4(&lanes->box_t[first]), box_m = load4(&lanes->box_m[first]);
+    const d4 new_n = select4(closed, load4(&lanes->rn_trial[first]), zero);
+    const d4 new_t = select4(closed, box_t, zero), new_m = select4(closed, box_m, zero);
+    const m4 sliding = closed & (abs4(Bt) < infinity) & (abs4(box_t) >= Bt);
+    const m4 rolling = closed & (abs4(Bm) < infinity) & (abs4(box_m) >= Bm);
+
+    const d4 old_n = LANES(impulse.normal), old_t = LANES(impulse.tangential), old_m = LANES(impulse.rolling);
+    const d4 dn = new_n - old_n, dt = new_t - old_t, dm = new_m - old_m;
+    const d4 relax = splat4(relaxation);
+    const d4 rdn = relax * dn, rdt = relax * dt, rdm = relax * dm;
+    apply_to_lanes(v, rows, rdn, rdt, rdm);
+    const bool full = relaxation == 1.0;
+    const d4 stored_n = full ? new_n : old_n + rdn, stored_t = full ? new_t : old_t + rdt;
+    const d4 stored_m = full ? new_m : old_m + rdm;
+
+    const d4 inv_lever = splat4(1.0) / LANES(lever);
+    const d4 lane_change = dn * dn + dt * dt + dm * dm * inv_lever * inv_lever;
+    const d4 lane_impulse = new_n * new_n + new_t * new_t + new_m * new_m * inv_lever * inv_lever;
+    for (int l = 0; l < 4; l++) {
+        rows[l].impulse = (rcdImpulse){stored_n[l], stored_t[l], stored_m[l]};
+        status[l] = (uint8_t)((sliding[l] != 0) | (rolling[l] != 0) << 1);
+        *change += lane_change[l];
+        *impulse += lane_impulse[l];
+    }
+}
+
+/* The rows go by chunks in three passes: the free solutions of all the
+ * chunk's lanes, then the box problem only for the lanes that need it,
+ * packed four at a time, then the impulses applied. In a quasi-static
+ * packing most contacts stick, and the box problem's four candidates were
+ * over a third of the one-pass kernel's time (a perf profile). The passes
+ * may be reordered because a colour's rows write disjoint bodies: no lane's
+ * velocities change before its own update applies. */
 __attribute__((target_clones("avx2", "default"))) void rcdWide_SweepRows(rcdVelocity *restrict v,
                                                                          rcdContactRow *restrict rows_all,
                                                                          uint8_t *restrict status, int count,
                                                                          double relaxation, double *sum_change,
                                                                          double *sum_impulse) {
     double change = 0.0, impulse = 0.0;
-    const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
-    int base = 0;
-    for (; base + 4 <= count; base += 4) {
-        rcdContactRow *rows = &rows_all[base];
-        rcdVelocity vi[4], vj[4];
-        for (int l = 0; l < 4; l++) {
-            vi[l] = v[rows[l].i];
-            vj[l] = v[rows[l].j];
+    ChunkLanes lanes;
+    const int wide_count = count - count % 4;
+    for (int chunk = 0; chunk < wide_count; chunk += CHUNK) {
+        const int size = wide_count - chunk < CHUNK ? wide_count - chunk : CHUNK;
+        rcdContactRow *rows = &rows_all[chunk];
+        for (int first = 0; first < size; first += 4) solve_free_lanes(v, &rows[first], &lanes, first);
+        int picked[CHUNK], picked_count = 0;
+        for (int k = 0; k < size; k++) {
+            picked[picked_count] = k;
+            picked_count += lanes.needs_box[k] != 0;
         }
-        const d4 vix = {vi[0].vx, vi[1].vx, vi[2].vx, vi[3].vx}, viy = {vi[0].vy, vi[1].vy, vi[2].vy, vi[3].vy};
-        const d4 viw = {vi[0].w, vi[1].w, vi[2].w, vi[3].w};
-        const d4 vjx = {vj[0].vx, vj[1].vx, vj[2].vx, vj[3].vx}, vjy = {vj[0].vy, vj[1].vy, vj[2].vy, vj[3].vy};
-        const d4 vjw = {vj[0].w, vj[1].w, vj[2].w, vj[3].w};
-        const d4 nx = LANES(nx), ny = LANES(ny), radius_i = LANES(radius_i), radius_j = LANES(radius_j);
-
-        /* local_velocity */
-        const d4 dvx = vjx - vix, dvy = vjy - viy;
-        const d4 un = dvx * nx + dvy * ny;
-        const d4 ut = -dvx * ny + dvy * nx - viw * radius_i - vjw * radius_j;
-        const d4 wr = viw - vjw;
-
-        const d4 old_n = LANES(impulse.normal), old_t = LANES(impulse.tangential), old_m = LANES(impulse.rolling);
-        const d4 w_nn = LANES(w_nn), a = LANES(w_tt), c = LANES(w_tm), d = LANES(w_mm);
-        const d4 free_n = un + LANES(normal_bias) - w_nn * old_n;
-        const d4 bt = ut - a * old_t - c * old_m;
-        const d4 bm = wr - c * old_t - d * old_m;
-
-        /* rcdLocal_Solve: Signorini, then the box problem. */
-        const d4 rn_trial = -free_n / w_nn;
-        const m4 closed = rn_trial > zero;
-        const d4 mu_s = LANES(mu_s), mu_r = LANES(mu_r), lever = LANES(lever);
-        const d4 Bt = select4(abs4(mu_s) == infinity, infinity, mu_s * rn_trial);
-        const d4 Bm = select4(abs4(mu_r) == infinity, infinity, mu_r * lever * rn_trial);
-        const m4 finite_t = abs4(Bt) < infinity, finite_m = abs4(Bm) < infinity;
-
-        const d4 det = a * d - c * c;
-        const d4 xt_free = (c * bm - d * bt) / det;
-        const d4 xm_free = (c * bt - a * bm) / det;
-        const m4 inside = (abs4(xt_free) <= Bt) & (abs4(xm_free) <= Bm);
-
-        d4 best_violation = infinity, best_t = zero, best_m = zero;
-        box_candidates(true, a, c, d, bt, bm, Bt, Bm, &best_violation, &best_t, &best_m);
-        box_candidates(false, a, c, d, bt, bm, Bt, Bm, &best_violation, &best_t, &best_m);
-        const d4 box_t = select4(inside, xt_free, best_t), box_m = select4(inside, xm_free, best_m);
-        const d4 new_n = select4(closed, rn_trial, zero);
-        const d4 new_t = select4(closed, box_t, zero), new_m = select4(closed, box_m, zero);
-        const m4 sliding = closed & finite_t & (abs4(box_t) >= Bt);
-        const m4 rolling = closed & finite_m & (abs4(box_m) >= Bm);
-
-        const d4 dn = new_n - old_n, dt = new_t - old_t, dm = new_m - old_m;
-        const d4 relax = splat4(relaxation);
-        const d4 rdn = relax * dn, rdt = relax * dt, rdm = relax * dm;
-        apply_to_lanes(v, rows, rdn, rdt, rdm);
-        const bool full = relaxation == 1.0;
-        const d4 stored_n = full ? new_n : old_n + rdn, stored_t = full ? new_t : old_t + rdt;
-        const d4 stored_m = full ? new_m : old_m + rdm;
-
-        const d4 inv_lever = splat4(1.0) / lever;
-        const d4 lane_change = dn * dn + dt * dt + dm * dm * inv_lever * inv_lever;
-        const d4 lane_impulse = new_n * new_n + new_t * new_t + new_m * new_m * inv_lever * inv_lever;
-        for (int l = 0; l < 4; l++) {
-            rows[l].impulse = (rcdImpulse){stored_n[l], stored_t[l], stored_m[l]};
-            status[base + l] = (uint8_t)((sliding[l] != 0) | (rolling[l] != 0) << 1);
-            change += lane_change[l];
-            impulse += lane_impulse[l];
+        for (int p = 0; p < picked_count; p += 4) {
+            int pick[4];
+            for (int l = 0; l < 4; l++) pick[l] = picked[p + l < picked_count ? p + l : picked_count - 1];
+            solve_box_lanes(&lanes, pick);
         }
+        for (int first = 0; first < size; first += 4)
+            finish_lanes(v, &rows[first], &lanes, first, &status[chunk + first], relaxation, &change, &impulse);
     }
-    for (; base < count; base++) {
+    for (int base = wide_count; base < count; base++) {
         rcdContactRow *row = &rows_all[base];
         const rcdContactUpdate u = update_contact_relaxed(v, row, row->i == BODY_BOTTOM_WALL, relaxation);
         status[base] = (uint8_t)(u.sliding | u.rolling << 1);
