@@ -7,7 +7,9 @@
  * rolling, both, mu = 0 and mu = inf, speculative contacts with a normal
  * bias), at full and half relaxation and at counts that are not multiples
  * of four. Velocities, impulses, statuses, the previous impulses and the two
- * sums of the stopping rule must all be the same doubles. */
+ * sums of the stopping rule must all be the same doubles. The momentum step
+ * split in two (bodies, then the projection) must also give the one-pass
+ * step's impulses to the bit and its velocities to rounding. */
 #include <string.h>
 
 #include "check.h"
@@ -92,6 +94,10 @@ int main(void) {
     static rcdVelocity v_scalar[BODIES], v_wide[BODIES];
     static uint8_t status_scalar[MAX_CONTACTS], status_wide[MAX_CONTACTS];
     static rcdImpulse previous_scalar[MAX_CONTACTS], previous_wide[MAX_CONTACTS];
+    static rcdVelocity before_scalar[BODIES], before_wide[BODIES], v_reference[BODIES];
+    static rcdContactRow rows_reference[MAX_CONTACTS];
+    static rcdImpulse previous_reference[MAX_CONTACTS];
+    double worst_velocity_difference = 0.0;
     const int counts[] = {1, 3, 4, 5, 32, 37, MAX_CONTACTS};
     int states[4] = {0}, opening = 0, clipped = 0, mismatched_trials = 0;
     for (int trial = 0; trial < 400; trial++) {
@@ -126,15 +132,55 @@ int main(void) {
                                                   uniform(&rng, -1, 1), uniform(&rng, -1, 1)};
             }
             memcpy(previous_wide, previous_scalar, sizeof previous_scalar);
+            /* Where the bodies were with the impulses previous: v + W (previous
+             * - r), contact by contact (a colour's contacts share no disk). */
+            memcpy(before_scalar, v_scalar, sizeof v_scalar);
+            for (int k = 0; k < count; k++) {
+                const rcdImpulse r = rows_scalar[k].impulse, q = previous_scalar[k];
+                apply_impulse_to_j(&before_scalar[rows_scalar[k].j], &rows_scalar[k], q.normal - r.normal,
+                                   q.tangential - r.tangential, q.rolling - r.rolling);
+                if (rows_scalar[k].i != BODY_BOTTOM_WALL)
+                    apply_impulse_to_i(&before_scalar[rows_scalar[k].i], &rows_scalar[k], q.normal - r.normal,
+                                       q.tangential - r.tangential, q.rolling - r.rolling);
+            }
+            memcpy(before_wide, before_scalar, sizeof before_scalar);
+            /* The one-pass step of the other variants, for reference. */
+            memcpy(v_reference, v_scalar, sizeof v_scalar);
+            memcpy(rows_reference, rows_scalar, sizeof rows_scalar);
+            memcpy(previous_reference, previous_scalar, sizeof previous_scalar);
             for (int k = 0; k < count; k++)
-                extrapolate_row(v_scalar, &rows_scalar[k], &previous_scalar[k], beta,
-                                rows_scalar[k].i == BODY_BOTTOM_WALL);
-            rcdWide_ExtrapolateRows(v_wide, rows_wide, previous_wide, count, beta);
+                extrapolate_row(v_reference, &rows_reference[k], &previous_reference[k], beta,
+                                rows_reference[k].i == BODY_BOTTOM_WALL);
+            for (int b = 0; b < BODIES; b++) {
+                extrapolate_body(&v_scalar[b], &before_scalar[b], beta);
+                extrapolate_body(&v_wide[b], &before_wide[b], beta);
+            }
+            for (int k = 0; k < count; k++)
+                project_extrapolated_row(v_scalar, &rows_scalar[k], &previous_scalar[k], beta,
+                                         rows_scalar[k].i == BODY_BOTTOM_WALL);
+            rcdWide_ProjectExtrapolatedRows(v_wide, rows_wide, previous_wide, count, beta);
             const bool same_extrapolation = memcmp(v_scalar, v_wide, sizeof v_scalar) == 0 &&
                                             memcmp(rows_scalar, rows_wide, (size_t)count * sizeof *rows_scalar) == 0 &&
                                             memcmp(previous_scalar, previous_wide, (size_t)count * sizeof *previous_scalar) == 0;
             CHECK(same_extrapolation);
             if (!same_extrapolation) mismatched_trials++;
+            /* Split in two, the step gives the one-pass step's impulses to the
+             * bit and its velocities to rounding (velocities of order 1, the
+             * largest inverse inertia about 80). */
+            double largest_difference = 0.0;
+            for (int b = 0; b < BODIES; b++) {
+                const rcdVelocity x = v_scalar[b], y = v_reference[b];
+                largest_difference = fmax(largest_difference, fabs(x.vx - y.vx));
+                largest_difference = fmax(largest_difference, fabs(x.vy - y.vy));
+                largest_difference = fmax(largest_difference, fabs(x.w - y.w));
+            }
+            const bool as_one_pass =
+                memcmp(rows_scalar, rows_reference, (size_t)count * sizeof *rows_scalar) == 0 &&
+                memcmp(previous_scalar, previous_reference, (size_t)count * sizeof *previous_scalar) == 0 &&
+                largest_difference <= 1e-10;
+            CHECK(as_one_pass);
+            if (!as_one_pass) mismatched_trials++;
+            worst_velocity_difference = fmax(worst_velocity_difference, largest_difference);
             for (int k = 0; k < count; k++)
                 if (rows_scalar[k].impulse.normal == 0.0 && previous_scalar[k].normal > 0.0) clipped++;
         }
@@ -146,7 +192,7 @@ int main(void) {
     /* ...and the momentum step must clip some normal impulses to 0. */
     CHECK(clipped > 100);
     printf("states after the last sweep (stick, slide, roll, both): %d %d %d %d; opening %d; normals clipped by "
-           "the momentum step %d; trials with a mismatch %d\n",
-           states[0], states[1], states[2], states[3], opening, clipped, mismatched_trials);
+           "the momentum step %d; trials with a mismatch %d; momentum step in two against one pass: velocities within %.2g\n",
+           states[0], states[1], states[2], states[3], opening, clipped, mismatched_trials, worst_velocity_difference);
     return check_report("test_solver_wide");
 }

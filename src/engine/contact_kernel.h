@@ -160,6 +160,42 @@ static inline void extrapolate_row(rcdVelocity *restrict v, rcdContactRow *restr
     row->impulse = (rcdImpulse){rn, rt, rm};
 }
 
+/* The same momentum step split in two, for the coloured variants. First
+ * every body moves by beta (v - v_before), v_before being its velocity
+ * after the sweep before: the velocities are linear in the impulses, so
+ * that is where the bodies would be if every contact's impulse were
+ * y = r + beta (r - previous). v_before becomes v. */
+static inline void extrapolate_body(rcdVelocity *restrict v, rcdVelocity *restrict before, double beta) {
+    const rcdVelocity now = *v, was = *before;
+    *before = now;
+    *v = (rcdVelocity){now.vx + beta * (now.vx - was.vx), now.vy + beta * (now.vy - was.vy),
+                       now.w + beta * (now.w - was.w)};
+}
+
+/* Then each contact: y projected onto its admissible set as in
+ * extrapolate_row, and only where the projection moved it is the
+ * difference applied to the bodies. The impulses and previous are
+ * extrapolate_row's to the bit; the velocities agree to rounding (they are
+ * summed by body instead of by contact). Most contacts are not clipped, so
+ * most of the per-contact scatter to the bodies goes. */
+static inline void project_extrapolated_row(rcdVelocity *restrict v, rcdContactRow *restrict row,
+                                            rcdImpulse *restrict previous, double beta, bool body_i_fixed) {
+    const rcdImpulse r = row->impulse, p = *previous;
+    *previous = r;
+    const double yn = r.normal + beta * (r.normal - p.normal);
+    const double yt = r.tangential + beta * (r.tangential - p.tangential);
+    const double ym = r.rolling + beta * (r.rolling - p.rolling);
+    double rn = yn, rt = yt, rm = ym;
+    if (!(rn > 0.0)) rn = 0.0;
+    if (!isinf(row->mu_s)) rt = clamp_bound(rt, row->mu_s * rn);
+    if (!isinf(row->mu_r)) rm = clamp_bound(rm, row->mu_r * row->lever * rn);
+    if (rn != yn || rt != yt || rm != ym) {
+        if (body_i_fixed) apply_impulse_to_j(&v[row->j], row, rn - yn, rt - yt, rm - ym);
+        else apply_impulse(v, row, rn - yn, rt - yt, rm - ym);
+    }
+    row->impulse = (rcdImpulse){rn, rt, rm};
+}
+
 /* The stopping rule's relative change from a sweep's sums. */
 static inline double sweep_relative_change(double sum_change, double sum_impulse) {
     return sum_impulse > 0.0 ? sqrt(sum_change / sum_impulse) : (sum_change > 0.0 ? INFINITY : 0.0);

@@ -84,9 +84,10 @@ static inline RCD_ALWAYS_INLINE void box_candidates(bool hold_t, d4 a, d4 c, d4 
 }
 
 /* Adds four impulse changes (dn, dt, dm) to their contacts' bodies as
- * apply_impulse does, body i left alone where it is the fixed bottom wall. */
-static inline RCD_ALWAYS_INLINE void apply_to_lanes(rcdVelocity *restrict v, const rcdContactRow *rows, d4 dn, d4 dt,
-                                                    d4 dm) {
+ * apply_impulse does, body i left alone where it is the fixed bottom wall,
+ * and only in the lanes where `where` is set. */
+static inline RCD_ALWAYS_INLINE void apply_to_lanes_where(rcdVelocity *restrict v, const rcdContactRow *rows,
+                                                          m4 where, d4 dn, d4 dt, d4 dm) {
     const d4 nx = LANES(nx), ny = LANES(ny), tx = -ny, ty = nx;
     const d4 mnj = LANES(inv_mass_n_j), mtj = LANES(inv_mass_t_j), ij = LANES(inv_inertia_j);
     const d4 mni = LANES(inv_mass_n_i), mti = LANES(inv_mass_t_i), ii = LANES(inv_inertia_i);
@@ -95,6 +96,7 @@ static inline RCD_ALWAYS_INLINE void apply_to_lanes(rcdVelocity *restrict v, con
     const d4 dvix = mni * dn * nx + mti * dt * tx, dviy = mni * dn * ny + mti * dt * ty;
     const d4 dviw = ii * (-LANES(radius_i) * dt + dm);
     for (int l = 0; l < 4; l++) {
+        if (!where[l]) continue;
         rcdVelocity *pj = &v[rows[l].j];
         pj->vx += dvjx[l];
         pj->vy += dvjy[l];
@@ -106,6 +108,12 @@ static inline RCD_ALWAYS_INLINE void apply_to_lanes(rcdVelocity *restrict v, con
             pi->w += dviw[l];
         }
     }
+}
+
+static inline RCD_ALWAYS_INLINE void apply_to_lanes(rcdVelocity *restrict v, const rcdContactRow *rows, d4 dn, d4 dt,
+                                                    d4 dm) {
+    const m4 all = {-1, -1, -1, -1};
+    apply_to_lanes_where(v, rows, all, dn, dt, dm);
 }
 
 /* Rows solved per pass of the sweep below: a multiple of 4, and the
@@ -282,10 +290,9 @@ __attribute__((target_clones("avx2", "default"))) void rcdWide_SweepRows(rcdVelo
     *sum_impulse = impulse;
 }
 
-__attribute__((target_clones("avx2", "default"))) void rcdWide_ExtrapolateRows(rcdVelocity *restrict v,
-                                                                               rcdContactRow *restrict rows_all,
-                                                                               rcdImpulse *restrict previous,
-                                                                               int count, double beta) {
+__attribute__((target_clones("avx2", "default"))) void rcdWide_ProjectExtrapolatedRows(
+    rcdVelocity *restrict v, rcdContactRow *restrict rows_all, rcdImpulse *restrict previous, int count,
+    double beta) {
     const d4 zero = splat4(0.0), infinity = splat4(INFINITY), b = splat4(beta);
     int base = 0;
     for (; base + 4 <= count; base += 4) {
@@ -295,18 +302,21 @@ __attribute__((target_clones("avx2", "default"))) void rcdWide_ExtrapolateRows(r
         const d4 p_n = {p[0].normal, p[1].normal, p[2].normal, p[3].normal};
         const d4 p_t = {p[0].tangential, p[1].tangential, p[2].tangential, p[3].tangential};
         const d4 p_m = {p[0].rolling, p[1].rolling, p[2].rolling, p[3].rolling};
-        d4 rn = r_n + b * (r_n - p_n), rt = r_t + b * (r_t - p_t), rm = r_m + b * (r_m - p_m);
-        rn = select4(rn > zero, rn, zero);
+        const d4 yn = r_n + b * (r_n - p_n), yt = r_t + b * (r_t - p_t), ym = r_m + b * (r_m - p_m);
+        const d4 rn = select4(yn > zero, yn, zero);
         const d4 mu_s = LANES(mu_s), mu_r = LANES(mu_r);
-        rt = select4(abs4(mu_s) == infinity, rt, clamp4(rt, mu_s * rn));
-        rm = select4(abs4(mu_r) == infinity, rm, clamp4(rm, mu_r * LANES(lever) * rn));
-        const d4 dn = rn - r_n, dt = rt - r_t, dm = rm - r_m;
-        apply_to_lanes(v, rows, dn, dt, dm);
+        const d4 rt = select4(abs4(mu_s) == infinity, yt, clamp4(yt, mu_s * rn));
+        const d4 rm = select4(abs4(mu_r) == infinity, ym, clamp4(ym, mu_r * LANES(lever) * rn));
+        const m4 moved = (rn != yn) | (rt != yt) | (rm != ym);
         for (int l = 0; l < 4; l++) {
             p[l] = rows[l].impulse;
             rows[l].impulse = (rcdImpulse){rn[l], rt[l], rm[l]};
         }
+        /* The scalar step's test lane by lane, so that the bodies of the
+         * lanes left alone are not touched at all. */
+        if (moved[0] | moved[1] | moved[2] | moved[3])
+            apply_to_lanes_where(v, rows, moved, rn - yn, rt - yt, rm - ym);
     }
     for (; base < count; base++)
-        extrapolate_row(v, &rows_all[base], &previous[base], beta, rows_all[base].i == BODY_BOTTOM_WALL);
+        project_extrapolated_row(v, &rows_all[base], &previous[base], beta, rows_all[base].i == BODY_BOTTOM_WALL);
 }

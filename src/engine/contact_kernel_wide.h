@@ -15,9 +15,10 @@
 void rcdWide_SweepRows(rcdVelocity *restrict v, rcdContactRow *restrict rows, uint8_t *restrict status, int count,
                        double relaxation, double *sum_change, double *sum_impulse);
 
-/* extrapolate_row on rows[0..count) with previous[0..count), body i fixed
- * where it is the bottom wall, the same bits, on one colour's rows. */
-void rcdWide_ExtrapolateRows(rcdVelocity *restrict v, rcdContactRow *restrict rows, rcdImpulse *restrict previous,
-                             int count, double beta);
+/* project_extrapolated_row on rows[0..count) with previous[0..count), body
+ * i fixed where it is the bottom wall, the same bits, on one colour's rows
+ * (the bodies having moved by extrapolate_body first). */
+void rcdWide_ProjectExtrapolatedRows(rcdVelocity *restrict v, rcdContactRow *restrict rows,
+                                     rcdImpulse *restrict previous, int count, double beta);
 
 #endif

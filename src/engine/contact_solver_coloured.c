@@ -31,11 +31,17 @@
  * (contact_solver_accelerated.c, where the reasons are) to these sweeps:
  * Nesterov momentum on the impulses between sweeps with the restart margin
  * of momentum.h, the natural-map residual as a second stop test, and
- * half-relaxed sweeps after half of the sweep limit. The extrapolation of a
- * contact writes its two bodies' velocities as an update does, so it runs
- * colour by colour on the same blocks, and the serial phase's contacts last
- * on one thread: the bits again do not depend on the thread count. Only the
- * order differs from the accelerated variant (colours, not height). */
+ * half-relaxed sweeps after half of the sweep limit. The extrapolation is
+ * done in two parts (contact_kernel.h, extrapolate_body): each body moves by
+ * beta times its change over the sweep, which is where the bodies would be
+ * if every contact took its extrapolated impulse, and then only the contacts
+ * whose extrapolated impulse had to be projected back onto their cones, a
+ * minority in a settled packing, correct their two bodies. Those
+ * corrections run colour by colour on the same blocks, and the serial
+ * phase's contacts last on one thread: the bits again do not depend on the
+ * thread count. The impulses are those of the accelerated variant's one-pass
+ * step, the velocities agree with it to rounding; and the order differs from
+ * the accelerated variant (colours, not height). */
 #include <stdlib.h>
 #include <string.h>
 
@@ -88,6 +94,9 @@ static rcdStatus grow_bodies(rcdColouredSweep *cs, int needed) {
     uint64_t *colours = realloc(cs->body_colours, (size_t)capacity * sizeof *colours);
     if (!colours) return RCD_ERR_OUT_OF_MEMORY;
     cs->body_colours = colours;
+    rcdVelocity *before = realloc(cs->velocity_before, (size_t)capacity * sizeof *before);
+    if (!before) return RCD_ERR_OUT_OF_MEMORY;
+    cs->velocity_before = before;
     cs->body_capacity = capacity;
     return RCD_OK;
 }
@@ -161,9 +170,10 @@ static void sweep_block(rcdColouredSweep *cs, rcdVelocity *v, int block, double 
                       &cs->block_change[block], &cs->block_impulse[block]);
 }
 
-static void extrapolate_block(rcdColouredSweep *cs, rcdVelocity *v, int block, double beta) {
+static void project_block(rcdColouredSweep *cs, rcdVelocity *v, int block, double beta) {
     const int first = cs->block_first[block];
-    rcdWide_ExtrapolateRows(v, &cs->rows[first], &cs->previous[first], cs->block_first[block + 1] - first, beta);
+    rcdWide_ProjectExtrapolatedRows(v, &cs->rows[first], &cs->previous[first], cs->block_first[block + 1] - first,
+                                    beta);
 }
 
 /* The coloured copies' impulses back into the world's rows, which the
@@ -239,6 +249,7 @@ static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
                         for (int r = 0; r < cs->coloured_count; r++) cs->previous[r] = cs->rows[r].impulse;
                         for (int s = 0; s < cs->serial_count; s++)
                             cs->previous[cs->coloured_count + s] = w->rows[cs->serial_rows[s]].impulse;
+                        memcpy(cs->velocity_before, v, (size_t)w->body_count * sizeof *v);
                         have_previous = true;
                     } else {
                         /* beta is 0 on the first sweep after a restart, and the
@@ -252,15 +263,17 @@ static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
                 }
             }
             if (extrapolate) {
+                OMP(omp for schedule(static))
+                for (int b = 0; b < w->body_count; b++) extrapolate_body(&v[b], &cs->velocity_before[b], beta);
                 for (int k = 0; k < cs->colour_count; k++) {
                     OMP(omp for schedule(static))
                     for (int b = cs->colour_first_block[k]; b < cs->colour_first_block[k + 1]; b++)
-                        extrapolate_block(cs, v, b, beta);
+                        project_block(cs, v, b, beta);
                 }
                 OMP(omp single)
                 for (int s = 0; s < cs->serial_count; s++)
-                    extrapolate_row(v, &w->rows[cs->serial_rows[s]], &cs->previous[cs->coloured_count + s], beta,
-                                    false);
+                    project_extrapolated_row(v, &w->rows[cs->serial_rows[s]], &cs->previous[cs->coloured_count + s],
+                                             beta, false);
             }
         }
     }
@@ -290,6 +303,7 @@ void rcdColouredSweep_Free(rcdColouredSweep *cs) {
     free(cs->block_change);
     free(cs->block_impulse);
     free(cs->body_colours);
+    free(cs->velocity_before);
     memset(cs, 0, sizeof *cs);
 }
 
@@ -298,5 +312,5 @@ size_t rcdColouredSweep_MemoryBytes(const rcdColouredSweep *cs) {
                            sizeof *cs->row_colour + sizeof *cs->serial_rows + sizeof *cs->previous;
     const size_t blocks = cs->row_capacity ? (size_t)(cs->row_capacity / SUM_BLOCK + RCD_COLOUR_LIMIT) : 0;
     return (size_t)cs->row_capacity * per_row + blocks * (sizeof(int) + 2 * sizeof(double)) +
-           (cs->row_capacity ? sizeof(int) : 0) + (size_t)cs->body_capacity * sizeof *cs->body_colours;
+           (cs->row_capacity ? sizeof(int) : 0) + (size_t)cs->body_capacity * (sizeof *cs->body_colours + sizeof *cs->velocity_before);
 }

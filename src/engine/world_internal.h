@@ -87,6 +87,7 @@ typedef struct rcdColouredSweep {
     int block_capacity;
     int colour_first_block[RCD_COLOUR_LIMIT + 1];
     uint64_t *body_colours; /* colours taken by each body's contacts, while colouring */
+    rcdVelocity *velocity_before; /* coloured-accelerated: each body's velocity after the sweep before */
     int body_capacity;
     int colour_count, coloured_count, serial_count, block_count;
 } rcdColouredSweep;
