@@ -98,7 +98,9 @@ static void check_colouring(rcdWorld *w) {
     const rcdColouredSweep *cs = &w->coloured;
     const int count = w->contact_count;
     CHECK(count > 0);
-    CHECK(cs->coloured_count + cs->serial_count == count);
+    int coloured = 0;
+    for (int g = 0; g < cs->group_count; g++) coloured += cs->groups[g].lanes;
+    CHECK(coloured + cs->serial_count == count);
     CHECK(cs->colour_count >= 2 && cs->colour_count <= RCD_COLOUR_LIMIT);
     int *seen = calloc((size_t)count, sizeof *seen);
     uint64_t *colours_at = calloc((size_t)w->body_count, sizeof *colours_at);
@@ -118,23 +120,34 @@ static void check_colouring(rcdWorld *w) {
         if (s > 0) CHECK(c > cs->serial_rows[s - 1]);
         if (c >= 0 && c < count) seen[c]++;
     }
+    /* Slots are lanes of groups (group = slot / 4); a colour's groups are
+     * full but for its last, whose other lanes are pads. */
     int previous_block_end = 0;
     for (int k = 0; k < cs->colour_count; k++) {
         const int first = cs->block_first[cs->colour_first_block[k]];
         const int end = cs->block_first[cs->colour_first_block[k + 1]];
         CHECK(first == previous_block_end && end > first);
         previous_block_end = end;
+        for (int g = first; g < end; g++) {
+            CHECK(cs->groups[g].lanes == 4 || (g == end - 1 && cs->groups[g].lanes >= 1));
+            for (int lane = cs->groups[g].lanes; lane < 4; lane++) CHECK(cs->source_row[4 * g + lane] == -1);
+        }
         const uint64_t bit = UINT64_C(1) << k;
-        for (int r = first; r < end; r++) {
+        const int slot_end = 4 * (end - 1) + cs->groups[end - 1].lanes;
+        for (int r = 4 * first; r < slot_end; r++) {
             const int c = cs->source_row[r];
             CHECK(c >= 0 && c < count);
             if (c < 0 || c >= count) continue;
             seen[c]++;
-            const rcdContactRow *copy = &cs->rows[r], *row = &w->rows[c];
-            CHECK(copy->i == row->i && copy->j == row->j && copy->nx == row->nx && copy->ny == row->ny);
+            const rcdRowGroup *copy = &cs->groups[r / 4];
+            const rcdContactRow *row = &w->rows[c];
+            const int lane = r % 4;
+            CHECK(copy->i[lane] == row->i && copy->j[lane] == row->j && copy->nx[lane] == row->nx &&
+                  copy->ny[lane] == row->ny && copy->w_tm[lane] == row->w_tm &&
+                  copy->impulse_m[lane] == row->impulse.rolling);
             CHECK(row->j != BODY_TOP_WALL && row->i != BODY_TOP_WALL);
             /* Within a colour, in row order; no disk twice. */
-            if (r > first) CHECK(c > cs->source_row[r - 1]);
+            if (r > 4 * first) CHECK(c > cs->source_row[r - 1]);
             CHECK(!(colours_at[row->j] & bit));
             colours_at[row->j] |= bit;
             if (row->i != BODY_BOTTOM_WALL) {
@@ -143,15 +156,15 @@ static void check_colouring(rcdWorld *w) {
             }
         }
     }
-    CHECK(previous_block_end == cs->coloured_count);
+    CHECK(previous_block_end == cs->group_count);
     for (int c = 0; c < count; c++) CHECK(seen[c] == 1);
     /* Greedy: a contact of colour k found colours 0..k-1 taken at its disks. */
     for (int k = 1; k < cs->colour_count; k++) {
         const int first = cs->block_first[cs->colour_first_block[k]];
         const int end = cs->block_first[cs->colour_first_block[k + 1]];
         const uint64_t below = (UINT64_C(1) << k) - 1;
-        for (int r = first; r < end; r++) {
-            const rcdContactRow *row = &cs->rows[r];
+        for (int r = 4 * first; r < 4 * (end - 1) + cs->groups[end - 1].lanes; r++) {
+            const rcdContactRow *row = &w->rows[cs->source_row[r]];
             const uint64_t around = colours_at[row->j] | (row->i != BODY_BOTTOM_WALL ? colours_at[row->i] : 0);
             CHECK((around & below) == below);
         }

@@ -85,14 +85,46 @@ static void scalar_sweep(rcdVelocity *v, rcdContactRow *rows, uint8_t *status, i
     }
 }
 
-enum { MAX_CONTACTS = 203, BODIES = 2 * MAX_CONTACTS + 4 };
+enum { MAX_CONTACTS = 203, BODIES = 2 * MAX_CONTACTS + 4, MAX_GROUPS = (MAX_CONTACTS + 3) / 4 };
+
+/* The rows into groups of four as the coloured sweep lays out one colour,
+ * the last group padded; the number of groups. */
+static int pack_rows(const rcdContactRow *rows, int count, rcdRowGroup *groups) {
+    const int group_count = (count + 3) / 4;
+    for (int slot = 0; slot < 4 * group_count; slot++) {
+        if (slot < count) rcdWide_PutRow(&groups[slot / 4], slot % 4, &rows[slot]);
+        else rcdWide_PutPad(&groups[slot / 4], slot % 4);
+    }
+    for (int g = 0; g < group_count; g++) groups[g].lanes = count - 4 * g < 4 ? count - 4 * g : 4;
+    return group_count;
+}
+
+static void unpack_impulses(const rcdRowGroup *groups, int count, rcdContactRow *rows) {
+    for (int k = 0; k < count; k++) rows[k].impulse = rcdWide_LaneImpulse(&groups[k / 4], k % 4);
+}
+
+static void pack_impulses(const rcdImpulse *impulses, int count, rcdImpulseGroup *groups) {
+    for (int slot = 0; slot < 4 * ((count + 3) / 4); slot++) {
+        const rcdImpulse r = slot < count ? impulses[slot] : (rcdImpulse){0.0, 0.0, 0.0};
+        groups[slot / 4].n[slot % 4] = r.normal;
+        groups[slot / 4].t[slot % 4] = r.tangential;
+        groups[slot / 4].m[slot % 4] = r.rolling;
+    }
+}
+
+static void unpack_previous(const rcdImpulseGroup *groups, int count, rcdImpulse *impulses) {
+    for (int k = 0; k < count; k++)
+        impulses[k] = (rcdImpulse){groups[k / 4].n[k % 4], groups[k / 4].t[k % 4], groups[k / 4].m[k % 4]};
+}
 
 int main(void) {
     rcdRandom rng;
     rcdRandom_Seed(&rng, 7);
     static rcdContactRow rows_scalar[MAX_CONTACTS], rows_wide[MAX_CONTACTS];
     static rcdVelocity v_scalar[BODIES], v_wide[BODIES];
-    static uint8_t status_scalar[MAX_CONTACTS], status_wide[MAX_CONTACTS];
+    static uint8_t status_scalar[MAX_CONTACTS], status_wide[4 * MAX_GROUPS];
+    static rcdRowGroup groups[MAX_GROUPS];
+    static rcdImpulseGroup previous_groups[MAX_GROUPS];
     static rcdImpulse previous_scalar[MAX_CONTACTS], previous_wide[MAX_CONTACTS];
     static rcdVelocity before_scalar[BODIES], before_wide[BODIES], v_reference[BODIES];
     static rcdContactRow rows_reference[MAX_CONTACTS];
@@ -110,7 +142,9 @@ int main(void) {
         for (int sweep = 0; sweep < 3; sweep++) {
             double change_s, impulse_s, change_w, impulse_w;
             scalar_sweep(v_scalar, rows_scalar, status_scalar, count, relaxation, &change_s, &impulse_s);
-            rcdWide_SweepRows(v_wide, rows_wide, status_wide, count, relaxation, &change_w, &impulse_w);
+            const int group_count = pack_rows(rows_wide, count, groups);
+            rcdWide_SweepGroups(v_wide, groups, status_wide, group_count, relaxation, &change_w, &impulse_w);
+            unpack_impulses(groups, count, rows_wide);
             const bool same = memcmp(&change_s, &change_w, sizeof change_s) == 0 &&
                               memcmp(&impulse_s, &impulse_w, sizeof impulse_s) == 0 &&
                               memcmp(v_scalar, v_wide, sizeof v_scalar) == 0 &&
@@ -158,7 +192,11 @@ int main(void) {
             for (int k = 0; k < count; k++)
                 project_extrapolated_row(v_scalar, &rows_scalar[k], &previous_scalar[k], beta,
                                          rows_scalar[k].i == BODY_BOTTOM_WALL);
-            rcdWide_ProjectExtrapolatedRows(v_wide, rows_wide, previous_wide, count, beta);
+            pack_rows(rows_wide, count, groups);
+            pack_impulses(previous_wide, count, previous_groups);
+            rcdWide_ProjectExtrapolatedGroups(v_wide, groups, previous_groups, group_count, beta);
+            unpack_impulses(groups, count, rows_wide);
+            unpack_previous(previous_groups, count, previous_wide);
             const bool same_extrapolation = memcmp(v_scalar, v_wide, sizeof v_scalar) == 0 &&
                                             memcmp(rows_scalar, rows_wide, (size_t)count * sizeof *rows_scalar) == 0 &&
                                             memcmp(previous_scalar, previous_wide, (size_t)count * sizeof *previous_scalar) == 0;

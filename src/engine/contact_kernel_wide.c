@@ -8,9 +8,11 @@
  * outcomes follow the contacts' states (docs/PERFORMANCE.md, cachegrind).
  * Here the local problem is solved four lanes at a time and the answers are
  * selected lane by lane, so the local solve has no branch that follows one
- * contact's state, and the arithmetic runs four wide. Only the box
- * problem's candidates are skipped for the contacts that do not need them:
- * those lanes are packed together first (rcdWide_SweepRows).
+ * contact's state, and the arithmetic runs four wide. The rows come in
+ * groups of four stored field by field (rcdRowGroup), so that a field of
+ * four contacts is one load. Only the box problem's candidates are skipped
+ * for the contacts that do not need them: those lanes are packed together
+ * first (rcdWide_SweepGroups).
  *
  * The result is the scalar update's, bit for bit: every lane does the same
  * IEEE operations in the same order as update_contact_inlined and
@@ -48,7 +50,23 @@ static inline RCD_ALWAYS_INLINE d4 clamp4(d4 value, d4 bound) {
     return select4(value > bound, bound, select4(value < -bound, -bound, value));
 }
 
-#define LANES(field) (d4){rows[0].field, rows[1].field, rows[2].field, rows[3].field}
+static inline RCD_ALWAYS_INLINE d4 load4(const double *p) {
+    d4 x;
+    memcpy(&x, p, sizeof x);
+    return x;
+}
+
+static inline RCD_ALWAYS_INLINE void store4(double *p, d4 x) { memcpy(p, &x, sizeof x); }
+
+static inline RCD_ALWAYS_INLINE m4 load_mask4(const long long *p) {
+    m4 x;
+    memcpy(&x, p, sizeof x);
+    return x;
+}
+
+static inline RCD_ALWAYS_INLINE void store_mask4(long long *p, m4 x) { memcpy(p, &x, sizeof x); }
+
+#define LANES(field) load4(group->field)
 
 /* The box problem's candidates with component t (hold_t) or m held at +
  * and then - its bound, as in rcdLocal_SolveBox, each kept where its
@@ -85,8 +103,8 @@ static inline RCD_ALWAYS_INLINE void box_candidates(bool hold_t, d4 a, d4 c, d4 
 
 /* Adds four impulse changes (dn, dt, dm) to their contacts' bodies as
  * apply_impulse does, body i left alone where it is the fixed bottom wall,
- * and only in the lanes where `where` is set. */
-static inline RCD_ALWAYS_INLINE void apply_to_lanes_where(rcdVelocity *restrict v, const rcdContactRow *rows,
+ * and only in the group's lanes where `where` is set. */
+static inline RCD_ALWAYS_INLINE void apply_to_lanes_where(rcdVelocity *restrict v, const rcdRowGroup *group,
                                                           m4 where, d4 dn, d4 dt, d4 dm) {
     const d4 nx = LANES(nx), ny = LANES(ny), tx = -ny, ty = nx;
     const d4 mnj = LANES(inv_mass_n_j), mtj = LANES(inv_mass_t_j), ij = LANES(inv_inertia_j);
@@ -95,14 +113,14 @@ static inline RCD_ALWAYS_INLINE void apply_to_lanes_where(rcdVelocity *restrict 
     const d4 dvjw = ij * (-LANES(radius_j) * dt - dm);
     const d4 dvix = mni * dn * nx + mti * dt * tx, dviy = mni * dn * ny + mti * dt * ty;
     const d4 dviw = ii * (-LANES(radius_i) * dt + dm);
-    for (int l = 0; l < 4; l++) {
+    for (int l = 0; l < group->lanes; l++) {
         if (!where[l]) continue;
-        rcdVelocity *pj = &v[rows[l].j];
+        rcdVelocity *pj = &v[group->j[l]];
         pj->vx += dvjx[l];
         pj->vy += dvjy[l];
         pj->w += dvjw[l];
-        if (rows[l].i != BODY_BOTTOM_WALL) {
-            rcdVelocity *pi = &v[rows[l].i];
+        if (group->i[l] != BODY_BOTTOM_WALL) {
+            rcdVelocity *pi = &v[group->i[l]];
             pi->vx -= dvix[l];
             pi->vy -= dviy[l];
             pi->w += dviw[l];
@@ -110,15 +128,9 @@ static inline RCD_ALWAYS_INLINE void apply_to_lanes_where(rcdVelocity *restrict 
     }
 }
 
-static inline RCD_ALWAYS_INLINE void apply_to_lanes(rcdVelocity *restrict v, const rcdContactRow *rows, d4 dn, d4 dt,
-                                                    d4 dm) {
-    const m4 all = {-1, -1, -1, -1};
-    apply_to_lanes_where(v, rows, all, dn, dt, dm);
-}
-
-/* Rows solved per pass of the sweep below: a multiple of 4, and the
- * coloured sweeps' block size, so that a block is one chunk. */
-enum { CHUNK = 32 };
+/* Groups solved per pass of the sweep below: the coloured sweeps' block
+ * size, so that a block is one chunk. */
+enum { CHUNK_GROUPS = RCD_WIDE_BLOCK_GROUPS, CHUNK = 4 * CHUNK_GROUPS };
 
 /* What the first pass over a chunk leaves for the box problem and for the
  * last pass, lane by lane. */
@@ -128,31 +140,16 @@ typedef struct ChunkLanes {
     long long closed[CHUNK], needs_box[CHUNK];
 } ChunkLanes;
 
-static inline RCD_ALWAYS_INLINE d4 load4(const double *p) {
-    d4 x;
-    memcpy(&x, p, sizeof x);
-    return x;
-}
-
-static inline RCD_ALWAYS_INLINE void store4(double *p, d4 x) { memcpy(p, &x, sizeof x); }
-
-static inline RCD_ALWAYS_INLINE m4 load_mask4(const long long *p) {
-    m4 x;
-    memcpy(&x, p, sizeof x);
-    return x;
-}
-
-static inline RCD_ALWAYS_INLINE void store_mask4(long long *p, m4 x) { memcpy(p, &x, sizeof x); }
-
-/* First pass, lanes [first, first + 4) of the chunk: the local velocity,
- * Signorini's trial impulse and the box problem's free solution. */
-static inline RCD_ALWAYS_INLINE void solve_free_lanes(const rcdVelocity *restrict v, const rcdContactRow *rows,
+/* First pass, one group into lanes [first, first + 4) of the chunk: the
+ * local velocity, Signorini's trial impulse and the box problem's free
+ * solution. A pad lane reads the bottom wall's velocity and opens. */
+static inline RCD_ALWAYS_INLINE void solve_free_lanes(const rcdVelocity *restrict v, const rcdRowGroup *group,
                                                       ChunkLanes *lanes, int first) {
     const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
     rcdVelocity vi[4], vj[4];
     for (int l = 0; l < 4; l++) {
-        vi[l] = v[rows[l].i];
-        vj[l] = v[rows[l].j];
+        vi[l] = v[group->i[l]];
+        vj[l] = v[group->j[l]];
     }
     const d4 vix = {vi[0].vx, vi[1].vx, vi[2].vx, vi[3].vx}, viy = {vi[0].vy, vi[1].vy, vi[2].vy, vi[3].vy};
     const d4 viw = {vi[0].w, vi[1].w, vi[2].w, vi[3].w};
@@ -166,7 +163,7 @@ static inline RCD_ALWAYS_INLINE void solve_free_lanes(const rcdVelocity *restric
     const d4 ut = -dvx * ny + dvy * nx - viw * radius_i - vjw * radius_j;
     const d4 wr = viw - vjw;
 
-    const d4 old_n = LANES(impulse.normal), old_t = LANES(impulse.tangential), old_m = LANES(impulse.rolling);
+    const d4 old_n = LANES(impulse_n), old_t = LANES(impulse_t), old_m = LANES(impulse_m);
     const d4 w_nn = LANES(w_nn), a = LANES(w_tt), c = LANES(w_tm), d = LANES(w_mm);
     const d4 free_n = un + LANES(normal_bias) - w_nn * old_n;
     const d4 bt = ut - a * old_t - c * old_m;
@@ -213,9 +210,10 @@ static inline RCD_ALWAYS_INLINE void solve_box_lanes(ChunkLanes *lanes, const in
     }
 }
 
-/* Last pass, lanes [first, first + 4): the new impulses, applied to the
- * bodies and stored, with their statuses and their terms of the sums. */
-static inline RCD_ALWAYS_INLINE void finish_lanes(rcdVelocity *restrict v, rcdContactRow *rows,
+/* Last pass, one group from lanes [first, first + 4): the new impulses,
+ * applied to the bodies and stored, with their statuses and their terms of
+ * the sums. */
+static inline RCD_ALWAYS_INLINE void finish_lanes(rcdVelocity *restrict v, rcdRowGroup *group,
                                                   const ChunkLanes *lanes, int first, uint8_t *restrict status,
                                                   double relaxation, double *change, double *impulse) {
     const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
@@ -227,47 +225,47 @@ static inline RCD_ALWAYS_INLINE void finish_lanes(rcdVelocity *restrict v, rcdCo
     const m4 sliding = closed & (abs4(Bt) < infinity) & (abs4(box_t) >= Bt);
     const m4 rolling = closed & (abs4(Bm) < infinity) & (abs4(box_m) >= Bm);
 
-    const d4 old_n = LANES(impulse.normal), old_t = LANES(impulse.tangential), old_m = LANES(impulse.rolling);
+    const d4 old_n = LANES(impulse_n), old_t = LANES(impulse_t), old_m = LANES(impulse_m);
     const d4 dn = new_n - old_n, dt = new_t - old_t, dm = new_m - old_m;
     const d4 relax = splat4(relaxation);
     const d4 rdn = relax * dn, rdt = relax * dt, rdm = relax * dm;
-    apply_to_lanes(v, rows, rdn, rdt, rdm);
+    const m4 all = {-1, -1, -1, -1};
+    apply_to_lanes_where(v, group, all, rdn, rdt, rdm);
     const bool full = relaxation == 1.0;
-    const d4 stored_n = full ? new_n : old_n + rdn, stored_t = full ? new_t : old_t + rdt;
-    const d4 stored_m = full ? new_m : old_m + rdm;
+    store4(group->impulse_n, full ? new_n : old_n + rdn);
+    store4(group->impulse_t, full ? new_t : old_t + rdt);
+    store4(group->impulse_m, full ? new_m : old_m + rdm);
 
     const d4 inv_lever = splat4(1.0) / LANES(lever);
     const d4 lane_change = dn * dn + dt * dt + dm * dm * inv_lever * inv_lever;
     const d4 lane_impulse = new_n * new_n + new_t * new_t + new_m * new_m * inv_lever * inv_lever;
-    for (int l = 0; l < 4; l++) {
-        rows[l].impulse = (rcdImpulse){stored_n[l], stored_t[l], stored_m[l]};
+    for (int l = 0; l < group->lanes; l++) {
         status[l] = (uint8_t)((sliding[l] != 0) | (rolling[l] != 0) << 1);
         *change += lane_change[l];
         *impulse += lane_impulse[l];
     }
 }
 
-/* The rows go by chunks in three passes: the free solutions of all the
+/* The groups go by chunks in three passes: the free solutions of all the
  * chunk's lanes, then the box problem only for the lanes that need it,
  * packed four at a time, then the impulses applied. In a quasi-static
  * packing most contacts stick, and the box problem's four candidates were
  * over a third of the one-pass kernel's time (a perf profile). The passes
  * may be reordered because a colour's rows write disjoint bodies: no lane's
  * velocities change before its own update applies. */
-__attribute__((target_clones("avx2", "default"))) void rcdWide_SweepRows(rcdVelocity *restrict v,
-                                                                         rcdContactRow *restrict rows_all,
-                                                                         uint8_t *restrict status, int count,
-                                                                         double relaxation, double *sum_change,
-                                                                         double *sum_impulse) {
+__attribute__((target_clones("avx2", "default"))) void rcdWide_SweepGroups(rcdVelocity *restrict v,
+                                                                           rcdRowGroup *restrict groups,
+                                                                           uint8_t *restrict status,
+                                                                           int group_count, double relaxation,
+                                                                           double *sum_change, double *sum_impulse) {
     double change = 0.0, impulse = 0.0;
     ChunkLanes lanes;
-    const int wide_count = count - count % 4;
-    for (int chunk = 0; chunk < wide_count; chunk += CHUNK) {
-        const int size = wide_count - chunk < CHUNK ? wide_count - chunk : CHUNK;
-        rcdContactRow *rows = &rows_all[chunk];
-        for (int first = 0; first < size; first += 4) solve_free_lanes(v, &rows[first], &lanes, first);
+    for (int chunk = 0; chunk < group_count; chunk += CHUNK_GROUPS) {
+        const int size = group_count - chunk < CHUNK_GROUPS ? group_count - chunk : CHUNK_GROUPS;
+        rcdRowGroup *chunk_groups = &groups[chunk];
+        for (int g = 0; g < size; g++) solve_free_lanes(v, &chunk_groups[g], &lanes, 4 * g);
         int picked[CHUNK], picked_count = 0;
-        for (int k = 0; k < size; k++) {
+        for (int k = 0; k < 4 * size; k++) {
             picked[picked_count] = k;
             picked_count += lanes.needs_box[k] != 0;
         }
@@ -276,47 +274,76 @@ __attribute__((target_clones("avx2", "default"))) void rcdWide_SweepRows(rcdVelo
             for (int l = 0; l < 4; l++) pick[l] = picked[p + l < picked_count ? p + l : picked_count - 1];
             solve_box_lanes(&lanes, pick);
         }
-        for (int first = 0; first < size; first += 4)
-            finish_lanes(v, &rows[first], &lanes, first, &status[chunk + first], relaxation, &change, &impulse);
-    }
-    for (int base = wide_count; base < count; base++) {
-        rcdContactRow *row = &rows_all[base];
-        const rcdContactUpdate u = update_contact_relaxed(v, row, row->i == BODY_BOTTOM_WALL, relaxation);
-        status[base] = (uint8_t)(u.sliding | u.rolling << 1);
-        change += u.change;
-        impulse += u.impulse;
+        for (int g = 0; g < size; g++)
+            finish_lanes(v, &chunk_groups[g], &lanes, 4 * g, &status[4 * (chunk + g)], relaxation, &change,
+                         &impulse);
     }
     *sum_change = change;
     *sum_impulse = impulse;
 }
 
-__attribute__((target_clones("avx2", "default"))) void rcdWide_ProjectExtrapolatedRows(
-    rcdVelocity *restrict v, rcdContactRow *restrict rows_all, rcdImpulse *restrict previous, int count,
+__attribute__((target_clones("avx2", "default"))) void rcdWide_ProjectExtrapolatedGroups(
+    rcdVelocity *restrict v, rcdRowGroup *restrict groups, rcdImpulseGroup *restrict previous, int group_count,
     double beta) {
     const d4 zero = splat4(0.0), infinity = splat4(INFINITY), b = splat4(beta);
-    int base = 0;
-    for (; base + 4 <= count; base += 4) {
-        rcdContactRow *rows = &rows_all[base];
-        rcdImpulse *p = &previous[base];
-        const d4 r_n = LANES(impulse.normal), r_t = LANES(impulse.tangential), r_m = LANES(impulse.rolling);
-        const d4 p_n = {p[0].normal, p[1].normal, p[2].normal, p[3].normal};
-        const d4 p_t = {p[0].tangential, p[1].tangential, p[2].tangential, p[3].tangential};
-        const d4 p_m = {p[0].rolling, p[1].rolling, p[2].rolling, p[3].rolling};
+    for (int g = 0; g < group_count; g++) {
+        rcdRowGroup *group = &groups[g];
+        rcdImpulseGroup *p = &previous[g];
+        const d4 r_n = LANES(impulse_n), r_t = LANES(impulse_t), r_m = LANES(impulse_m);
+        const d4 p_n = load4(p->n), p_t = load4(p->t), p_m = load4(p->m);
         const d4 yn = r_n + b * (r_n - p_n), yt = r_t + b * (r_t - p_t), ym = r_m + b * (r_m - p_m);
         const d4 rn = select4(yn > zero, yn, zero);
         const d4 mu_s = LANES(mu_s), mu_r = LANES(mu_r);
         const d4 rt = select4(abs4(mu_s) == infinity, yt, clamp4(yt, mu_s * rn));
         const d4 rm = select4(abs4(mu_r) == infinity, ym, clamp4(ym, mu_r * LANES(lever) * rn));
         const m4 moved = (rn != yn) | (rt != yt) | (rm != ym);
-        for (int l = 0; l < 4; l++) {
-            p[l] = rows[l].impulse;
-            rows[l].impulse = (rcdImpulse){rn[l], rt[l], rm[l]};
-        }
+        store4(p->n, r_n);
+        store4(p->t, r_t);
+        store4(p->m, r_m);
+        store4(group->impulse_n, rn);
+        store4(group->impulse_t, rt);
+        store4(group->impulse_m, rm);
         /* The scalar step's test lane by lane, so that the bodies of the
          * lanes left alone are not touched at all. */
         if (moved[0] | moved[1] | moved[2] | moved[3])
-            apply_to_lanes_where(v, rows, moved, rn - yn, rt - yt, rm - ym);
+            apply_to_lanes_where(v, group, moved, rn - yn, rt - yt, rm - ym);
     }
-    for (; base < count; base++)
-        project_extrapolated_row(v, &rows_all[base], &previous[base], beta, rows_all[base].i == BODY_BOTTOM_WALL);
+}
+
+void rcdWide_PutRow(rcdRowGroup *group, int lane, const rcdContactRow *row) {
+    group->i[lane] = row->i;
+    group->j[lane] = row->j;
+    group->nx[lane] = row->nx;
+    group->ny[lane] = row->ny;
+    group->radius_i[lane] = row->radius_i;
+    group->radius_j[lane] = row->radius_j;
+    group->inv_mass_n_i[lane] = row->inv_mass_n_i;
+    group->inv_mass_t_i[lane] = row->inv_mass_t_i;
+    group->inv_inertia_i[lane] = row->inv_inertia_i;
+    group->inv_mass_n_j[lane] = row->inv_mass_n_j;
+    group->inv_mass_t_j[lane] = row->inv_mass_t_j;
+    group->inv_inertia_j[lane] = row->inv_inertia_j;
+    group->w_nn[lane] = row->w_nn;
+    group->w_tt[lane] = row->w_tt;
+    group->w_tm[lane] = row->w_tm;
+    group->w_mm[lane] = row->w_mm;
+    group->mu_s[lane] = row->mu_s;
+    group->mu_r[lane] = row->mu_r;
+    group->lever[lane] = row->lever;
+    group->normal_bias[lane] = row->normal_bias;
+    group->impulse_n[lane] = row->impulse.normal;
+    group->impulse_t[lane] = row->impulse.tangential;
+    group->impulse_m[lane] = row->impulse.rolling;
+}
+
+void rcdWide_PutPad(rcdRowGroup *group, int lane) {
+    const rcdContactRow pad = {
+        .i = BODY_BOTTOM_WALL, .j = BODY_BOTTOM_WALL, .nx = 0.0, .ny = 1.0,
+        .w_nn = 1.0, .w_tt = 1.0, .w_tm = 0.0, .w_mm = 1.0, .lever = 1.0,
+    };
+    rcdWide_PutRow(group, lane, &pad);
+}
+
+rcdImpulse rcdWide_LaneImpulse(const rcdRowGroup *group, int lane) {
+    return (rcdImpulse){group->impulse_n[lane], group->impulse_t[lane], group->impulse_m[lane]};
 }

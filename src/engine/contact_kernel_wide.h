@@ -7,18 +7,39 @@
 
 #include "engine/world_internal.h"
 
-/* Updates rows[0..count) in order, as update_contact_relaxed would with body
- * i fixed where it is the bottom wall, and with the same bits, given that no
- * two of the rows write the same body (one colour's rows); status[k] gets
- * sliding | rolling << 1 of row k, and the sums are those of
- * sweep_relative_change, added row after row. */
-void rcdWide_SweepRows(rcdVelocity *restrict v, rcdContactRow *restrict rows, uint8_t *restrict status, int count,
-                       double relaxation, double *sum_change, double *sum_impulse);
+/* Groups per block of a coloured sweep: the unit of work a thread takes
+ * within a colour (contact_solver_coloured.c), and the wide sweep's chunk.
+ * Small enough that a 1,000-disk packing's colours (about 100 contacts
+ * each) still split between threads, large enough that a thread streams
+ * through its groups. */
+enum { RCD_WIDE_BLOCK_GROUPS = 8 };
 
-/* project_extrapolated_row on rows[0..count) with previous[0..count), body
- * i fixed where it is the bottom wall, the same bits, on one colour's rows
- * (the bodies having moved by extrapolate_body first). */
-void rcdWide_ProjectExtrapolatedRows(rcdVelocity *restrict v, rcdContactRow *restrict rows,
-                                     rcdImpulse *restrict previous, int count, double beta);
+/* Updates the contacts of groups[0..group_count) in order, as
+ * update_contact_relaxed would with body i fixed where it is the bottom
+ * wall, and with the same bits, given that no two of them write the same
+ * body (one colour's groups); status[4 g + l] gets sliding | rolling << 1
+ * of lane l of group g, and the sums are those of sweep_relative_change,
+ * added contact after contact. */
+void rcdWide_SweepGroups(rcdVelocity *restrict v, rcdRowGroup *restrict groups, uint8_t *restrict status,
+                         int group_count, double relaxation, double *sum_change, double *sum_impulse);
+
+/* project_extrapolated_row on the contacts of groups[0..group_count) with
+ * previous[0..group_count), body i fixed where it is the bottom wall, the
+ * same bits, on one colour's groups (the bodies having moved by
+ * extrapolate_body first). */
+void rcdWide_ProjectExtrapolatedGroups(rcdVelocity *restrict v, rcdRowGroup *restrict groups,
+                                       rcdImpulseGroup *restrict previous, int group_count, double beta);
+
+/* Copies a row into lane `lane` of a group. */
+void rcdWide_PutRow(rcdRowGroup *group, int lane, const rcdContactRow *row);
+
+/* Fills lane `lane` of a group with an inert pad: both bodies the bottom
+ * wall, no impulse, unit Delassus diagonal. Its local problem opens (its
+ * impulses stay 0) and the kernels above write no body for it, sum nothing
+ * of it and leave its status alone. */
+void rcdWide_PutPad(rcdRowGroup *group, int lane);
+
+/* Lane `lane`'s impulse. */
+rcdImpulse rcdWide_LaneImpulse(const rcdRowGroup *group, int lane);
 
 #endif

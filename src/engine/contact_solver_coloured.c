@@ -59,31 +59,32 @@
 #define OMP(directive)
 #endif
 
-/* Contacts per summation block: the unit of work a thread takes within a
- * colour. Small enough that a 1,000-disk packing's colours (about 100
- * contacts each) still split between threads, large enough that a thread
- * streams through its rows. */
-enum { SUM_BLOCK = 32 };
-
 /* The colour of a contact solved in the serial phase. */
 enum { SERIAL_PHASE = RCD_COLOUR_LIMIT };
+
+/* Groups of four, each colour's last one padded: at most one more group
+ * than a quarter of the rows per colour. */
+static int groups_needed(int rows) { return rows / 4 + RCD_COLOUR_LIMIT; }
+
+/* Blocks of RCD_WIDE_BLOCK_GROUPS groups, each colour's last one short. */
+static int blocks_needed(int groups) { return groups / RCD_WIDE_BLOCK_GROUPS + RCD_COLOUR_LIMIT; }
 
 static rcdStatus grow_rows(rcdColouredSweep *cs, int needed) {
     if (needed <= cs->row_capacity) return RCD_OK;
     int capacity = cs->row_capacity ? cs->row_capacity : 1024;
     while (capacity < needed) capacity *= 2;
+    const int groups = groups_needed(capacity), slots = 4 * groups, blocks = blocks_needed(groups);
     void *p;
 #define GROW(field, count)                                              \
     p = realloc(cs->field, (size_t)(count) * sizeof *cs->field);        \
     if (!p) return RCD_ERR_OUT_OF_MEMORY;                               \
     cs->field = p;
-    GROW(rows, capacity) GROW(source_row, capacity) GROW(status, capacity) GROW(row_colour, capacity)
-    GROW(serial_rows, capacity) GROW(previous, capacity)
-    /* Every colour's last block may be short: at most one extra each. */
-    const int blocks = capacity / SUM_BLOCK + RCD_COLOUR_LIMIT;
+    GROW(groups, groups) GROW(previous, groups) GROW(source_row, slots) GROW(status, slots)
+    GROW(row_colour, capacity) GROW(serial_rows, capacity) GROW(serial_previous, capacity)
     GROW(block_first, blocks + 1) GROW(block_change, blocks) GROW(block_impulse, blocks)
 #undef GROW
     cs->row_capacity = capacity;
+    cs->group_capacity = groups;
     return RCD_OK;
 }
 
@@ -135,14 +136,25 @@ void rcdContacts_Colour(rcdWorld *w) {
         if (colour >= colour_count) colour_count = colour + 1;
     }
 
-    /* Colour k's copies start at next[k]; its blocks follow colour k - 1's. */
+    /* Colour k's copies start at slot next[k], the first of a group; its
+     * blocks follow colour k - 1's. */
     int next[RCD_COLOUR_LIMIT];
     int first = 0, block = 0;
     for (int k = 0; k < colour_count; k++) {
-        next[k] = first;
+        const int groups = (colour_size[k] + 3) / 4;
+        next[k] = 4 * first;
         cs->colour_first_block[k] = block;
-        for (int start = first; start < first + colour_size[k]; start += SUM_BLOCK) cs->block_first[block++] = start;
-        first += colour_size[k];
+        for (int start = first; start < first + groups; start += RCD_WIDE_BLOCK_GROUPS)
+            cs->block_first[block++] = start;
+        for (int g = first; g < first + groups; g++) cs->groups[g].lanes = 4;
+        /* The pads of the colour's last group. */
+        const int last = first + groups - 1, used = colour_size[k] - 4 * (groups - 1);
+        cs->groups[last].lanes = used;
+        for (int lane = used; lane < 4; lane++) {
+            rcdWide_PutPad(&cs->groups[last], lane);
+            cs->source_row[4 * last + lane] = -1;
+        }
+        first += groups;
     }
     cs->colour_first_block[colour_count] = block;
     cs->block_first[block] = first;
@@ -152,35 +164,36 @@ void rcdContacts_Colour(rcdWorld *w) {
             cs->serial_rows[serial_count++] = c;
             continue;
         }
-        const int copy = next[colour]++;
-        cs->rows[copy] = w->rows[c];
-        cs->source_row[copy] = c;
+        const int slot = next[colour]++;
+        rcdWide_PutRow(&cs->groups[slot / 4], slot % 4, &w->rows[c]);
+        cs->source_row[slot] = c;
     }
     cs->colour_count = colour_count;
-    cs->coloured_count = first;
+    cs->group_count = first;
     cs->serial_count = serial_count;
     cs->block_count = block;
 }
 
-/* A block lies within one colour, so its rows write disjoint bodies and the
- * wide kernel may take them four at a time. */
+/* A block lies within one colour, so its groups write disjoint bodies. */
 static void sweep_block(rcdColouredSweep *cs, rcdVelocity *v, int block, double relaxation) {
     const int first = cs->block_first[block];
-    rcdWide_SweepRows(v, &cs->rows[first], &cs->status[first], cs->block_first[block + 1] - first, relaxation,
-                      &cs->block_change[block], &cs->block_impulse[block]);
+    rcdWide_SweepGroups(v, &cs->groups[first], &cs->status[4 * first], cs->block_first[block + 1] - first,
+                        relaxation, &cs->block_change[block], &cs->block_impulse[block]);
 }
 
 static void project_block(rcdColouredSweep *cs, rcdVelocity *v, int block, double beta) {
     const int first = cs->block_first[block];
-    rcdWide_ProjectExtrapolatedRows(v, &cs->rows[first], &cs->previous[first], cs->block_first[block + 1] - first,
-                                    beta);
+    rcdWide_ProjectExtrapolatedGroups(v, &cs->groups[first], &cs->previous[first],
+                                      cs->block_first[block + 1] - first, beta);
 }
 
 /* The coloured copies' impulses back into the world's rows, which the
  * residual and everything after the solve read. */
 static void copy_impulses_back(rcdWorld *w) {
     const rcdColouredSweep *cs = &w->coloured;
-    for (int r = 0; r < cs->coloured_count; r++) w->rows[cs->source_row[r]].impulse = cs->rows[r].impulse;
+    for (int g = 0; g < cs->group_count; g++)
+        for (int lane = 0; lane < cs->groups[g].lanes; lane++)
+            w->rows[cs->source_row[4 * g + lane]].impulse = rcdWide_LaneImpulse(&cs->groups[g], lane);
 }
 
 #ifdef _OPENMP
@@ -246,9 +259,15 @@ static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
                 if (momentum && !done) {
                     if (!have_previous || change > RCD_RESTART_GROWTH * change_previous) {
                         t = 1.0;
-                        for (int r = 0; r < cs->coloured_count; r++) cs->previous[r] = cs->rows[r].impulse;
+                        for (int g = 0; g < cs->group_count; g++) {
+                            const rcdRowGroup *group = &cs->groups[g];
+                            rcdImpulseGroup *p = &cs->previous[g];
+                            memcpy(p->n, group->impulse_n, sizeof p->n);
+                            memcpy(p->t, group->impulse_t, sizeof p->t);
+                            memcpy(p->m, group->impulse_m, sizeof p->m);
+                        }
                         for (int s = 0; s < cs->serial_count; s++)
-                            cs->previous[cs->coloured_count + s] = w->rows[cs->serial_rows[s]].impulse;
+                            cs->serial_previous[s] = w->rows[cs->serial_rows[s]].impulse;
                         memcpy(cs->velocity_before, v, (size_t)w->body_count * sizeof *v);
                         have_previous = true;
                     } else {
@@ -272,19 +291,19 @@ static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
                 }
                 OMP(omp single)
                 for (int s = 0; s < cs->serial_count; s++)
-                    project_extrapolated_row(v, &w->rows[cs->serial_rows[s]], &cs->previous[cs->coloured_count + s],
-                                             beta, false);
+                    project_extrapolated_row(v, &w->rows[cs->serial_rows[s]], &cs->serial_previous[s], beta, false);
             }
         }
     }
     /* A step that stopped on the residual test has just copied them, and
      * nothing has moved since. */
     if (!(momentum && converged)) copy_impulses_back(w);
-    for (int r = 0; r < cs->coloured_count; r++) {
-        const int c = cs->source_row[r];
-        w->infos[c].sliding = cs->status[r] & 1;
-        w->infos[c].rolling = (cs->status[r] >> 1) & 1;
-    }
+    for (int g = 0; g < cs->group_count; g++)
+        for (int lane = 0; lane < cs->groups[g].lanes; lane++) {
+            const int slot = 4 * g + lane, c = cs->source_row[slot];
+            w->infos[c].sliding = cs->status[slot] & 1;
+            w->infos[c].rolling = (cs->status[slot] >> 1) & 1;
+        }
     record_solve(w, stats, sweep, converged, change);
 }
 
@@ -293,12 +312,13 @@ void rcdContacts_SolveColoured(rcdWorld *w, rcdStepStats *stats) { solve_coloure
 void rcdContacts_SolveColouredAccelerated(rcdWorld *w, rcdStepStats *stats) { solve_coloured(w, stats, true); }
 
 void rcdColouredSweep_Free(rcdColouredSweep *cs) {
-    free(cs->rows);
+    free(cs->groups);
     free(cs->source_row);
     free(cs->status);
     free(cs->row_colour);
     free(cs->serial_rows);
     free(cs->previous);
+    free(cs->serial_previous);
     free(cs->block_first);
     free(cs->block_change);
     free(cs->block_impulse);
@@ -308,9 +328,10 @@ void rcdColouredSweep_Free(rcdColouredSweep *cs) {
 }
 
 size_t rcdColouredSweep_MemoryBytes(const rcdColouredSweep *cs) {
-    const size_t per_row = sizeof *cs->rows + sizeof *cs->source_row + sizeof *cs->status +
-                           sizeof *cs->row_colour + sizeof *cs->serial_rows + sizeof *cs->previous;
-    const size_t blocks = cs->row_capacity ? (size_t)(cs->row_capacity / SUM_BLOCK + RCD_COLOUR_LIMIT) : 0;
-    return (size_t)cs->row_capacity * per_row + blocks * (sizeof(int) + 2 * sizeof(double)) +
-           (cs->row_capacity ? sizeof(int) : 0) + (size_t)cs->body_capacity * (sizeof *cs->body_colours + sizeof *cs->velocity_before);
+    const size_t per_group = sizeof *cs->groups + sizeof *cs->previous + 4 * (sizeof *cs->source_row + sizeof *cs->status);
+    const size_t per_row = sizeof *cs->row_colour + sizeof *cs->serial_rows + sizeof *cs->serial_previous;
+    const size_t blocks = cs->group_capacity ? (size_t)blocks_needed(cs->group_capacity) : 0;
+    return (size_t)cs->group_capacity * per_group + (size_t)cs->row_capacity * per_row +
+           blocks * (sizeof(int) + 2 * sizeof(double)) + (cs->group_capacity ? sizeof(int) : 0) +
+           (size_t)cs->body_capacity * (sizeof *cs->body_colours + sizeof *cs->velocity_before);
 }

@@ -66,30 +66,52 @@ typedef struct rcdContactInfo {
  * 2.4 d disk ringed by 0.6 d ones), so two disks never get near 64. */
 enum { RCD_COLOUR_LIMIT = 64 };
 
+/* Four contacts of one colour, field by field, so that the wide kernel
+ * (contact_kernel_wide.c) loads a field of four contacts with one load
+ * instead of four. A colour's last group may hold fewer than four: its
+ * other lanes are inert pads (contact_kernel_wide.h). */
+typedef struct rcdRowGroup {
+    double nx[4], ny[4];
+    double radius_i[4], radius_j[4];
+    double inv_mass_n_i[4], inv_mass_t_i[4], inv_inertia_i[4];
+    double inv_mass_n_j[4], inv_mass_t_j[4], inv_inertia_j[4];
+    double w_nn[4], w_tt[4], w_tm[4], w_mm[4];
+    double mu_s[4], mu_r[4], lever[4];
+    double normal_bias[4];
+    double impulse_n[4], impulse_t[4], impulse_m[4];
+    int i[4], j[4];
+    int lanes; /* contacts in lanes [0, lanes) */
+} rcdRowGroup;
+
+/* Four contacts' impulses, for the momentum step's previous sweep. */
+typedef struct rcdImpulseGroup {
+    double n[4], t[4], m[4];
+} rcdImpulseGroup;
+
 /* The coloured variant's working set for one step (contact_solver_coloured.c).
  * Arrays grow like the contact rows and never shrink, so that once the
- * contact count has peaked a step allocates nothing. */
+ * contact count has peaked a step allocates nothing. A slot is a lane of a
+ * group: slot s is lane s % 4 of group s / 4. */
 typedef struct rcdColouredSweep {
-    rcdContactRow *rows;  /* copies of the coloured rows, grouped by colour, row order within a colour */
-    int *source_row;      /* index in rcdWorld.rows of each copy */
-    uint8_t *status;      /* sliding | rolling << 1 of each copy's last update */
+    rcdRowGroup *groups;  /* copies of the coloured rows, by colour, row order within a colour */
+    int *source_row;      /* index in rcdWorld.rows of each slot's copy; -1 for a pad */
+    uint8_t *status;      /* sliding | rolling << 1 of each slot's last update */
     uint8_t *row_colour;  /* colour of each row of rcdWorld.rows; RCD_COLOUR_LIMIT: serial phase */
     int *serial_rows;     /* rows solved one by one after the colours, in row order: the top wall's,
                              and any that found no colour */
-    rcdImpulse *previous; /* coloured-accelerated: the sweep before's impulses, the copies' then the
-                             serial rows' */
-    int row_capacity;
-    /* Each colour is cut into blocks of consecutive copies; a block's sums
+    rcdImpulseGroup *previous; /* coloured-accelerated: the sweep before's impulses of the groups */
+    rcdImpulse *serial_previous; /* ... and of the serial rows */
+    int row_capacity, group_capacity;
+    /* Each colour is cut into blocks of consecutive groups; a block's sums
      * are added in order by the one thread that sweeps it, and the block sums
      * in block order, so the sums do not depend on the thread count. */
-    int *block_first;     /* first copy of each block, and the end as the last entry */
+    int *block_first;     /* first group of each block, and the end as the last entry */
     double *block_change, *block_impulse;
-    int block_capacity;
     int colour_first_block[RCD_COLOUR_LIMIT + 1];
     uint64_t *body_colours; /* colours taken by each body's contacts, while colouring */
     rcdVelocity *velocity_before; /* coloured-accelerated: each body's velocity after the sweep before */
     int body_capacity;
-    int colour_count, coloured_count, serial_count, block_count;
+    int colour_count, group_count, serial_count, block_count;
 } rcdColouredSweep;
 
 /* The accelerated variant's working set (contact_solver_accelerated.c): the
