@@ -9,6 +9,9 @@
  * a sweep is the colours one after the other, each split among the threads.
  * The bottom wall is fixed (inverse masses 0): its contacts conflict only
  * through their disk, and the update does not write its velocity at all.
+ * The colouring copies each colour's rows into groups of four stored field
+ * by field (rcdRowGroup), the colour's last group padded, for the wide
+ * kernel; the impulses go back into the world's rows after the solve.
  *
  * The top wall's vertical velocity is one unknown shared by all of its
  * contacts (about L / <d>). Coloured, each of them would need a colour of

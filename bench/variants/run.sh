@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Does the coloured-accelerated variant give the default's mu* on the quick
+# test? Runs examples/quick.ini (300 disks, (0.4, 0.1), I = 1e-3, gamma = 1)
+# at seeds SEEDS (default 1 2 3 4) with the default (accelerated) variant
+# and with the coloured-accelerated one on one thread, the two variants of a
+# seed at the same time, one per core, and prints each run's mu* and solver
+# line. About 7 minutes on 2 cores. Results: docs/VALIDATION.md, 2026-12-21.
+#
+#   bash bench/variants/run.sh OUT [BUILD]
+set -euo pipefail
+out=$(realpath -m "${1:?usage: run.sh OUT [BUILD]}")
+build=$(realpath "${2:-./build}")
+root=$(git -C "$(dirname "${BASH_SOURCE[0]}")" rev-parse --show-toplevel)
+mkdir -p "$out"
+cd "$root"
+for seed in ${SEEDS:-1 2 3 4}; do
+  taskset -c 0 "$build/rollcd" shear examples/quick.ini -o "$out/accelerated-seed$seed" \
+    --set sample.seed="$seed" > "$out/accelerated-seed$seed.log" 2>&1 & first=$!
+  taskset -c 1 "$build/rollcd" shear examples/quick.ini -o "$out/coloured-accelerated-seed$seed" \
+    --set sample.seed="$seed" --set solver.variant=coloured-accelerated --set solver.threads=1 \
+    > "$out/coloured-accelerated-seed$seed.log" 2>&1 & second=$!
+  wait "$first"; wait "$second"
+done
+for seed in ${SEEDS:-1 2 3 4}; do
+  for variant in accelerated coloured-accelerated; do
+    log="$out/$variant-seed$seed.log"
+    printf '%-21s seed %s: %s; %s\n' "$variant" "$seed" "$(grep -o 'mu\* = [0-9.-]*' "$log")" \
+      "$(grep -o '^solver: .*' "$log")"
+  done
+done
