@@ -1,6 +1,6 @@
 /* Inputs at the edges of what the engine accepts: a box too narrow for the
- * minimum image, a gas spread over a huge height, non-finite states, and the
- * statuses of contacts that carry no force. */
+ * minimum image, a gas spread over a huge height, non-finite states, the
+ * statuses of contacts that carry no force, and steps with no contact. */
 #include "check.h"
 #include "rollcd/rollcd.h"
 
@@ -87,6 +87,30 @@ int main(void) {
         CHECK(rcdWorld_GetContacts(w, 0, 1, &c) == 1);
         CHECK(c.normal_force == 0.0 && !c.sliding && !c.rolling);
         rcdWorld_Destroy(w);
+    }
+    /* Every variant steps a world whose first steps have no contact at all,
+     * and then one that gets its first contacts. */
+    {
+        const rcdSolverVariant variants[] = {RCD_SOLVER_SERIAL, RCD_SOLVER_COLOURED, RCD_SOLVER_ACCELERATED,
+                                             RCD_SOLVER_COLOURED_ACCELERATED};
+        for (int v = 0; v < 4; v++) {
+            rcdWorld *w = make(20.0, false);
+            CHECK_OK(rcdWorld_SetSolverVariant(w, variants[v], 1));
+            rcdDiskDef d = rcdDefaultDiskDef();
+            d.y = 5.0;
+            CHECK_OK(rcdWorld_AddDisk(w, &d, NULL));
+            CHECK_OK(rcdWorld_SetDiskVelocity(w, 0, 0.0, -50.0, 0.0));
+            rcdStepStats st;
+            CHECK_OK(rcdWorld_Step(w, &st));
+            CHECK(st.contact_count == 0);
+            int most_contacts = 0;
+            for (int k = 0; k < 30; k++) {
+                CHECK_OK(rcdWorld_Step(w, &st));
+                if (st.contact_count > most_contacts) most_contacts = st.contact_count;
+            }
+            CHECK(most_contacts == 1);
+            rcdWorld_Destroy(w);
+        }
     }
     return check_report("test_engine_edge_cases");
 }

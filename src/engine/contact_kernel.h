@@ -17,7 +17,7 @@
  * updates a second, the same bits (docs/PERFORMANCE.md, 2026-12-17). The
  * coloured sweeps' colours go through contact_kernel_wide.c instead, four
  * contacts at a time; they call the update below only for their serial
- * phase and for the last few contacts of a block. */
+ * phase. */
 #if defined(__GNUC__)
 #define RCD_ALWAYS_INLINE __attribute__((always_inline))
 #else

@@ -73,7 +73,9 @@ static int groups_needed(int rows) { return rows / 4 + RCD_COLOUR_LIMIT; }
 static int blocks_needed(int groups) { return groups / RCD_WIDE_BLOCK_GROUPS + RCD_COLOUR_LIMIT; }
 
 static rcdStatus grow_rows(rcdColouredSweep *cs, int needed) {
-    if (needed <= cs->row_capacity) return RCD_OK;
+    /* The first call allocates even for no contacts: the colouring writes
+     * the end of the block list whatever the count. */
+    if (cs->row_capacity > 0 && needed <= cs->row_capacity) return RCD_OK;
     int capacity = cs->row_capacity ? cs->row_capacity : 1024;
     while (capacity < needed) capacity *= 2;
     const int groups = groups_needed(capacity), slots = 4 * groups, blocks = blocks_needed(groups);
@@ -147,6 +149,10 @@ void rcdContacts_Colour(rcdWorld *w) {
         const int groups = (colour_size[k] + 3) / 4;
         next[k] = 4 * first;
         cs->colour_first_block[k] = block;
+        /* Greedy colouring leaves no colour below colour_count empty (a
+         * contact takes colour k only where 0..k-1 are taken); an empty one
+         * would have no last group to pad. */
+        if (groups == 0) continue;
         for (int start = first; start < first + groups; start += RCD_WIDE_BLOCK_GROUPS)
             cs->block_first[block++] = start;
         for (int g = first; g < first + groups; g++) cs->groups[g].lanes = 4;
