@@ -49,6 +49,15 @@ static inline void apply_impulse(rcdVelocity *restrict v, const rcdContactRow *r
     apply_impulse_to_i(&v[row->i], row, dn, dt, dm);
 }
 
+/* Applies an impulse change to a contact's bodies, body i left alone where
+ * it is fixed (see update_contact_relaxed). */
+static inline RCD_ALWAYS_INLINE void apply_impulse_unless_fixed(rcdVelocity *restrict v, const rcdContactRow *row,
+                                                                bool body_i_fixed, double dn, double dt,
+                                                                double dm) {
+    if (body_i_fixed) apply_impulse_to_j(&v[row->j], row, dn, dt, dm);
+    else apply_impulse(v, row, dn, dt, dm);
+}
+
 /* Local velocities (u_n, u_t, omega_r) of a contact from body velocities. */
 static inline void local_velocity(const rcdVelocity *v, const rcdContactRow *row, double *un, double *ut,
                                   double *wr) {
@@ -97,8 +106,7 @@ static inline RCD_ALWAYS_INLINE rcdContactUpdate update_contact_inlined(rcdVeloc
     const double dt = s.impulse_t - old.tangential;
     const double dm = s.impulse_m - old.rolling;
     const double rdn = relaxation * dn, rdt = relaxation * dt, rdm = relaxation * dm;
-    if (body_i_fixed) apply_impulse_to_j(&v[row->j], row, rdn, rdt, rdm);
-    else apply_impulse(v, row, rdn, rdt, rdm);
+    apply_impulse_unless_fixed(v, row, body_i_fixed, rdn, rdt, rdm);
     row->impulse = relaxation == 1.0 ? (rcdImpulse){s.impulse_n, s.impulse_t, s.impulse_m}
                                      : (rcdImpulse){old.normal + rdn, old.tangential + rdt, old.rolling + rdm};
     /* Torque impulses enter the norm divided by the lever, so all three
@@ -140,24 +148,36 @@ static inline double clamp_bound(double value, double bound) {
     return value;
 }
 
-/* The momentum step of the accelerated variants: y = r + beta (r - previous)
- * for one contact, projected onto its admissible set (r_n >= 0, |r_t| <=
- * mu_s r_n, |m| <= mu_r l r_n) and applied to its bodies (body i not
- * written with body_i_fixed, as in update_contact_relaxed); previous
- * becomes r. */
+/* The momentum step's impulse for one contact: y = r + beta (r - previous),
+ * and y projected onto the admissible set (r_n >= 0, |r_t| <= mu_s r_n,
+ * |m| <= mu_r l r_n). */
+typedef struct rcdExtrapolatedImpulse {
+    rcdImpulse extrapolated, projected;
+} rcdExtrapolatedImpulse;
+
+static inline RCD_ALWAYS_INLINE rcdExtrapolatedImpulse extrapolate_impulse(const rcdContactRow *row,
+                                                                          rcdImpulse previous, double beta) {
+    const rcdImpulse r = row->impulse;
+    const rcdImpulse y = {r.normal + beta * (r.normal - previous.normal),
+                          r.tangential + beta * (r.tangential - previous.tangential),
+                          r.rolling + beta * (r.rolling - previous.rolling)};
+    rcdImpulse z = y;
+    if (!(z.normal > 0.0)) z.normal = 0.0;
+    if (!isinf(row->mu_s)) z.tangential = clamp_bound(z.tangential, row->mu_s * z.normal);
+    if (!isinf(row->mu_r)) z.rolling = clamp_bound(z.rolling, row->mu_r * row->lever * z.normal);
+    return (rcdExtrapolatedImpulse){y, z};
+}
+
+/* The momentum step of the accelerated variants: the projected impulse of
+ * extrapolate_impulse applied to the contact's bodies (body i not written
+ * with body_i_fixed, as in update_contact_relaxed); previous becomes r. */
 static inline void extrapolate_row(rcdVelocity *restrict v, rcdContactRow *restrict row,
                                    rcdImpulse *restrict previous, double beta, bool body_i_fixed) {
-    const rcdImpulse r = row->impulse, p = *previous;
+    const rcdImpulse r = row->impulse, z = extrapolate_impulse(row, *previous, beta).projected;
     *previous = r;
-    double rn = r.normal + beta * (r.normal - p.normal);
-    double rt = r.tangential + beta * (r.tangential - p.tangential);
-    double rm = r.rolling + beta * (r.rolling - p.rolling);
-    if (!(rn > 0.0)) rn = 0.0;
-    if (!isinf(row->mu_s)) rt = clamp_bound(rt, row->mu_s * rn);
-    if (!isinf(row->mu_r)) rm = clamp_bound(rm, row->mu_r * row->lever * rn);
-    if (body_i_fixed) apply_impulse_to_j(&v[row->j], row, rn - r.normal, rt - r.tangential, rm - r.rolling);
-    else apply_impulse(v, row, rn - r.normal, rt - r.tangential, rm - r.rolling);
-    row->impulse = (rcdImpulse){rn, rt, rm};
+    apply_impulse_unless_fixed(v, row, body_i_fixed, z.normal - r.normal, z.tangential - r.tangential,
+                               z.rolling - r.rolling);
+    row->impulse = z;
 }
 
 /* The same momentum step split in two, for the coloured variants. First
@@ -172,28 +192,21 @@ static inline void extrapolate_body(rcdVelocity *restrict v, rcdVelocity *restri
                        now.w + beta * (now.w - was.w)};
 }
 
-/* Then each contact: y projected onto its admissible set as in
- * extrapolate_row, and only where the projection moved it is the
- * difference applied to the bodies. The impulses and previous are
- * extrapolate_row's to the bit; the velocities agree to rounding (they are
- * summed by body instead of by contact). Most contacts are not clipped, so
- * most of the per-contact scatter to the bodies goes. */
+/* Then each contact: y projected as in extrapolate_row, and only where the
+ * projection moved it is the difference applied to the bodies. The
+ * impulses and previous are extrapolate_row's to the bit; the velocities
+ * agree to rounding (they are summed by body instead of by contact). Most
+ * contacts are not clipped, so most of the per-contact scatter to the
+ * bodies goes. */
 static inline void project_extrapolated_row(rcdVelocity *restrict v, rcdContactRow *restrict row,
                                             rcdImpulse *restrict previous, double beta, bool body_i_fixed) {
-    const rcdImpulse r = row->impulse, p = *previous;
-    *previous = r;
-    const double yn = r.normal + beta * (r.normal - p.normal);
-    const double yt = r.tangential + beta * (r.tangential - p.tangential);
-    const double ym = r.rolling + beta * (r.rolling - p.rolling);
-    double rn = yn, rt = yt, rm = ym;
-    if (!(rn > 0.0)) rn = 0.0;
-    if (!isinf(row->mu_s)) rt = clamp_bound(rt, row->mu_s * rn);
-    if (!isinf(row->mu_r)) rm = clamp_bound(rm, row->mu_r * row->lever * rn);
-    if (rn != yn || rt != yt || rm != ym) {
-        if (body_i_fixed) apply_impulse_to_j(&v[row->j], row, rn - yn, rt - yt, rm - ym);
-        else apply_impulse(v, row, rn - yn, rt - yt, rm - ym);
-    }
-    row->impulse = (rcdImpulse){rn, rt, rm};
+    const rcdExtrapolatedImpulse e = extrapolate_impulse(row, *previous, beta);
+    const rcdImpulse y = e.extrapolated, z = e.projected;
+    *previous = row->impulse;
+    if (z.normal != y.normal || z.tangential != y.tangential || z.rolling != y.rolling)
+        apply_impulse_unless_fixed(v, row, body_i_fixed, z.normal - y.normal, z.tangential - y.tangential,
+                                   z.rolling - y.rolling);
+    row->impulse = z;
 }
 
 /* The stopping rule's relative change from a sweep's sums. */

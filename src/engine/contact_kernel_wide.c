@@ -58,12 +58,6 @@ static inline RCD_ALWAYS_INLINE d4 load4(const double *p) {
 
 static inline RCD_ALWAYS_INLINE void store4(double *p, d4 x) { memcpy(p, &x, sizeof x); }
 
-static inline RCD_ALWAYS_INLINE m4 load_mask4(const long long *p) {
-    m4 x;
-    memcpy(&x, p, sizeof x);
-    return x;
-}
-
 static inline RCD_ALWAYS_INLINE void store_mask4(long long *p, m4 x) { memcpy(p, &x, sizeof x); }
 
 #define LANES(field) load4(group->field)
@@ -78,7 +72,6 @@ static inline RCD_ALWAYS_INLINE void box_candidates(bool hold_t, d4 a, d4 c, d4 
                                                     d4 *best_violation, d4 *best_t, d4 *best_m) {
     const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
     const m4 finite = abs4(hold_t ? Bt : Bm) < infinity;
-#pragma GCC unroll 2
     for (int sign = 1; sign >= -1; sign -= 2) {
         const d4 s = splat4((double)sign);
         d4 xt, xm, held_velocity;
@@ -133,11 +126,12 @@ static inline RCD_ALWAYS_INLINE void apply_to_lanes_where(rcdVelocity *restrict 
 enum { CHUNK_GROUPS = RCD_WIDE_BLOCK_GROUPS, CHUNK = 4 * CHUNK_GROUPS };
 
 /* What the first pass over a chunk leaves for the box problem and for the
- * last pass, lane by lane. */
+ * last pass, lane by lane (lane k of a chunk is lane k % 4 of its group
+ * k / 4); the Delassus entries are read from the groups. */
 typedef struct ChunkLanes {
-    double a[CHUNK], c[CHUNK], d[CHUNK], bt[CHUNK], bm[CHUNK], Bt[CHUNK], Bm[CHUNK];
+    double bt[CHUNK], bm[CHUNK], Bt[CHUNK], Bm[CHUNK];
     double rn_trial[CHUNK], box_t[CHUNK], box_m[CHUNK];
-    long long closed[CHUNK], needs_box[CHUNK];
+    long long needs_box[CHUNK];
 } ChunkLanes;
 
 /* First pass, one group into lanes [first, first + 4) of the chunk: the
@@ -180,9 +174,6 @@ static inline RCD_ALWAYS_INLINE void solve_free_lanes(const rcdVelocity *restric
     const d4 xm_free = (c * bt - a * bm) / det;
     const m4 inside = (abs4(xt_free) <= Bt) & (abs4(xm_free) <= Bm);
 
-    store4(&lanes->a[first], a);
-    store4(&lanes->c[first], c);
-    store4(&lanes->d[first], d);
     store4(&lanes->bt[first], bt);
     store4(&lanes->bm[first], bm);
     store4(&lanes->Bt[first], Bt);
@@ -190,17 +181,23 @@ static inline RCD_ALWAYS_INLINE void solve_free_lanes(const rcdVelocity *restric
     store4(&lanes->rn_trial[first], rn_trial);
     store4(&lanes->box_t[first], xt_free);
     store4(&lanes->box_m[first], xm_free);
-    store_mask4(&lanes->closed[first], closed);
     /* An opening contact's box solution is never used. */
     store_mask4(&lanes->needs_box[first], closed & ~inside);
 }
 
 #define PICK(field) (d4){lanes->field[pick[0]], lanes->field[pick[1]], lanes->field[pick[2]], lanes->field[pick[3]]}
+#define PICK_GROUP(field)                                                                                       \
+    (d4) {                                                                                                      \
+        groups[pick[0] / 4].field[pick[0] % 4], groups[pick[1] / 4].field[pick[1] % 4],                         \
+            groups[pick[2] / 4].field[pick[2] % 4], groups[pick[3] / 4].field[pick[3] % 4]                      \
+    }
 
 /* Second pass: the four candidates with a component at a bound, for four of
- * the lanes whose free solution left the box (pick may repeat a lane). */
-static inline RCD_ALWAYS_INLINE void solve_box_lanes(ChunkLanes *lanes, const int pick[4]) {
-    const d4 a = PICK(a), c = PICK(c), d = PICK(d), bt = PICK(bt), bm = PICK(bm), Bt = PICK(Bt), Bm = PICK(Bm);
+ * the chunk's lanes whose free solution left the box (pick may repeat a
+ * lane). */
+static inline RCD_ALWAYS_INLINE void solve_box_lanes(const rcdRowGroup *groups, ChunkLanes *lanes, const int pick[4]) {
+    const d4 a = PICK_GROUP(w_tt), c = PICK_GROUP(w_tm), d = PICK_GROUP(w_mm);
+    const d4 bt = PICK(bt), bm = PICK(bm), Bt = PICK(Bt), Bm = PICK(Bm);
     d4 best_violation = splat4(INFINITY), best_t = splat4(0.0), best_m = splat4(0.0);
     box_candidates(true, a, c, d, bt, bm, Bt, Bm, &best_violation, &best_t, &best_m);
     box_candidates(false, a, c, d, bt, bm, Bt, Bm, &best_violation, &best_t, &best_m);
@@ -217,10 +214,11 @@ static inline RCD_ALWAYS_INLINE void finish_lanes(rcdVelocity *restrict v, rcdRo
                                                   const ChunkLanes *lanes, int first, uint8_t *restrict status,
                                                   double relaxation, double *change, double *impulse) {
     const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
-    const m4 closed = load_mask4(&lanes->closed[first]);
+    const d4 rn_trial = load4(&lanes->rn_trial[first]);
+    const m4 closed = rn_trial > zero;
     const d4 Bt = load4(&lanes->Bt[first]), Bm = load4(&lanes->Bm[first]);
     const d4 box_t = load4(&lanes->box_t[first]), box_m = load4(&lanes->box_m[first]);
-    const d4 new_n = select4(closed, load4(&lanes->rn_trial[first]), zero);
+    const d4 new_n = select4(closed, rn_trial, zero);
     const d4 new_t = select4(closed, box_t, zero), new_m = select4(closed, box_m, zero);
     const m4 sliding = closed & (abs4(Bt) < infinity) & (abs4(box_t) >= Bt);
     const m4 rolling = closed & (abs4(Bm) < infinity) & (abs4(box_m) >= Bm);
@@ -272,7 +270,7 @@ __attribute__((target_clones("avx2", "default"))) void rcdWide_SweepGroups(rcdVe
         for (int p = 0; p < picked_count; p += 4) {
             int pick[4];
             for (int l = 0; l < 4; l++) pick[l] = picked[p + l < picked_count ? p + l : picked_count - 1];
-            solve_box_lanes(&lanes, pick);
+            solve_box_lanes(chunk_groups, &lanes, pick);
         }
         for (int g = 0; g < size; g++)
             finish_lanes(v, &chunk_groups[g], &lanes, 4 * g, &status[4 * (chunk + g)], relaxation, &change,

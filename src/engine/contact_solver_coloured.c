@@ -89,7 +89,6 @@ static rcdStatus grow_rows(rcdColouredSweep *cs, int needed) {
     GROW(block_first, blocks + 1) GROW(block_change, blocks) GROW(block_impulse, blocks)
 #undef GROW
     cs->row_capacity = capacity;
-    cs->group_capacity = groups;
     return RCD_OK;
 }
 
@@ -339,8 +338,9 @@ void rcdColouredSweep_Free(rcdColouredSweep *cs) {
 size_t rcdColouredSweep_MemoryBytes(const rcdColouredSweep *cs) {
     const size_t per_group = sizeof *cs->groups + sizeof *cs->previous + 4 * (sizeof *cs->source_row + sizeof *cs->status);
     const size_t per_row = sizeof *cs->row_colour + sizeof *cs->serial_rows + sizeof *cs->serial_previous;
-    const size_t blocks = cs->group_capacity ? (size_t)blocks_needed(cs->group_capacity) : 0;
-    return (size_t)cs->group_capacity * per_group + (size_t)cs->row_capacity * per_row +
-           blocks * (sizeof(int) + 2 * sizeof(double)) + (cs->group_capacity ? sizeof(int) : 0) +
+    const size_t groups = cs->row_capacity ? (size_t)groups_needed(cs->row_capacity) : 0;
+    const size_t blocks = cs->row_capacity ? (size_t)blocks_needed((int)groups) : 0;
+    return groups * per_group + (size_t)cs->row_capacity * per_row + blocks * (sizeof(int) + 2 * sizeof(double)) +
+           (cs->row_capacity ? sizeof(int) : 0) +
            (size_t)cs->body_capacity * (sizeof *cs->body_colours + sizeof *cs->velocity_before);
 }

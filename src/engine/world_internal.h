@@ -101,7 +101,7 @@ typedef struct rcdColouredSweep {
                              and any that found no colour */
     rcdImpulseGroup *previous; /* coloured-accelerated: the sweep before's impulses of the groups */
     rcdImpulse *serial_previous; /* ... and of the serial rows */
-    int row_capacity, group_capacity;
+    int row_capacity; /* groups and blocks follow from it (contact_solver_coloured.c) */
     /* Each colour is cut into blocks of consecutive groups; a block's sums
      * are added in order by the one thread that sweeps it, and the block sums
      * in block order, so the sums do not depend on the thread count. */
