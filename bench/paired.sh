@@ -25,7 +25,8 @@ build() {
     cmake -S "$root" -B "$out/build-worktree/build" -DCMAKE_BUILD_TYPE=Release > "$out/cmake-worktree.log"
     cmake --build "$out/build-worktree/build" --target rollcd_bench -j2 >> "$out/cmake-worktree.log"
   else
-    bash "$root/bench/build_patched.sh" - "$1" "$out/build-$1" rollcd_bench > /dev/null 2>&1
+    bash "$root/bench/build_patched.sh" - "$1" "$out/build-$1" rollcd_bench > "$out/build-$1.log" 2>&1 ||
+      { echo "paired.sh: building $1 failed, see $out/build-$1.log" >&2; exit 1; }
   fi
 }
 build "$commit_a"
@@ -34,13 +35,13 @@ run() { # NAME COMMIT SOLVER CORE ROUND
   taskset -c "$4" "$out/build-$2/build/rollcd_bench" --solver "$3" --threads 1 "${@:6}" --csv "$out/$1-$5.csv" \
     > "$out/$1-$5.log" 2>&1
 }
+# shellcheck source=bench/two_at_a_time.sh
+source "$root/bench/two_at_a_time.sh"
 solver_a=${SOLVER_A:-coloured-accelerated} solver_b=${SOLVER_B:-coloured-accelerated}
-run "$name_a" "$commit_a" "$solver_a" 0 a "$@" & first=$!
-run "$name_b" "$commit_b" "$solver_b" 1 a "$@" & second=$!
-wait "$first"; wait "$second"
-run "$name_a" "$commit_a" "$solver_a" 1 b "$@" & first=$!
-run "$name_b" "$commit_b" "$solver_b" 0 b "$@" & second=$!
-wait "$first"; wait "$second"
+run "$name_a" "$commit_a" "$solver_a" 0 a "$@" & two_at_a_time_started $!
+run "$name_b" "$commit_b" "$solver_b" 1 a "$@" & two_at_a_time_started $!
+run "$name_a" "$commit_a" "$solver_a" 1 b "$@" & two_at_a_time_started $!
+run "$name_b" "$commit_b" "$solver_b" 0 b "$@" & two_at_a_time_started $!
 for round in a b; do
   for name in "$name_a" "$name_b"; do
     awk -F, -v run="$name-$round" '/^packing/ { printf "%-24s %-6s sweeps/step %8s updates/s median %s, solver s/step min %s\n", run, $2, $9, $10, $12 }' \

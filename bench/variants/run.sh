@@ -13,13 +13,14 @@ build=$(realpath "${2:-./build}")
 root=$(git -C "$(dirname "${BASH_SOURCE[0]}")" rev-parse --show-toplevel)
 mkdir -p "$out"
 cd "$root"
+# shellcheck source=bench/two_at_a_time.sh
+source "$root/bench/two_at_a_time.sh"
 for seed in ${SEEDS:-1 2 3 4}; do
   taskset -c 0 "$build/rollcd" shear examples/quick.ini -o "$out/accelerated-seed$seed" \
-    --set sample.seed="$seed" > "$out/accelerated-seed$seed.log" 2>&1 & first=$!
+    --set sample.seed="$seed" > "$out/accelerated-seed$seed.log" 2>&1 & two_at_a_time_started $!
   taskset -c 1 "$build/rollcd" shear examples/quick.ini -o "$out/coloured-accelerated-seed$seed" \
     --set sample.seed="$seed" --set solver.variant=coloured-accelerated --set solver.threads=1 \
-    > "$out/coloured-accelerated-seed$seed.log" 2>&1 & second=$!
-  wait "$first"; wait "$second"
+    > "$out/coloured-accelerated-seed$seed.log" 2>&1 & two_at_a_time_started $!
 done
 for seed in ${SEEDS:-1 2 3 4}; do
   for variant in accelerated coloured-accelerated; do
