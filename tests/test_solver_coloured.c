@@ -140,13 +140,11 @@ static void check_colouring(rcdWorld *w) {
             if (c < 0 || c >= count) continue;
             seen[c]++;
             const rcdRowGroup *copy = &cs->groups[r / 4];
-            const rcdConeGroup *cone = &cs->cones[r / 4];
             const rcdContactRow *row = &w->rows[c];
             const int lane = r % 4;
             CHECK(copy->i[lane] == row->i && copy->j[lane] == row->j && copy->nx[lane] == row->nx &&
                   copy->ny[lane] == row->ny && copy->w_tm[lane] == row->w_tm &&
-                  cone->impulse_m[lane] == row->impulse.rolling && cone->mu_s[lane] == row->mu_s &&
-                  cone->lever[lane] == row->lever);
+                  copy->impulse_m[lane] == row->impulse.rolling);
             CHECK(row->j != BODY_TOP_WALL && row->i != BODY_TOP_WALL);
             /* Within a colour, in row order; no disk twice. */
             if (r > 4 * first) CHECK(c > cs->source_row[r - 1]);

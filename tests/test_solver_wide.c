@@ -89,18 +89,18 @@ enum { MAX_CONTACTS = 203, BODIES = 2 * MAX_CONTACTS + 4, MAX_GROUPS = (MAX_CONT
 
 /* The rows into groups of four as the coloured sweep lays out one colour,
  * the last group padded; the number of groups. */
-static int pack_rows(const rcdContactRow *rows, int count, rcdRowGroup *groups, rcdConeGroup *cones) {
+static int pack_rows(const rcdContactRow *rows, int count, rcdRowGroup *groups) {
     const int group_count = (count + 3) / 4;
     for (int slot = 0; slot < 4 * group_count; slot++) {
-        if (slot < count) rcdWide_PutRow(&groups[slot / 4], &cones[slot / 4], slot % 4, &rows[slot]);
-        else rcdWide_PutPad(&groups[slot / 4], &cones[slot / 4], slot % 4);
+        if (slot < count) rcdWide_PutRow(&groups[slot / 4], slot % 4, &rows[slot]);
+        else rcdWide_PutPad(&groups[slot / 4], slot % 4);
     }
     for (int g = 0; g < group_count; g++) groups[g].lanes = count - 4 * g < 4 ? count - 4 * g : 4;
     return group_count;
 }
 
-static void unpack_impulses(const rcdConeGroup *cones, int count, rcdContactRow *rows) {
-    for (int k = 0; k < count; k++) rows[k].impulse = rcdWide_LaneImpulse(&cones[k / 4], k % 4);
+static void unpack_impulses(const rcdRowGroup *groups, int count, rcdContactRow *rows) {
+    for (int k = 0; k < count; k++) rows[k].impulse = rcdWide_LaneImpulse(&groups[k / 4], k % 4);
 }
 
 static void pack_impulses(const rcdImpulse *impulses, int count, rcdImpulseGroup *groups) {
@@ -124,7 +124,6 @@ int main(void) {
     static rcdVelocity v_scalar[BODIES], v_wide[BODIES];
     static uint8_t status_scalar[MAX_CONTACTS], status_wide[4 * MAX_GROUPS];
     static rcdRowGroup groups[MAX_GROUPS];
-    static rcdConeGroup cones[MAX_GROUPS];
     static rcdImpulseGroup previous_groups[MAX_GROUPS];
     static rcdImpulse previous_scalar[MAX_CONTACTS], previous_wide[MAX_CONTACTS];
     static rcdVelocity before_scalar[BODIES], before_wide[BODIES], v_reference[BODIES];
@@ -143,10 +142,9 @@ int main(void) {
         for (int sweep = 0; sweep < 3; sweep++) {
             double change_s, impulse_s, change_w, impulse_w;
             scalar_sweep(v_scalar, rows_scalar, status_scalar, count, relaxation, &change_s, &impulse_s);
-            const int group_count = pack_rows(rows_wide, count, groups, cones);
-            rcdWide_SweepGroups(v_wide, groups, cones, status_wide, group_count, relaxation, &change_w,
-                                &impulse_w);
-            unpack_impulses(cones, count, rows_wide);
+            const int group_count = pack_rows(rows_wide, count, groups);
+            rcdWide_SweepGroups(v_wide, groups, status_wide, group_count, relaxation, &change_w, &impulse_w);
+            unpack_impulses(groups, count, rows_wide);
             const bool same = memcmp(&change_s, &change_w, sizeof change_s) == 0 &&
                               memcmp(&impulse_s, &impulse_w, sizeof impulse_s) == 0 &&
                               memcmp(v_scalar, v_wide, sizeof v_scalar) == 0 &&
@@ -194,10 +192,10 @@ int main(void) {
             for (int k = 0; k < count; k++)
                 project_extrapolated_row(v_scalar, &rows_scalar[k], &previous_scalar[k], beta,
                                          rows_scalar[k].i == BODY_BOTTOM_WALL);
-            pack_rows(rows_wide, count, groups, cones);
+            pack_rows(rows_wide, count, groups);
             pack_impulses(previous_wide, count, previous_groups);
-            rcdWide_ProjectExtrapolatedGroups(v_wide, groups, cones, previous_groups, group_count, beta);
-            unpack_impulses(cones, count, rows_wide);
+            rcdWide_ProjectExtrapolatedGroups(v_wide, groups, previous_groups, group_count, beta);
+            unpack_impulses(groups, count, rows_wide);
             unpack_previous(previous_groups, count, previous_wide);
             const bool same_extrapolation = memcmp(v_scalar, v_wide, sizeof v_scalar) == 0 &&
                                             memcmp(rows_scalar, rows_wide, (size_t)count * sizeof *rows_scalar) == 0 &&

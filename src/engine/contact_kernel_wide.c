@@ -61,7 +61,6 @@ static inline RCD_ALWAYS_INLINE void store4(double *p, d4 x) { memcpy(p, &x, siz
 static inline RCD_ALWAYS_INLINE void store_mask4(long long *p, m4 x) { memcpy(p, &x, sizeof x); }
 
 #define LANES(field) load4(group->field)
-#define CONE(field) load4(cone->field)
 
 /* The box problem's candidates with component t (hold_t) or m held at +
  * and then - its bound, as in rcdLocal_SolveBox, each kept where its
@@ -139,7 +138,7 @@ typedef struct ChunkLanes {
  * local velocity, Signorini's trial impulse and the box problem's free
  * solution. A pad lane reads the bottom wall's velocity and opens. */
 static inline RCD_ALWAYS_INLINE void solve_free_lanes(const rcdVelocity *restrict v, const rcdRowGroup *group,
-                                                      const rcdConeGroup *cone, ChunkLanes *lanes, int first) {
+                                                      ChunkLanes *lanes, int first) {
     const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
     rcdVelocity vi[4], vj[4];
     for (int l = 0; l < 4; l++) {
@@ -158,7 +157,7 @@ static inline RCD_ALWAYS_INLINE void solve_free_lanes(const rcdVelocity *restric
     const d4 ut = -dvx * ny + dvy * nx - viw * radius_i - vjw * radius_j;
     const d4 wr = viw - vjw;
 
-    const d4 old_n = CONE(impulse_n), old_t = CONE(impulse_t), old_m = CONE(impulse_m);
+    const d4 old_n = LANES(impulse_n), old_t = LANES(impulse_t), old_m = LANES(impulse_m);
     const d4 w_nn = LANES(w_nn), a = LANES(w_tt), c = LANES(w_tm), d = LANES(w_mm);
     const d4 free_n = un + LANES(normal_bias) - w_nn * old_n;
     const d4 bt = ut - a * old_t - c * old_m;
@@ -167,7 +166,7 @@ static inline RCD_ALWAYS_INLINE void solve_free_lanes(const rcdVelocity *restric
     /* rcdLocal_Solve: Signorini, then the box problem's free solution. */
     const d4 rn_trial = -free_n / w_nn;
     const m4 closed = rn_trial > zero;
-    const d4 mu_s = CONE(mu_s), mu_r = CONE(mu_r), lever = CONE(lever);
+    const d4 mu_s = LANES(mu_s), mu_r = LANES(mu_r), lever = LANES(lever);
     const d4 Bt = select4(abs4(mu_s) == infinity, infinity, mu_s * rn_trial);
     const d4 Bm = select4(abs4(mu_r) == infinity, infinity, mu_r * lever * rn_trial);
     const d4 det = a * d - c * c;
@@ -211,10 +210,9 @@ static inline RCD_ALWAYS_INLINE void solve_box_lanes(const rcdRowGroup *groups, 
 /* Last pass, one group from lanes [first, first + 4): the new impulses,
  * applied to the bodies and stored, with their statuses and their terms of
  * the sums. */
-static inline RCD_ALWAYS_INLINE void finish_lanes(rcdVelocity *restrict v, const rcdRowGroup *group,
-                                                  rcdConeGroup *cone, const ChunkLanes *lanes, int first,
-                                                  uint8_t *restrict status, double relaxation, double *change,
-                                                  double *impulse) {
+static inline RCD_ALWAYS_INLINE void finish_lanes(rcdVelocity *restrict v, rcdRowGroup *group,
+                                                  const ChunkLanes *lanes, int first, uint8_t *restrict status,
+                                                  double relaxation, double *change, double *impulse) {
     const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
     const d4 rn_trial = load4(&lanes->rn_trial[first]);
     const m4 closed = rn_trial > zero;
@@ -225,18 +223,18 @@ static inline RCD_ALWAYS_INLINE void finish_lanes(rcdVelocity *restrict v, const
     const m4 sliding = closed & (abs4(Bt) < infinity) & (abs4(box_t) >= Bt);
     const m4 rolling = closed & (abs4(Bm) < infinity) & (abs4(box_m) >= Bm);
 
-    const d4 old_n = CONE(impulse_n), old_t = CONE(impulse_t), old_m = CONE(impulse_m);
+    const d4 old_n = LANES(impulse_n), old_t = LANES(impulse_t), old_m = LANES(impulse_m);
     const d4 dn = new_n - old_n, dt = new_t - old_t, dm = new_m - old_m;
     const d4 relax = splat4(relaxation);
     const d4 rdn = relax * dn, rdt = relax * dt, rdm = relax * dm;
     const m4 all = {-1, -1, -1, -1};
     apply_to_lanes_where(v, group, all, rdn, rdt, rdm);
     const bool full = relaxation == 1.0;
-    store4(cone->impulse_n, full ? new_n : old_n + rdn);
-    store4(cone->impulse_t, full ? new_t : old_t + rdt);
-    store4(cone->impulse_m, full ? new_m : old_m + rdm);
+    store4(group->impulse_n, full ? new_n : old_n + rdn);
+    store4(group->impulse_t, full ? new_t : old_t + rdt);
+    store4(group->impulse_m, full ? new_m : old_m + rdm);
 
-    const d4 inv_lever = splat4(1.0) / CONE(lever);
+    const d4 inv_lever = splat4(1.0) / LANES(lever);
     const d4 lane_change = dn * dn + dt * dt + dm * dm * inv_lever * inv_lever;
     const d4 lane_impulse = new_n * new_n + new_t * new_t + new_m * new_m * inv_lever * inv_lever;
     for (int l = 0; l < group->lanes; l++) {
@@ -253,16 +251,17 @@ static inline RCD_ALWAYS_INLINE void finish_lanes(rcdVelocity *restrict v, const
  * over a third of the one-pass kernel's time (a perf profile). The passes
  * may be reordered because a colour's rows write disjoint bodies: no lane's
  * velocities change before its own update applies. */
-__attribute__((target_clones("avx2", "default"))) void rcdWide_SweepGroups(
-    rcdVelocity *restrict v, const rcdRowGroup *restrict groups, rcdConeGroup *restrict cones,
-    uint8_t *restrict status, int group_count, double relaxation, double *sum_change, double *sum_impulse) {
+__attribute__((target_clones("avx2", "default"))) void rcdWide_SweepGroups(rcdVelocity *restrict v,
+                                                                           rcdRowGroup *restrict groups,
+                                                                           uint8_t *restrict status,
+                                                                           int group_count, double relaxation,
+                                                                           double *sum_change, double *sum_impulse) {
     double change = 0.0, impulse = 0.0;
     ChunkLanes lanes;
     for (int chunk = 0; chunk < group_count; chunk += CHUNK_GROUPS) {
         const int size = group_count - chunk < CHUNK_GROUPS ? group_count - chunk : CHUNK_GROUPS;
-        const rcdRowGroup *chunk_groups = &groups[chunk];
-        rcdConeGroup *chunk_cones = &cones[chunk];
-        for (int g = 0; g < size; g++) solve_free_lanes(v, &chunk_groups[g], &chunk_cones[g], &lanes, 4 * g);
+        rcdRowGroup *chunk_groups = &groups[chunk];
+        for (int g = 0; g < size; g++) solve_free_lanes(v, &chunk_groups[g], &lanes, 4 * g);
         int picked[CHUNK], picked_count = 0;
         for (int k = 0; k < 4 * size; k++) {
             picked[picked_count] = k;
@@ -274,42 +273,42 @@ __attribute__((target_clones("avx2", "default"))) void rcdWide_SweepGroups(
             solve_box_lanes(chunk_groups, &lanes, pick);
         }
         for (int g = 0; g < size; g++)
-            finish_lanes(v, &chunk_groups[g], &chunk_cones[g], &lanes, 4 * g, &status[4 * (chunk + g)], relaxation,
-                         &change, &impulse);
+            finish_lanes(v, &chunk_groups[g], &lanes, 4 * g, &status[4 * (chunk + g)], relaxation, &change,
+                         &impulse);
     }
     *sum_change = change;
     *sum_impulse = impulse;
 }
 
 __attribute__((target_clones("avx2", "default"))) void rcdWide_ProjectExtrapolatedGroups(
-    rcdVelocity *restrict v, const rcdRowGroup *restrict groups, rcdConeGroup *restrict cones,
-    rcdImpulseGroup *restrict previous, int group_count, double beta) {
+    rcdVelocity *restrict v, rcdRowGroup *restrict groups, rcdImpulseGroup *restrict previous, int group_count,
+    double beta) {
     const d4 zero = splat4(0.0), infinity = splat4(INFINITY), b = splat4(beta);
     for (int g = 0; g < group_count; g++) {
-        rcdConeGroup *cone = &cones[g];
+        rcdRowGroup *group = &groups[g];
         rcdImpulseGroup *p = &previous[g];
-        const d4 r_n = CONE(impulse_n), r_t = CONE(impulse_t), r_m = CONE(impulse_m);
+        const d4 r_n = LANES(impulse_n), r_t = LANES(impulse_t), r_m = LANES(impulse_m);
         const d4 p_n = load4(p->n), p_t = load4(p->t), p_m = load4(p->m);
         const d4 yn = r_n + b * (r_n - p_n), yt = r_t + b * (r_t - p_t), ym = r_m + b * (r_m - p_m);
         const d4 rn = select4(yn > zero, yn, zero);
-        const d4 mu_s = CONE(mu_s), mu_r = CONE(mu_r);
+        const d4 mu_s = LANES(mu_s), mu_r = LANES(mu_r);
         const d4 rt = select4(abs4(mu_s) == infinity, yt, clamp4(yt, mu_s * rn));
-        const d4 rm = select4(abs4(mu_r) == infinity, ym, clamp4(ym, mu_r * CONE(lever) * rn));
+        const d4 rm = select4(abs4(mu_r) == infinity, ym, clamp4(ym, mu_r * LANES(lever) * rn));
         const m4 moved = (rn != yn) | (rt != yt) | (rm != ym);
         store4(p->n, r_n);
         store4(p->t, r_t);
         store4(p->m, r_m);
-        store4(cone->impulse_n, rn);
-        store4(cone->impulse_t, rt);
-        store4(cone->impulse_m, rm);
+        store4(group->impulse_n, rn);
+        store4(group->impulse_t, rt);
+        store4(group->impulse_m, rm);
         /* The scalar step's test lane by lane, so that the bodies of the
-         * lanes left alone are not touched at all, nor their rows read. */
+         * lanes left alone are not touched at all. */
         if (moved[0] | moved[1] | moved[2] | moved[3])
-            apply_to_lanes_where(v, &groups[g], moved, rn - yn, rt - yt, rm - ym);
+            apply_to_lanes_where(v, group, moved, rn - yn, rt - yt, rm - ym);
     }
 }
 
-void rcdWide_PutRow(rcdRowGroup *group, rcdConeGroup *cone, int lane, const rcdContactRow *row) {
+void rcdWide_PutRow(rcdRowGroup *group, int lane, const rcdContactRow *row) {
     group->i[lane] = row->i;
     group->j[lane] = row->j;
     group->nx[lane] = row->nx;
@@ -326,23 +325,23 @@ void rcdWide_PutRow(rcdRowGroup *group, rcdConeGroup *cone, int lane, const rcdC
     group->w_tt[lane] = row->w_tt;
     group->w_tm[lane] = row->w_tm;
     group->w_mm[lane] = row->w_mm;
+    group->mu_s[lane] = row->mu_s;
+    group->mu_r[lane] = row->mu_r;
+    group->lever[lane] = row->lever;
     group->normal_bias[lane] = row->normal_bias;
-    cone->mu_s[lane] = row->mu_s;
-    cone->mu_r[lane] = row->mu_r;
-    cone->lever[lane] = row->lever;
-    cone->impulse_n[lane] = row->impulse.normal;
-    cone->impulse_t[lane] = row->impulse.tangential;
-    cone->impulse_m[lane] = row->impulse.rolling;
+    group->impulse_n[lane] = row->impulse.normal;
+    group->impulse_t[lane] = row->impulse.tangential;
+    group->impulse_m[lane] = row->impulse.rolling;
 }
 
-void rcdWide_PutPad(rcdRowGroup *group, rcdConeGroup *cone, int lane) {
+void rcdWide_PutPad(rcdRowGroup *group, int lane) {
     const rcdContactRow pad = {
         .i = BODY_BOTTOM_WALL, .j = BODY_BOTTOM_WALL, .nx = 0.0, .ny = 1.0,
         .w_nn = 1.0, .w_tt = 1.0, .w_tm = 0.0, .w_mm = 1.0, .lever = 1.0,
     };
-    rcdWide_PutRow(group, cone, lane, &pad);
+    rcdWide_PutRow(group, lane, &pad);
 }
 
-rcdImpulse rcdWide_LaneImpulse(const rcdConeGroup *cone, int lane) {
-    return (rcdImpulse){cone->impulse_n[lane], cone->impulse_t[lane], cone->impulse_m[lane]};
+rcdImpulse rcdWide_LaneImpulse(const rcdRowGroup *group, int lane) {
+    return (rcdImpulse){group->impulse_n[lane], group->impulse_t[lane], group->impulse_m[lane]};
 }

@@ -14,35 +14,32 @@
  * through its groups. */
 enum { RCD_WIDE_BLOCK_GROUPS = 8 };
 
-/* Updates the contacts of groups[0..group_count) (their impulses in
- * cones[0..group_count)) in order, as
+/* Updates the contacts of groups[0..group_count) in order, as
  * update_contact_relaxed would with body i fixed where it is the bottom
  * wall, and with the same bits, given that no two of them write the same
  * body (one colour's groups); status[4 g + l] gets sliding | rolling << 1
  * of lane l of group g, and the sums are those of sweep_relative_change,
  * added contact after contact. */
-void rcdWide_SweepGroups(rcdVelocity *restrict v, const rcdRowGroup *restrict groups, rcdConeGroup *restrict cones,
-                         uint8_t *restrict status, int group_count, double relaxation, double *sum_change,
-                         double *sum_impulse);
+void rcdWide_SweepGroups(rcdVelocity *restrict v, rcdRowGroup *restrict groups, uint8_t *restrict status,
+                         int group_count, double relaxation, double *sum_change, double *sum_impulse);
 
 /* project_extrapolated_row on the contacts of groups[0..group_count) with
  * previous[0..group_count), body i fixed where it is the bottom wall, the
  * same bits, on one colour's groups (the bodies having moved by
  * extrapolate_body first). */
-void rcdWide_ProjectExtrapolatedGroups(rcdVelocity *restrict v, const rcdRowGroup *restrict groups,
-                                       rcdConeGroup *restrict cones, rcdImpulseGroup *restrict previous,
-                                       int group_count, double beta);
+void rcdWide_ProjectExtrapolatedGroups(rcdVelocity *restrict v, rcdRowGroup *restrict groups,
+                                       rcdImpulseGroup *restrict previous, int group_count, double beta);
 
-/* Copies a row into lane `lane` of a group and of its cone group. */
-void rcdWide_PutRow(rcdRowGroup *group, rcdConeGroup *cone, int lane, const rcdContactRow *row);
+/* Copies a row into lane `lane` of a group. */
+void rcdWide_PutRow(rcdRowGroup *group, int lane, const rcdContactRow *row);
 
 /* Fills lane `lane` of a group with an inert pad: both bodies the bottom
  * wall, no impulse, unit Delassus diagonal. Its local problem opens (its
  * impulses stay 0) and the kernels above write no body for it, sum nothing
  * of it and leave its status alone. */
-void rcdWide_PutPad(rcdRowGroup *group, rcdConeGroup *cone, int lane);
+void rcdWide_PutPad(rcdRowGroup *group, int lane);
 
 /* Lane `lane`'s impulse. */
-rcdImpulse rcdWide_LaneImpulse(const rcdConeGroup *cone, int lane);
+rcdImpulse rcdWide_LaneImpulse(const rcdRowGroup *group, int lane);
 
 #endif

@@ -10,9 +10,8 @@
  * The bottom wall is fixed (inverse masses 0): its contacts conflict only
  * through their disk, and the update does not write its velocity at all.
  * The colouring copies each colour's rows into groups of four stored field
- * by field (rcdRowGroup, the impulses and cone coefficients apart in
- * rcdConeGroup), the colour's last group padded, for the wide kernel; the
- * impulses go back into the world's rows after the solve.
+ * by field (rcdRowGroup), the colour's last group padded, for the wide
+ * kernel; the impulses go back into the world's rows after the solve.
  *
  * The top wall's vertical velocity is one unknown shared by all of its
  * contacts (about L / <d>). Coloured, each of them would need a colour of
@@ -85,7 +84,7 @@ static rcdStatus grow_rows(rcdColouredSweep *cs, int needed) {
     p = realloc(cs->field, (size_t)(count) * sizeof *cs->field);        \
     if (!p) return RCD_ERR_OUT_OF_MEMORY;                               \
     cs->field = p;
-    GROW(groups, groups) GROW(cones, groups) GROW(previous, groups) GROW(source_row, slots) GROW(status, slots)
+    GROW(groups, groups) GROW(previous, groups) GROW(source_row, slots) GROW(status, slots)
     GROW(row_colour, capacity) GROW(serial_rows, capacity) GROW(serial_previous, capacity)
     GROW(block_first, blocks + 1) GROW(block_change, blocks) GROW(block_impulse, blocks)
 #undef GROW
@@ -160,7 +159,7 @@ void rcdContacts_Colour(rcdWorld *w) {
         const int last = first + groups - 1, used = colour_size[k] - 4 * (groups - 1);
         cs->groups[last].lanes = used;
         for (int lane = used; lane < 4; lane++) {
-            rcdWide_PutPad(&cs->groups[last], &cs->cones[last], lane);
+            rcdWide_PutPad(&cs->groups[last], lane);
             cs->source_row[4 * last + lane] = -1;
         }
         first += groups;
@@ -174,7 +173,7 @@ void rcdContacts_Colour(rcdWorld *w) {
             continue;
         }
         const int slot = next[colour]++;
-        rcdWide_PutRow(&cs->groups[slot / 4], &cs->cones[slot / 4], slot % 4, &w->rows[c]);
+        rcdWide_PutRow(&cs->groups[slot / 4], slot % 4, &w->rows[c]);
         cs->source_row[slot] = c;
     }
     cs->colour_count = colour_count;
@@ -186,14 +185,13 @@ void rcdContacts_Colour(rcdWorld *w) {
 /* A block lies within one colour, so its groups write disjoint bodies. */
 static void sweep_block(rcdColouredSweep *cs, rcdVelocity *v, int block, double relaxation) {
     const int first = cs->block_first[block];
-    rcdWide_SweepGroups(v, &cs->groups[first], &cs->cones[first], &cs->status[4 * first],
-                        cs->block_first[block + 1] - first, relaxation, &cs->block_change[block],
-                        &cs->block_impulse[block]);
+    rcdWide_SweepGroups(v, &cs->groups[first], &cs->status[4 * first], cs->block_first[block + 1] - first,
+                        relaxation, &cs->block_change[block], &cs->block_impulse[block]);
 }
 
 static void project_block(rcdColouredSweep *cs, rcdVelocity *v, int block, double beta) {
     const int first = cs->block_first[block];
-    rcdWide_ProjectExtrapolatedGroups(v, &cs->groups[first], &cs->cones[first], &cs->previous[first],
+    rcdWide_ProjectExtrapolatedGroups(v, &cs->groups[first], &cs->previous[first],
                                       cs->block_first[block + 1] - first, beta);
 }
 
@@ -203,7 +201,7 @@ static void copy_impulses_back(rcdWorld *w) {
     const rcdColouredSweep *cs = &w->coloured;
     for (int g = 0; g < cs->group_count; g++)
         for (int lane = 0; lane < cs->groups[g].lanes; lane++)
-            w->rows[cs->source_row[4 * g + lane]].impulse = rcdWide_LaneImpulse(&cs->cones[g], lane);
+            w->rows[cs->source_row[4 * g + lane]].impulse = rcdWide_LaneImpulse(&cs->groups[g], lane);
 }
 
 #ifdef _OPENMP
@@ -270,11 +268,11 @@ static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
                     if (!have_previous || change > RCD_RESTART_GROWTH * change_previous) {
                         t = 1.0;
                         for (int g = 0; g < cs->group_count; g++) {
-                            const rcdConeGroup *cone = &cs->cones[g];
+                            const rcdRowGroup *group = &cs->groups[g];
                             rcdImpulseGroup *p = &cs->previous[g];
-                            memcpy(p->n, cone->impulse_n, sizeof p->n);
-                            memcpy(p->t, cone->impulse_t, sizeof p->t);
-                            memcpy(p->m, cone->impulse_m, sizeof p->m);
+                            memcpy(p->n, group->impulse_n, sizeof p->n);
+                            memcpy(p->t, group->impulse_t, sizeof p->t);
+                            memcpy(p->m, group->impulse_m, sizeof p->m);
                         }
                         for (int s = 0; s < cs->serial_count; s++)
                             cs->serial_previous[s] = w->rows[cs->serial_rows[s]].impulse;
@@ -323,7 +321,6 @@ void rcdContacts_SolveColouredAccelerated(rcdWorld *w, rcdStepStats *stats) { so
 
 void rcdColouredSweep_Free(rcdColouredSweep *cs) {
     free(cs->groups);
-    free(cs->cones);
     free(cs->source_row);
     free(cs->status);
     free(cs->row_colour);
@@ -339,8 +336,7 @@ void rcdColouredSweep_Free(rcdColouredSweep *cs) {
 }
 
 size_t rcdColouredSweep_MemoryBytes(const rcdColouredSweep *cs) {
-    const size_t per_group = sizeof *cs->groups + sizeof *cs->cones + sizeof *cs->previous +
-                             4 * (sizeof *cs->source_row + sizeof *cs->status);
+    const size_t per_group = sizeof *cs->groups + sizeof *cs->previous + 4 * (sizeof *cs->source_row + sizeof *cs->status);
     const size_t per_row = sizeof *cs->row_colour + sizeof *cs->serial_rows + sizeof *cs->serial_previous;
     const size_t groups = cs->row_capacity ? (size_t)groups_needed(cs->row_capacity) : 0;
     const size_t blocks = cs->row_capacity ? (size_t)blocks_needed((int)groups) : 0;

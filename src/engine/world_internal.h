@@ -69,28 +69,19 @@ enum { RCD_COLOUR_LIMIT = 64 };
 /* Four contacts of one colour, field by field, so that the wide kernel
  * (contact_kernel_wide.c) loads a field of four contacts with one load
  * instead of four. A colour's last group may hold fewer than four: its
- * other lanes are inert pads (contact_kernel_wide.h). The impulses and
- * their cones are in a parallel array of rcdConeGroup. */
+ * other lanes are inert pads (contact_kernel_wide.h). */
 typedef struct rcdRowGroup {
     double nx[4], ny[4];
     double radius_i[4], radius_j[4];
     double inv_mass_n_i[4], inv_mass_t_i[4], inv_inertia_i[4];
     double inv_mass_n_j[4], inv_mass_t_j[4], inv_inertia_j[4];
     double w_nn[4], w_tt[4], w_tm[4], w_mm[4];
+    double mu_s[4], mu_r[4], lever[4];
     double normal_bias[4];
+    double impulse_n[4], impulse_t[4], impulse_m[4];
     int i[4], j[4];
     int lanes; /* contacts in lanes [0, lanes) */
 } rcdRowGroup;
-
-/* The same four contacts' impulses and the coefficients of their cones:
- * all that the momentum step's projection reads of a contact whose
- * extrapolated impulse stays in its cone, which is most of them. Kept apart
- * from the rest of the group so that that pass streams these 192 bytes a
- * group and not the whole row copy. */
-typedef struct rcdConeGroup {
-    double impulse_n[4], impulse_t[4], impulse_m[4];
-    double mu_s[4], mu_r[4], lever[4];
-} rcdConeGroup;
 
 /* Four contacts' impulses, for the momentum step's previous sweep. */
 typedef struct rcdImpulseGroup {
@@ -103,7 +94,6 @@ typedef struct rcdImpulseGroup {
  * group: slot s is lane s % 4 of group s / 4. */
 typedef struct rcdColouredSweep {
     rcdRowGroup *groups;  /* copies of the coloured rows, by colour, row order within a colour */
-    rcdConeGroup *cones;  /* the same groups' impulses and cone coefficients */
     int *source_row;      /* index in rcdWorld.rows of each slot's copy; -1 for a pad */
     uint8_t *status;      /* sliding | rolling << 1 of each slot's last update */
     uint8_t *row_colour;  /* colour of each row of rcdWorld.rows; RCD_COLOUR_LIMIT: serial phase */
