@@ -8,7 +8,8 @@ as summary.json). Then, for each pair of variants, the mean paired
 difference with its standard error and a permutation test of "the two
 spreads over seeds are the same" (Levene's statistic on absolute deviations
 from each variant's median; labels permuted within the pooled seeds, a fixed
-random seed, so the p-value is reproducible).
+random seed, so the p-value is reproducible). A folder that is missing or
+holds no run is refused with status 2 (tests/test_variants_summary_script.py).
 
     /usr/bin/python3 bench/variants/summarise.py OUT [OUT...]
 """
@@ -58,11 +59,25 @@ def permutation_p(a, b, rounds=20000):
     return observed, (hits + 1) / (rounds + 1)
 
 
+def fail(message):
+    print(message, file=sys.stderr)
+    sys.exit(2)
+
+
+def spread_ratio(a, b):
+    """sd(b) / sd(a); nan where it is not defined."""
+    if len(a) < 2 or statistics.stdev(a) == 0.0:
+        return float("nan")
+    return statistics.stdev(b) / statistics.stdev(a)
+
+
 def main(argv):
     if len(argv) < 2:
-        sys.exit("usage: summarise.py OUT [OUT...]")
+        fail("usage: summarise.py OUT [OUT...]")
     runs = {}
     for out in argv[1:]:
+        if not os.path.isdir(out):
+            fail(f"summarise.py: {out}: not a folder")
         for name in sorted(os.listdir(out)):
             match = re.fullmatch(r"(.+)-seed(\d+)", name)
             folder = os.path.join(out, name)
@@ -70,7 +85,7 @@ def main(argv):
                 continue
             runs.setdefault(match.group(1), {})[int(match.group(2))] = read_run(folder)
     if not runs:
-        sys.exit("summarise.py: no VARIANT-seedN folder with a summary.json in " + " ".join(argv[1:]))
+        fail("summarise.py: no VARIANT-seedN folder with a summary.json in " + " ".join(argv[1:]))
     for variant, by_seed in runs.items():
         print(f"# {variant}: {len(by_seed)} seeds")
         print("seed  mu*      error   within-run sd  nu      z       sliding rolling anisotropy")
@@ -98,7 +113,7 @@ def main(argv):
                 se = statistics.stdev(diffs) / math.sqrt(len(diffs)) if len(diffs) > 1 else float("nan")
                 va, vb = [a[s][q] for s in seeds], [b[s][q] for s in seeds]
                 w, p = permutation_p(va, vb) if len(seeds) > 2 else (float("nan"), float("nan"))
-                ratio = statistics.stdev(vb) / statistics.stdev(va) if len(seeds) > 1 else float("nan")
+                ratio = spread_ratio(va, vb)
                 print(f"  {q}: difference {statistics.fmean(diffs):+.4f} +- {se:.4f};"
                       f" sd ratio {ratio:.2f}, Levene W {w:.2f}, permutation p {p:.4f}")
 
