@@ -5,9 +5,11 @@ Two variants at seeds 1-4. mu* is 0.40, 0.42, 0.44, 0.46 with the first and
 0.01 more with the second: mean difference +0.0100 +- 0.0000, the same
 spread (ratio 1.00, Levene's W 0, so every permutation is as extreme: p =
 1). nu has the second variant's spread 3 times the first's. Each run's time
-series alternates mu* 0.3 / 0.5 in its steady state (strain >= 0.4 of the
-final 1.0) and holds 9.0 before it, which must not count. A folder without
-runs and a missing folder are refused with status 2. Run by ctest;
+series alternates mu* 0.3 / 0.5 in its steady state (strain >= 0.5 of the
+final 1.0: shear.steady_fraction = 0.5 in its config.ini, not the default
+0.6) and holds 9.0 before it, which must not count. A folder without
+runs, a missing folder and a run without its config.ini are refused with
+status 2. Run by ctest;
 standard library only.
 """
 import json
@@ -36,11 +38,13 @@ def write_run(folder, values):
         summary[q + "_error"] = 0.01
     with open(os.path.join(folder, "summary.json"), "w") as f:
         json.dump(summary, f)
+    with open(os.path.join(folder, "config.ini"), "w") as f:
+        f.write("# rollcd resolved configuration\n[shear]\nsteady_fraction = 0.5\nstrain = 1\n")
     with open(os.path.join(folder, "timeseries.csv"), "w") as f:
         f.write("strain,mu_star\n")
         for k in range(1, 11):
             strain = k / 10
-            mu = 9.0 if strain < 0.4 else (0.3 if k % 2 else 0.5)
+            mu = 9.0 if strain < 0.5 else (0.3 if k % 2 else 0.5)
             f.write(f"{strain:.6f},{mu}\n")
 
 
@@ -62,7 +66,7 @@ with tempfile.TemporaryDirectory() as tmp:
     sd = statistics.stdev([0.40, 0.42, 0.44, 0.46])
     check(f"mu_star: mean 0.4300 +- {sd / 2:.4f}, sd over seeds {sd:.4f}, rms batch-means error 0.0100" in out,
           "mean, its error, sd and rms error of mu*")
-    within = statistics.stdev([0.5, 0.3, 0.5, 0.3, 0.5, 0.3, 0.5])
+    within = statistics.stdev([0.3, 0.5, 0.3, 0.5, 0.3, 0.5])
     check(f"mean sd {within:.4f}" in out, "within-run sd over the steady state only")
     check("mu_star: difference +0.0100 +- 0.0000; sd ratio 1.00, Levene W 0.00, permutation p 1.0000" in out,
           "paired difference and equal spreads of mu*")
@@ -76,5 +80,10 @@ with tempfile.TemporaryDirectory() as tmp:
     check(run.returncode == 2 and "no VARIANT-seedN folder" in run.stderr, f"empty folder: {run.returncode}")
     run = run_script(os.path.join(tmp, "missing"))
     check(run.returncode == 2 and "not a folder" in run.stderr, f"missing folder: {run.returncode}")
+    bare = os.path.join(tmp, "bare")
+    write_run(os.path.join(bare, "accelerated-seed1"), base)
+    os.remove(os.path.join(bare, "accelerated-seed1", "config.ini"))
+    run = run_script(bare)
+    check(run.returncode == 2 and "no config.ini" in run.stderr, f"run without config.ini: {run.returncode}")
 
 sys.exit(1 if failures else 0)

@@ -3,16 +3,19 @@
 summary.json and timeseries.csv, in one or more OUT folders) and prints, per
 variant: each seed's steady-state values, their mean, the standard deviation
 over the seeds against the runs' own batch-means errors, and the standard
-deviation of mu* within a run's steady state (the last 60 % of the strain,
-as summary.json). Then, for each pair of variants, the mean paired
-difference with its standard error and a permutation test of "the two
+deviation of mu* within a run's steady state (the part of the strain that
+summary.json averages: shear.steady_fraction of the run's config.ini).
+Then, for each pair of variants, the mean paired difference with its
+standard error and a permutation test of "the two
 spreads over seeds are the same" (Levene's statistic on absolute deviations
 from each variant's median; labels permuted within the pooled seeds, a fixed
 random seed, so the p-value is reproducible). A folder that is missing or
-holds no run is refused with status 2 (tests/test_variants_summary_script.py).
+holds no run, and a run without its config.ini, are refused with status 2
+(tests/test_variants_summary_script.py).
 
     /usr/bin/python3 bench/variants/summarise.py OUT [OUT...]
 """
+import configparser
 import csv
 import json
 import math
@@ -30,8 +33,12 @@ def read_run(folder):
         summary = json.load(f)
     with open(os.path.join(folder, "timeseries.csv")) as f:
         rows = list(csv.DictReader(f))
+    config = configparser.ConfigParser(inline_comment_prefixes=(";",))
+    if not config.read(os.path.join(folder, "config.ini")):
+        fail(f"summarise.py: {folder}: no config.ini")
+    steady_fraction = config.getfloat("shear", "steady_fraction")
     final_strain = float(rows[-1]["strain"])
-    steady = [float(r["mu_star"]) for r in rows if float(r["strain"]) >= 0.4 * final_strain]
+    steady = [float(r["mu_star"]) for r in rows if float(r["strain"]) >= (1.0 - steady_fraction) * final_strain]
     summary["mu_star_within_sd"] = statistics.stdev(steady) if len(steady) > 1 else float("nan")
     return summary
 
@@ -98,8 +105,9 @@ def main(argv):
             values = [by_seed[seed][q] for seed in sorted(by_seed)]
             errors = [by_seed[seed][q + "_error"] for seed in sorted(by_seed)]
             sd = statistics.stdev(values) if len(values) > 1 else float("nan")
+            rms_error = math.sqrt(statistics.fmean(e * e for e in errors))
             print(f"  {q}: mean {statistics.fmean(values):.4f} +- {sd / math.sqrt(len(values)):.4f},"
-                  f" sd over seeds {sd:.4f}, rms batch-means error {math.sqrt(statistics.fmean(e * e for e in errors)):.4f}")
+                  f" sd over seeds {sd:.4f}, rms batch-means error {rms_error:.4f}")
         within = [by_seed[seed]["mu_star_within_sd"] for seed in by_seed]
         print(f"  mu* within a run's steady state: mean sd {statistics.fmean(within):.4f}")
     names = list(runs)
