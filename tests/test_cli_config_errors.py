@@ -60,6 +60,9 @@ CASES = [
     ("[sample]\nsettle_speed_cap = nan\n", [], "t.ini:2: key 'sample.settle_speed_cap': 'nan' is not a finite number"),
     ("[sample]\nsettle_max_sweeps = -1\n", [], "t.ini:2: key 'sample.settle_max_sweeps': -1 is out of range"),
     ("[sample]\nsettle_time_step = -0.01\n", [], "t.ini:2: key 'sample.settle_time_step': -0.01 is out of range"),
+    ("[sample]\nsettle_variant = -1\n", [],
+     "t.ini:2: key 'sample.settle_variant': '-1' is not one of: solver, serial, coloured, accelerated, coloured-accelerated"),
+    (None, ["--set", "sample.settle_variant=colored"], "--set: key 'sample.settle_variant': 'colored' is not one of: solver, serial"),
     ("[material]\nmu_r = -inf\n", [], "t.ini:2: key 'material.mu_r': '-inf' is not a finite number"),
     ("[material]\nwall_mu_s = nan\n", [], "t.ini:2: key 'material.wall_mu_s': 'nan' is not a number or inf"),
     ("[material]\nwall_mu_r = -1\n", [], "t.ini:2: key 'material.wall_mu_r': -1 is out of range"),
@@ -142,6 +145,8 @@ ACCEPTED = [
     ("[sample]\nseed = +1e3\n[sample]\nd_min = 0.8\n", ["seed = 1000", "d_min = 0.8"]),
     ("[solver]\nvariant = coloured \nthreads = 2\n", ["variant = coloured", "threads = 2"]),
     ("[solver]\nvariant=serial\nthreads = 0\n", ["variant = serial", "threads = 0"]),
+    ("[sample]\nsettle_variant = coloured-accelerated\n", ["settle_variant = coloured-accelerated", "variant = accelerated"]),
+    ("[sample]\nsettle_variant = solver\n[solver]\nvariant = serial\n", ["settle_variant = solver", "variant = serial"]),
     # One key for the pressure of both the settling and the shear.
     ("[shear]\npressure = 2.5\n", ["pressure = 2.5"]),
 ]

@@ -162,9 +162,51 @@ static void test_settle_time_step(void) {
     check_refused(&pdef);
 }
 
+/* sample.settle_variant: settling with the coloured-accelerated variant
+ * under a world of the default variant lands on the packing that a world of
+ * the coloured-accelerated variant settles to, and leaves the world with
+ * its own variant; the two variants settle to different packings, so the
+ * comparison means something. */
+static void create_with_variant(rcdSolverVariant world_variant, int settle_variant, rcdDiskState *out, int n) {
+    rcdPackingDef pdef = rcdDefaultPackingDef();
+    pdef.disk_count = n;
+    pdef.seed = 2;
+    pdef.settle_max_steps = 600;
+    pdef.settle_variant = settle_variant;
+    rcdWorldDef wdef = rcdDefaultWorldDef();
+    wdef.solver_variant = world_variant;
+    wdef.solver_threads = 1;
+    rcdWorld *world = NULL;
+    rcdPackingReport rep;
+    CHECK_OK(rcdPacking_Create(&pdef, wdef, &world, &rep));
+    if (!world) return;
+    CHECK(rcdWorld_GetDef(world)->solver_variant == world_variant);
+    CHECK(rcdWorld_GetDisks(world, 0, n, out) == n);
+    rcdWorld_Destroy(world);
+}
+
+static void test_settle_variant(void) {
+    enum { N = 60 };
+    rcdDiskState coloured_world[N], coloured_settling[N], accelerated_world[N];
+    create_with_variant(RCD_SOLVER_COLOURED_ACCELERATED, -1, coloured_world, N);
+    create_with_variant(RCD_SOLVER_ACCELERATED, RCD_SOLVER_COLOURED_ACCELERATED, coloured_settling, N);
+    create_with_variant(RCD_SOLVER_ACCELERATED, -1, accelerated_world, N);
+    CHECK(memcmp(coloured_world, coloured_settling, sizeof coloured_world) == 0);
+    CHECK(memcmp(coloured_world, accelerated_world, sizeof coloured_world) != 0);
+    printf("settling with coloured-accelerated under an accelerated world: that variant's packing\n");
+
+    rcdPackingDef pdef = rcdDefaultPackingDef();
+    pdef.disk_count = N;
+    pdef.settle_variant = -2;
+    check_refused(&pdef);
+    pdef.settle_variant = RCD_SOLVER_VARIANT_COUNT;
+    check_refused(&pdef);
+}
+
 int main(void) {
     test_settle_sweep_limit();
     test_settle_time_step();
+    test_settle_variant();
     /* Frictionless packings are left out: at this size they keep creeping
      * long after the settling criterion is met (see the issue notes). */
     settle(300, 0.4, 0.1, 1);

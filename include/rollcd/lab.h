@@ -59,6 +59,8 @@ typedef struct rcdPackingDef {
                                   * run with another sweep limit can start from the same packing */
     double settle_time_step;     /* time step while settling (default 0: the world's), so that a run
                                   * with another time step can start from the same packing */
+    int settle_variant;          /* NLGS variant while settling (default -1: the world's), so that runs
+                                  * with other variants can start from the same packing */
 } rcdPackingDef;
 
 rcdPackingDef rcdDefaultPackingDef(void);

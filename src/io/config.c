@@ -15,8 +15,17 @@
 #include "rollcd/config.h"
 
 /* KEY_SOLVER_VARIANT, KEY_CONTACT_RULE: enums of the engine, written as one
- * of their names (choice_name). */
-typedef enum KeyType { KEY_DOUBLE, KEY_COEFFICIENT, KEY_INT, KEY_SEED, KEY_SOLVER_VARIANT, KEY_CONTACT_RULE } KeyType;
+ * of their names (choice_name). KEY_SETTLE_VARIANT: a variant, or "solver"
+ * (stored as -1) for solver.variant's. */
+typedef enum KeyType {
+    KEY_DOUBLE,
+    KEY_COEFFICIENT,
+    KEY_INT,
+    KEY_SEED,
+    KEY_SOLVER_VARIANT,
+    KEY_CONTACT_RULE,
+    KEY_SETTLE_VARIANT
+} KeyType;
 
 typedef struct KeySpec {
     const char *section, *name;
@@ -32,13 +41,18 @@ typedef struct KeySpec {
 _Static_assert(sizeof(rcdSolverVariant) == sizeof(int), "enum keys are stored as int");
 _Static_assert(sizeof(rcdContactRule) == sizeof(int), "enum keys are stored as int");
 
-/* The name of an enum key's value, from 0 up, NULL past the last: the
+/* The name of an enum key's choice, from 0 up, NULL past the last: the
  * engine's own names are the only spelling. */
 static const char *choice_name(KeyType type, int value) {
     if (type == KEY_SOLVER_VARIANT && value >= 0) return rcdSolverVariant_String((rcdSolverVariant)value);
     if (type == KEY_CONTACT_RULE && value >= 0) return rcdContactRule_String((rcdContactRule)value);
+    if (type == KEY_SETTLE_VARIANT && value == 0) return "solver";
+    if (type == KEY_SETTLE_VARIANT && value > 0) return rcdSolverVariant_String((rcdSolverVariant)(value - 1));
     return NULL;
 }
+
+/* The value stored for choice 0: "solver" is -1. */
+static int first_choice_value(KeyType type) { return type == KEY_SETTLE_VARIANT ? -1 : 0; }
 
 #define AT(field) offsetof(rcdConfig, field)
 static const KeySpec keys[] = {
@@ -62,6 +76,9 @@ static const KeySpec keys[] = {
      "NLGS sweep limit while settling; 0: solver.max_sweeps"},
     {"sample", "settle_time_step", KEY_DOUBLE, AT(packing.settle_time_step), 0, 1e3, false, "d sqrt(rho/sigma)",
      "time step while settling; 0: solver.time_step"},
+    {"sample", "settle_variant", KEY_SETTLE_VARIANT, AT(packing.settle_variant), 0, 0, false, "-",
+     "NLGS variant while settling (so that runs of other variants shear the same packing); solver: "
+     "solver.variant"},
     {"sample", "settle_speed_cap", KEY_DOUBLE, AT(packing.settle_speed_cap), 0, 1e3, true, "sqrt(sigma/rho)",
      "speed limit while settling (impact overlaps are below dt times the speed)"},
     {"material", "mu_s", KEY_DOUBLE, AT(world.mu_s), 0, 1e6, false, "-", "sliding friction coefficient"},
@@ -181,7 +198,8 @@ static size_t value_size(KeyType type) {
     case KEY_COEFFICIENT: return sizeof(double);
     case KEY_INT:
     case KEY_SOLVER_VARIANT:
-    case KEY_CONTACT_RULE: return sizeof(int);
+    case KEY_CONTACT_RULE:
+    case KEY_SETTLE_VARIANT: return sizeof(int);
     case KEY_SEED: return sizeof(uint64_t);
     }
     return 0;
@@ -194,7 +212,8 @@ static double key_value(const rcdConfig *c, const KeySpec *key) {
     case KEY_COEFFICIENT: return *(const double *)field;
     case KEY_INT:
     case KEY_SOLVER_VARIANT:
-    case KEY_CONTACT_RULE: return *(const int *)field;
+    case KEY_CONTACT_RULE:
+    case KEY_SETTLE_VARIANT: return *(const int *)field;
     case KEY_SEED: return (double)*(const uint64_t *)field;
     }
     return 0.0;
@@ -235,7 +254,7 @@ static rcdStatus set_choice(rcdConfig *c, const KeySpec *key, const char *text, 
     for (int v = 0; choice_name(key->type, v); v++) {
         const char *name = choice_name(key->type, v);
         if (strlen(name) == length && strncmp(name, text, length) == 0) {
-            *(int *)((char *)c + key->offset) = v;
+            *(int *)((char *)c + key->offset) = v + first_choice_value(key->type);
             c->origin_line[key - keys] = origin;
             return RCD_OK;
         }
@@ -251,7 +270,7 @@ static rcdStatus set_choice(rcdConfig *c, const KeySpec *key, const char *text, 
  * or "--set"), recorded as origin (rcdConfig.origin_line) when accepted. */
 static rcdStatus set_value(rcdConfig *c, const KeySpec *key, const char *text, const char *where, int origin,
                            char *message, size_t capacity) {
-    if (key->type == KEY_SOLVER_VARIANT || key->type == KEY_CONTACT_RULE)
+    if (key->type == KEY_SOLVER_VARIANT || key->type == KEY_CONTACT_RULE || key->type == KEY_SETTLE_VARIANT)
         return set_choice(c, key, text, where, origin, message, capacity);
     char quoted[SHOWN_CHARACTERS + 8];
     shown(quoted, sizeof quoted, text);
@@ -324,7 +343,8 @@ static rcdStatus set_value(rcdConfig *c, const KeySpec *key, const char *text, c
     case KEY_INT: *(int *)field = (int)value; break;
     case KEY_SEED: *(uint64_t *)field = (uint64_t)value; break;
     case KEY_SOLVER_VARIANT:
-    case KEY_CONTACT_RULE: break; /* set_choice */
+    case KEY_CONTACT_RULE:
+    case KEY_SETTLE_VARIANT: break; /* set_choice */
     }
     c->origin_line[key - keys] = origin;
     return RCD_OK;
@@ -719,8 +739,9 @@ static void print_value(const rcdConfig *c, const KeySpec *key, FILE *out) {
     case KEY_INT: fprintf(out, "%d", *(const int *)field); break;
     case KEY_SEED: fprintf(out, "%llu", (unsigned long long)*(const uint64_t *)field); break;
     case KEY_SOLVER_VARIANT:
-    case KEY_CONTACT_RULE: {
-        const char *name = choice_name(key->type, *(const int *)field);
+    case KEY_CONTACT_RULE:
+    case KEY_SETTLE_VARIANT: {
+        const char *name = choice_name(key->type, *(const int *)field - first_choice_value(key->type));
         fputs(name ? name : "?", out);
         break;
     }

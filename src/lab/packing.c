@@ -19,6 +19,7 @@ rcdPackingDef rcdDefaultPackingDef(void) {
         .settle_displacement = 1e-4,
         .settle_max_steps = 30000,
         .settle_tolerance = 1e-5,
+        .settle_variant = -1,
     };
     return def;
 }
@@ -33,6 +34,7 @@ static rcdStatus validate(const rcdPackingDef *d) {
     if (!(d->settle_tolerance >= 0.0 && isfinite(d->settle_tolerance))) return RCD_ERR_INVALID_ARGUMENT;
     if (d->settle_max_sweeps < 0) return RCD_ERR_INVALID_ARGUMENT;
     if (!(d->settle_time_step >= 0.0 && isfinite(d->settle_time_step))) return RCD_ERR_INVALID_ARGUMENT;
+    if (d->settle_variant < -1 || d->settle_variant >= RCD_SOLVER_VARIANT_COUNT) return RCD_ERR_INVALID_ARGUMENT;
     if (d->settle_quench_interval < 1 || !(d->settle_displacement > 0.0) || d->settle_max_steps < 0)
         return RCD_ERR_INVALID_ARGUMENT;
     return RCD_OK;
@@ -92,10 +94,12 @@ rcdStatus rcdPacking_Create(const rcdPackingDef *def, rcdWorldDef wdef, rcdWorld
     wdef.top_wall_mass = def->top_wall_mass_per_width * L;
     wdef.top_wall_velocity_x = 0.0;
     wdef.top_wall_force_y = -def->pressure * L;
-    /* The world is born with settling's step, so that settling is the very
-     * one a world with that step would do; the run's own step comes after. */
+    /* The world is born with settling's step and variant, so that settling
+     * is the very one a world with them would do; the run's own come after. */
     const double run_time_step = wdef.time_step;
     if (def->settle_time_step > 0.0) wdef.time_step = def->settle_time_step;
+    const rcdSolverVariant run_variant = wdef.solver_variant;
+    if (def->settle_variant >= 0) wdef.solver_variant = (rcdSolverVariant)def->settle_variant;
     status = rcdWorld_Create(&wdef, &world);
     if (status != RCD_OK) goto fail;
     for (int k = 0; k < n; k++) {
@@ -139,6 +143,10 @@ rcdStatus rcdPacking_Create(const rcdPackingDef *def, rcdWorldDef wdef, rcdWorld
     if (status != RCD_OK) goto fail;
     if (run_time_step != wdef.time_step) {
         status = rcdWorld_SetTimeStep(world, run_time_step);
+        if (status != RCD_OK) goto fail;
+    }
+    if (run_variant != wdef.solver_variant) {
+        status = rcdWorld_SetSolverVariant(world, run_variant, wdef.solver_threads);
         if (status != RCD_OK) goto fail;
     }
     /* Whatever stopped it, the sample leaves at rest. */
