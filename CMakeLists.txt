@@ -92,6 +92,9 @@ target_link_libraries(rollcd_bench PRIVATE rollcd)
 add_executable(rollcd_step_log ${PROJECT_SOURCE_DIR}/bench/step_log.c)
 target_link_libraries(rollcd_step_log PRIVATE rollcd)
 
+add_executable(rollcd_frozen_step ${PROJECT_SOURCE_DIR}/bench/variants/frozen_step.c)
+target_link_libraries(rollcd_frozen_step PRIVATE rollcd)
+
 # Optional: rollcd's NLGS against Siconos numerics' 2D NSGS on the same
 # stored problems (bench/siconos_compare.c), built only where Siconos is
 # installed (Debian: libsiconos-numerics-dev; not required by setup.sh).

@@ -1,0 +1,94 @@
+#!/usr/bin/python3
+"""Reads rollcd_frozen_step's CSV files and prints, for each measure, how far
+each variant's step at each tolerance sits from the tightest tolerance's step
+of the same variant from the same state, and how far the variants sit from
+each other at one tolerance: mean +- standard error over the states.
+
+    /usr/bin/python3 bench/variants/frozen_summarise.py OUT.csv...
+
+States of several files are pooled (each file's states are its own). Exit
+status 2 for a missing or malformed file, or one without rows."""
+import csv
+import math
+import sys
+
+MEASURES = ["mu_star", "wall_ratio", "anisotropy", "coordination", "sliding_fraction", "rolling_fraction"]
+
+
+def fail(message):
+    print(f"frozen_summarise.py: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def read(path):
+    try:
+        with open(path, newline="") as f:
+            lines = [line for line in f if not line.startswith("#")]
+    except OSError as e:
+        fail(f"{path}: {e.strerror}")
+    rows = list(csv.DictReader(lines))
+    if not rows:
+        fail(f"{path}: no rows")
+    table = {}
+    for n, row in enumerate(rows, start=2):
+        try:
+            key = (path, int(row["state"]), row["variant"], float(row["tolerance"]))
+            table[key] = {m: float(row[m]) for m in MEASURES + ["sweeps", "converged"]}
+        except (KeyError, TypeError, ValueError):
+            fail(f"{path}: row {n} is malformed")
+    return table
+
+
+def mean_error(values):
+    n = len(values)
+    mean = sum(values) / n
+    if n < 2:
+        return mean, float("nan")
+    var = sum((v - mean) ** 2 for v in values) / (n - 1)
+    return mean, math.sqrt(var / n)
+
+
+def main():
+    if len(sys.argv) < 2:
+        print(__doc__, file=sys.stderr)
+        sys.exit(2)
+    table = {}
+    for path in sys.argv[1:]:
+        table.update(read(path))
+    states = sorted({(k[0], k[1]) for k in table})
+    variants = sorted({k[2] for k in table})
+    tolerances = sorted({k[3] for k in table}, reverse=True)
+    tight = tolerances[-1]
+    print(f"# {len(states)} states; variants {', '.join(variants)}; tolerances "
+          f"{', '.join(f'{t:g}' for t in tolerances)} (the last is the reference)")
+    for v in variants:
+        for t in tolerances:
+            rows = [table[(p, s, v, t)] for p, s in states if (p, s, v, t) in table]
+            sweeps = sum(r["sweeps"] for r in rows) / len(rows)
+            converged = sum(r["converged"] for r in rows)
+            print(f"{v:21s} {t:8.1e}: {sweeps:9.1f} sweeps a step, {converged:.0f} of {len(rows)} converged")
+    print("# a variant at a tolerance minus the same variant at the reference tolerance, same state")
+    for v in variants:
+        for t in tolerances[:-1]:
+            cells = []
+            for m in MEASURES:
+                d = [table[(p, s, v, t)][m] - table[(p, s, v, tight)][m] for p, s in states
+                     if (p, s, v, t) in table and (p, s, v, tight) in table]
+                mean, err = mean_error(d)
+                cells.append(f"{m} {mean:+.5f} +- {err:.5f}")
+            print(f"{v:21s} {t:8.1e}: " + "; ".join(cells))
+    if len(variants) == 2:
+        a, b = variants
+        print(f"# {b} minus {a}, same state and tolerance")
+        for t in tolerances:
+            cells = []
+            for m in MEASURES:
+                d = [table[(p, s, b, t)][m] - table[(p, s, a, t)][m] for p, s in states
+                     if (p, s, a, t) in table and (p, s, b, t) in table]
+                mean, err = mean_error(d)
+                cells.append(f"{m} {mean:+.5f} +- {err:.5f}")
+            print(f"{t:8.1e}: " + "; ".join(cells))
+
+
+if __name__ == "__main__":
+    main()
