@@ -169,7 +169,44 @@ static void test_resume_is_exact(void) {
     rcdWorld_Destroy(world);
 }
 
+/* The narrowest box rcdWorld_AddDisk allows (2 (2 R_max + alert) = L)
+ * must come back from its image: the loader once asked for 2 (4 R_max +
+ * alert), so a run of a few dozen disks in the default box could not be
+ * restored (found by rollcd_frozen_step's test). Just above the limit AddDisk
+ * refuses, so the two agree from both sides. */
+static void test_narrowest_box_restores(void) {
+    rcdWorldDef def = rcdDefaultWorldDef();
+    const double radius = 1.0;
+    def.box_width = 2.0 * (2.0 * radius + def.alert_distance);
+    def.top_wall_enabled = false;
+    rcdWorld *world = NULL;
+    CHECK_OK(rcdWorld_Create(&def, &world));
+    if (!world) return;
+    rcdDiskDef disk = rcdDefaultDiskDef();
+    disk.radius = radius;
+    disk.x = 0.5 * def.box_width;
+    disk.y = 2.0;
+    CHECK_OK(rcdWorld_AddDisk(world, &disk, NULL));
+    CHECK_OK(rcdWorld_Step(world, NULL));
+    uint8_t *image = NULL;
+    size_t size = 0;
+    CHECK_OK(rcdWorld_SaveState(world, &image, &size));
+    rcdWorld *restored = NULL;
+    CHECK_OK(rcdWorld_CreateFromState(image, size, &restored));
+    CHECK(restored && same_disks(world, restored));
+    free(image);
+    rcdWorld_Destroy(restored);
+    rcdWorld_Destroy(world);
+
+    def.box_width *= 1.0 - 1e-9;
+    CHECK_OK(rcdWorld_Create(&def, &world));
+    if (!world) return;
+    CHECK(rcdWorld_AddDisk(world, &disk, NULL) == RCD_ERR_INVALID_ARGUMENT);
+    rcdWorld_Destroy(world);
+}
+
 int main(void) {
     test_resume_is_exact();
+    test_narrowest_box_restores();
     return check_report("test_world_state");
 }

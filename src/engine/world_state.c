@@ -171,8 +171,9 @@ static rcdStatus load_bodies(rcdWorld *world, rcdByteReader *r) {
         world->bottom_active[b] = (uint8_t)(active & 1);
         world->top_active[b] = (uint8_t)((active >> 1) & 1);
         ok = ok && v[0] >= 0.0 && v[0] < L && v[3] > 0.0 && v[4] > 0.0 && v[5] > 0.0 && v[6] > 0.0;
-        /* The same limit rcdWorld_AddDisk enforces: one periodic image only. */
-        ok = ok && 2.0 * (4.0 * v[3] + world->def.alert_distance) <= L;
+        /* The same limit rcdWorld_AddDisk enforces (a pair's reach is two
+         * radii and the alert distance): one periodic image only. */
+        ok = ok && 2.0 * (2.0 * v[3] + world->def.alert_distance) <= L;
         world->body_count = b + 1;
         if (v[3] > world->max_radius) world->max_radius = v[3];
     }
