@@ -6,7 +6,9 @@
 # seed at the same time, one per core, and prints each run's mu* and solver
 # line. About 7 minutes on 2 cores. Results: docs/VALIDATION.md, 2026-12-21.
 # CONFIG (default examples/quick.ini) runs another configuration, EXTRA adds
-# --set options to both variants' runs (split at spaces).
+# --set options to both variants' runs (split at spaces), VARIANTS (default
+# "accelerated coloured-accelerated") picks the variants; the runs go two
+# at a time, one per core.
 # bench/variants/summarise.py OUT reads the runs' summaries and time series.
 #
 #   bash bench/variants/run.sh OUT [BUILD]
@@ -22,15 +24,20 @@ config=${CONFIG:-examples/quick.ini}
 read -ra extra <<< "${EXTRA:-}"
 # shellcheck source=bench/two_at_a_time.sh
 source "$root/bench/two_at_a_time.sh"
+read -ra variants <<< "${VARIANTS:-accelerated coloured-accelerated}"
+core=0
 for seed in ${SEEDS:-1 2 3 4}; do
-  taskset -c 0 "$build/rollcd" shear "$config" -o "$out/accelerated-seed$seed" \
-    --set sample.seed="$seed" "${extra[@]}" > "$out/accelerated-seed$seed.log" 2>&1 & two_at_a_time_started $!
-  taskset -c 1 "$build/rollcd" shear "$config" -o "$out/coloured-accelerated-seed$seed" \
-    --set sample.seed="$seed" "${extra[@]}" --set solver.variant=coloured-accelerated --set solver.threads=1 \
-    > "$out/coloured-accelerated-seed$seed.log" 2>&1 & two_at_a_time_started $!
+  for variant in "${variants[@]}"; do
+    options=(--set sample.seed="$seed" "${extra[@]}")
+    [ "$variant" = accelerated ] || options+=(--set solver.variant="$variant" --set solver.threads=1)
+    taskset -c "$core" "$build/rollcd" shear "$config" -o "$out/$variant-seed$seed" "${options[@]}" \
+      > "$out/$variant-seed$seed.log" 2>&1 & two_at_a_time_started $!
+    core=$((1 - core))
+  done
 done
+two_at_a_time_finish
 for seed in ${SEEDS:-1 2 3 4}; do
-  for variant in accelerated coloured-accelerated; do
+  for variant in "${variants[@]}"; do
     log="$out/$variant-seed$seed.log"
     printf '%-21s seed %s: %s; %s\n' "$variant" "$seed" "$(grep -o 'mu\* = [0-9.-]*' "$log")" \
       "$(grep -o '^solver: .*' "$log")"
