@@ -147,6 +147,8 @@ ACCEPTED = [
     ("[solver]\nvariant=serial\nthreads = 0\n", ["variant = serial", "threads = 0"]),
     ("[sample]\nsettle_variant = coloured-accelerated\n", ["settle_variant = coloured-accelerated", "variant = accelerated"]),
     ("[sample]\nsettle_variant = solver\n[solver]\nvariant = serial\n", ["settle_variant = solver", "variant = serial"]),
+    # Stored as 0, serial must not read back as "solver" (stored as -1).
+    ("[sample]\nsettle_variant = serial\n", ["settle_variant = serial", "variant = accelerated"]),
     # One key for the pressure of both the settling and the shear.
     ("[shear]\npressure = 2.5\n", ["pressure = 2.5"]),
 ]

@@ -4,8 +4,10 @@ bench/variants/frozen_summarise.py.
 
 A tiny shear run leaves a checkpoint; from it the program steps copies of
 two states with two variants at two tolerances. It must write one row per
-state, variant and tolerance, the same file twice over (the copies never
-steer the trajectory, and the engine is deterministic), and the tighter
+state, variant and tolerance, the same file twice over (the engine is
+deterministic), the same rows for one variant whether or not the other
+variant's copies are stepped too (the copies never steer the trajectory),
+and the tighter
 tolerance must not end a step further from a solution (its residual no
 larger). The reader is checked on a synthetic file whose differences are
 known. Bad input: status 2 and one line, nothing left behind. Run by ctest;
@@ -57,6 +59,14 @@ def test_program(work):
     with open(outputs[0]) as a, open(outputs[1]) as b:
         check(a.read() == b.read(), "two runs from one checkpoint wrote different files")
     rows = rows_of(outputs[0])
+    alone = os.path.join(work, "alone.csv")
+    r = subprocess.run([FROZEN, checkpoint, alone, "--states", "2", "--interval", "3", "--tolerances", "1e-3,1e-7",
+                        "--max-sweeps", "20000", "--variants", "accelerated"], capture_output=True, text=True,
+                       timeout=300)
+    check(r.returncode == 0, f"one variant: status {r.returncode}, {r.stderr}")
+    if r.returncode == 0:
+        check(rows_of(alone) == [row for row in rows if row["variant"] == "accelerated"],
+              "the default's rows change when the other variant's copies are stepped as well")
     keys = {(r["state"], r["variant"], float(r["tolerance"])) for r in rows}
     check(len(rows) == 8 and len(keys) == 8, f"{len(rows)} rows, {len(keys)} distinct: expected 2 x 2 x 2")
     for state in ("0", "1"):
@@ -73,6 +83,12 @@ def test_program(work):
     refused([FROZEN, checkpoint, left, "--tolerances", "1e-4,x"], "bad tolerance")
     refused([FROZEN, checkpoint, left, "--variants", "colored"], "unknown variant")
     refused([FROZEN, checkpoint, left, "--states"], "missing value")
+    refused([FROZEN, checkpoint, left, "--states", "1e10"], "too many states")
+    refused([FROZEN, checkpoint, left, "--interval", "2.5"], "fractional interval")
+    refused([FROZEN, checkpoint, left, "--max-sweeps", "0"], "no sweeps")
+    refused([FROZEN, checkpoint, left, "--trajectory-variant", "fast"], "unknown trajectory variant")
+    refused([FROZEN, checkpoint, left, "--trajectory-tolerance", "-1"], "negative trajectory tolerance")
+    refused([FROZEN, checkpoint, os.path.join(work, "no", "such", "folder.csv")], "unwritable output")
     check(not os.path.exists(left), "a refused run left its output file")
     return outputs[0]
 
@@ -108,6 +124,15 @@ def test_summarise(work, real_csv):
     with open(empty, "w") as f:
         f.write(header)
     refused([sys.executable, SUMMARISE, empty], "summarise: no rows")
+    other = os.path.join(work, "other.csv")
+    with open(path) as f, open(other, "w") as g:
+        g.write("".join(line for line in f if ",1e-8," not in line))
+    refused([sys.executable, SUMMARISE, path, other], "summarise: files of other tolerances")
+    with open(other, "w") as g:
+        g.write(header + "0,1,accelerated,1e-4,100,1,1e-5,0.4,0.5,0.4,1.6,0.3,0.5,0.8,1e-5\n"
+                "0,1,accelerated,1e-8,9000,1,1e-9,0.4,0.5,0.4,1.6,0.3,0.5,0.8,1e-5\n"
+                "1,1,accelerated,1e-4,100,1,1e-5,0.4,0.5,0.4,1.6,0.3,0.5,0.8,1e-5\n")
+    refused([sys.executable, SUMMARISE, other], "summarise: a state without its reference")
 
 
 def main():

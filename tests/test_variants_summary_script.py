@@ -7,9 +7,11 @@ spread (ratio 1.00, Levene's W 0, so every permutation is as extreme: p =
 1). nu has the second variant's spread 3 times the first's. Each run's time
 series alternates mu* 0.3 / 0.5 in its steady state (strain >= 0.5 of the
 final 1.0: shear.steady_fraction = 0.5 in its config.ini, not the default
-0.6) and holds 9.0 before it, which must not count. A folder without
-runs, a missing folder and a run without its config.ini are refused with
-status 2. Run by ctest;
+0.6) and holds 9.0 before it, which must not count. With labelled folders
+(LABEL=OUT) the change of the paired difference between two labels is
+checked on runs whose change is known. A folder without runs, a missing
+folder, a run without its config.ini and a run found twice under one label
+are refused with status 2. Run by ctest;
 standard library only.
 """
 import json
@@ -74,6 +76,28 @@ with tempfile.TemporaryDirectory() as tmp:
     # Levene's W = (8 - 2) / (2 - 1) * 8e-6 / 1e-5 = 4.8.
     check("nu: difference +0.0050 +- 0.0013; sd ratio 3.00, Levene W 4.80" in out,
           "nu's difference, spread ratio and Levene statistic")
+    # Labelled folders: the same runs as "loose", and as "tight" with the
+    # coloured variant's mu* 0.03 higher still and its nu unchanged, so that
+    # its difference grows by 0.03 from loose to tight on every seed.
+    tight = os.path.join(tmp, "tight")
+    for seed in range(1, 5):
+        base = {"mu_star": 0.38 + 0.02 * seed, "nu": 0.78 + 0.001 * seed, "z": 1.5 + 0.01 * seed,
+                "sliding_fraction": 0.3 + 0.001 * seed, "rolling_fraction": 0.5 + 0.002 * seed,
+                "anisotropy": 0.4 + 0.003 * seed}
+        other = dict(base, mu_star=base["mu_star"] + 0.04, nu=0.78 + 0.003 * seed)
+        write_run(os.path.join(tight, f"accelerated-seed{seed}"), base)
+        write_run(os.path.join(tight, f"coloured-accelerated-seed{seed}"), other)
+    run = run_script(f"loose={tmp}", f"tight={tight}")
+    print(run.stdout)
+    check(run.returncode == 0, f"labelled: status {run.returncode}: {run.stderr}")
+    check("# loose/accelerated: 4 seeds" in run.stdout and "# tight/coloured-accelerated: 4 seeds" in run.stdout,
+          "labelled groups")
+    check("# (tight/coloured-accelerated - tight/accelerated) - (loose/coloured-accelerated - loose/accelerated), "
+          "4 common seeds" in run.stdout, "the change between labels is printed")
+    check("mu_star: change +0.0300 +- 0.0000" in run.stdout, "mu*'s difference grows by 0.03")
+    check("nu: change +0.0000 +- 0.0000" in run.stdout, "nu's difference does not change")
+    run = run_script(f"loose={tmp}", f"loose={tight}")
+    check(run.returncode == 2 and "found twice" in run.stderr, f"a run twice under one label: {run.returncode}")
     empty = os.path.join(tmp, "empty")
     os.makedirs(empty)
     run = run_script(empty)

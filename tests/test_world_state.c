@@ -172,8 +172,9 @@ static void test_resume_is_exact(void) {
 /* The narrowest box rcdWorld_AddDisk allows (2 (2 R_max + alert) = L)
  * must come back from its image: the loader once asked for 2 (4 R_max +
  * alert), so a run of a few dozen disks in the default box could not be
- * restored (found by rollcd_frozen_step's test). Just above the limit AddDisk
- * refuses, so the two agree from both sides. */
+ * restored (found by rollcd_frozen_step's test). A box a hair narrower is
+ * refused by AddDisk, so this is the limit itself; the loader's side of a
+ * narrower box would need a crafted image and is not tested here. */
 static void test_narrowest_box_restores(void) {
     rcdWorldDef def = rcdDefaultWorldDef();
     const double radius = 1.0;

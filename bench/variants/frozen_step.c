@@ -10,14 +10,14 @@
  * trajectory's variant and tolerance (default: those of the image), and at
  * each of K states (default 20) every variant (default accelerated and
  * coloured-accelerated) takes the next step at every tolerance (default
- * 1e-4, 2e-5 and 1e-8) from a copy of that state: the same bodies, the same
- * warm start. Each such step is a row of OUT.csv with the measures a run
+ * 1e-4, 2e-5 and 1e-8, at most --max-sweeps sweeps, default 100,000) from a
+ * copy of that state: the same bodies, the same warm start. Each such step is a row of OUT.csv with the measures a run
  * averages (the stress ratio mu*, the top wall's ratio, the fabric's
  * anisotropy, z, the sliding and rolling fractions) and the step's sweeps,
  * so the measures of a tolerance and variant can be set against those of
  * the tightest tolerance from the same state. The copy is dropped after its
  * step: the trajectory is never steered by the variants it compares.
- * Results: docs/VALIDATION.md, "The coloured-accelerated variant's mu*". */
+ * Results: docs/VALIDATION.md, "The tolerance test at 1,000 disks". */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -77,6 +77,14 @@ static bool parse_list(const char *text, bool as_variants, Options *o) {
     return true;
 }
 
+/* A whole number in [1, limit), converted only once it is known to fit. */
+static bool parse_count(const char *text, double limit, int *out) {
+    double x = 0.0;
+    if (!parse_positive(text, &x) || x != floor(x) || x >= limit) return false;
+    *out = (int)x;
+    return true;
+}
+
 static int usage(void) {
     fprintf(stderr, "usage: rollcd_frozen_step CHECKPOINT.h5 OUT.csv [--states K] [--interval S] "
                     "[--variants A,B] [--tolerances T1,T2] [--max-sweeps N] [--trajectory-variant V] "
@@ -90,13 +98,10 @@ static int parse_options(int argc, char **argv, Options *o) {
                    2, {1e-4, 2e-5, 1e-8}, 3, -1, 0.0};
     for (int a = 3; a < argc; a += 2) {
         const char *opt = argv[a], *val = a + 1 < argc ? argv[a + 1] : NULL;
-        double x = 0.0;
         bool ok = val != NULL;
-        if (ok && strcmp(opt, "--states") == 0) ok = parse_positive(val, &x) && x == floor(x) && x < 1e6, o->states = (int)x;
-        else if (ok && strcmp(opt, "--interval") == 0)
-            ok = parse_positive(val, &x) && x == floor(x) && x < 1e9, o->interval = (int)x;
-        else if (ok && strcmp(opt, "--max-sweeps") == 0)
-            ok = parse_positive(val, &x) && x == floor(x) && x < 1e9, o->max_sweeps = (int)x;
+        if (ok && strcmp(opt, "--states") == 0) ok = parse_count(val, 1e6, &o->states);
+        else if (ok && strcmp(opt, "--interval") == 0) ok = parse_count(val, 1e9, &o->interval);
+        else if (ok && strcmp(opt, "--max-sweeps") == 0) ok = parse_count(val, 1e9, &o->max_sweeps);
         else if (ok && strcmp(opt, "--variants") == 0) ok = parse_list(val, true, o);
         else if (ok && strcmp(opt, "--tolerances") == 0) ok = parse_list(val, false, o);
         else if (ok && strcmp(opt, "--trajectory-variant") == 0) ok = (o->trajectory_variant = parse_variant(val)) >= 0;
@@ -121,7 +126,7 @@ typedef struct Scratch {
 
 static rcdStatus measure(const rcdWorld *world, const rcdAnalysisDef *def, Scratch *s, rcdSnapshotMeasures *m) {
     const int n = rcdWorld_GetDiskCount(world);
-    rcdWorld_GetDisks(world, 0, n, s->disks);
+    if (rcdWorld_GetDisks(world, 0, n, s->disks) != n) return RCD_ERR_STATE;
     const int count = rcdWorld_GetContactCount(world);
     if (count > s->contact_capacity) {
         rcdContactData *grown = realloc(s->contacts, (size_t)count * 2 * sizeof *grown);
@@ -129,7 +134,7 @@ static rcdStatus measure(const rcdWorld *world, const rcdAnalysisDef *def, Scrat
         s->contacts = grown;
         s->contact_capacity = 2 * count;
     }
-    rcdWorld_GetContacts(world, 0, s->contact_capacity, s->contacts);
+    if (rcdWorld_GetContacts(world, 0, s->contact_capacity, s->contacts) != count) return RCD_ERR_STATE;
     const rcdWallState walls = rcdWorld_GetWallState(world);
     const rcdFrame frame = {s->disks, n, s->contacts, count, rcdWorld_GetDef(world)->box_width, walls.bottom_y,
                             walls.top_y};
@@ -154,7 +159,7 @@ static rcdStatus compare_at(const uint8_t *image, size_t size, int state, const 
             if (status == RCD_OK) {
                 const rcdWallState walls = rcdWorld_GetWallState(copy);
                 const double wall_ratio = walls.top_force_y != 0.0 ? -walls.top_force_x / walls.top_force_y : 0.0;
-                fprintf(out, "%d,%.6f,%s,%.3e,%d,%d,%.3e,%.9f,%.9f,%.9f,%.6f,%.6f,%.6f,%.6f,%.6f\n", state,
+                fprintf(out, "%d,%.6f,%s,%g,%d,%d,%.3e,%.9f,%.9f,%.9f,%.6f,%.6f,%.6f,%.6f,%.6f\n", state,
                         rcdWorld_GetTime(copy), rcdSolverVariant_String(o->variants[v]), o->tolerances[t],
                         stats.sweeps, stats.converged, stats.residual, m.mu_star, wall_ratio, m.fabric.anisotropy,
                         m.network.coordination, m.sliding_fraction, m.rolling_fraction, m.network.solid_fraction,
@@ -189,12 +194,16 @@ int main(int argc, char **argv) {
         status = rcdWorld_SetSolverVariant(world, (rcdSolverVariant)o.trajectory_variant, 1);
     if (status == RCD_OK && o.trajectory_tolerance > 0.0)
         status = rcdWorld_SetSolverSettings(world, o.trajectory_tolerance, wdef->max_sweeps, wdef->warm_start);
-    FILE *out = status == RCD_OK ? fopen(o.out, "w") : NULL;
-    if (!out) {
-        fprintf(stderr, "rollcd_frozen_step: %s\n", status == RCD_OK ? "cannot write the output file" :
-                                                                      rcdStatus_String(status));
+    if (status != RCD_OK) {
+        fprintf(stderr, "rollcd_frozen_step: %s\n", rcdStatus_String(status));
         rcdWorld_Destroy(world);
-        return status == RCD_OK ? 2 : 1;
+        return 1;
+    }
+    FILE *out = fopen(o.out, "w");
+    if (!out) {
+        fprintf(stderr, "rollcd_frozen_step: cannot write %s: %s\n", o.out, strerror(errno));
+        rcdWorld_Destroy(world);
+        return 2;
     }
     fprintf(out, "# %s: trajectory %s at tolerance %.3e (%d sweeps at most), %d steps between states\n",
             o.checkpoint, rcdSolverVariant_String(wdef->solver_variant), wdef->tolerance, wdef->max_sweeps,
@@ -202,7 +211,8 @@ int main(int argc, char **argv) {
     fprintf(out, "state,time,variant,tolerance,sweeps,converged,residual,mu_star,wall_ratio,anisotropy,"
                  "coordination,sliding_fraction,rolling_fraction,solid_fraction,max_overlap\n");
     const rcdAnalysisDef def = rcdAnalysisDef_FromWorldDef(wdef);
-    Scratch scratch = {malloc((size_t)rcdWorld_GetDiskCount(world) * sizeof(rcdDiskState)), NULL, 0};
+    const int disk_count = rcdWorld_GetDiskCount(world);
+    Scratch scratch = {malloc((size_t)(disk_count > 0 ? disk_count : 1) * sizeof(rcdDiskState)), NULL, 0};
     if (!scratch.disks) status = RCD_ERR_OUT_OF_MEMORY;
     for (int k = 0; k < o.states && status == RCD_OK; k++) {
         for (int step = 0; step < o.interval && status == RCD_OK; step++) status = rcdWorld_Step(world, NULL);
@@ -216,7 +226,8 @@ int main(int argc, char **argv) {
     free(scratch.disks);
     free(scratch.contacts);
     rcdWorld_Destroy(world);
-    const bool written = fclose(out) == 0;
+    const bool write_error = ferror(out) != 0;
+    const bool written = fclose(out) == 0 && !write_error;
     if (status != RCD_OK || !written) {
         fprintf(stderr, "rollcd_frozen_step: %s\n", status != RCD_OK ? rcdStatus_String(status) : "write failed");
         remove(o.out);

@@ -6,8 +6,10 @@ each other at one tolerance: mean +- standard error over the states.
 
     /usr/bin/python3 bench/variants/frozen_summarise.py OUT.csv...
 
-States of several files are pooled (each file's states are its own). Exit
-status 2 for a missing or malformed file, or one without rows."""
+States of several files are pooled (each file's states are its own); the
+reference is each file's tightest tolerance, and the tolerances and variants
+must be the same in every file. Exit status 2 for a missing or malformed
+file, one without rows, or files of different tolerances or variants."""
 import csv
 import math
 import sys
@@ -23,19 +25,21 @@ def fail(message):
 def read(path):
     try:
         with open(path, newline="") as f:
-            lines = [line for line in f if not line.startswith("#")]
+            numbered = [(n, line) for n, line in enumerate(f, start=1) if not line.startswith("#")]
+        rows = list(csv.DictReader(line for _, line in numbered))
     except OSError as e:
         fail(f"{path}: {e.strerror}")
-    rows = list(csv.DictReader(lines))
+    except (csv.Error, UnicodeDecodeError):
+        fail(f"{path}: not a CSV file")
     if not rows:
         fail(f"{path}: no rows")
     table = {}
-    for n, row in enumerate(rows, start=2):
+    for (n, _), row in zip(numbered[1:], rows):
         try:
             key = (path, int(row["state"]), row["variant"], float(row["tolerance"]))
             table[key] = {m: float(row[m]) for m in MEASURES + ["sweeps", "converged"]}
         except (KeyError, TypeError, ValueError):
-            fail(f"{path}: row {n} is malformed")
+            fail(f"{path}: line {n} is malformed")
     return table
 
 
@@ -53,11 +57,20 @@ def main():
         print(__doc__, file=sys.stderr)
         sys.exit(2)
     table = {}
+    layout = None
     for path in sys.argv[1:]:
-        table.update(read(path))
+        part = read(path)
+        keys = set(part)
+        here = (sorted({k[2] for k in keys}), sorted({k[3] for k in keys}, reverse=True))
+        if layout is not None and here != layout:
+            fail(f"{path}: other variants or tolerances than {sys.argv[1]}")
+        states_here = {(k[0], k[1]) for k in keys}
+        if len(keys) != len(states_here) * len(here[0]) * len(here[1]):
+            fail(f"{path}: not every state has every variant and tolerance")
+        layout = here
+        table.update(part)
     states = sorted({(k[0], k[1]) for k in table})
-    variants = sorted({k[2] for k in table})
-    tolerances = sorted({k[3] for k in table}, reverse=True)
+    variants, tolerances = layout
     tight = tolerances[-1]
     print(f"# {len(states)} states; variants {', '.join(variants)}; tolerances "
           f"{', '.join(f'{t:g}' for t in tolerances)} (the last is the reference)")

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Does the coloured-accelerated variant give the default's mu* on the quick
 # test? Runs examples/quick.ini (300 disks, (0.4, 0.1), I = 5e-3, gamma = 1)
-# at seeds SEEDS (default 1 2 3 4) with the default (accelerated) variant
-# and with the coloured-accelerated one on one thread, the two variants of a
-# seed at the same time, one per core, and prints each run's mu* and solver
-# line. About 7 minutes on 2 cores. Results: docs/VALIDATION.md, 2026-12-21.
-# CONFIG (default examples/quick.ini) runs another configuration, EXTRA adds
-# --set options to both variants' runs (split at spaces), VARIANTS (default
-# "accelerated coloured-accelerated") picks the variants; the runs go two
-# at a time, one per core.
+# at seeds SEEDS (default 1 2 3 4) with each variant of VARIANTS (default
+# "accelerated coloured-accelerated": the default and the colour order, the
+# colour order on one thread), two runs at a time, one per core (by default
+# the two variants of a seed together), and prints each run's mu* and solver
+# line. About 7 minutes on 2 cores. Results: docs/VALIDATION.md, 2026-12-21
+# and 2026-12-23. CONFIG (default examples/quick.ini) runs another
+# configuration, EXTRA adds --set options to every run (split at spaces);
+# each run's variant is set after them.
 # bench/variants/summarise.py OUT reads the runs' summaries and time series.
 #
 #   bash bench/variants/run.sh OUT [BUILD]
@@ -28,8 +28,8 @@ read -ra variants <<< "${VARIANTS:-accelerated coloured-accelerated}"
 core=0
 for seed in ${SEEDS:-1 2 3 4}; do
   for variant in "${variants[@]}"; do
-    options=(--set sample.seed="$seed" "${extra[@]}")
-    [ "$variant" = accelerated ] || options+=(--set solver.variant="$variant" --set solver.threads=1)
+    options=(--set sample.seed="$seed" "${extra[@]}" --set solver.variant="$variant")
+    [ "$variant" = accelerated ] || options+=(--set solver.threads=1)
     taskset -c "$core" "$build/rollcd" shear "$config" -o "$out/$variant-seed$seed" "${options[@]}" \
       > "$out/$variant-seed$seed.log" 2>&1 & two_at_a_time_started $!
     core=$((1 - core))

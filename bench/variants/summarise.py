@@ -10,10 +10,18 @@ standard error and a permutation test of "the two
 spreads over seeds are the same" (Levene's statistic on absolute deviations
 from each variant's median; labels permuted within the pooled seeds, a fixed
 random seed, so the p-value is reproducible). A folder that is missing or
-holds no run, and a run without its config.ini, are refused with status 2
+holds no run, a run without its config.ini, and a variant and seed found
+twice under one label are refused with status 2
 (tests/test_variants_summary_script.py).
 
-    /usr/bin/python3 bench/variants/summarise.py OUT [OUT...]
+An argument LABEL=OUT files OUT's runs under "LABEL/VARIANT" (say, the
+tolerance they ran at), so that runs of one variant under two settings are
+two groups. Then, for each two labels that share two variants, it also prints
+how the paired difference between the variants changes from one label to
+the other, seed by seed (the seeds all four runs have), with its standard
+error: the test of "the variants differ by as much under both settings".
+
+    /usr/bin/python3 bench/variants/summarise.py [LABEL=]OUT [[LABEL=]OUT...]
 """
 import configparser
 import csv
@@ -82,7 +90,11 @@ def main(argv):
     if len(argv) < 2:
         fail("usage: summarise.py OUT [OUT...]")
     runs = {}
-    for out in argv[1:]:
+    labels = {}  # group name -> (label, variant)
+    for argument in argv[1:]:
+        label, out = "", argument
+        if "=" in argument and not os.path.isdir(argument):
+            label, out = argument.split("=", 1)
         if not os.path.isdir(out):
             fail(f"summarise.py: {out}: not a folder")
         for name in sorted(os.listdir(out)):
@@ -90,7 +102,12 @@ def main(argv):
             folder = os.path.join(out, name)
             if not match or not os.path.exists(os.path.join(folder, "summary.json")):
                 continue
-            runs.setdefault(match.group(1), {})[int(match.group(2))] = read_run(folder)
+            group = f"{label}/{match.group(1)}" if label else match.group(1)
+            seed = int(match.group(2))
+            if seed in runs.get(group, {}):
+                fail(f"summarise.py: {group} seed {seed} found twice (the second in {out})")
+            runs.setdefault(group, {})[seed] = read_run(folder)
+            labels[group] = (label, match.group(1))
     if not runs:
         fail("summarise.py: no VARIANT-seedN folder with a summary.json in " + " ".join(argv[1:]))
     for variant, by_seed in runs.items():
@@ -124,6 +141,31 @@ def main(argv):
                 ratio = spread_ratio(va, vb)
                 print(f"  {q}: difference {statistics.fmean(diffs):+.4f} +- {se:.4f};"
                       f" sd ratio {ratio:.2f}, Levene W {w:.2f}, permutation p {p:.4f}")
+    print_changes(runs, labels)
+
+
+def print_changes(runs, labels):
+    """For labels L1 < L2 and variants A < B present under both: the change,
+    seed by seed, of the paired difference B - A from L1 to L2."""
+    names = sorted({label for label, _ in labels.values() if label})
+    variants = sorted({variant for _, variant in labels.values()})
+    for i in range(len(names)):
+        for j in range(i + 1, len(names)):
+            for x in range(len(variants)):
+                for y in range(x + 1, len(variants)):
+                    groups = [f"{names[i]}/{variants[x]}", f"{names[i]}/{variants[y]}",
+                              f"{names[j]}/{variants[x]}", f"{names[j]}/{variants[y]}"]
+                    if not all(g in runs for g in groups):
+                        continue
+                    seeds = sorted(set.intersection(*(set(runs[g]) for g in groups)))
+                    print(f"# ({groups[3]} - {groups[2]}) - ({groups[1]} - {groups[0]}), {len(seeds)} common seeds")
+                    for q in QUANTITIES:
+                        changes = [(runs[groups[3]][s][q] - runs[groups[2]][s][q])
+                                   - (runs[groups[1]][s][q] - runs[groups[0]][s][q]) for s in seeds]
+                        if not changes:
+                            continue
+                        se = statistics.stdev(changes) / math.sqrt(len(changes)) if len(changes) > 1 else float("nan")
+                        print(f"  {q}: change {statistics.fmean(changes):+.4f} +- {se:.4f}")
 
 
 if __name__ == "__main__":
