@@ -12,6 +12,7 @@ must be the same in every file. Exit status 2 for a missing or malformed
 file, one without rows, or files of different tolerances or variants."""
 import csv
 import math
+import statistics
 import sys
 
 MEASURES = ["mu_star", "wall_ratio", "anisotropy", "coordination", "sliding_fraction", "rolling_fraction"]
@@ -43,13 +44,15 @@ def read(path):
     return table
 
 
-def mean_error(values):
-    n = len(values)
-    mean = sum(values) / n
-    if n < 2:
-        return mean, float("nan")
-    var = sum((v - mean) ** 2 for v in values) / (n - 1)
-    return mean, math.sqrt(var / n)
+def difference_cells(table, states, key_a, key_b):
+    """Each measure's mean +- standard error over the states of the row
+    key_b(path, state) minus the row key_a(path, state)."""
+    cells = []
+    for m in MEASURES:
+        d = [table[key_b(p, s)][m] - table[key_a(p, s)][m] for p, s in states]
+        error = statistics.stdev(d) / math.sqrt(len(d)) if len(d) > 1 else float("nan")
+        cells.append(f"{m} {statistics.fmean(d):+.5f} +- {error:.5f}")
+    return "; ".join(cells)
 
 
 def main():
@@ -81,26 +84,17 @@ def main():
             converged = sum(r["converged"] for r in rows)
             print(f"{v:21s} {t:8.1e}: {sweeps:9.1f} sweeps a step, {converged:.0f} of {len(rows)} converged")
     print("# a variant at a tolerance minus the same variant at the reference tolerance, same state")
+    # The layout check in the loop above makes every key below present.
     for v in variants:
         for t in tolerances[:-1]:
-            cells = []
-            for m in MEASURES:
-                d = [table[(p, s, v, t)][m] - table[(p, s, v, tight)][m] for p, s in states
-                     if (p, s, v, t) in table and (p, s, v, tight) in table]
-                mean, err = mean_error(d)
-                cells.append(f"{m} {mean:+.5f} +- {err:.5f}")
-            print(f"{v:21s} {t:8.1e}: " + "; ".join(cells))
+            cells = difference_cells(table, states, lambda p, s: (p, s, v, tight), lambda p, s: (p, s, v, t))
+            print(f"{v:21s} {t:8.1e}: {cells}")
     if len(variants) == 2:
         a, b = variants
         print(f"# {b} minus {a}, same state and tolerance")
         for t in tolerances:
-            cells = []
-            for m in MEASURES:
-                d = [table[(p, s, b, t)][m] - table[(p, s, a, t)][m] for p, s in states
-                     if (p, s, a, t) in table and (p, s, b, t) in table]
-                mean, err = mean_error(d)
-                cells.append(f"{m} {mean:+.5f} +- {err:.5f}")
-            print(f"{t:8.1e}: " + "; ".join(cells))
+            cells = difference_cells(table, states, lambda p, s: (p, s, a, t), lambda p, s: (p, s, b, t))
+            print(f"{t:8.1e}: {cells}")
 
 
 if __name__ == "__main__":
