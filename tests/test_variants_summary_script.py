@@ -50,14 +50,21 @@ def write_run(folder, values):
             f.write(f"{strain:.6f},{mu}\n")
 
 
-with tempfile.TemporaryDirectory() as tmp:
+def write_pairs(folder, mu_shift):
+    """Both variants at seeds 1-4; the coloured one's mu* mu_shift above the
+    default's, its nu spread three times as wide."""
     for seed in range(1, 5):
         base = {"mu_star": 0.38 + 0.02 * seed, "nu": 0.78 + 0.001 * seed, "z": 1.5 + 0.01 * seed,
                 "sliding_fraction": 0.3 + 0.001 * seed, "rolling_fraction": 0.5 + 0.002 * seed,
                 "anisotropy": 0.4 + 0.003 * seed}
-        other = dict(base, mu_star=base["mu_star"] + 0.01, nu=0.78 + 0.003 * seed)
-        write_run(os.path.join(tmp, f"accelerated-seed{seed}"), base)
-        write_run(os.path.join(tmp, f"coloured-accelerated-seed{seed}"), other)
+        other = dict(base, mu_star=base["mu_star"] + mu_shift, nu=0.78 + 0.003 * seed)
+        write_run(os.path.join(folder, f"accelerated-seed{seed}"), base)
+        write_run(os.path.join(folder, f"coloured-accelerated-seed{seed}"), other)
+    return base
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    base = write_pairs(tmp, 0.01)
     os.makedirs(os.path.join(tmp, "unfinished-seed5"))  # no summary.json: not a run
     run = run_script(tmp)
     out = run.stdout
@@ -80,13 +87,7 @@ with tempfile.TemporaryDirectory() as tmp:
     # coloured variant's mu* 0.03 higher still and its nu unchanged, so that
     # its difference grows by 0.03 from loose to tight on every seed.
     tight = os.path.join(tmp, "tight")
-    for seed in range(1, 5):
-        base = {"mu_star": 0.38 + 0.02 * seed, "nu": 0.78 + 0.001 * seed, "z": 1.5 + 0.01 * seed,
-                "sliding_fraction": 0.3 + 0.001 * seed, "rolling_fraction": 0.5 + 0.002 * seed,
-                "anisotropy": 0.4 + 0.003 * seed}
-        other = dict(base, mu_star=base["mu_star"] + 0.04, nu=0.78 + 0.003 * seed)
-        write_run(os.path.join(tight, f"accelerated-seed{seed}"), base)
-        write_run(os.path.join(tight, f"coloured-accelerated-seed{seed}"), other)
+    write_pairs(tight, 0.04)
     run = run_script(f"loose={tmp}", f"tight={tight}")
     print(run.stdout)
     check(run.returncode == 0, f"labelled: status {run.returncode}: {run.stderr}")

@@ -11,9 +11,10 @@
  * each of K states (default 20) every variant (default accelerated and
  * coloured-accelerated) takes the next step at every tolerance (default
  * 1e-4, 2e-5 and 1e-8, at most --max-sweeps sweeps, default 100,000) from a
- * copy of that state: the same bodies, the same warm start. Each such step is a row of OUT.csv with the measures a run
- * averages (the stress ratio mu*, the top wall's ratio, the fabric's
- * anisotropy, z, the sliding and rolling fractions) and the step's sweeps,
+ * copy of that state: the same bodies, the same warm start. Each such step
+ * is a row of OUT.csv with the measures a run averages (the stress ratio
+ * mu*, the top wall's ratio, the fabric's anisotropy, z, the sliding and
+ * rolling fractions) and the step's sweeps,
  * so the measures of a tolerance and variant can be set against those of
  * the tightest tolerance from the same state. The copy is dropped after its
  * step: the trajectory is never steered by the variants it compares.

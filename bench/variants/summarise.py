@@ -25,6 +25,7 @@ error: the test of "the variants differ by as much under both settings".
 """
 import configparser
 import csv
+import itertools
 import json
 import math
 import os
@@ -149,24 +150,16 @@ def print_changes(runs, labels):
     seed by seed, of the paired difference B - A from L1 to L2."""
     names = sorted({label for label, _ in labels.values() if label})
     variants = sorted({variant for _, variant in labels.values()})
-    for i in range(len(names)):
-        for j in range(i + 1, len(names)):
-            for x in range(len(variants)):
-                for y in range(x + 1, len(variants)):
-                    groups = [f"{names[i]}/{variants[x]}", f"{names[i]}/{variants[y]}",
-                              f"{names[j]}/{variants[x]}", f"{names[j]}/{variants[y]}"]
-                    if not all(g in runs for g in groups):
-                        continue
-                    seeds = sorted(set.intersection(*(set(runs[g]) for g in groups)))
-                    print(f"# ({groups[3]} - {groups[2]}) - ({groups[1]} - {groups[0]}), {len(seeds)} common seeds")
-                    for q in QUANTITIES:
-                        changes = [(runs[groups[3]][s][q] - runs[groups[2]][s][q])
-                                   - (runs[groups[1]][s][q] - runs[groups[0]][s][q]) for s in seeds]
-                        if not changes:
-                            continue
-                        se = statistics.stdev(changes) / math.sqrt(len(changes)) if len(changes) > 1 else float("nan")
-                        print(f"  {q}: change {statistics.fmean(changes):+.4f} +- {se:.4f}")
-
+    for (l1, l2), (va, vb) in itertools.product(itertools.combinations(names, 2), itertools.combinations(variants, 2)):
+        a1, b1, a2, b2 = f"{l1}/{va}", f"{l1}/{vb}", f"{l2}/{va}", f"{l2}/{vb}"
+        if not all(g in runs for g in (a1, b1, a2, b2)):
+            continue
+        seeds = sorted(set(runs[a1]) & set(runs[b1]) & set(runs[a2]) & set(runs[b2]))
+        print(f"# ({b2} - {a2}) - ({b1} - {a1}), {len(seeds)} common seeds")
+        for q in QUANTITIES if seeds else []:
+            changes = [(runs[b2][s][q] - runs[a2][s][q]) - (runs[b1][s][q] - runs[a1][s][q]) for s in seeds]
+            se = statistics.stdev(changes) / math.sqrt(len(changes)) if len(changes) > 1 else float("nan")
+            print(f"  {q}: change {statistics.fmean(changes):+.4f} +- {se:.4f}")
 
 if __name__ == "__main__":
     main(sys.argv)
