@@ -7,9 +7,11 @@
  * rolling, both, mu = 0 and mu = inf, speculative contacts with a normal
  * bias), at full and half relaxation and at counts that are not multiples
  * of four. Velocities, impulses, statuses, the previous impulses and the two
- * sums of the stopping rule must all be the same doubles. The momentum step
- * split in two (bodies, then the projection) must also give the one-pass
- * step's impulses to the bit and its velocities to rounding. */
+ * sums of the stopping rule must all be the same doubles, for the plain
+ * sweep and for the sweep with the momentum step fused in. The fused sweep
+ * (bodies extrapolated, then each contact projecting at its turn) must also
+ * give, on a colour, the impulses and velocities of the one-pass momentum
+ * step followed by a plain sweep, to rounding. */
 #include <string.h>
 
 #include "check.h"
@@ -74,11 +76,15 @@ static void random_colour(rcdRandom *rng, rcdContactRow *rows, int count, rcdVel
     }
 }
 
-static void scalar_sweep(rcdVelocity *v, rcdContactRow *rows, uint8_t *status, int count, double relaxation,
-                         double *change, double *impulse) {
+/* With previous, the fused sweep (update_contact_extrapolated). */
+static void scalar_sweep(rcdVelocity *v, rcdContactRow *rows, rcdImpulse *previous, double beta, uint8_t *status,
+                         int count, double relaxation, double *change, double *impulse) {
     *change = *impulse = 0.0;
     for (int k = 0; k < count; k++) {
-        const rcdContactUpdate u = update_contact_relaxed(v, &rows[k], rows[k].i == BODY_BOTTOM_WALL, relaxation);
+        const bool fixed = rows[k].i == BODY_BOTTOM_WALL;
+        const rcdContactUpdate u =
+            previous ? update_contact_extrapolated(v, &rows[k], &previous[k], beta, fixed, relaxation)
+                     : update_contact_relaxed(v, &rows[k], fixed, relaxation);
         status[k] = (uint8_t)(u.sliding | u.rolling << 1);
         *change += u.change;
         *impulse += u.impulse;
@@ -124,12 +130,13 @@ int main(void) {
     static rcdVelocity v_scalar[BODIES], v_wide[BODIES];
     static uint8_t status_scalar[MAX_CONTACTS], status_wide[4 * MAX_GROUPS];
     static rcdRowGroup groups[MAX_GROUPS];
+    static uint8_t status_reference[MAX_CONTACTS];
     static rcdImpulseGroup previous_groups[MAX_GROUPS];
     static rcdImpulse previous_scalar[MAX_CONTACTS], previous_wide[MAX_CONTACTS];
     static rcdVelocity before_scalar[BODIES], before_wide[BODIES], v_reference[BODIES];
     static rcdContactRow rows_reference[MAX_CONTACTS];
     static rcdImpulse previous_reference[MAX_CONTACTS];
-    double worst_velocity_difference = 0.0;
+    double worst_velocity_difference = 0.0, worst_impulse_difference = 0.0;
     const int counts[] = {1, 3, 4, 5, 32, 37, MAX_CONTACTS};
     int states[4] = {0}, opening = 0, clipped = 0, mismatched_trials = 0;
     for (int trial = 0; trial < 400; trial++) {
@@ -141,7 +148,7 @@ int main(void) {
         /* Several sweeps, so that later ones start from solved impulses. */
         for (int sweep = 0; sweep < 3; sweep++) {
             double change_s, impulse_s, change_w, impulse_w;
-            scalar_sweep(v_scalar, rows_scalar, status_scalar, count, relaxation, &change_s, &impulse_s);
+            scalar_sweep(v_scalar, rows_scalar, NULL, 0.0, status_scalar, count, relaxation, &change_s, &impulse_s);
             const int group_count = pack_rows(rows_wide, count, groups);
             rcdWide_SweepGroups(v_wide, groups, status_wide, group_count, relaxation, &change_w, &impulse_w);
             unpack_impulses(groups, count, rows_wide);
@@ -178,59 +185,80 @@ int main(void) {
                                        q.tangential - r.tangential, q.rolling - r.rolling);
             }
             memcpy(before_wide, before_scalar, sizeof before_scalar);
-            /* The one-pass step of the other variants, for reference. */
+            for (int k = 0; k < count; k++) {
+                const rcdExtrapolatedImpulse e = extrapolate_impulse(&rows_scalar[k], previous_scalar[k], beta);
+                if (e.projected.normal == 0.0 && e.extrapolated.normal < 0.0) clipped++;
+            }
+            /* The one-pass step of the other variants and a plain sweep, for
+             * reference. */
             memcpy(v_reference, v_scalar, sizeof v_scalar);
             memcpy(rows_reference, rows_scalar, sizeof rows_scalar);
             memcpy(previous_reference, previous_scalar, sizeof previous_scalar);
             for (int k = 0; k < count; k++)
                 extrapolate_row(v_reference, &rows_reference[k], &previous_reference[k], beta,
                                 rows_reference[k].i == BODY_BOTTOM_WALL);
+            double change_r, impulse_r;
+            scalar_sweep(v_reference, rows_reference, NULL, 0.0, status_reference, count, relaxation, &change_r,
+                         &impulse_r);
+            /* The fused sweep, scalar and wide. */
             for (int b = 0; b < BODIES; b++) {
                 extrapolate_body(&v_scalar[b], &before_scalar[b], beta);
                 extrapolate_body(&v_wide[b], &before_wide[b], beta);
             }
-            for (int k = 0; k < count; k++)
-                project_extrapolated_row(v_scalar, &rows_scalar[k], &previous_scalar[k], beta,
-                                         rows_scalar[k].i == BODY_BOTTOM_WALL);
+            scalar_sweep(v_scalar, rows_scalar, previous_scalar, beta, status_scalar, count, relaxation, &change_s,
+                         &impulse_s);
             pack_rows(rows_wide, count, groups);
             pack_impulses(previous_wide, count, previous_groups);
-            rcdWide_ProjectExtrapolatedGroups(v_wide, groups, previous_groups, group_count, beta);
+            rcdWide_SweepGroupsExtrapolated(v_wide, groups, previous_groups, beta, status_wide, group_count,
+                                            relaxation, &change_w, &impulse_w);
             unpack_impulses(groups, count, rows_wide);
             unpack_previous(previous_groups, count, previous_wide);
-            const bool same_extrapolation = memcmp(v_scalar, v_wide, sizeof v_scalar) == 0 &&
-                                            memcmp(rows_scalar, rows_wide, (size_t)count * sizeof *rows_scalar) == 0 &&
-                                            memcmp(previous_scalar, previous_wide, (size_t)count * sizeof *previous_scalar) == 0;
-            CHECK(same_extrapolation);
-            if (!same_extrapolation) mismatched_trials++;
-            /* Split in two, the step gives the one-pass step's impulses to the
-             * bit and its velocities to rounding (velocities of order 1, the
-             * largest inverse inertia about 80). */
-            double largest_difference = 0.0;
+            const bool same_fused = memcmp(&change_s, &change_w, sizeof change_s) == 0 &&
+                                    memcmp(&impulse_s, &impulse_w, sizeof impulse_s) == 0 &&
+                                    memcmp(v_scalar, v_wide, sizeof v_scalar) == 0 &&
+                                    memcmp(rows_scalar, rows_wide, (size_t)count * sizeof *rows_scalar) == 0 &&
+                                    memcmp(status_scalar, status_wide, (size_t)count) == 0 &&
+                                    memcmp(previous_scalar, previous_wide, (size_t)count * sizeof *previous_scalar) == 0;
+            CHECK(same_fused);
+            if (!same_fused) mismatched_trials++;
+            /* Fused, the step gives the one-pass step's previous impulses to
+             * the bit, and its new impulses and velocities to rounding
+             * (velocities and impulses of order 1, the largest inverse inertia
+             * about 80): on a colour no contact sees another's projection. */
+            double velocity_difference = 0.0, impulse_difference = 0.0;
             for (int b = 0; b < BODIES; b++) {
                 const rcdVelocity x = v_scalar[b], y = v_reference[b];
-                largest_difference = fmax(largest_difference, fabs(x.vx - y.vx));
-                largest_difference = fmax(largest_difference, fabs(x.vy - y.vy));
-                largest_difference = fmax(largest_difference, fabs(x.w - y.w));
+                velocity_difference = fmax(velocity_difference, fabs(x.vx - y.vx));
+                velocity_difference = fmax(velocity_difference, fabs(x.vy - y.vy));
+                velocity_difference = fmax(velocity_difference, fabs(x.w - y.w));
+            }
+            for (int k = 0; k < count; k++) {
+                const rcdImpulse x = rows_scalar[k].impulse, y = rows_reference[k].impulse;
+                impulse_difference = fmax(impulse_difference, fabs(x.normal - y.normal));
+                impulse_difference = fmax(impulse_difference, fabs(x.tangential - y.tangential));
+                impulse_difference = fmax(impulse_difference, fabs(x.rolling - y.rolling));
             }
             const bool as_one_pass =
-                memcmp(rows_scalar, rows_reference, (size_t)count * sizeof *rows_scalar) == 0 &&
                 memcmp(previous_scalar, previous_reference, (size_t)count * sizeof *previous_scalar) == 0 &&
-                largest_difference <= 1e-10;
+                velocity_difference <= 1e-10 && impulse_difference <= 1e-10 &&
+                fabs(change_s - change_r) <= 1e-9 * (1.0 + change_r) && fabs(impulse_s - impulse_r) <= 1e-9 * impulse_r;
             CHECK(as_one_pass);
             if (!as_one_pass) mismatched_trials++;
-            worst_velocity_difference = fmax(worst_velocity_difference, largest_difference);
-            for (int k = 0; k < count; k++)
-                if (rows_scalar[k].impulse.normal == 0.0 && previous_scalar[k].normal > 0.0) clipped++;
+            worst_velocity_difference = fmax(worst_velocity_difference, velocity_difference);
+            worst_impulse_difference = fmax(worst_impulse_difference, impulse_difference);
         }
     }
     /* The random colours must reach every state, or the test proves less
      * than it says. */
     CHECK(states[0] > 100 && states[1] > 100 && states[2] > 100 && states[3] > 100);
     CHECK(opening > 100);
-    /* ...and the momentum step must clip some normal impulses to 0. */
+    /* ...and the momentum step must clip some normal impulses to 0, so that
+     * the fused projection acts. */
     CHECK(clipped > 100);
     printf("states after the last sweep (stick, slide, roll, both): %d %d %d %d; opening %d; normals clipped by "
-           "the momentum step %d; trials with a mismatch %d; momentum step in two against one pass: velocities within %.2g\n",
-           states[0], states[1], states[2], states[3], opening, clipped, mismatched_trials, worst_velocity_difference);
+           "the momentum step %d; trials with a mismatch %d; fused momentum step against one pass and a sweep: velocities "
+           "within %.2g, impulses within %.2g\n",
+           states[0], states[1], states[2], states[3], opening, clipped, mismatched_trials, worst_velocity_difference,
+           worst_impulse_difference);
     return check_report("test_solver_wide");
 }

@@ -76,71 +76,6 @@ typedef struct rcdContactUpdate {
     bool sliding, rolling;
 } rcdContactUpdate;
 
-/* One Gauss-Seidel update: the contact's local velocity from the current body
- * velocities, its own impulse removed to get the free local velocity, the
- * local problem solved exactly and the change of impulse applied to both
- * bodies. With body_i_fixed (body i is the bottom wall, inverse masses 0)
- * body i's velocity is not written at all: the increments would be zeros,
- * but every thread of a coloured sweep would be writing the same entry.
- * relaxation in (0, 1]: the impulse moves that fraction of the way to the
- * local solution (a convex combination of two admissible impulses, so still
- * admissible); the change reported is the full way, so that a stop test on
- * it does not pass just because the steps are short. With 1 the impulse is
- * the local solution itself, not old + (solution - old), which may differ
- * in the last bit. */
-static inline RCD_ALWAYS_INLINE rcdContactUpdate update_contact_inlined(rcdVelocity *restrict v,
-                                                                        rcdContactRow *restrict row,
-                                                                        bool body_i_fixed, double relaxation) {
-    double un, ut, wr;
-    local_velocity(v, row, &un, &ut, &wr);
-    const rcdImpulse old = row->impulse;
-    const rcdLocalProblem problem = {
-        .w_nn = row->w_nn, .w_tt = row->w_tt, .w_tm = row->w_tm, .w_mm = row->w_mm,
-        .free_n = un + row->normal_bias - row->w_nn * old.normal,
-        .free_t = ut - row->w_tt * old.tangential - row->w_tm * old.rolling,
-        .free_m = wr - row->w_tm * old.tangential - row->w_mm * old.rolling,
-        .mu_s = row->mu_s, .mu_r = row->mu_r, .lever = row->lever,
-    };
-    const rcdLocalSolution s = rcdLocal_Solve(&problem);
-    const double dn = s.impulse_n - old.normal;
-    const double dt = s.impulse_t - old.tangential;
-    const double dm = s.impulse_m - old.rolling;
-    const double rdn = relaxation * dn, rdt = relaxation * dt, rdm = relaxation * dm;
-    apply_impulse_unless_fixed(v, row, body_i_fixed, rdn, rdt, rdm);
-    row->impulse = relaxation == 1.0 ? (rcdImpulse){s.impulse_n, s.impulse_t, s.impulse_m}
-                                     : (rcdImpulse){old.normal + rdn, old.tangential + rdt, old.rolling + rdm};
-    /* Torque impulses enter the norm divided by the lever, so all three
-     * components are impulses. */
-    const double inv_lever = 1.0 / row->lever;
-    return (rcdContactUpdate){
-        .change = dn * dn + dt * dt + dm * dm * inv_lever * inv_lever,
-        .impulse = s.impulse_n * s.impulse_n + s.impulse_t * s.impulse_t +
-                   s.impulse_m * s.impulse_m * inv_lever * inv_lever,
-        .sliding = s.sliding,
-        .rolling = s.rolling,
-    };
-}
-
-static inline rcdContactUpdate update_contact_relaxed(rcdVelocity *restrict v, rcdContactRow *restrict row,
-                                                      bool body_i_fixed, double relaxation) {
-    return update_contact_inlined(v, row, body_i_fixed, relaxation);
-}
-
-/* One sweep over the rows in storage order, recording each contact's
- * statuses; the sums are those of sweep_relative_change. */
-static inline void sweep_rows(rcdWorld *w, double relaxation, double *sum_change, double *sum_impulse) {
-    double change = 0.0, impulse = 0.0;
-    for (int c = 0; c < w->contact_count; c++) {
-        const rcdContactUpdate u = update_contact_inlined(w->velocity, &w->rows[c], false, relaxation);
-        w->infos[c].sliding = u.sliding;
-        w->infos[c].rolling = u.rolling;
-        change += u.change;
-        impulse += u.impulse;
-    }
-    *sum_change = change;
-    *sum_impulse = impulse;
-}
-
 /* value clamped to [-bound, bound]. */
 static inline double clamp_bound(double value, double bound) {
     if (value > bound) return bound;
@@ -168,6 +103,90 @@ static inline RCD_ALWAYS_INLINE rcdExtrapolatedImpulse extrapolate_impulse(const
     return (rcdExtrapolatedImpulse){y, z};
 }
 
+/* One Gauss-Seidel update: the contact's local velocity from the current body
+ * velocities, its own impulse removed to get the free local velocity, the
+ * local problem solved exactly and the change of impulse applied to both
+ * bodies. With body_i_fixed (body i is the bottom wall, inverse masses 0)
+ * body i's velocity is not written at all: the increments would be zeros,
+ * but every thread of a coloured sweep would be writing the same entry.
+ * relaxation in (0, 1]: the impulse moves that fraction of the way to the
+ * local solution (a convex combination of two admissible impulses, so still
+ * admissible); the change reported is the full way, so that a stop test on
+ * it does not pass just because the steps are short. With 1 the impulse is
+ * the local solution itself, not old + (solution - old), which may differ
+ * in the last bit.
+ *
+ * With fused (update_contact_extrapolated) the bodies carry the impulse
+ * `carried` rather than the row's, and the update starts from `base`
+ * instead: carried is removed to get the free velocity, the relaxation and
+ * the change start from base, and the bodies receive the way from carried
+ * to the new impulse. Without it carried and base are not read, and the
+ * arithmetic is the plain update's, operation for operation. */
+static inline RCD_ALWAYS_INLINE rcdContactUpdate update_contact_core(rcdVelocity *restrict v,
+                                                                     rcdContactRow *restrict row,
+                                                                     bool body_i_fixed, double relaxation,
+                                                                     bool fused, rcdImpulse carried,
+                                                                     rcdImpulse base) {
+    double un, ut, wr;
+    local_velocity(v, row, &un, &ut, &wr);
+    const rcdImpulse old = fused ? base : row->impulse, held = fused ? carried : old;
+    const rcdLocalProblem problem = {
+        .w_nn = row->w_nn, .w_tt = row->w_tt, .w_tm = row->w_tm, .w_mm = row->w_mm,
+        .free_n = un + row->normal_bias - row->w_nn * held.normal,
+        .free_t = ut - row->w_tt * held.tangential - row->w_tm * held.rolling,
+        .free_m = wr - row->w_tm * held.tangential - row->w_mm * held.rolling,
+        .mu_s = row->mu_s, .mu_r = row->mu_r, .lever = row->lever,
+    };
+    const rcdLocalSolution s = rcdLocal_Solve(&problem);
+    const double dn = s.impulse_n - old.normal;
+    const double dt = s.impulse_t - old.tangential;
+    const double dm = s.impulse_m - old.rolling;
+    const double rdn = relaxation * dn, rdt = relaxation * dt, rdm = relaxation * dm;
+    if (fused)
+        apply_impulse_unless_fixed(v, row, body_i_fixed, (old.normal - held.normal) + rdn,
+                                   (old.tangential - held.tangential) + rdt, (old.rolling - held.rolling) + rdm);
+    else apply_impulse_unless_fixed(v, row, body_i_fixed, rdn, rdt, rdm);
+    row->impulse = relaxation == 1.0 ? (rcdImpulse){s.impulse_n, s.impulse_t, s.impulse_m}
+                                     : (rcdImpulse){old.normal + rdn, old.tangential + rdt, old.rolling + rdm};
+    /* Torque impulses enter the norm divided by the lever, so all three
+     * components are impulses. */
+    const double inv_lever = 1.0 / row->lever;
+    return (rcdContactUpdate){
+        .change = dn * dn + dt * dt + dm * dm * inv_lever * inv_lever,
+        .impulse = s.impulse_n * s.impulse_n + s.impulse_t * s.impulse_t +
+                   s.impulse_m * s.impulse_m * inv_lever * inv_lever,
+        .sliding = s.sliding,
+        .rolling = s.rolling,
+    };
+}
+
+static inline RCD_ALWAYS_INLINE rcdContactUpdate update_contact_inlined(rcdVelocity *restrict v,
+                                                                        rcdContactRow *restrict row,
+                                                                        bool body_i_fixed, double relaxation) {
+    const rcdImpulse unused = {0.0, 0.0, 0.0};
+    return update_contact_core(v, row, body_i_fixed, relaxation, false, unused, unused);
+}
+
+static inline rcdContactUpdate update_contact_relaxed(rcdVelocity *restrict v, rcdContactRow *restrict row,
+                                                      bool body_i_fixed, double relaxation) {
+    return update_contact_inlined(v, row, body_i_fixed, relaxation);
+}
+
+/* One sweep over the rows in storage order, recording each contact's
+ * statuses; the sums are those of sweep_relative_change. */
+static inline void sweep_rows(rcdWorld *w, double relaxation, double *sum_change, double *sum_impulse) {
+    double change = 0.0, impulse = 0.0;
+    for (int c = 0; c < w->contact_count; c++) {
+        const rcdContactUpdate u = update_contact_inlined(w->velocity, &w->rows[c], false, relaxation);
+        w->infos[c].sliding = u.sliding;
+        w->infos[c].rolling = u.rolling;
+        change += u.change;
+        impulse += u.impulse;
+    }
+    *sum_change = change;
+    *sum_impulse = impulse;
+}
+
 /* The momentum step of the accelerated variants: the projected impulse of
  * extrapolate_impulse applied to the contact's bodies (body i not written
  * with body_i_fixed, as in update_contact_relaxed); previous becomes r. */
@@ -180,11 +199,12 @@ static inline void extrapolate_row(rcdVelocity *restrict v, rcdContactRow *restr
     row->impulse = z;
 }
 
-/* The same momentum step split in two, for the coloured variants. First
- * every body moves by beta (v - v_before), v_before being its velocity
- * after the sweep before: the velocities are linear in the impulses, so
- * that is where the bodies would be if every contact's impulse were
- * y = r + beta (r - previous). v_before becomes v. */
+/* The same momentum step split in two and fused into the next sweep, for
+ * the coloured-accelerated variant. First every body moves by
+ * beta (v - v_before), v_before being its velocity after the sweep before:
+ * the velocities are linear in the impulses, so that is where the bodies
+ * would be if every contact's impulse were y = r + beta (r - previous).
+ * v_before becomes v. */
 static inline void extrapolate_body(rcdVelocity *restrict v, rcdVelocity *restrict before, double beta) {
     const rcdVelocity now = *v, was = *before;
     *before = now;
@@ -192,21 +212,23 @@ static inline void extrapolate_body(rcdVelocity *restrict v, rcdVelocity *restri
                        now.w + beta * (now.w - was.w)};
 }
 
-/* Then each contact: y projected as in extrapolate_row, and only where the
- * projection moved it is the difference applied to the bodies. The
- * impulses and previous are extrapolate_row's to the bit; the velocities
- * agree to rounding (they are summed by body instead of by contact). Most
- * contacts are not clipped, so most of the per-contact scatter to the
- * bodies goes. */
-static inline void project_extrapolated_row(rcdVelocity *restrict v, rcdContactRow *restrict row,
-                                            rcdImpulse *restrict previous, double beta, bool body_i_fixed) {
+/* Then, in the next sweep, each contact at its turn: y and its projection z
+ * onto the cone as in extrapolate_row (previous becomes r), and the update
+ * of update_contact_relaxed from z with the bodies carrying y. Projecting
+ * first, applying z - y to the bodies and then updating from z would give
+ * the same free velocity (to rounding) and the same net change of the
+ * bodies; fused, the projection costs no pass of its own over the contacts
+ * and no scatter of its corrections. What differs from the one-pass step is
+ * only what the contacts updated before this one in the sweep see of it: y,
+ * not z (docs/PERFORMANCE.md, 2026-12-23, "the projection fused"). */
+static inline RCD_ALWAYS_INLINE rcdContactUpdate update_contact_extrapolated(rcdVelocity *restrict v,
+                                                                             rcdContactRow *restrict row,
+                                                                             rcdImpulse *restrict previous,
+                                                                             double beta, bool body_i_fixed,
+                                                                             double relaxation) {
     const rcdExtrapolatedImpulse e = extrapolate_impulse(row, *previous, beta);
-    const rcdImpulse y = e.extrapolated, z = e.projected;
     *previous = row->impulse;
-    if (z.normal != y.normal || z.tangential != y.tangential || z.rolling != y.rolling)
-        apply_impulse_unless_fixed(v, row, body_i_fixed, z.normal - y.normal, z.tangential - y.tangential,
-                                   z.rolling - y.rolling);
-    row->impulse = z;
+    return update_contact_core(v, row, body_i_fixed, relaxation, true, e.extrapolated, e.projected);
 }
 
 /* The stopping rule's relative change from a sweep's sums. */

@@ -132,13 +132,41 @@ typedef struct ChunkLanes {
     double bt[CHUNK], bm[CHUNK], Bt[CHUNK], Bm[CHUNK];
     double rn_trial[CHUNK], box_t[CHUNK], box_m[CHUNK];
     long long needs_box[CHUNK];
+    /* Fused momentum step only: the projected impulse z each lane's update
+     * starts from, and z - y, which the bodies still have to receive. */
+    double base_n[CHUNK], base_t[CHUNK], base_m[CHUNK];
+    double correction_n[CHUNK], correction_t[CHUNK], correction_m[CHUNK];
 } ChunkLanes;
+
+/* The fused momentum step's impulses of one group, as extrapolate_impulse
+ * gives them lane by lane: y = r + beta (r - previous) into *y and its
+ * projection onto the cone into *z; previous becomes r. */
+static inline RCD_ALWAYS_INLINE void extrapolate_lanes(const rcdRowGroup *group, rcdImpulseGroup *previous,
+                                                       d4 beta, d4 y[3], d4 z[3]) {
+    const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
+    const d4 r_n = LANES(impulse_n), r_t = LANES(impulse_t), r_m = LANES(impulse_m);
+    const d4 p_n = load4(previous->n), p_t = load4(previous->t), p_m = load4(previous->m);
+    y[0] = r_n + beta * (r_n - p_n);
+    y[1] = r_t + beta * (r_t - p_t);
+    y[2] = r_m + beta * (r_m - p_m);
+    z[0] = select4(y[0] > zero, y[0], zero);
+    const d4 mu_s = LANES(mu_s), mu_r = LANES(mu_r);
+    z[1] = select4(abs4(mu_s) == infinity, y[1], clamp4(y[1], mu_s * z[0]));
+    z[2] = select4(abs4(mu_r) == infinity, y[2], clamp4(y[2], mu_r * LANES(lever) * z[0]));
+    store4(previous->n, r_n);
+    store4(previous->t, r_t);
+    store4(previous->m, r_m);
+}
 
 /* First pass, one group into lanes [first, first + 4) of the chunk: the
  * local velocity, Signorini's trial impulse and the box problem's free
- * solution. A pad lane reads the bottom wall's velocity and opens. */
+ * solution. A pad lane reads the bottom wall's velocity and opens. With
+ * fused, the momentum step first (update_contact_extrapolated): the free
+ * velocity removes y, which the bodies carry, and z is kept for the last
+ * pass. */
 static inline RCD_ALWAYS_INLINE void solve_free_lanes(const rcdVelocity *restrict v, const rcdRowGroup *group,
-                                                      ChunkLanes *lanes, int first) {
+                                                      ChunkLanes *lanes, int first, bool fused,
+                                                      rcdImpulseGroup *previous, d4 beta) {
     const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
     rcdVelocity vi[4], vj[4];
     for (int l = 0; l < 4; l++) {
@@ -157,11 +185,24 @@ static inline RCD_ALWAYS_INLINE void solve_free_lanes(const rcdVelocity *restric
     const d4 ut = -dvx * ny + dvy * nx - viw * radius_i - vjw * radius_j;
     const d4 wr = viw - vjw;
 
-    const d4 old_n = LANES(impulse_n), old_t = LANES(impulse_t), old_m = LANES(impulse_m);
+    d4 held_n = LANES(impulse_n), held_t = LANES(impulse_t), held_m = LANES(impulse_m);
+    if (fused) {
+        d4 y[3], z[3];
+        extrapolate_lanes(group, previous, beta, y, z);
+        held_n = y[0];
+        held_t = y[1];
+        held_m = y[2];
+        store4(&lanes->base_n[first], z[0]);
+        store4(&lanes->base_t[first], z[1]);
+        store4(&lanes->base_m[first], z[2]);
+        store4(&lanes->correction_n[first], z[0] - y[0]);
+        store4(&lanes->correction_t[first], z[1] - y[1]);
+        store4(&lanes->correction_m[first], z[2] - y[2]);
+    }
     const d4 w_nn = LANES(w_nn), a = LANES(w_tt), c = LANES(w_tm), d = LANES(w_mm);
-    const d4 free_n = un + LANES(normal_bias) - w_nn * old_n;
-    const d4 bt = ut - a * old_t - c * old_m;
-    const d4 bm = wr - c * old_t - d * old_m;
+    const d4 free_n = un + LANES(normal_bias) - w_nn * held_n;
+    const d4 bt = ut - a * held_t - c * held_m;
+    const d4 bm = wr - c * held_t - d * held_m;
 
     /* rcdLocal_Solve: Signorini, then the box problem's free solution. */
     const d4 rn_trial = -free_n / w_nn;
@@ -209,10 +250,11 @@ static inline RCD_ALWAYS_INLINE void solve_box_lanes(const rcdRowGroup *groups, 
 
 /* Last pass, one group from lanes [first, first + 4): the new impulses,
  * applied to the bodies and stored, with their statuses and their terms of
- * the sums. */
+ * the sums. With fused they start from z, and the bodies also receive
+ * z - y. */
 static inline RCD_ALWAYS_INLINE void finish_lanes(rcdVelocity *restrict v, rcdRowGroup *group,
                                                   const ChunkLanes *lanes, int first, uint8_t *restrict status,
-                                                  double relaxation, double *change, double *impulse) {
+                                                  double relaxation, double *change, double *impulse, bool fused) {
     const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
     const d4 rn_trial = load4(&lanes->rn_trial[first]);
     const m4 closed = rn_trial > zero;
@@ -223,12 +265,17 @@ static inline RCD_ALWAYS_INLINE void finish_lanes(rcdVelocity *restrict v, rcdRo
     const m4 sliding = closed & (abs4(Bt) < infinity) & (abs4(box_t) >= Bt);
     const m4 rolling = closed & (abs4(Bm) < infinity) & (abs4(box_m) >= Bm);
 
-    const d4 old_n = LANES(impulse_n), old_t = LANES(impulse_t), old_m = LANES(impulse_m);
+    const d4 old_n = fused ? load4(&lanes->base_n[first]) : LANES(impulse_n);
+    const d4 old_t = fused ? load4(&lanes->base_t[first]) : LANES(impulse_t);
+    const d4 old_m = fused ? load4(&lanes->base_m[first]) : LANES(impulse_m);
     const d4 dn = new_n - old_n, dt = new_t - old_t, dm = new_m - old_m;
     const d4 relax = splat4(relaxation);
     const d4 rdn = relax * dn, rdt = relax * dt, rdm = relax * dm;
     const m4 all = {-1, -1, -1, -1};
-    apply_to_lanes_where(v, group, all, rdn, rdt, rdm);
+    if (fused)
+        apply_to_lanes_where(v, group, all, load4(&lanes->correction_n[first]) + rdn,
+                             load4(&lanes->correction_t[first]) + rdt, load4(&lanes->correction_m[first]) + rdm);
+    else apply_to_lanes_where(v, group, all, rdn, rdt, rdm);
     const bool full = relaxation == 1.0;
     store4(group->impulse_n, full ? new_n : old_n + rdn);
     store4(group->impulse_t, full ? new_t : old_t + rdt);
@@ -251,17 +298,18 @@ static inline RCD_ALWAYS_INLINE void finish_lanes(rcdVelocity *restrict v, rcdRo
  * over a third of the one-pass kernel's time (a perf profile). The passes
  * may be reordered because a colour's rows write disjoint bodies: no lane's
  * velocities change before its own update applies. */
-__attribute__((target_clones("avx2", "default"))) void rcdWide_SweepGroups(rcdVelocity *restrict v,
-                                                                           rcdRowGroup *restrict groups,
-                                                                           uint8_t *restrict status,
-                                                                           int group_count, double relaxation,
-                                                                           double *sum_change, double *sum_impulse) {
+static inline RCD_ALWAYS_INLINE void sweep_chunks(rcdVelocity *restrict v, rcdRowGroup *restrict groups,
+                                                  uint8_t *restrict status, int group_count, double relaxation,
+                                                  double *sum_change, double *sum_impulse, bool fused,
+                                                  rcdImpulseGroup *restrict previous, double beta) {
     double change = 0.0, impulse = 0.0;
+    const d4 b = splat4(beta);
     ChunkLanes lanes;
     for (int chunk = 0; chunk < group_count; chunk += CHUNK_GROUPS) {
         const int size = group_count - chunk < CHUNK_GROUPS ? group_count - chunk : CHUNK_GROUPS;
         rcdRowGroup *chunk_groups = &groups[chunk];
-        for (int g = 0; g < size; g++) solve_free_lanes(v, &chunk_groups[g], &lanes, 4 * g);
+        for (int g = 0; g < size; g++)
+            solve_free_lanes(v, &chunk_groups[g], &lanes, 4 * g, fused, fused ? &previous[chunk + g] : NULL, b);
         int picked[CHUNK], picked_count = 0;
         for (int k = 0; k < 4 * size; k++) {
             picked[picked_count] = k;
@@ -274,38 +322,24 @@ __attribute__((target_clones("avx2", "default"))) void rcdWide_SweepGroups(rcdVe
         }
         for (int g = 0; g < size; g++)
             finish_lanes(v, &chunk_groups[g], &lanes, 4 * g, &status[4 * (chunk + g)], relaxation, &change,
-                         &impulse);
+                         &impulse, fused);
     }
     *sum_change = change;
     *sum_impulse = impulse;
 }
 
-__attribute__((target_clones("avx2", "default"))) void rcdWide_ProjectExtrapolatedGroups(
-    rcdVelocity *restrict v, rcdRowGroup *restrict groups, rcdImpulseGroup *restrict previous, int group_count,
-    double beta) {
-    const d4 zero = splat4(0.0), infinity = splat4(INFINITY), b = splat4(beta);
-    for (int g = 0; g < group_count; g++) {
-        rcdRowGroup *group = &groups[g];
-        rcdImpulseGroup *p = &previous[g];
-        const d4 r_n = LANES(impulse_n), r_t = LANES(impulse_t), r_m = LANES(impulse_m);
-        const d4 p_n = load4(p->n), p_t = load4(p->t), p_m = load4(p->m);
-        const d4 yn = r_n + b * (r_n - p_n), yt = r_t + b * (r_t - p_t), ym = r_m + b * (r_m - p_m);
-        const d4 rn = select4(yn > zero, yn, zero);
-        const d4 mu_s = LANES(mu_s), mu_r = LANES(mu_r);
-        const d4 rt = select4(abs4(mu_s) == infinity, yt, clamp4(yt, mu_s * rn));
-        const d4 rm = select4(abs4(mu_r) == infinity, ym, clamp4(ym, mu_r * LANES(lever) * rn));
-        const m4 moved = (rn != yn) | (rt != yt) | (rm != ym);
-        store4(p->n, r_n);
-        store4(p->t, r_t);
-        store4(p->m, r_m);
-        store4(group->impulse_n, rn);
-        store4(group->impulse_t, rt);
-        store4(group->impulse_m, rm);
-        /* The scalar step's test lane by lane, so that the bodies of the
-         * lanes left alone are not touched at all. */
-        if (moved[0] | moved[1] | moved[2] | moved[3])
-            apply_to_lanes_where(v, group, moved, rn - yn, rt - yt, rm - ym);
-    }
+__attribute__((target_clones("avx2", "default"))) void rcdWide_SweepGroups(rcdVelocity *restrict v,
+                                                                           rcdRowGroup *restrict groups,
+                                                                           uint8_t *restrict status,
+                                                                           int group_count, double relaxation,
+                                                                           double *sum_change, double *sum_impulse) {
+    sweep_chunks(v, groups, status, group_count, relaxation, sum_change, sum_impulse, false, NULL, 0.0);
+}
+
+__attribute__((target_clones("avx2", "default"))) void rcdWide_SweepGroupsExtrapolated(
+    rcdVelocity *restrict v, rcdRowGroup *restrict groups, rcdImpulseGroup *restrict previous, double beta,
+    uint8_t *restrict status, int group_count, double relaxation, double *sum_change, double *sum_impulse) {
+    sweep_chunks(v, groups, status, group_count, relaxation, sum_change, sum_impulse, true, previous, beta);
 }
 
 void rcdWide_PutRow(rcdRowGroup *group, int lane, const rcdContactRow *row) {

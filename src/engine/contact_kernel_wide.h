@@ -23,12 +23,12 @@ enum { RCD_WIDE_BLOCK_GROUPS = 8 };
 void rcdWide_SweepGroups(rcdVelocity *restrict v, rcdRowGroup *restrict groups, uint8_t *restrict status,
                          int group_count, double relaxation, double *sum_change, double *sum_impulse);
 
-/* project_extrapolated_row on the contacts of groups[0..group_count) with
- * previous[0..group_count), body i fixed where it is the bottom wall, the
- * same bits, on one colour's groups (the bodies having moved by
- * extrapolate_body first). */
-void rcdWide_ProjectExtrapolatedGroups(rcdVelocity *restrict v, rcdRowGroup *restrict groups,
-                                       rcdImpulseGroup *restrict previous, int group_count, double beta);
+/* The same with the momentum step fused in (update_contact_extrapolated),
+ * previous[0..group_count) the groups' impulses of the sweep before: the
+ * bodies must carry the extrapolated impulses (extrapolate_body). */
+void rcdWide_SweepGroupsExtrapolated(rcdVelocity *restrict v, rcdRowGroup *restrict groups,
+                                     rcdImpulseGroup *restrict previous, double beta, uint8_t *restrict status,
+                                     int group_count, double relaxation, double *sum_change, double *sum_impulse);
 
 /* Copies a row into lane `lane` of a group. */
 void rcdWide_PutRow(rcdRowGroup *group, int lane, const rcdContactRow *row);

@@ -183,16 +183,15 @@ void rcdContacts_Colour(rcdWorld *w) {
 }
 
 /* A block lies within one colour, so its groups write disjoint bodies. */
-static void sweep_block(rcdColouredSweep *cs, rcdVelocity *v, int block, double relaxation) {
-    const int first = cs->block_first[block];
-    rcdWide_SweepGroups(v, &cs->groups[first], &cs->status[4 * first], cs->block_first[block + 1] - first,
-                        relaxation, &cs->block_change[block], &cs->block_impulse[block]);
-}
-
-static void project_block(rcdColouredSweep *cs, rcdVelocity *v, int block, double beta) {
-    const int first = cs->block_first[block];
-    rcdWide_ProjectExtrapolatedGroups(v, &cs->groups[first], &cs->previous[first],
-                                      cs->block_first[block + 1] - first, beta);
+static void sweep_block(rcdColouredSweep *cs, rcdVelocity *v, int block, double relaxation, bool extrapolating,
+                        double beta) {
+    const int first = cs->block_first[block], count = cs->block_first[block + 1] - first;
+    if (extrapolating)
+        rcdWide_SweepGroupsExtrapolated(v, &cs->groups[first], &cs->previous[first], beta, &cs->status[4 * first],
+                                        count, relaxation, &cs->block_change[block], &cs->block_impulse[block]);
+    else
+        rcdWide_SweepGroups(v, &cs->groups[first], &cs->status[4 * first], count, relaxation,
+                            &cs->block_change[block], &cs->block_impulse[block]);
 }
 
 /* The coloured copies' impulses back into the world's rows, which the
@@ -233,10 +232,13 @@ static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
         int sweeps_here = 0;
         while (!done) {
             const double relaxation = sweeps_here++ < fallback_sweep ? 1.0 : FALLBACK_RELAXATION;
+            /* The momentum step decided after the sweep before, whose bodies
+             * moved below; its contacts take it at their turn. */
+            const bool extrapolating = extrapolate;
             for (int k = 0; k < cs->colour_count; k++) {
                 OMP(omp for schedule(static))
                 for (int b = cs->colour_first_block[k]; b < cs->colour_first_block[k + 1]; b++)
-                    sweep_block(cs, v, b, relaxation);
+                    sweep_block(cs, v, b, relaxation, extrapolating, beta);
             }
             OMP(omp single copyprivate(done, extrapolate, beta))
             {
@@ -248,8 +250,11 @@ static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
                 for (int s = 0; s < cs->serial_count; s++) {
                     const int c = cs->serial_rows[s];
                     rcdContactRow *row = &w->rows[c];
+                    const bool fixed = row->i == BODY_BOTTOM_WALL;
                     const rcdContactUpdate u =
-                        update_contact_relaxed(v, row, row->i == BODY_BOTTOM_WALL, relaxation);
+                        extrapolating
+                            ? update_contact_extrapolated(v, row, &cs->serial_previous[s], beta, fixed, relaxation)
+                            : update_contact_relaxed(v, row, fixed, relaxation);
                     w->infos[c].sliding = u.sliding;
                     w->infos[c].rolling = u.rolling;
                     sum_change += u.change;
@@ -292,14 +297,6 @@ static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
             if (extrapolate) {
                 OMP(omp for schedule(static))
                 for (int b = 0; b < w->body_count; b++) extrapolate_body(&v[b], &cs->velocity_before[b], beta);
-                for (int k = 0; k < cs->colour_count; k++) {
-                    OMP(omp for schedule(static))
-                    for (int b = cs->colour_first_block[k]; b < cs->colour_first_block[k + 1]; b++)
-                        project_block(cs, v, b, beta);
-                }
-                OMP(omp single)
-                for (int s = 0; s < cs->serial_count; s++)
-                    project_extrapolated_row(v, &w->rows[cs->serial_rows[s]], &cs->serial_previous[s], beta, false);
             }
         }
     }
