@@ -35,16 +35,20 @@
  * Nesterov momentum on the impulses between sweeps with the restart margin
  * of momentum.h, the natural-map residual as a second stop test, and
  * half-relaxed sweeps after half of the sweep limit. The extrapolation is
- * done in two parts (contact_kernel.h, extrapolate_body): each body moves by
- * beta times its change over the sweep, which is where the bodies would be
- * if every contact took its extrapolated impulse, and then only the contacts
- * whose extrapolated impulse had to be projected back onto their cones, a
- * minority in a settled packing, correct their two bodies. Those
- * corrections run colour by colour on the same blocks, and the serial
- * phase's contacts last on one thread: the bits again do not depend on the
- * thread count. The impulses are those of the accelerated variant's one-pass
- * step, the velocities agree with it to rounding; and the order differs from
- * the accelerated variant (colours, not height). */
+ * done in two parts (contact_kernel.h, extrapolate_body and
+ * update_contact_extrapolated): after the sweep each body moves by beta
+ * times its change over the sweep, which is where the bodies would be if
+ * every contact took its extrapolated impulse y; then, in the next sweep,
+ * each contact projects its y onto its cone at its turn and updates from
+ * there, its bodies receiving the projection's correction with the update's
+ * change. Fused so, the projection costs no pass over the contacts of its
+ * own and no scatter of its corrections to the bodies, which together took
+ * about 28 % of the solve at 10^4 disks (docs/PERFORMANCE.md, 2026-12-23,
+ * "the projection fused"). The contacts updated before a clipped one in the
+ * same sweep see its y instead of its projection: so the iterates are not
+ * the accelerated variant's one-pass step's, only its bodies' net change
+ * is. The order differs from the accelerated variant anyway (colours, not
+ * height), and the bits again do not depend on the thread count. */
 #include <stdlib.h>
 #include <string.h>
 
