@@ -43,7 +43,7 @@
  * there, its bodies receiving the projection's correction with the update's
  * change. Fused so, the projection costs no pass over the contacts of its
  * own and no scatter of its corrections to the bodies, which together took
- * about 28 % of the solve at 10^4 disks (docs/PERFORMANCE.md, 2026-12-23,
+ * about 27 % of the solve at 10^4 disks (docs/PERFORMANCE.md, 2026-12-23,
  * "the projection fused"). The contacts updated before a clipped one in the
  * same sweep see its y instead of its projection: so the iterates are not
  * the accelerated variant's one-pass step's, only its bodies' net change
