@@ -213,107 +213,127 @@ static int thread_count(const rcdWorld *w) {
 }
 #endif
 
+/* What the sweeps of one solve share between the threads: written and read
+ * by the one thread of each sweep's serial phase only. */
+typedef struct SolveState {
+    int sweep;
+    double change, change_previous, t;
+    bool converged, have_previous;
+} SolveState;
+
+/* The sweeps of one solve, run by every thread of the team, or by the
+ * calling thread alone outside any parallel region: there the worksharing
+ * constructs below are orphaned, and libgomp's barriers return at once,
+ * where a team of one thread still makes a futex system call at each of
+ * them, about twenty a sweep (docs/PERFORMANCE.md, 2026-12-23, "one thread
+ * without a team"). */
+static void run_sweeps(rcdWorld *w, SolveState *shared, bool momentum) {
+    rcdColouredSweep *cs = &w->coloured;
+    rcdVelocity *v = w->velocity;
+    const double tol2 = w->def.tolerance * w->def.tolerance;
+    const int fallback_sweep = momentum ? w->def.max_sweeps / 2 : w->def.max_sweeps;
+    /* Each thread's own copy of the loop condition and of the momentum
+     * factor, handed out by copyprivate: a shared one could be rewritten
+     * by the next serial phase before a slow thread had read it (with no
+     * colours there is no barrier in between). Every thread goes round
+     * the loop as often, so each can count the sweeps itself. */
+    bool done = w->contact_count == 0, extrapolate = false;
+    double beta = 0.0;
+    int sweeps_here = 0;
+    while (!done) {
+        const double relaxation = sweeps_here++ < fallback_sweep ? 1.0 : FALLBACK_RELAXATION;
+        /* The momentum step decided after the sweep before, whose bodies
+         * moved below; its contacts take it at their turn. */
+        const bool extrapolating = extrapolate;
+        for (int k = 0; k < cs->colour_count; k++) {
+            OMP(omp for schedule(static))
+            for (int b = cs->colour_first_block[k]; b < cs->colour_first_block[k + 1]; b++)
+                sweep_block(cs, v, b, relaxation, extrapolating, beta);
+        }
+        OMP(omp single copyprivate(done, extrapolate, beta))
+        {
+            double sum_change = 0.0, sum_impulse = 0.0;
+            for (int b = 0; b < cs->block_count; b++) {
+                sum_change += cs->block_change[b];
+                sum_impulse += cs->block_impulse[b];
+            }
+            for (int s = 0; s < cs->serial_count; s++) {
+                const int c = cs->serial_rows[s];
+                rcdContactRow *row = &w->rows[c];
+                const bool fixed = row->i == BODY_BOTTOM_WALL;
+                const rcdContactUpdate u =
+                    extrapolating
+                        ? update_contact_extrapolated(v, row, &cs->serial_previous[s], beta, fixed, relaxation)
+                        : update_contact_relaxed(v, row, fixed, relaxation);
+                w->infos[c].sliding = u.sliding;
+                w->infos[c].rolling = u.rolling;
+                sum_change += u.change;
+                sum_impulse += u.impulse;
+            }
+            shared->sweep++;
+            shared->converged = sum_change <= tol2 * sum_impulse;
+            shared->change = sweep_relative_change(sum_change, sum_impulse);
+            if (momentum && shared->converged) {
+                copy_impulses_back(w);
+                shared->converged = rcdContacts_Residual(w) <= w->def.tolerance;
+            }
+            done = shared->converged || shared->sweep >= w->def.max_sweeps;
+            extrapolate = false;
+            if (momentum && !done) {
+                if (!shared->have_previous || shared->change > RCD_RESTART_GROWTH * shared->change_previous) {
+                    shared->t = 1.0;
+                    for (int g = 0; g < cs->group_count; g++) {
+                        const rcdRowGroup *group = &cs->groups[g];
+                        rcdImpulseGroup *p = &cs->previous[g];
+                        memcpy(p->n, group->impulse_n, sizeof p->n);
+                        memcpy(p->t, group->impulse_t, sizeof p->t);
+                        memcpy(p->m, group->impulse_m, sizeof p->m);
+                    }
+                    for (int s = 0; s < cs->serial_count; s++)
+                        cs->serial_previous[s] = w->rows[cs->serial_rows[s]].impulse;
+                    memcpy(cs->velocity_before, v, (size_t)w->body_count * sizeof *v);
+                    shared->have_previous = true;
+                } else {
+                    /* beta is 0 on the first sweep after a restart, and the
+                     * extrapolation then only moves previous on. */
+                    const double t = shared->t, t_next = 0.5 * (1.0 + sqrt(1.0 + 4.0 * t * t));
+                    beta = (t - 1.0) / t_next;
+                    shared->t = t_next;
+                    extrapolate = true;
+                }
+                shared->change_previous = shared->change;
+            }
+        }
+        if (extrapolate) {
+            OMP(omp for schedule(static))
+            for (int b = 0; b < w->body_count; b++) extrapolate_body(&v[b], &cs->velocity_before[b], beta);
+        }
+    }
+}
+
 static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
     rcdContacts_Colour(w);
     rcdColouredSweep *cs = &w->coloured;
-    rcdVelocity *v = w->velocity;
-    const bool nothing_to_solve = w->contact_count == 0;
-    const double tol2 = w->def.tolerance * w->def.tolerance;
-    const int fallback_sweep = momentum ? w->def.max_sweeps / 2 : w->def.max_sweeps;
-    /* Written and read by the one thread of each sweep's serial phase only. */
-    int sweep = 0;
-    double change = 0.0, change_previous = INFINITY, t = 1.0;
-    bool converged = nothing_to_solve, have_previous = false;
-    OMP(omp parallel num_threads(thread_count(w)))
-    {
-        /* Each thread's own copy of the loop condition and of the momentum
-         * factor, handed out by copyprivate: a shared one could be rewritten
-         * by the next serial phase before a slow thread had read it (with no
-         * colours there is no barrier in between). Every thread goes round
-         * the loop as often, so each can count the sweeps itself. */
-        bool done = nothing_to_solve, extrapolate = false;
-        double beta = 0.0;
-        int sweeps_here = 0;
-        while (!done) {
-            const double relaxation = sweeps_here++ < fallback_sweep ? 1.0 : FALLBACK_RELAXATION;
-            /* The momentum step decided after the sweep before, whose bodies
-             * moved below; its contacts take it at their turn. */
-            const bool extrapolating = extrapolate;
-            for (int k = 0; k < cs->colour_count; k++) {
-                OMP(omp for schedule(static))
-                for (int b = cs->colour_first_block[k]; b < cs->colour_first_block[k + 1]; b++)
-                    sweep_block(cs, v, b, relaxation, extrapolating, beta);
-            }
-            OMP(omp single copyprivate(done, extrapolate, beta))
-            {
-                double sum_change = 0.0, sum_impulse = 0.0;
-                for (int b = 0; b < cs->block_count; b++) {
-                    sum_change += cs->block_change[b];
-                    sum_impulse += cs->block_impulse[b];
-                }
-                for (int s = 0; s < cs->serial_count; s++) {
-                    const int c = cs->serial_rows[s];
-                    rcdContactRow *row = &w->rows[c];
-                    const bool fixed = row->i == BODY_BOTTOM_WALL;
-                    const rcdContactUpdate u =
-                        extrapolating
-                            ? update_contact_extrapolated(v, row, &cs->serial_previous[s], beta, fixed, relaxation)
-                            : update_contact_relaxed(v, row, fixed, relaxation);
-                    w->infos[c].sliding = u.sliding;
-                    w->infos[c].rolling = u.rolling;
-                    sum_change += u.change;
-                    sum_impulse += u.impulse;
-                }
-                sweep++;
-                converged = sum_change <= tol2 * sum_impulse;
-                change = sweep_relative_change(sum_change, sum_impulse);
-                if (momentum && converged) {
-                    copy_impulses_back(w);
-                    converged = rcdContacts_Residual(w) <= w->def.tolerance;
-                }
-                done = converged || sweep >= w->def.max_sweeps;
-                extrapolate = false;
-                if (momentum && !done) {
-                    if (!have_previous || change > RCD_RESTART_GROWTH * change_previous) {
-                        t = 1.0;
-                        for (int g = 0; g < cs->group_count; g++) {
-                            const rcdRowGroup *group = &cs->groups[g];
-                            rcdImpulseGroup *p = &cs->previous[g];
-                            memcpy(p->n, group->impulse_n, sizeof p->n);
-                            memcpy(p->t, group->impulse_t, sizeof p->t);
-                            memcpy(p->m, group->impulse_m, sizeof p->m);
-                        }
-                        for (int s = 0; s < cs->serial_count; s++)
-                            cs->serial_previous[s] = w->rows[cs->serial_rows[s]].impulse;
-                        memcpy(cs->velocity_before, v, (size_t)w->body_count * sizeof *v);
-                        have_previous = true;
-                    } else {
-                        /* beta is 0 on the first sweep after a restart, and the
-                         * extrapolation then only moves previous on. */
-                        const double t_next = 0.5 * (1.0 + sqrt(1.0 + 4.0 * t * t));
-                        beta = (t - 1.0) / t_next;
-                        t = t_next;
-                        extrapolate = true;
-                    }
-                    change_previous = change;
-                }
-            }
-            if (extrapolate) {
-                OMP(omp for schedule(static))
-                for (int b = 0; b < w->body_count; b++) extrapolate_body(&v[b], &cs->velocity_before[b], beta);
-            }
-        }
-    }
+    SolveState shared = {.change_previous = INFINITY, .t = 1.0, .converged = w->contact_count == 0};
+#ifdef _OPENMP
+    const int threads = thread_count(w);
+    if (threads > 1) {
+        OMP(omp parallel num_threads(threads))
+        run_sweeps(w, &shared, momentum);
+    } else run_sweeps(w, &shared, momentum);
+#else
+    run_sweeps(w, &shared, momentum);
+#endif
     /* A step that stopped on the residual test has just copied them, and
      * nothing has moved since. */
-    if (!(momentum && converged)) copy_impulses_back(w);
+    if (!(momentum && shared.converged)) copy_impulses_back(w);
     for (int g = 0; g < cs->group_count; g++)
         for (int lane = 0; lane < cs->groups[g].lanes; lane++) {
             const int slot = 4 * g + lane, c = cs->source_row[slot];
             w->infos[c].sliding = cs->status[slot] & 1;
             w->infos[c].rolling = (cs->status[slot] >> 1) & 1;
         }
-    record_solve(w, stats, sweep, converged, change);
+    record_solve(w, stats, shared.sweep, shared.converged, shared.change);
 }
 
 void rcdContacts_SolveColoured(rcdWorld *w, rcdStepStats *stats) { solve_coloured(w, stats, false); }
