@@ -130,6 +130,10 @@ foreach(test_source ${ROLLCD_TEST_SOURCES})
   # Exit status 77: skipped (data or a tool the test needs is missing).
   set_tests_properties(${test_name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 endforeach()
+# test_solver_coloured also steps worlds from inside a parallel region of its own.
+if(ROLLCD_OPENMP AND OpenMP_C_FOUND)
+  target_link_libraries(test_solver_coloured PRIVATE OpenMP::OpenMP_C)
+endif()
 
 # Every tests/test_*.py is a Python test (stdlib and h5py) of the command;
 # exit status 77 means skipped (a tool it needs is missing).

@@ -192,6 +192,43 @@ static uint64_t run(const rcdWorld *start, rcdSolverVariant variant, int threads
     return hash;
 }
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+/* Two worlds stepped at once, one a thread of the caller's own parallel
+ * region, each solving on one thread: each must end as when stepped alone.
+ * Outside a parallel region one solver thread runs its worksharing
+ * orphaned; inside the caller's, orphaned constructs would bind to the
+ * caller's team and share one world's blocks and serial phase between the
+ * two worlds. Without OpenMP there is nothing to test. */
+static void inside_a_parallel_region(const rcdWorld *start, uint64_t alone, int steps) {
+#ifdef _OPENMP
+    rcdWorld *worlds[2] = {copy_world(start), copy_world(start)};
+    uint64_t hashes[2] = {0, 0};
+    int failures = 0, team = 0;
+    for (int k = 0; k < 2; k++)
+        if (worlds[k]) CHECK_OK(rcdWorld_SetSolverVariant(worlds[k], RCD_SOLVER_COLOURED_ACCELERATED, 1));
+    _Pragma("omp parallel num_threads(2) reduction(+ : failures)")
+    {
+        const int k = omp_get_thread_num();
+        _Pragma("omp single") team = omp_get_num_threads();
+        if (worlds[k]) {
+            for (int s = 0; s < steps; s++) failures += rcdWorld_Step(worlds[k], NULL) != RCD_OK;
+            hashes[k] = state_hash(worlds[k]);
+        }
+    }
+    CHECK(team == 2);
+    CHECK(failures == 0);
+    CHECK(hashes[0] == alone && hashes[1] == alone);
+    for (int k = 0; k < 2; k++) rcdWorld_Destroy(worlds[k]);
+#else
+    (void)start;
+    (void)alone;
+    (void)steps;
+#endif
+}
+
 static void determinism(const rcdWorld *start) {
     /* Few steps: with 2 threads every sweep has a barrier per colour, which
      * a test machine whose cores are busy with other tests makes slow. */
@@ -211,6 +248,7 @@ static void determinism(const rcdWorld *start) {
     const uint64_t momentum_one_b = run(start, RCD_SOLVER_COLOURED_ACCELERATED, 1, steps, &sweeps[8]);
     const uint64_t momentum_two_a = run(start, RCD_SOLVER_COLOURED_ACCELERATED, 2, steps, &sweeps[9]);
     const uint64_t momentum_two_b = run(start, RCD_SOLVER_COLOURED_ACCELERATED, 2, steps, &sweeps[10]);
+    inside_a_parallel_region(start, momentum_one_a, steps);
     CHECK(momentum_one_a == momentum_one_b && sweeps[7] == sweeps[8]);
     CHECK(momentum_two_a == momentum_two_b && sweeps[9] == sweeps[10]);
     CHECK(momentum_one_a == momentum_two_a && sweeps[7] == sweeps[9]);

@@ -316,8 +316,11 @@ static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
     rcdColouredSweep *cs = &w->coloured;
     SolveState shared = {.change_previous = INFINITY, .t = 1.0, .converged = w->contact_count == 0};
 #ifdef _OPENMP
+    /* Inside a caller's parallel region (one world a thread, say) orphaned
+     * constructs would bind to the caller's team: there even one thread
+     * gets a team of its own. */
     const int threads = thread_count(w);
-    if (threads > 1) {
+    if (threads > 1 || omp_in_parallel()) {
         OMP(omp parallel num_threads(threads))
         run_sweeps(w, &shared, momentum);
     } else run_sweeps(w, &shared, momentum);
