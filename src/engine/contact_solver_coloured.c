@@ -225,8 +225,8 @@ typedef struct SolveState {
  * calling thread alone outside any parallel region: there the worksharing
  * constructs below are orphaned, and libgomp's barriers return at once,
  * where a team of one thread still makes a futex system call at each of
- * them, about twenty a sweep (docs/PERFORMANCE.md, 2026-12-23, "one thread
- * without a team"). */
+ * them: one a colour and one or two more a sweep (docs/PERFORMANCE.md,
+ * 2026-12-23, "one thread without a team"). */
 static void run_sweeps(rcdWorld *w, SolveState *shared, bool momentum) {
     rcdColouredSweep *cs = &w->coloured;
     rcdVelocity *v = w->velocity;
