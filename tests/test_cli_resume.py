@@ -4,6 +4,7 @@ the summary, time series, last snapshot and ParaView index of the
 uninterrupted run (wall time aside); bad resumes exit with status 2."""
 import glob
 import json
+import math
 import os
 import random
 import shutil
@@ -36,7 +37,8 @@ def run(args, log_path):
 def summary(folder):
     with open(os.path.join(folder, "summary.json")) as f:
         s = json.load(f)
-    s.pop("wall_time_s")
+    for key in ("wall_time_s", "settle_wall_time_s", "shear_wall_time_s"):
+        s.pop(key)
     return s
 
 
@@ -66,6 +68,11 @@ def compare(reference, folder, label):
     if failures and failures[-1].startswith(label):
         return
     check(summary(reference) == summary(folder), f"{label}: summary.json equals the uninterrupted run's")
+    with open(os.path.join(folder, "summary.json")) as f:
+        times = json.load(f)
+    settle, shear, wall = times["settle_wall_time_s"], times["shear_wall_time_s"], times["wall_time_s"]
+    check(0 < settle <= wall and math.isclose(settle + shear, wall, rel_tol=1e-9),
+          f"{label}: the settling's wall time carried through the resumes ({settle}, {shear}, {wall})")
     for name in ["timeseries.csv", "particles.pvd", "contacts.pvd"]:
         with open(os.path.join(reference, name), "rb") as fa, open(os.path.join(folder, name), "rb") as fb:
             check(fa.read() == fb.read(), f"{label}: {name} equals the uninterrupted run's")

@@ -15,7 +15,8 @@ of 100 disks, strain 0.1):
   * the run order: on a 3 x 3 grid with -j 1 the cases finish coarse grid
     first (both indices 0 or 2, then the rest, each in grid order).
 
-Tables are compared without wall_time_s, the only column that measures the
+Tables are compared without wall_time_s and its two parts
+(settle_wall_time_s, shear_wall_time_s), the only columns that measure the
 machine rather than the run. Run by ctest (ROLLCD_BIN, ROLLCD_SOURCE_DIR,
 ROLLCD_HAVE_MPI); Python standard library only.
 """
@@ -36,7 +37,7 @@ BIN = os.environ["ROLLCD_BIN"]
 SOURCE = os.environ["ROLLCD_SOURCE_DIR"]
 HAVE_MPI = os.environ.get("ROLLCD_HAVE_MPI", "0") == "1"
 STUDY = os.path.join(SOURCE, "examples", "study_tiny.ini")
-TIMING_COLUMNS = {"wall_time_s"}
+TIMING_COLUMNS = {"wall_time_s", "settle_wall_time_s", "shear_wall_time_s"}
 
 
 def sweep(out, *args, timeout=300):

@@ -434,6 +434,7 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume) {
             fprintf(stderr, "%s: building the packing failed: %s\n", command, rcdStatus_String(status));
             goto done;
         }
+        run.settle_seconds = now_seconds() - run.started_clock;
         const rcdPackingReport *rep = &run.packing;
         printf("sample: N = %d, <d> = %.4f, L = %.3f (%.1f <d>), deposited solid fraction %.4f, settled in %d steps%s\n",
                rep->disk_count, rep->mean_diameter, rep->box_width, rep->box_width / rep->mean_diameter,
@@ -554,9 +555,10 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume) {
            100.0 * config.shear.steady_fraction, sum.strain, (long long)run.averages.snapshot_count, mu_star,
            rcdMeasure_Mean(&run.averages, RCD_MEASURE_WALL_RATIO), rcdMeasure_Mean(&run.averages, RCD_MEASURE_SOLID_FRACTION),
            rcdMeasure_Mean(&run.averages, RCD_MEASURE_LOAD_SOLID_FRACTION), rcdMeasure_Mean(&run.averages, RCD_MEASURE_K), xi0);
-    printf("solver: %lld steps, %.1f sweeps/step, %lld not converged, largest overlap %.2e <d>; %.1f s\n",
+    printf("solver: %lld steps, %.1f sweeps/step, %lld not converged, largest overlap %.2e <d>; %.1f s "
+           "(settling %.1f s)\n",
            (long long)sum.steps, sum.sweeps_mean, (long long)sum.nonconverged_steps,
-           sum.max_overlap / rep.mean_diameter, wall_time);
+           sum.max_overlap / rep.mean_diameter, wall_time, run.settle_seconds);
 
     /* Figures of the final state and of the steady-state statistics. */
     {
@@ -681,6 +683,10 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume) {
     fprintf(js, "  \"nonconverged_steps\": %lld,\n", (long long)sum.nonconverged_steps);
     fprintf(js, "  \"settled\": %s,\n", rep.settled ? "true" : "false");
     rcdJson_Number(js, "wall_time_s", wall_time, true);
+    /* The settling apart: a comparison with another code started from
+     * rollcd's settled packing (bench/lammps) times the shear alone. */
+    rcdJson_Number(js, "settle_wall_time_s", run.settle_seconds, true);
+    rcdJson_Number(js, "shear_wall_time_s", wall_time - run.settle_seconds, true);
     fprintf(js, "  \"rollcd_version\": \"%s\"\n", rcdCli_Version());
     fprintf(js, "}\n");
     if (commit_temporary(js, summary_temporary, dir, "summary.json") != 0) {

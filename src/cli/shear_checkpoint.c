@@ -18,8 +18,10 @@
 static const char RUN_MAGIC[8] = {'R', 'C', 'D', 'S', 'H', 'E', 'A', 'R'};
 /* RUN_VERSION 3 added the shear's closing-round count; a version 2 run is
  * refused (with the versions named) rather than resumed with a count that
- * would leave out its first part. */
-enum { RUN_VERSION = 3 };
+ * would leave out its first part. Version 4 added the wall time of the
+ * packing's settling, so that a resumed run still reports the shear's own
+ * time apart from it. */
+enum { RUN_VERSION = 4 };
 
 static double clock_seconds(void) {
     struct timespec ts;
@@ -125,8 +127,9 @@ static rcdStatus save_run(const ShearRun *run, int64_t series_bytes, uint8_t **i
     put_packing(&w, &run->packing);
     put_state(&w, run->shear_state);
     const double elapsed = run->elapsed_before + (clock_seconds() - run->started_clock);
-    const double scalars[] = {run->next_pdf_strain, run->next_snapshot_strain, run->next_checkpoint_strain, elapsed};
-    rcdBytes_PutDoubles(&w, scalars, 4);
+    const double scalars[] = {run->next_pdf_strain, run->next_snapshot_strain, run->next_checkpoint_strain, elapsed,
+                              run->settle_seconds};
+    rcdBytes_PutDoubles(&w, scalars, 5);
     rcdBytes_PutInt(&w, series_bytes);
     rcdBytes_PutInt(&w, run->pooled_frames);
     rcdBytes_PutInt(&w, run->sweeps_at_last);
@@ -226,13 +229,15 @@ static bool load_run(ShearRun *run, rcdShearState *state, const uint8_t *image, 
         return false;
     }
     bool ok = get_packing(&r, &run->packing) && get_state(&r, state);
-    double scalars[4];
-    rcdBytes_GetDoubles(&r, scalars, 4);
+    double scalars[5];
+    rcdBytes_GetDoubles(&r, scalars, 5);
     run->next_pdf_strain = scalars[0];
     run->next_snapshot_strain = scalars[1]; /* +inf when snapshots are off */
     run->next_checkpoint_strain = scalars[2];
     run->elapsed_before = scalars[3];
-    ok = ok && isfinite(scalars[0]) && !isnan(scalars[1]) && !isnan(scalars[2]) && isfinite(scalars[3]);
+    run->settle_seconds = scalars[4];
+    ok = ok && isfinite(scalars[0]) && !isnan(scalars[1]) && !isnan(scalars[2]) && isfinite(scalars[3]) &&
+         isfinite(scalars[4]) && scalars[4] >= 0.0;
     *series_bytes = rcdBytes_GetInt(&r);
     run->pooled_frames = rcdBytes_GetInt(&r);
     run->sweeps_at_last = rcdBytes_GetInt(&r);

@@ -52,6 +52,7 @@ typedef struct ShearRun {
     double next_checkpoint_strain;
     double last_checkpoint_clock;
     double elapsed_before;      /* wall seconds spent before this process resumed the run */
+    double settle_seconds;      /* wall seconds of building the packing (deposition and settling) */
     double started_clock;       /* when this process started */
     double resumed_strain;      /* strain when this process started */
     const volatile sig_atomic_t *stop_signal; /* set by SIGINT / SIGTERM */

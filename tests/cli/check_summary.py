@@ -15,6 +15,10 @@ required = ["mu_star", "mu_star_wall", "mu_partial", "k", "nu", "nu_star", "z", 
             "mu_r"]
 missing = [k for k in required if k not in summary]
 assert not missing, f"missing keys {missing}"
+# The wall time splits into the packing's settling and the shear.
+settle, shear, wall = summary["settle_wall_time_s"], summary["shear_wall_time_s"], summary["wall_time_s"]
+assert 0 < settle < wall and 0 < shear < wall, (settle, shear, wall)
+assert math.isclose(settle + shear, wall, rel_tol=1e-9), (settle, shear, wall)
 assert set(summary["mu_partial"]) == {"s_nr", "ns_r", "s_r", "ns_nr"}
 # The partial coefficients add up to mu* snapshot by snapshot, hence on average.
 partial = sum(summary["mu_partial"].values())
