@@ -7,6 +7,7 @@ import json
 import math
 import os
 import random
+import re
 import shutil
 import signal
 import subprocess
@@ -35,11 +36,17 @@ def run(args, log_path):
 
 
 def summary(folder):
+    """summary.json without the wall times (wall_time_s and its parts)."""
     with open(os.path.join(folder, "summary.json")) as f:
-        s = json.load(f)
-    for key in ("wall_time_s", "settle_wall_time_s", "shear_wall_time_s"):
-        s.pop(key)
-    return s
+        return {k: v for k, v in json.load(f).items() if not k.endswith("wall_time_s")}
+
+
+def settle_seconds_printed(log_path):
+    """The settling time the first process printed on its sample line, or
+    None if it was killed before settling ended."""
+    with open(log_path) as f:
+        found = re.search(r"settled in \d+ steps \(([0-9.]+) s\)", f.read())
+    return float(found.group(1)) if found else None
 
 
 def last_snapshot(folder):
@@ -63,7 +70,7 @@ def same_hdf5(a, b):
     return True
 
 
-def compare(reference, folder, label):
+def compare(reference, folder, label, first_log=None):
     check(os.path.exists(os.path.join(folder, "summary.json")), f"{label}: summary.json written")
     if failures and failures[-1].startswith(label):
         return
@@ -73,6 +80,10 @@ def compare(reference, folder, label):
     settle, shear, wall = times["settle_wall_time_s"], times["shear_wall_time_s"], times["wall_time_s"]
     check(0 < settle <= wall and math.isclose(settle + shear, wall, rel_tol=1e-9),
           f"{label}: the settling's wall time carried through the resumes ({settle}, {shear}, {wall})")
+    printed = settle_seconds_printed(first_log) if first_log else None
+    if printed is not None:
+        check(abs(settle - printed) <= 0.0005 + 1e-9,
+              f"{label}: the resumed summary's settling time is the first process's ({settle} against {printed})")
     for name in ["timeseries.csv", "particles.pvd", "contacts.pvd"]:
         with open(os.path.join(reference, name), "rb") as fa, open(os.path.join(folder, name), "rb") as fb:
             check(fa.read() == fb.read(), f"{label}: {name} equals the uninterrupted run's")
@@ -127,7 +138,7 @@ def main():
                 stop_at(["resume", folder], folder, min(at_rows + 3, total_rows - 1), folder + ".kill2.log")
             code = run(["resume", folder], folder + ".resume.log")
             check(code == 0, f"kill {k}: resume exits 0 (got {code})")
-            compare(reference, folder, f"kill {k}")
+            compare(reference, folder, f"kill {k}", folder + ".kill.log")
 
         # Killed after the last step, between renaming the series to
         # timeseries.csv and writing summary.json: the folder has a
@@ -152,7 +163,8 @@ def main():
         check("rollcd resume" in text, "SIGTERM: the message says how to continue")
         check(os.path.exists(os.path.join(folder, "checkpoint.h5")), "SIGTERM: checkpoint written")
         check(run(["resume", folder], folder + ".resume.log") == 0, "SIGTERM: resume exits 0")
-        compare(reference, folder, "SIGTERM")
+        check(settle_seconds_printed(folder + ".log") is not None, "SIGTERM: the first process printed its settling")
+        compare(reference, folder, "SIGTERM", folder + ".log")
         check(run(["resume", folder], folder + ".again.log") == 0, "resume of a finished run exits 0")
 
         # A folder carried elsewhere with only the resume files (as git

@@ -436,9 +436,10 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume) {
         }
         run.settle_seconds = now_seconds() - run.started_clock;
         const rcdPackingReport *rep = &run.packing;
-        printf("sample: N = %d, <d> = %.4f, L = %.3f (%.1f <d>), deposited solid fraction %.4f, settled in %d steps%s\n",
+        printf("sample: N = %d, <d> = %.4f, L = %.3f (%.1f <d>), deposited solid fraction %.4f, settled in %d steps (%.3f s)%s\n",
                rep->disk_count, rep->mean_diameter, rep->box_width, rep->box_width / rep->mean_diameter,
-               rep->initial_solid_fraction, rep->settle_steps, rep->settled ? "" : " (step limit: NOT at rest)");
+               rep->initial_solid_fraction, rep->settle_steps, run.settle_seconds,
+               rep->settled ? "" : " (step limit: NOT at rest)");
         sdef.mean_diameter = rep->mean_diameter;
         run.mean_diameter = rep->mean_diameter;
         run.next_pdf_strain = run.steady_start;
