@@ -104,13 +104,23 @@ find_path(SICONOS_CSPARSE_INCLUDE_DIR cs.h PATH_SUFFIXES suitesparse)
 find_library(SICONOS_NUMERICS_LIBRARY siconos_numerics)
 if(SICONOS_NUMERICS_INCLUDE_DIR AND SICONOS_CONFIG_INCLUDE_DIR AND SICONOS_CSPARSE_INCLUDE_DIR
    AND SICONOS_NUMERICS_LIBRARY AND EXISTS ${PROJECT_SOURCE_DIR}/bench/siconos_compare.c)
-  message(STATUS "Siconos numerics found: building siconos_compare")
+  message(STATUS "Siconos numerics found: building siconos_compare and newton_compare")
   add_executable(siconos_compare ${PROJECT_SOURCE_DIR}/bench/siconos_compare.c)
   target_include_directories(siconos_compare PRIVATE ${PROJECT_SOURCE_DIR}/src)
   # SYSTEM: Siconos's headers do not build warning-free with -Wextra -Werror.
   target_include_directories(siconos_compare SYSTEM PRIVATE
     ${SICONOS_NUMERICS_INCLUDE_DIR} ${SICONOS_CONFIG_INCLUDE_DIR} ${SICONOS_CSPARSE_INCLUDE_DIR})
   target_link_libraries(siconos_compare PRIVATE rollcd ${SICONOS_NUMERICS_LIBRARY})
+  # Siconos's nonsmooth Newton (Alart-Curnier) on rollcd's problems, and
+  # CHOLMOD's factorisation time of W (bench/newton/README.md).
+  find_library(CHOLMOD_LIBRARY cholmod)
+  if(CHOLMOD_LIBRARY)
+    add_executable(newton_compare ${PROJECT_SOURCE_DIR}/bench/newton/newton_compare.c)
+    target_include_directories(newton_compare PRIVATE ${PROJECT_SOURCE_DIR}/src)
+    target_include_directories(newton_compare SYSTEM PRIVATE
+      ${SICONOS_NUMERICS_INCLUDE_DIR} ${SICONOS_CONFIG_INCLUDE_DIR} ${SICONOS_CSPARSE_INCLUDE_DIR})
+    target_link_libraries(newton_compare PRIVATE rollcd ${SICONOS_NUMERICS_LIBRARY} ${CHOLMOD_LIBRARY})
+  endif()
 else()
   message(STATUS "Siconos numerics not found: siconos_compare is not built")
 endif()
