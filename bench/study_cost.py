@@ -6,7 +6,9 @@
 
 Reads every cases/*/summary.json: wall time, steps and mean sweeps per step
 of each finished case. Prints the means, the wall time per sweep (every
-cost of a step included: detection, sweeps, analysis, output), the whole
+cost of a shear step included: detection, sweeps, analysis, output; from
+shear_wall_time_s where the summary has it, else from the whole run's
+wall_time_s, the settling included), the whole
 grid's projected time on the given cores (one case per core, as the study
 runs) and how many times less work or time the target needs. Where every
 case also has its config.ini, it prints the share of the steps that ended
@@ -106,6 +108,7 @@ def main():
         print(f"study_cost.py: no cases/*/summary.json under {args.results}", file=sys.stderr)
         return 2
     wall, steps, sweeps, per_sweep = [], [], [], []
+    shear_only = 0
     at_limit_steps, at_limit_sweeps, known_limits = 0, 0, True
     located = []  # (mu_s, mu_r, wall time, sweeps) of the cases whose summary or config.ini places them
     for f in files:
@@ -114,7 +117,12 @@ def main():
         wall.append(s["wall_time_s"])
         steps.append(s["steps"])
         sweeps.append(s["sweeps_mean"])
-        per_sweep.append(s["wall_time_s"] / (s["steps"] * s["sweeps_mean"]))
+        # steps and sweeps_mean are the shear's: where the summary splits the
+        # wall time (since 9c5ae95), a sweep's cost leaves the settling out.
+        shear_wall = s.get("shear_wall_time_s")
+        if shear_wall is not None:
+            shear_only += 1
+        per_sweep.append((s["wall_time_s"] if shear_wall is None else shear_wall) / (s["steps"] * s["sweeps_mean"]))
         config = os.path.join(os.path.dirname(f), "config.ini")
         # Older summaries lack the coefficients; their config.ini has them.
         place = s if "mu_s" in s and "mu_r" in s else ini_values(config, "material")
@@ -150,7 +158,9 @@ def main():
           f"all of them {sum(wall) / args.cores / 3600.0:.1f} h on {args.cores} cores")
     print(f"steps a case: mean {statistics.mean(steps):.0f}")
     print(f"sweeps a step: mean {statistics.mean(sweeps):.1f}, {min(sweeps):.1f}-{max(sweeps):.1f}")
-    print(f"wall time a sweep, all costs of a step included: mean {statistics.mean(per_sweep):.3g} s")
+    split = ("" if shear_only == 0 else
+             f" (the shear's own wall time in {shear_only} of {len(files)} cases, the whole run's in the others)")
+    print(f"wall time a sweep, all costs of a step included: mean {statistics.mean(per_sweep):.3g} s{split}")
     if known_limits:
         total_sweeps = sum(n * m for n, m in zip(steps, sweeps))
         print(f"steps at the sweep limit: {100.0 * at_limit_steps / sum(steps):.1f} % of the steps, "

@@ -5,7 +5,9 @@ Case A: 100 s, 1,000 steps, 10 sweeps a step (1e-2 s a sweep), 5 steps at
 the limit of 100 sweeps; case B: 300 s, 2,000 steps, 30 sweeps a step
 (5e-3 s a sweep), 10 at the limit. Mean 200 s a case,
 so a 36-case grid on 2 cores takes 1 h, and half an hour needs 2 times
-less. A folder without cases is refused with status 2. Then the time left on a
+less. Then B's summary splits its 300 s into 100 s of settling and 200 s
+of shear, and a sweep's cost must come from the 200 s. A folder without
+cases is refused with status 2. Then the time left on a
 small grid (--study), worked out by hand below. Run by ctest;
 standard library only.
 """
@@ -46,6 +48,19 @@ with tempfile.TemporaryDirectory() as tmp:
     check("grid of 36 cases on 2 cores: 1.0 h; 0.5 h needs 2.0 times less" in out, "projection")
     # 15 of 3,000 steps at the limit of 100 sweeps: 1,500 of 70,000 sweeps.
     check("steps at the sweep limit: 0.5 % of the steps, at least 2.1 % of the sweeps" in out, "sweep-limit share")
+    # Where a summary splits its wall time, a sweep costs the shear's part:
+    # case B's 300 s become 200 s of shear over 60,000 sweeps (3.33e-3 s a
+    # sweep, mean 6.67e-3 with A's 1e-2); the cases' wall times stay whole.
+    with open(os.path.join(tmp, "cases", "b", "summary.json"), "w") as f:
+        json.dump({"wall_time_s": 300.0, "settle_wall_time_s": 100.0, "shear_wall_time_s": 200.0, "steps": 2000,
+                   "sweeps_mean": 30.0, "nonconverged_steps": 10}, f)
+    run = run_script(tmp, "--cores", "2", "--hours", "0.5", "--grid", "36")
+    out = run.stdout
+    print(out)
+    check(run.returncode == 0, f"split summary: status {run.returncode}: {run.stderr}")
+    check("mean 0.00667 s (the shear's own wall time in 1 of 2 cases, the whole run's in the others)" in out,
+          "split summary: a sweep's cost from the shear's wall time")
+    check("mean 200 s, 100-300 s" in out, "split summary: the cases' wall times stay whole")
     empty = os.path.join(tmp, "empty")
     os.makedirs(empty)
     run = run_script(empty)
