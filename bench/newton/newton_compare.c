@@ -6,10 +6,11 @@
  * so the 2D problem without rolling resistance is lifted to 3D: each
  * contact gets a second tangential row that nothing couples to (its own
  * diagonal W_tt, q = 0), whose impulse stays 0 in the solution, so the 3D
- * problem is the 2D one. The lifted error's numerator is the 2D one; its
- * divisor is |q| (the 2D error divides by max(|r|, |u|, |q|)), so Newton
- * stops on the stricter of the two. Every result is measured the same way
- * afterwards: rollcd's implementation of Siconos's 2D error on (r_n, r_t).
+ * problem is the 2D one. Newton stops on Siconos's error of the lifted
+ * problem, whose terms are the 2D ones; every result is also measured the
+ * same way afterwards, by rollcd's implementation of Siconos's 2D error on
+ * (r_n, r_t), and both are printed (on the problems of
+ * bench/results/vm-2core-2026-12-24-newton.txt they are equal).
  *
  * Runs, per file and tolerance:
  *   nlgs         rollcd's NLGS with momentum from r = 0 (the engine's scheme)
@@ -18,6 +19,8 @@
  *   finish       NSN-AC from rollcd's NLGS solution at tolerance/100: the
  *                least a Newton step can cost once the answer is known,
  *                i.e. a lower bound for a perfectly warm-started step
+ *   nsgs-3d      Siconos's 3D NSGS on the lifted problem from 0: a check
+ *                of the lift
  * Each reports iterations, seconds (best of --repeat) and seconds per
  * Newton iteration, to compare with the time budget of an engine step.
  *
@@ -75,8 +78,11 @@ static FrictionContactProblem *lift_to_3d(const rcdFrictionProblem *p) {
     return frictionContactProblem_new_with_data(3, nc, M, q, mu);
 }
 
+typedef enum RunKind { RUN_NLGS, RUN_NEWTON, RUN_HYBRID, RUN_FINISH, RUN_NSGS_3D, RUN_KIND_COUNT } RunKind;
+static const char *const RUN_NAMES[RUN_KIND_COUNT] = {"nlgs", "newton", "hybrid", "finish", "nsgs-3d"};
+
 typedef struct Result {
-    int iterations;     /* Newton iterations, or NLGS sweeps for the nlgs run */
+    int iterations;     /* Newton iterations, or the sweeps of the nlgs and nsgs-3d runs */
     int sweeps;         /* NLGS sweeps before Newton (hybrid) */
     double seconds;     /* best of the repeats, whole run */
     double newton_seconds;
@@ -87,13 +93,13 @@ typedef struct Result {
     int info;           /* 0 converged */
 } Result;
 
-static double solve_nlgs(const rcdFrictionProblem *p, double tolerance, int sweeps_limit, bool warm, double *r,
-                         double *u, rcdProblemSolveReport *rep) {
+/* rollcd's NLGS with momentum from r = 0. */
+static double solve_nlgs(const rcdFrictionProblem *p, double tolerance, int sweeps_limit, double *r, double *u,
+                         rcdProblemSolveReport *rep) {
     rcdProblemSolverOptions o = rcdDefaultProblemSolverOptions();
     o.tolerance = tolerance;
     o.max_sweeps = sweeps_limit;
     o.momentum = true;
-    o.warm_start = warm;
     const double t0 = now_seconds();
     rcdFrictionProblem_Solve(p, &o, r, u, rep);
     return now_seconds() - t0;
@@ -158,9 +164,8 @@ static void measure_2d(const rcdFrictionProblem *p, const double *r3, Result *ou
     free(u);
 }
 
-/* kind: 0 nlgs, 1 newton from 0, 2 hybrid after `sweeps`, 3 finish from the
- * NLGS solution at tolerance / 100, 4 Siconos's 3D NSGS from 0. */
-static Result run(const rcdFrictionProblem *p, FrictionContactProblem *fc3, int kind, int sweeps, double tolerance,
+/* One kind of run, best of `repeat`; `sweeps` is the hybrid's NLGS part. */
+static Result run(const rcdFrictionProblem *p, FrictionContactProblem *fc3, RunKind kind, int sweeps, double tolerance,
                   int max_iter, const NewtonSettings *ns, int repeat) {
     const int nc = p->contact_count;
     double *r = calloc((size_t)(2 * nc + 1), sizeof *r), *u = calloc((size_t)(2 * nc + 1), sizeof *u);
@@ -169,41 +174,34 @@ static Result run(const rcdFrictionProblem *p, FrictionContactProblem *fc3, int 
     best.seconds = INFINITY;
     for (int k = 0; k < repeat; k++) {
         Result now = {0};
-        now.start_error = NAN;
+        now.start_error = now.lifted_error = NAN;
         rcdProblemSolveReport rep = {0};
         double t = 0.0;
         memset(r, 0, (size_t)(2 * nc) * sizeof *r);
-        memset(r3, 0, (size_t)(3 * nc) * sizeof *r3);
-        if (kind == 0 || kind == 2) {
-            t += kind == 0 ? solve_nlgs(p, tolerance, max_iter, false, r, u, &rep)
-                           : solve_nlgs(p, 1e-300, sweeps, false, r, u, &rep);
+        if (kind == RUN_NLGS) {
+            t = solve_nlgs(p, tolerance, max_iter, r, u, &rep);
+            now.iterations = rep.sweeps;
+            now.info = !rep.converged;
+        } else if (kind == RUN_HYBRID) {
+            t = solve_nlgs(p, 1e-300, sweeps, r, u, &rep);
             now.sweeps = rep.sweeps;
-            if (kind == 0) {
-                now.iterations = rep.sweeps;
-                now.info = !rep.converged;
-            }
-        } else if (kind == 3) {
+        } else if (kind == RUN_FINISH) {
             /* Not timed: the answer this run starts from. */
-            solve_nlgs(p, tolerance / 100.0, max_iter, false, r, u, &rep);
+            solve_nlgs(p, tolerance / 100.0, max_iter, r, u, &rep);
         }
-        if (kind == 4) {
+        /* The 2D impulses (0 for the runs from 0) as the lifted start. */
+        for (int i = 0; i < nc; i++) {
+            r3[3 * i] = r[2 * i];
+            r3[3 * i + 1] = r[2 * i + 1];
+            r3[3 * i + 2] = 0.0;
+        }
+        if (kind == RUN_NSGS_3D) {
             t = solve_nsgs_3d(fc3, tolerance, max_iter, r3, u3, &now.iterations, &now.info, &now.lifted_error);
-        } else if (kind != 0) {
-            for (int i = 0; i < nc; i++) {
-                r3[3 * i] = r[2 * i];
-                r3[3 * i + 1] = r[2 * i + 1];
-            }
+        } else if (kind != RUN_NLGS) {
             measure_2d(p, r3, &now);
             now.start_error = now.error;
-            const double tn = solve_newton(fc3, tolerance, ns, r3, u3, &now.iterations, &now.info, &now.lifted_error);
-            now.newton_seconds = tn;
-            t += tn;
-        } else {
-            for (int i = 0; i < nc; i++) {
-                r3[3 * i] = r[2 * i];
-                r3[3 * i + 1] = r[2 * i + 1];
-            }
-            now.lifted_error = NAN;
+            now.newton_seconds = solve_newton(fc3, tolerance, ns, r3, u3, &now.iterations, &now.info, &now.lifted_error);
+            t += now.newton_seconds;
         }
         now.seconds = t;
         measure_2d(p, r3, &now);
@@ -216,8 +214,8 @@ static Result run(const rcdFrictionProblem *p, FrictionContactProblem *fc3, int 
     return best;
 }
 
-/* The least a Newton iteration's linear algebra can cost: a supernodal
- * Cholesky factorisation (CHOLMOD, its default ordering) of W itself, the
+/* The least a Newton iteration's linear algebra can cost: a Cholesky
+ * factorisation (CHOLMOD, its default ordering) of W itself, the
  * matrix every Newton system on the W-form carries (Alart-Curnier's is
  * unsymmetric with the same pattern, so an LU costs about twice as much),
  * with the symbolic analysis done once and not timed, as a solver that
@@ -415,34 +413,30 @@ int main(int argc, char **argv) {
         FrictionContactProblem *fc3 = lift_to_3d(&p);
         for (int t = 0; t < tolerance_count; t++) {
             const double tol = tolerances[t];
-            for (int kind = 0; kind < 5; kind++) {
-                for (int h = 0; h < (kind == 2 ? hybrid_count : 1); h++) {
-                    const int sweeps = kind == 2 ? (int)hybrid[h] : 0;
+            for (RunKind kind = 0; kind < RUN_KIND_COUNT; kind++) {
+                for (int h = 0; h < (kind == RUN_HYBRID ? hybrid_count : 1); h++) {
+                    const int sweeps = kind == RUN_HYBRID ? (int)hybrid[h] : 0;
                     const Result res = run(&p, fc3, kind, sweeps, tol, max_iter, &ns, repeat);
                     char label[32];
-                    if (kind == 2) snprintf(label, sizeof label, "hybrid %d", sweeps);
-                    else
-                        snprintf(label, sizeof label, "%s",
-                                 kind == 0   ? "nlgs"
-                                 : kind == 1 ? "newton"
-                                 : kind == 3 ? "finish"
-                                             : "nsgs-3d");
+                    if (kind == RUN_HYBRID) snprintf(label, sizeof label, "hybrid %d", sweeps);
+                    else snprintf(label, sizeof label, "%s", RUN_NAMES[kind]);
                     /* Siconos's info alone is not enough: with the extragradient
                      * first it can report success above the tolerance. */
                     const bool converged =
-                        !res.info && (kind == 0 ? res.error <= tol : res.lifted_error <= tol);
-                    const bool newton = kind >= 1 && kind <= 3;
+                        !res.info && (kind == RUN_NLGS ? res.error <= tol : res.lifted_error <= tol);
+                    const bool newton = kind != RUN_NLGS && kind != RUN_NSGS_3D;
+                    const int sweeps_done = newton ? res.sweeps : res.iterations;
                     const double per_it = !newton || res.iterations == 0 ? NAN
-                                                                           : res.newton_seconds / res.iterations;
+                                                                         : res.newton_seconds / res.iterations;
                     printf("%-28.28s %6d %7.0e %-12s | %7d %7d %10.4g %12.4g | %9.2e %9.2e %9.2e %8.1e%s\n", name,
-                           p.contact_count, tol, label, kind == 4 ? res.iterations : res.sweeps,
-                           newton ? res.iterations : 0, res.seconds, per_it, res.start_error, res.error,
-                           res.lifted_error, res.largest_t2, converged ? "" : " (not converged)");
+                           p.contact_count, tol, label, sweeps_done, newton ? res.iterations : 0, res.seconds, per_it,
+                           res.start_error, res.error, res.lifted_error, res.largest_t2,
+                           converged ? "" : " (not converged)");
                     if (csv)
                         fprintf(csv, "%s,%d,%g,%s,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.3g,%d\n", name,
-                                p.contact_count, tol, label, kind == 4 ? res.iterations : res.sweeps,
-                                newton ? res.iterations : 0, res.seconds, res.newton_seconds, per_it,
-                                res.start_error, res.error, res.lifted_error, res.largest_t2, !converged);
+                                p.contact_count, tol, label, sweeps_done, newton ? res.iterations : 0, res.seconds,
+                                res.newton_seconds, per_it, res.start_error, res.error, res.lifted_error,
+                                res.largest_t2, !converged);
                     fflush(stdout);
                 }
             }
