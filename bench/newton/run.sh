@@ -13,8 +13,9 @@
 #   bash scripts/build.sh build -DCMAKE_BUILD_TYPE=Release
 #   bash bench/newton/run.sh OUT [BUILD]
 #
-# About 6 minutes on one core (the exports take 2 of them). The last pass
-# stops Newton after one iteration, to show where a single step lands.
+# About 6 minutes on one core (the exports take 2 of them). The last two
+# passes stop Newton after one iteration, to show where a single step lands.
+# A file the program cannot read fails the script (pipefail).
 set -euo pipefail
 out=$(realpath -m "${1:?usage: run.sh OUT [BUILD]}")
 root=$(git -C "$(dirname "${BASH_SOURCE[0]}")" rev-parse --show-toplevel)
@@ -34,13 +35,13 @@ done
     name=${name// /-}
     echo "## Siconos NSN-AC settings: ${settings:-its defaults}"
     OPENBLAS_NUM_THREADS=1 "$build/newton_compare" --repeat 3 --newton-max-iter 200 --hybrid 32,128 $settings \
-      --csv "$out/newton-$name.csv" "$out/own200_walls10_norolling.dat" "$out/own1000_walls10_norolling.dat" || true
+      --csv "$out/newton-$name.csv" "$out/own200_walls10_norolling.dat" "$out/own1000_walls10_norolling.dat"
   done
   # Where one Newton step from each start lands (its errors, not its time).
   echo "## Siconos NSN-AC, its defaults, one iteration"
   OPENBLAS_NUM_THREADS=1 "$build/newton_compare" --repeat 1 --newton-max-iter 1 --hybrid 32,128 \
-    "$out/own200_walls10_norolling.dat" "$out/own1000_walls10_norolling.dat" || true
+    "$out/own200_walls10_norolling.dat" "$out/own1000_walls10_norolling.dat"
   echo "## Siconos NSN-AC, no line search, one iteration"
   OPENBLAS_NUM_THREADS=1 "$build/newton_compare" --repeat 1 --newton-max-iter 1 --hybrid 32,128 --linesearch none \
-    "$out/own200_walls10_norolling.dat" "$out/own1000_walls10_norolling.dat" || true
+    "$out/own200_walls10_norolling.dat" "$out/own1000_walls10_norolling.dat"
 } | tee "$out/newton.txt"
