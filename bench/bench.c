@@ -250,7 +250,7 @@ int main(int argc, char **argv) {
                     found = true;
                 }
             if (!found) {
-                fprintf(stderr, "bench: unknown solver '%s' (serial, coloured or accelerated)\n", val);
+                fprintf(stderr, "bench: unknown solver '%s' (serial, coloured, accelerated or coloured-accelerated)\n", val);
                 return 2;
             }
         } else if (strcmp(opt, "--settle-steps") == 0 || strcmp(opt, "--startup-steps") == 0) {

@@ -145,10 +145,10 @@ ACCEPTED = [
     ("[sample]\nseed = +1e3\n[sample]\nd_min = 0.8\n", ["seed = 1000", "d_min = 0.8"]),
     ("[solver]\nvariant = coloured \nthreads = 2\n", ["variant = coloured", "threads = 2"]),
     ("[solver]\nvariant=serial\nthreads = 0\n", ["variant = serial", "threads = 0"]),
-    ("[sample]\nsettle_variant = coloured-accelerated\n", ["settle_variant = coloured-accelerated", "variant = accelerated"]),
+    ("[sample]\nsettle_variant = accelerated\n", ["settle_variant = accelerated", "variant = coloured-accelerated"]),
     ("[sample]\nsettle_variant = solver\n[solver]\nvariant = serial\n", ["settle_variant = solver", "variant = serial"]),
     # Stored as 0, serial must not read back as "solver" (stored as -1).
-    ("[sample]\nsettle_variant = serial\n", ["settle_variant = serial", "variant = accelerated"]),
+    ("[sample]\nsettle_variant = serial\n", ["settle_variant = serial", "variant = coloured-accelerated"]),
     # One key for the pressure of both the settling and the shear.
     ("[shear]\npressure = 2.5\n", ["pressure = 2.5"]),
 ]

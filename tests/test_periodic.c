@@ -1,5 +1,5 @@
 /* A disk crossing x = L interacts with a disk near x = 0 exactly as the same
- * pair does away from the boundary. */
+ * pair does away from the boundary, with every solver variant. */
 #include "check.h"
 #include "rollcd/rollcd.h"
 
@@ -7,8 +7,9 @@ typedef struct Pair {
     rcdDiskState a, b;
 } Pair;
 
-static rcdWorld *make_world(double xa, double xb) {
+static rcdWorld *make_world(rcdSolverVariant variant, double xa, double xb) {
     rcdWorldDef def = rcdDefaultWorldDef();
+    def.solver_variant = variant;
     def.box_width = 12.0;
     def.top_wall_enabled = false;
     def.gravity_y = -1.0;
@@ -35,13 +36,17 @@ static rcdWorld *make_world(double xa, double xb) {
     return world;
 }
 
-int main(void) {
+static void check_shift(rcdSolverVariant variant) {
     const double L = 12.0;
     /* The same configuration twice, shifted by 6.5: in the first the pair
      * straddles x = L and the left disk crosses it while they interact. */
-    rcdWorld *crossing = make_world(L - 0.35, 1.0);
-    rcdWorld *away = make_world(L - 0.35 - 6.5, 1.0 + L - 6.5);
-    if (!crossing || !away) return EXIT_FAILURE;
+    rcdWorld *crossing = make_world(variant, L - 0.35, 1.0);
+    rcdWorld *away = make_world(variant, L - 0.35 - 6.5, 1.0 + L - 6.5);
+    if (!crossing || !away) return;
+    /* Only the accelerated variant orders its rows by height; the others
+     * follow the contact list, whose order is the cells' in x, so a shift
+     * may reorder the sweep and change its count, not its answer. */
+    const bool order_by_height = variant == RCD_SOLVER_ACCELERATED;
     int contact_steps = 0;
     bool wrapped = false;
     for (int s = 0; s < 150; s++) {
@@ -49,7 +54,7 @@ int main(void) {
         CHECK_OK(rcdWorld_Step(crossing, &sc));
         CHECK_OK(rcdWorld_Step(away, &sa));
         CHECK(sc.contact_count == sa.contact_count);
-        CHECK(sc.sweeps == sa.sweeps);
+        if (order_by_height) CHECK(sc.sweeps == sa.sweeps);
         rcdDiskState c[2], a[2];
         rcdWorld_GetDisks(crossing, 0, 2, c);
         rcdWorld_GetDisks(away, 0, 2, a);
@@ -71,5 +76,9 @@ int main(void) {
     CHECK(contact_steps > 10);
     rcdWorld_Destroy(crossing);
     rcdWorld_Destroy(away);
+}
+
+int main(void) {
+    for (int v = 0; v < RCD_SOLVER_VARIANT_COUNT; v++) check_shift((rcdSolverVariant)v);
     return check_report("test_periodic");
 }

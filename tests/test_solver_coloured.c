@@ -268,7 +268,7 @@ static void determinism(const rcdWorld *start) {
 
 static void test_settings(void) {
     rcdWorldDef def = rcdDefaultWorldDef();
-    CHECK(def.solver_variant == RCD_SOLVER_ACCELERATED && def.solver_threads == 0);
+    CHECK(def.solver_variant == RCD_SOLVER_COLOURED_ACCELERATED && def.solver_threads == 1);
     CHECK(def.contact_rule == RCD_CONTACT_RULE_SPECULATIVE);
     CHECK(strcmp(rcdSolverVariant_String(RCD_SOLVER_ACCELERATED), "accelerated") == 0);
     CHECK(strcmp(rcdContactRule_String(RCD_CONTACT_RULE_PLAIN), "plain") == 0);

@@ -64,11 +64,15 @@ typedef enum rcdSolverVariant {
      * the impulses between sweeps with adaptive restart, stopped when both
      * the change per sweep and the natural-map residual are below the
      * tolerance: 3-4 times fewer sweeps in shear (bench/convergence/). The
-     * default. */
+     * default until 2026-12-24; the only variant whose sweep order does not
+     * depend on where the cells cut the box (tests/test_periodic.c). */
     RCD_SOLVER_ACCELERATED = 2,
     /* The coloured sweeps with the accelerated variant's momentum, restart,
      * residual stop and fallback: threads and fewer sweeps together; the
-     * same bits for every thread count. */
+     * same bits for every thread count. The default: on one thread a whole
+     * 1,000-disk shear test runs 0.86-1.65 times the accelerated variant's
+     * speed, with the same readings within what the seeds resolve
+     * (docs/VALIDATION.md, "The colour order at the corners of the map"). */
     RCD_SOLVER_COLOURED_ACCELERATED = 3,
     RCD_SOLVER_VARIANT_COUNT
 } rcdSolverVariant;
@@ -98,15 +102,17 @@ typedef struct rcdWorldDef {
     int max_sweeps;              /* NLGS sweep limit per step */
     bool warm_start;             /* start each step from the last impulses (default) */
     rcdContactRule contact_rule; /* which contacts are enforced, and how (default speculative) */
-    rcdSolverVariant solver_variant; /* default RCD_SOLVER_ACCELERATED */
-    int solver_threads;          /* coloured variants: 0 = OpenMP's default, else 1..RCD_SOLVER_MAX_THREADS */
+    rcdSolverVariant solver_variant; /* default RCD_SOLVER_COLOURED_ACCELERATED */
+    int solver_threads;          /* coloured variants: 0 = OpenMP's default, else 1..RCD_SOLVER_MAX_THREADS
+                                  * (default 1) */
     int closing_rounds;          /* speculative rule: solves redone per step with the contacts the step
                                   * closed (default 8; 0: the first solve stands) */
 } rcdWorldDef;
 
 /* Defaults: L = 10, walls at 0 and 10, top wall mass 1, no gravity,
  * dt = 0.01, theta = 0.5, mu_s = mu_r = 0, wall coefficients INFINITY,
- * alert 0.1, tolerance 1e-4, 1000 sweeps, warm start, accelerated solver,
+ * alert 0.1, tolerance 1e-4, 1000 sweeps, warm start, coloured-accelerated
+ * solver on one thread,
  * speculative contacts. */
 rcdWorldDef rcdDefaultWorldDef(void);
 

@@ -45,8 +45,8 @@ rcdWorldDef rcdDefaultWorldDef(void) {
         .max_sweeps = 1000,
         .warm_start = true,
         .contact_rule = RCD_CONTACT_RULE_SPECULATIVE,
-        .solver_variant = RCD_SOLVER_ACCELERATED,
-        .solver_threads = 0,
+        .solver_variant = RCD_SOLVER_COLOURED_ACCELERATED,
+        .solver_threads = 1,
         .closing_rounds = 8,
     };
     return def;
