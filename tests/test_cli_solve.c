@@ -135,6 +135,7 @@ int main(void) {
     check_refused("export-problem --disks 10", "missing -o");
     check_refused("export-problem -o x.dat --dimension 2", "--mu-r 0 --wall-mu-r 0");
     check_refused("export-problem -o x.dat --mu-s -1", "--mu-s");
+    check_refused("export-problem -o x.dat --variant fast", "option --variant: 'fast' is not one of serial");
     /* rollcd demo reads its options with the same parsers. */
     check_refused("demo --disks 0", "rollcd demo: option --disks: '0' is not an integer in [1, ");
     check_refused("demo --seed 1.5", "option --seed: '1.5' is not an integer");
@@ -144,6 +145,12 @@ int main(void) {
     snprintf(args, sizeof args, "export-problem -o %s/step.dat --disks 40 --seed 2", dir);
     CHECK(run(args, out, sizeof out) == 0);
     CHECK(strstr(out, "RollingFrictionContactProblem 2D") && strstr(out, "infinite coefficients written as"));
+    CHECK(strstr(out, "engine NLGS (coloured-accelerated)") != NULL);
+    /* The variant asked for settles and steps the packing. */
+    snprintf(args, sizeof args, "export-problem -o %s/step_accelerated.dat --disks 40 --seed 2 --variant accelerated",
+             dir);
+    CHECK(run(args, out, sizeof out) == 0);
+    CHECK(strstr(out, "engine NLGS (accelerated)") != NULL);
     snprintf(args, sizeof args, "solve %s/step.dat --tolerance 1e-8", dir);
     CHECK(run(args, out, sizeof out) == 0);
     snprintf(args, sizeof args,

@@ -27,8 +27,10 @@ NICE=${NICE:-5}
 command -v "$LMP" >/dev/null || { echo "run.sh: $LMP not found (apt-get install -y lammps)" >&2; exit 2; }
 
 # The rollcd case this mirrors (issue 5): 1000 disks, mu_s 0.4, mu_r 0.3, I 1e-3.
+# The accelerated variant settles the packing LAMMPS starts from, as it did
+# for every result in README.md here (the default variant before e57701b).
 rollcd_case=(--set sample.n_particles=1000 --set material.mu_s=0.4 --set material.mu_r=0.3
-             --set shear.inertial_number=1e-3)
+             --set shear.inertial_number=1e-3 --set solver.variant=accelerated)
 
 snapshot=${ROLLCD_SNAPSHOT:-}
 if [[ -z $snapshot ]]; then

@@ -3,7 +3,8 @@
 # steps: the same shear test (1,000 disks, (0.4, 0.3), I = 1e-3, strain 1)
 # for each seed of SEEDS and each time step of STEPS, settled at the
 # default's 0.01 (sample.settle_time_step), so that a seed's runs shear one
-# packing; VARIANT (default: the default variant) and one thread. Two runs
+# packing; VARIANT (default: accelerated, the default variant when the
+# results were taken, before e57701b) and one thread. Two runs
 # at a time, one per core, each core's runs one after the other, the long
 # ones first. Then prints one line a run from its summary.json. Results:
 # README.md here, "The time step".
@@ -14,12 +15,13 @@ out=$(realpath -m "${1:?usage: time_step.sh OUT [ROLLCD]}")
 rollcd=$(realpath "${2:-./build/rollcd}")
 read -ra seeds <<< "${SEEDS:-1 2 3 4 5}"
 read -ra steps <<< "${STEPS:-0.01 0.05}"
-variant=${VARIANT:-}
+variant=${VARIANT:-accelerated}
 mkdir -p "$out"
 options=(--set sample.n_particles=1000 --set material.mu_s=0.4 --set material.mu_r=0.3
          --set shear.inertial_number=1e-3 --set shear.strain=1 --set sample.settle_time_step=0.01)
-[[ -n $variant ]] && options+=(--set solver.variant="$variant" --set solver.threads=1)
-name() { echo "${variant:-default}_seed$1_dt$2"; }
+options+=(--set solver.variant="$variant" --set solver.threads=1)
+# The accelerated runs keep the folder names of the results they reproduce.
+name() { if [[ $variant == accelerated ]]; then echo "default_seed$1_dt$2"; else echo "${variant}_seed$1_dt$2"; fi; }
 run() { # core seed step
   local n; n=$(name "$2" "$3")
   [[ -f "$out/$n/summary.json" ]] && return 0

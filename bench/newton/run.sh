@@ -15,7 +15,10 @@
 #
 # About 6 minutes on one core (the exports take 2 of them). The last two
 # passes stop Newton after one iteration, to show where a single step lands.
-# A file the program cannot read fails the script (pipefail).
+# A file the program cannot read fails the script (pipefail). The packings
+# are settled and stepped by the accelerated variant, the default when the
+# results were taken (2026-12-24, before e57701b), so that they stay the
+# same problems.
 set -euo pipefail
 out=$(realpath -m "${1:?usage: run.sh OUT [BUILD]}")
 root=$(git -C "$(dirname "${BASH_SOURCE[0]}")" rev-parse --show-toplevel)
@@ -25,6 +28,7 @@ mkdir -p "$out"
 for disks in 200 1000; do
   dat="$out/own${disks}_walls10_norolling.dat"
   [[ -f "$dat" ]] || "$build/rollcd" export-problem -o "$dat" --disks "$disks" --mu-r 0 --wall-mu-s 10 --wall-mu-r 0 \
+    --variant accelerated \
     | tee "$out/own${disks}_export.txt"
 done
 {

@@ -11,7 +11,8 @@
 # study's wall coefficients (10), seeds 1-3, at each pair of PAIRS and each
 # tolerance of TOLERANCES (the tight one with 5,000 sweeps, as in
 # VALIDATION.md). Finished runs are skipped, so the script resumes. The
-# table is bench/tolerance/summarise.py OUT.
+# table is bench/tolerance/summarise.py OUT. The accelerated variant, the
+# study's (and the default before e57701b, when the results were taken).
 set -euo pipefail
 out=${1:?usage: run.sh OUT [ROLLCD]}
 rollcd=${2:-./build/rollcd}
@@ -28,7 +29,7 @@ for pair in $pairs; do
       "$rollcd" shear examples/quick.ini \
         --set material.mu_s="${pair%%:*}" --set material.mu_r="${pair##*:}" \
         --set material.wall_mu_s=10 --set material.wall_mu_r=10 \
-        --set sample.seed="$seed" \
+        --set sample.seed="$seed" --set solver.variant=accelerated \
         --set solver.tolerance="${tol%%:*}" --set solver.max_sweeps="${tol##*:}" \
         -o "$out/$name.part" > "$out/$name.log" 2>&1
       mv "$out/$name.part" "$out/$name"

@@ -3,7 +3,9 @@
 # quick test without rolling resistance (300 disks, mu_s = 0.4, mu_r = 0,
 # walls 10 as in the article study, gamma = 0.5): docs/REPRODUCTION.md,
 # "xi0 and the inertial number". Not part of the test suite (about 40 min of
-# one core for the eight runs, most of it at I = 5e-4).
+# one core for the eight runs, most of it at I = 5e-4). The accelerated
+# variant, as in the article study it is set beside (and the default before
+# e57701b, when the results were taken).
 #
 #   bash bench/xi0/run.sh OUT [-j N]      then   python3 bench/xi0/table.py OUT
 set -euo pipefail
@@ -20,7 +22,7 @@ for seed in 1 2; do
 done | xargs -P "$jobs" -n 2 sh -c '
   dir="$0/I$1_seed$2"
   [ -f "$dir/summary.json" ] && exit 0
-  ./build/rollcd shear examples/quick.ini --set material.mu_r=0 --set material.wall_mu_s=10 \
+  ./build/rollcd shear examples/quick.ini --set solver.variant=accelerated --set material.mu_r=0 --set material.wall_mu_s=10 \
     --set material.wall_mu_r=10 --set shear.inertial_number=$1 --set shear.strain=0.5 --set sample.seed=$2 \
     -o "$dir" > "$dir.log" 2>&1 || { echo "run I=$1 seed $2 failed: $dir.log" >&2; exit 1; }' "$out"
 /usr/bin/python3 bench/xi0/table.py "$out"

@@ -27,8 +27,10 @@ void rcdCommand_SolveUsage(FILE *out) {
             "  export-problem -o FILE.dat [--disks N] [--seed S] [--mu-s X] [--mu-r X]\n"
             "        [--wall-mu-s X] [--wall-mu-r X] [--steps K] [--dimension 2|3]\n"
             "        [--infinite-mu X] [--infinite-mu-r X] [--storage dense|sparse-block|sparse]\n"
+            "        [--variant serial|coloured|accelerated|coloured-accelerated]\n"
             "                   the contact problem of a settled packing's last step as a .dat file\n"
-            "                   (docs/PROBLEMS.md)\n");
+            "                   (docs/PROBLEMS.md); --variant: the NLGS variant that settles and steps it\n"
+            "                   (default: the engine's, coloured-accelerated on one thread)\n");
 }
 
 /* The index of value among names, -1 with a one-line message otherwise. */
@@ -367,6 +369,13 @@ int rcdCommand_ExportProblem(int argc, char **argv) {
             const int k = option_choice(command, opt, val, storage_names, 3);
             if (k < 0) return 2;
             storage = (rcdMatrixStorage)k;
+        } else if (strcmp(opt, "--variant") == 0) {
+            const char *variant_names[RCD_SOLVER_VARIANT_COUNT];
+            for (int v = 0; v < RCD_SOLVER_VARIANT_COUNT; v++)
+                variant_names[v] = rcdSolverVariant_String((rcdSolverVariant)v);
+            const int k = option_choice(command, opt, val, variant_names, RCD_SOLVER_VARIANT_COUNT);
+            if (k < 0) return 2;
+            wdef.solver_variant = (rcdSolverVariant)k;
         } else if (strcmp(opt, "--mu-s") == 0 || strcmp(opt, "--mu-r") == 0 || strcmp(opt, "--wall-mu-s") == 0 ||
                    strcmp(opt, "--wall-mu-r") == 0 || strcmp(opt, "--infinite-mu") == 0 ||
                    strcmp(opt, "--infinite-mu-r") == 0) {
@@ -414,8 +423,9 @@ int rcdCommand_ExportProblem(int argc, char **argv) {
         rcdWorld_Destroy(world);
         return 1;
     }
-    printf("exported step: %d contacts, engine NLGS %d sweeps (%s), residual %.3e\n", stats.contact_count,
-           stats.sweeps, stats.converged ? "converged" : "NOT converged", stats.residual);
+    printf("exported step: %d contacts, engine NLGS (%s) %d sweeps (%s), residual %.3e\n", stats.contact_count,
+           rcdSolverVariant_String(rcdWorld_GetDef(world)->solver_variant), stats.sweeps,
+           stats.converged ? "converged" : "NOT converged", stats.residual);
     rcdFrictionProblem p;
     rcdProblemExportReport er;
     double *engine = malloc((size_t)(3 * stats.contact_count + 1) * sizeof *engine);
