@@ -66,7 +66,7 @@ def test_program(work):
     check(r.returncode == 0, f"one variant: status {r.returncode}, {r.stderr}")
     if r.returncode == 0:
         check(rows_of(alone) == [row for row in rows if row["variant"] == "accelerated"],
-              "the default's rows change when the other variant's copies are stepped as well")
+              "the accelerated variant's rows change when the other variant's copies are stepped as well")
     keys = {(r["state"], r["variant"], float(r["tolerance"])) for r in rows}
     check(len(rows) == 8 and len(keys) == 8, f"{len(rows)} rows, {len(keys)} distinct: expected 2 x 2 x 2")
     for state in ("0", "1"):
@@ -94,9 +94,10 @@ def test_program(work):
 
 
 def test_summarise(work, real_csv):
-    # Two states; the coloured variant's mu* is 0.01 below the default's at
-    # the loose tolerance and equal at the tight one, the default's loose mu*
-    # 0.02 and 0.04 above its tight one: differences +0.03 +- 0.01 and -0.01.
+    # Two states; the coloured variant's mu* is 0.01 below the accelerated
+    # one's at the loose tolerance and equal at the tight one, the accelerated
+    # one's loose mu* 0.02 and 0.04 above its tight one: differences
+    # +0.03 +- 0.01 and -0.01.
     path = os.path.join(work, "synthetic.csv")
     header = ("state,time,variant,tolerance,sweeps,converged,residual,mu_star,wall_ratio,anisotropy,"
               "coordination,sliding_fraction,rolling_fraction,solid_fraction,max_overlap\n")
@@ -110,8 +111,9 @@ def test_summarise(work, real_csv):
     r = subprocess.run([sys.executable, SUMMARISE, path], capture_output=True, text=True)
     check(r.returncode == 0, f"summarise: status {r.returncode}, {r.stderr}")
     lines = r.stdout.splitlines()
-    default_line = next((l for l in lines if l.startswith("accelerated") and "1.0e-04:" in l and "mu_star" in l), "")
-    check("mu_star +0.03000 +- 0.01000" in default_line, f"default against its reference: {default_line}")
+    accelerated_line = next((l for l in lines if l.startswith("accelerated") and "1.0e-04:" in l and "mu_star" in l),
+                            "")
+    check("mu_star +0.03000 +- 0.01000" in accelerated_line, f"accelerated against its reference: {accelerated_line}")
     coloured_line = next((l for l in lines if l.startswith("coloured-accelerated") and "mu_star" in l), "")
     check("mu_star +0.02000 +- 0.01000" in coloured_line, f"coloured against its reference: {coloured_line}")
     between = next((l for l in lines if l.startswith(" 1.0e-04:")), "")

@@ -163,10 +163,10 @@ static void test_settle_time_step(void) {
 }
 
 /* sample.settle_variant: settling with the coloured-accelerated variant
- * under a world of the default variant lands on the packing that a world of
- * the coloured-accelerated variant settles to, and leaves the world with
- * its own variant; the two variants settle to different packings, so the
- * comparison means something. */
+ * under a world of the accelerated variant lands on the packing that a
+ * world of the coloured-accelerated variant settles to, and leaves the
+ * world with its own variant; the two variants settle to different
+ * packings, so the comparison means something. */
 static void create_with_variant(rcdSolverVariant world_variant, int settle_variant, rcdDiskState *out, int n) {
     rcdPackingDef pdef = rcdDefaultPackingDef();
     pdef.disk_count = n;

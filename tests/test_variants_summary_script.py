@@ -52,7 +52,7 @@ def write_run(folder, values):
 
 def write_pairs(folder, mu_shift):
     """Both variants at seeds 1-4; the coloured one's mu* mu_shift above the
-    default's, its nu spread three times as wide."""
+    accelerated one's, its nu spread three times as wide."""
     for seed in range(1, 5):
         base = {"mu_star": 0.38 + 0.02 * seed, "nu": 0.78 + 0.001 * seed, "z": 1.5 + 0.01 * seed,
                 "sliding_fraction": 0.3 + 0.001 * seed, "rolling_fraction": 0.5 + 0.002 * seed,

@@ -8,8 +8,8 @@
 #
 # BUILD (default ./build) holds rollcd_bench; SCENE defaults to packing_1k
 # and packing_10k. Each scene settles for 3 steps only and measures 2 cold
-# and 2 shear steps with the accelerated (default) variant; the last-level
-# cache is simulated as a 512 kB 8-way one, the size of one core's L2 on
+# and 2 shear steps with the accelerated variant; the last-level cache is
+# simulated as a 512 kB 8-way one, the size of one core's L2 on
 # the development VM, so that "LL" misses are the misses of a core's own
 # caches. Writes OUT/SCENE.cachegrind, OUT/SCENE.csv and prints
 # per_update.py's table for each scene, for the functions named in

@@ -2,9 +2,10 @@
 # Can a Krylov step on the face that the sweeps have found (the contacts'
 # open / sticking / sliding / rolling statuses held, the contact laws then
 # linear) cut the sweeps a step? face_krylov.patch (an experiment, not in
-# the engine; its header lists the knobs) adds such a step to the default
-# (accelerated) variant every PERIOD sweeps, kept only where it lowers the
-# natural-map residual. Results: docs/PERFORMANCE.md, 2026-12-21.
+# the engine; its header lists the knobs) adds such a step to the
+# accelerated variant (the default at 712e7b3) every PERIOD sweeps, kept
+# only where it lowers the natural-map residual. Results:
+# docs/PERFORMANCE.md, 2026-12-21.
 #
 #   bash bench/subspace/run.sh OUT
 #

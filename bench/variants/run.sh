@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
-# Does the coloured-accelerated variant give the default's mu* on the quick
-# test? Runs examples/quick.ini (300 disks, (0.4, 0.1), I = 5e-3, gamma = 1)
-# at seeds SEEDS (default 1 2 3 4) with each variant of VARIANTS (default
-# "accelerated coloured-accelerated": the default and the colour order, the
-# colour order on one thread), two runs at a time, one per core (by default
-# the two variants of a seed together), and prints each run's mu* and solver
-# line. About 7 minutes on 2 cores. Results: docs/VALIDATION.md, 2026-12-21
-# and 2026-12-23. CONFIG (default examples/quick.ini) runs another
-# configuration, EXTRA adds --set options to every run (split at spaces);
-# each run's variant is set after them.
+# Does the coloured-accelerated variant give the accelerated variant's mu*
+# on the quick test? Runs examples/quick.ini (300 disks, (0.4, 0.1),
+# I = 5e-3, gamma = 1) at seeds SEEDS (default 1 2 3 4) with each variant of
+# VARIANTS (default "accelerated coloured-accelerated": the accelerated
+# variant and the colour order, the colour order on one thread), two runs
+# at a time, one per core (by default the two variants of a seed
+# together), and prints each run's mu* and solver line. About 7 minutes on
+# 2 cores. Results: docs/VALIDATION.md, 2026-12-21 and 2026-12-23. CONFIG
+# (default examples/quick.ini) runs another configuration, EXTRA adds --set
+# options to every run (split at spaces); each run's variant is set after
+# them.
 # bench/variants/summarise.py OUT reads the runs' summaries and time series.
 #
 #   bash bench/variants/run.sh OUT [BUILD]
