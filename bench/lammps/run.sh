@@ -28,7 +28,8 @@ command -v "$LMP" >/dev/null || { echo "run.sh: $LMP not found (apt-get install 
 
 # The rollcd case this mirrors (issue 5): 1000 disks, mu_s 0.4, mu_r 0.3, I 1e-3.
 # The accelerated variant settles the packing LAMMPS starts from, as it did
-# for every result in README.md here (the default variant before e57701b).
+# for every rerun in README.md here (4055f08 on; the default variant before
+# e57701b; the first run, results/, predates the variants: serial sweep).
 rollcd_case=(--set sample.n_particles=1000 --set material.mu_s=0.4 --set material.mu_r=0.3
              --set shear.inertial_number=1e-3 --set solver.variant=accelerated)
 

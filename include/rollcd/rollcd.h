@@ -69,9 +69,9 @@ typedef enum rcdSolverVariant {
     RCD_SOLVER_ACCELERATED = 2,
     /* The coloured sweeps with the accelerated variant's momentum, restart,
      * residual stop and fallback: threads and fewer sweeps together; the
-     * same bits for every thread count. The default: on one thread a whole
-     * 1,000-disk shear test runs 0.86-1.65 times the accelerated variant's
-     * speed, with the same readings within what the seeds resolve
+     * same bits for every thread count. The default: on one thread it
+     * shears a 1,000-disk test 0.86-1.65 times as fast as the accelerated
+     * variant, with the same readings within what the seeds resolve
      * (docs/VALIDATION.md, "The colour order at the corners of the map"). */
     RCD_SOLVER_COLOURED_ACCELERATED = 3,
     RCD_SOLVER_VARIANT_COUNT
