@@ -1,0 +1,76 @@
+#!/usr/bin/python3
+"""examples/study_article.ini still describes the finished map: every case
+the preset gives today (`rollcd sweep --emit-slurm`, no case run) resolves
+to the configuration its committed case in results/estrada2008-reduced/
+ran with, key for key, so that a case run again is the same case (the
+engine pinned in ENGINE aside). The only differences allowed are keys added
+since with the value that leaves the run as it was, and solver.threads,
+which the accelerated variant does not read. A default changed without the
+preset naming the old value (as solver.variant on 2026-12-24) fails here.
+
+Run by ctest (ROLLCD_BIN, ROLLCD_SOURCE_DIR set); Python standard library only.
+"""
+import glob
+import os
+import subprocess
+import tempfile
+
+from checks import check, failures
+
+BIN = os.environ["ROLLCD_BIN"]
+SOURCE = os.environ["ROLLCD_SOURCE_DIR"]
+RESULTS = os.path.join(SOURCE, "results", "estrada2008-reduced", "cases")
+# Keys the finished cases' binary did not have, with the values that keep
+# its behaviour (docs/LAB.md: 0 and 'solver' mean the solver's own).
+ADDED_SINCE = {"sample.settle_max_sweeps": "0", "sample.settle_time_step": "0", "sample.settle_variant": "solver"}
+NOT_READ = {"solver.threads"}
+
+
+def resolved(path):
+    """section.key -> value of a resolved case.ini, comments skipped."""
+    keys, section = {}, ""
+    with open(path) as f:
+        for line in f:
+            line = line.strip()
+            if not line or line[0] in "#;":
+                continue
+            if line.startswith("["):
+                section = line.strip("[]")
+                continue
+            key, _, value = line.partition("=")
+            keys[section + "." + key.strip()] = value.strip()
+    return keys
+
+
+with tempfile.TemporaryDirectory() as work:
+    r = subprocess.run([BIN, "sweep", os.path.join(SOURCE, "examples", "study_article.ini"), "--emit-slurm",
+                        "-o", os.path.join(work, "study")], capture_output=True, text=True, timeout=120)
+    check(r.returncode == 0, f"--emit-slurm: status {r.returncode}, {r.stderr}")
+    emitted = sorted(glob.glob(os.path.join(work, "study", "cases", "*", "case.ini")))
+    committed = sorted(glob.glob(os.path.join(RESULTS, "*", "case.ini")))
+    check(len(emitted) == 221, f"the preset gives {len(emitted)} cases, not 221")
+    check([os.path.basename(os.path.dirname(p)) for p in emitted] ==
+          [os.path.basename(os.path.dirname(p)) for p in committed], "the case names differ from the finished map's")
+    differing, then = 0, {}
+    for path in emitted:
+        name = os.path.basename(os.path.dirname(path))
+        finished_path = os.path.join(RESULTS, name, "case.ini")
+        if not os.path.exists(finished_path):
+            continue
+        now, then = resolved(path), resolved(finished_path)
+        problems = []
+        for key in sorted(set(now) | set(then)):
+            if key in NOT_READ or now.get(key) == then.get(key):
+                continue
+            if key not in then and ADDED_SINCE.get(key) == now.get(key):
+                continue
+            problems.append(f"{key}: {then.get(key, '(absent)')} then, {now.get(key, '(absent)')} now")
+        if problems:
+            differing += 1
+            if differing <= 3:
+                check(False, f"case {name}: " + "; ".join(problems))
+    check(differing == 0, f"{differing} of {len(emitted)} cases resolve differently from the finished map")
+    check(then.get("solver.variant") == "accelerated", "the finished map's variant is not read as accelerated")
+
+print("test_study_article_preset:", "FAIL" if failures else "ok")
+raise SystemExit(1 if failures else 0)
