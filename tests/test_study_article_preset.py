@@ -51,13 +51,14 @@ with tempfile.TemporaryDirectory() as work:
     check(len(emitted) == 221, f"the preset gives {len(emitted)} cases, not 221")
     check([os.path.basename(os.path.dirname(p)) for p in emitted] ==
           [os.path.basename(os.path.dirname(p)) for p in committed], "the case names differ from the finished map's")
-    differing, then = 0, {}
+    differing, finished_variants = 0, set()
     for path in emitted:
         name = os.path.basename(os.path.dirname(path))
         finished_path = os.path.join(RESULTS, name, "case.ini")
         if not os.path.exists(finished_path):
             continue
         now, then = resolved(path), resolved(finished_path)
+        finished_variants.add(then.get("solver.variant"))
         problems = []
         for key in sorted(set(now) | set(then)):
             if key in NOT_READ or now.get(key) == then.get(key):
@@ -70,7 +71,8 @@ with tempfile.TemporaryDirectory() as work:
             if differing <= 3:
                 check(False, f"case {name}: " + "; ".join(problems))
     check(differing == 0, f"{differing} of {len(emitted)} cases resolve differently from the finished map")
-    check(then.get("solver.variant") == "accelerated", "the finished map's variant is not read as accelerated")
+    # The parser reads the finished cases at all: every one names its variant.
+    check(finished_variants == {"accelerated"}, f"the finished map's variants read as {finished_variants}")
 
 print("test_study_article_preset:", "FAIL" if failures else "ok")
 raise SystemExit(1 if failures else 0)
