@@ -92,6 +92,10 @@ static void compare_one_step(const rcdWorld *start, const char *label) {
                stats[v].residual, walls[v].top_force_x, walls[v].top_force_y);
 }
 
+static bool row_unloaded(const rcdContactRow *row) {
+    return row->impulse.normal == 0.0 && row->impulse.tangential == 0.0 && row->impulse.rolling == 0.0;
+}
+
 /* Checks world->coloured against the rows it was built from. */
 static void check_colouring(rcdWorld *w) {
     rcdContacts_Colour(w);
@@ -122,7 +126,7 @@ static void check_colouring(rcdWorld *w) {
     }
     /* Slots are lanes of groups (group = slot / 4); a colour's groups are
      * full but for its last, whose other lanes are pads. */
-    int previous_block_end = 0;
+    int previous_block_end = 0, unloaded_rows = 0;
     for (int k = 0; k < cs->colour_count; k++) {
         const int first = cs->block_first[cs->colour_first_block[k]];
         const int end = cs->block_first[cs->colour_first_block[k + 1]];
@@ -146,8 +150,15 @@ static void check_colouring(rcdWorld *w) {
                   copy->ny[lane] == row->ny && copy->w_tm[lane] == row->w_tm &&
                   copy->impulse_m[lane] == row->impulse.rolling);
             CHECK(row->j != BODY_TOP_WALL && row->i != BODY_TOP_WALL);
-            /* Within a colour, in row order; no disk twice. */
-            if (r > 4 * first) CHECK(c > cs->source_row[r - 1]);
+            /* Within a colour the rows without an impulse first, then the
+             * others, each part in row order; no disk twice. */
+            const bool unloaded = row_unloaded(row);
+            unloaded_rows += unloaded;
+            if (r > 4 * first) {
+                const int before = cs->source_row[r - 1];
+                const bool before_unloaded = row_unloaded(&w->rows[before]);
+                CHECK((before_unloaded && !unloaded) || (before_unloaded == unloaded && c > before));
+            }
             CHECK(!(colours_at[row->j] & bit));
             colours_at[row->j] |= bit;
             if (row->i != BODY_BOTTOM_WALL) {
@@ -157,6 +168,8 @@ static void check_colouring(rcdWorld *w) {
         }
     }
     CHECK(previous_block_end == cs->group_count);
+    /* Both parts are there, so the order above was put to the test. */
+    CHECK(unloaded_rows > 0 && unloaded_rows < coloured);
     for (int c = 0; c < count; c++) CHECK(seen[c] == 1);
     /* Greedy: a contact of colour k found colours 0..k-1 taken at its disks. */
     for (int k = 1; k < cs->colour_count; k++) {
@@ -171,8 +184,9 @@ static void check_colouring(rcdWorld *w) {
     }
     /* Blocks: none empty. */
     for (int b = 0; b < cs->block_count; b++) CHECK(cs->block_first[b + 1] > cs->block_first[b]);
-    printf("colouring: %d contacts, %d colours, %d blocks, %d in the serial phase (top wall)\n", count,
-           cs->colour_count, cs->block_count, cs->serial_count);
+    printf("colouring: %d contacts, %d colours, %d blocks, %d in the serial phase (top wall), %d coloured without "
+           "an impulse\n",
+           count, cs->colour_count, cs->block_count, cs->serial_count, unloaded_rows);
     free(seen);
     free(colours_at);
 }

@@ -105,6 +105,16 @@ static int pack_rows(const rcdContactRow *rows, int count, rcdRowGroup *groups) 
     return group_count;
 }
 
+/* Whether the contacts of group g (as pack_rows lays them out) all carry
+ * the impulse +0: where an update leaves them so, the wide sweep may skip
+ * the group (contact_kernel_wide.c, group_stays_open). */
+static bool group_unloaded(const rcdContactRow *rows, int count, int g) {
+    static const rcdImpulse none = {0.0, 0.0, 0.0};
+    for (int k = 4 * g; k < 4 * g + 4 && k < count; k++)
+        if (memcmp(&rows[k].impulse, &none, sizeof none) != 0) return false;
+    return true;
+}
+
 static void unpack_impulses(const rcdRowGroup *groups, int count, rcdContactRow *rows) {
     for (int k = 0; k < count; k++) rows[k].impulse = rcdWide_LaneImpulse(&groups[k / 4], k % 4);
 }
@@ -138,7 +148,7 @@ int main(void) {
     static rcdImpulse previous_reference[MAX_CONTACTS];
     double worst_velocity_difference = 0.0, worst_impulse_difference = 0.0;
     const int counts[] = {1, 3, 4, 5, 32, 37, MAX_CONTACTS};
-    int states[4] = {0}, opening = 0, clipped = 0, mismatched_trials = 0;
+    int states[4] = {0}, opening = 0, clipped = 0, mismatched_trials = 0, groups_left_as_they_were = 0;
     for (int trial = 0; trial < 400; trial++) {
         const int count = counts[trial % (int)(sizeof counts / sizeof counts[0])];
         const double relaxation = trial % 3 == 2 ? 0.5 : 1.0;
@@ -148,7 +158,11 @@ int main(void) {
         /* Several sweeps, so that later ones start from solved impulses. */
         for (int sweep = 0; sweep < 3; sweep++) {
             double change_s, impulse_s, change_w, impulse_w;
+            bool unloaded_before[MAX_GROUPS];
+            for (int g = 0; g < (count + 3) / 4; g++) unloaded_before[g] = group_unloaded(rows_scalar, count, g);
             scalar_sweep(v_scalar, rows_scalar, NULL, 0.0, status_scalar, count, relaxation, &change_s, &impulse_s);
+            for (int g = 0; g < (count + 3) / 4; g++)
+                groups_left_as_they_were += unloaded_before[g] && group_unloaded(rows_scalar, count, g);
             const int group_count = pack_rows(rows_wide, count, groups);
             rcdWide_SweepGroups(v_wide, groups, status_wide, group_count, relaxation, &change_w, &impulse_w);
             unpack_impulses(groups, count, rows_wide);
@@ -255,10 +269,13 @@ int main(void) {
     /* ...and the momentum step must clip some normal impulses to 0, so that
      * the fused projection acts. */
     CHECK(clipped > 100);
+    /* ...and some whole groups must stay open without an impulse, so that
+     * the wide sweep's shortcut for them is compared too. */
+    CHECK(groups_left_as_they_were > 20);
     printf("states after the last sweep (stick, slide, roll, both): %d %d %d %d; opening %d; normals clipped by "
-           "the momentum step %d; trials with a mismatch %d; fused momentum step against one pass and a sweep: velocities "
-           "within %.2g, impulses within %.2g\n",
-           states[0], states[1], states[2], states[3], opening, clipped, mismatched_trials, worst_velocity_difference,
-           worst_impulse_difference);
+           "the momentum step %d; groups left without an impulse by a plain sweep %d; trials with a mismatch %d; "
+           "fused momentum step against one pass and a sweep: velocities within %.2g, impulses within %.2g\n",
+           states[0], states[1], states[2], states[3], opening, clipped, groups_left_as_they_were, mismatched_trials,
+           worst_velocity_difference, worst_impulse_difference);
     return check_report("test_solver_wide");
 }

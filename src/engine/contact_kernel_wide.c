@@ -226,6 +226,30 @@ static inline RCD_ALWAYS_INLINE void solve_free_lanes(const rcdVelocity *restric
     store_mask4(&lanes->needs_box[first], closed & ~inside);
 }
 
+/* Whether a group's update would leave it as it is: every lane without an
+ * impulse (and, fused, without one in the sweep before, so that y = z = 0)
+ * and opening, Signorini's free normal velocity not negative. Without an
+ * impulse means +0 in every component: the update would turn a -0 into +0.
+ * Then the full update gives every lane the impulse +0, adds changes of 0
+ * to the bodies and 0 to the sums, and sets no status: the group can be
+ * left alone. The test reads a third of what the update does (no angular
+ * velocities, no Delassus block, no division) and writes nothing. */
+static inline RCD_ALWAYS_INLINE bool group_stays_open(const rcdVelocity *restrict v, const rcdRowGroup *group,
+                                                      bool fused, const rcdImpulseGroup *previous) {
+    const m4 none = {0, 0, 0, 0};
+    m4 unloaded = ((m4)LANES(impulse_n) | (m4)LANES(impulse_t) | (m4)LANES(impulse_m)) == none;
+    if (fused) unloaded &= ((m4)load4(previous->n) | (m4)load4(previous->t) | (m4)load4(previous->m)) == none;
+    if (!(unloaded[0] & unloaded[1] & unloaded[2] & unloaded[3])) return false;
+    d4 dvx, dvy;
+    for (int l = 0; l < 4; l++) {
+        const rcdVelocity *vi = &v[group->i[l]], *vj = &v[group->j[l]];
+        dvx[l] = vj->vx - vi->vx;
+        dvy[l] = vj->vy - vi->vy;
+    }
+    const m4 opens = dvx * LANES(nx) + dvy * LANES(ny) + LANES(normal_bias) >= splat4(0.0);
+    return opens[0] & opens[1] & opens[2] & opens[3];
+}
+
 #define PICK(field) (d4){lanes->field[pick[0]], lanes->field[pick[1]], lanes->field[pick[2]], lanes->field[pick[3]]}
 #define PICK_GROUP(field)                                                                                       \
     (d4) {                                                                                                      \
@@ -308,8 +332,13 @@ static inline RCD_ALWAYS_INLINE void sweep_chunks(rcdVelocity *restrict v, rcdRo
     for (int chunk = 0; chunk < group_count; chunk += CHUNK_GROUPS) {
         const int size = group_count - chunk < CHUNK_GROUPS ? group_count - chunk : CHUNK_GROUPS;
         rcdRowGroup *chunk_groups = &groups[chunk];
-        for (int g = 0; g < size; g++)
-            solve_free_lanes(v, &chunk_groups[g], &lanes, 4 * g, fused, fused ? &previous[chunk + g] : NULL, b);
+        bool left_alone[CHUNK_GROUPS];
+        for (int g = 0; g < size; g++) {
+            rcdImpulseGroup *group_previous = fused ? &previous[chunk + g] : NULL;
+            left_alone[g] = group_stays_open(v, &chunk_groups[g], fused, group_previous);
+            if (left_alone[g]) memset(&lanes.needs_box[4 * g], 0, 4 * sizeof lanes.needs_box[0]);
+            else solve_free_lanes(v, &chunk_groups[g], &lanes, 4 * g, fused, group_previous, b);
+        }
         int picked[CHUNK], picked_count = 0;
         for (int k = 0; k < 4 * size; k++) {
             picked[picked_count] = k;
@@ -321,7 +350,8 @@ static inline RCD_ALWAYS_INLINE void sweep_chunks(rcdVelocity *restrict v, rcdRo
             solve_box_lanes(chunk_groups, &lanes, pick);
         }
         for (int g = 0; g < size; g++)
-            finish_lanes(v, &chunk_groups[g], &lanes, 4 * g, &status[4 * (chunk + g)], relaxation, &change,
+            if (left_alone[g]) memset(&status[4 * (chunk + g)], 0, (size_t)chunk_groups[g].lanes);
+            else finish_lanes(v, &chunk_groups[g], &lanes, 4 * g, &status[4 * (chunk + g)], relaxation, &change,
                          &impulse, fused);
     }
     *sum_change = change;

@@ -115,6 +115,10 @@ rcdStatus rcdColouredSweep_Reserve(rcdColouredSweep *cs, int contacts, int bodie
     return status == RCD_OK ? grow_bodies(cs, bodies) : status;
 }
 
+static bool row_unloaded(const rcdContactRow *row) {
+    return row->impulse.normal == 0.0 && row->impulse.tangential == 0.0 && row->impulse.rolling == 0.0;
+}
+
 void rcdContacts_Colour(rcdWorld *w) {
     rcdColouredSweep *cs = &w->coloured;
     const int count = w->contact_count;
@@ -170,16 +174,23 @@ void rcdContacts_Colour(rcdWorld *w) {
     }
     cs->colour_first_block[colour_count] = block;
     cs->block_first[block] = first;
-    for (int c = 0; c < count; c++) {
-        const int colour = cs->row_colour[c];
-        if (colour == SERIAL_PHASE) {
-            cs->serial_rows[serial_count++] = c;
-            continue;
+    /* Within a colour the order of the rows does not change the iterates
+     * (they share no body), so the rows that start the step without an
+     * impulse go first: most of them stay open through the solve, and
+     * gathered so, whole groups of them are left alone by the sweeps
+     * (contact_kernel_wide.c, group_stays_open). */
+    for (int pass = 0; pass < 2; pass++)
+        for (int c = 0; c < count; c++) {
+            const int colour = cs->row_colour[c];
+            if (colour == SERIAL_PHASE) {
+                if (pass == 0) cs->serial_rows[serial_count++] = c;
+                continue;
+            }
+            if (row_unloaded(&w->rows[c]) != (pass == 0)) continue;
+            const int slot = next[colour]++;
+            rcdWide_PutRow(&cs->groups[slot / 4], slot % 4, &w->rows[c]);
+            cs->source_row[slot] = c;
         }
-        const int slot = next[colour]++;
-        rcdWide_PutRow(&cs->groups[slot / 4], slot % 4, &w->rows[c]);
-        cs->source_row[slot] = c;
-    }
     cs->colour_count = colour_count;
     cs->group_count = first;
     cs->serial_count = serial_count;
