@@ -123,33 +123,38 @@ static int measure(rcdWorld *world, const Scene *scene, const rcdPackingReport *
     const double bytes_per_disk = (double)rcdWorld_GetMemoryBytes(world) / scene->disks;
     /* The last step's contact states: a contact at a bound costs the local
      * solver a search over the box's edges, a stuck one a single 2x2 solve,
-     * so the mix is part of what an update costs. */
-    double sliding_fraction = NAN, rolling_fraction = NAN;
+     * so the mix is part of what an update costs; a contact enforced but
+     * carrying nothing can be left alone by the coloured sweeps while it
+     * stays open (contact_kernel_wide.c, group_stays_open). */
+    double sliding_fraction = NAN, rolling_fraction = NAN, unloaded_fraction = NAN;
     const int contact_count = (int)contacts;
     rcdContactData *data = contact_count > 0 ? malloc((size_t)contact_count * sizeof *data) : NULL;
     if (data) {
         const int got = rcdWorld_GetContacts(world, 0, contact_count, data);
-        int sliding = 0, rolling = 0;
+        int sliding = 0, rolling = 0, unloaded = 0;
         for (int c = 0; c < got; c++) {
             sliding += data[c].sliding;
             rolling += data[c].rolling;
+            unloaded += data[c].normal_force == 0.0 && data[c].tangential_force == 0.0 && data[c].rolling_torque == 0.0;
         }
         if (got > 0) {
             sliding_fraction = (double)sliding / got;
             rolling_fraction = (double)rolling / got;
+            unloaded_fraction = (double)unloaded / got;
         }
         free(data);
     }
     const char *variant = rcdSolverVariant_String(solver_choice->variant);
     printf("%-24s %-5s %s/%d N=%6d contacts/disk=%.2f sweeps/step=%7.1f updates/s=%.3g solver=%.3g s/step "
-           "broad=%.3g s/step %.0f B/disk sliding=%.3f rolling=%.3f%s\n",
+           "broad=%.3g s/step %.0f B/disk sliding=%.3f rolling=%.3f unloaded=%.3f%s\n",
            scene->name, workload, variant, solver_choice->threads, scene->disks, contacts / scene->disks, sweeps_med,
-           rate_med, solver_med, broad_med, bytes_per_disk, sliding_fraction, rolling_fraction,
+           rate_med, solver_med, broad_med, bytes_per_disk, sliding_fraction, rolling_fraction, unloaded_fraction,
            rep->settled ? "" : " (settling capped)");
-    fprintf(csv, "%s,%s,%s,%d,%d,%.0f,%d,%d,%.2f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.0f,%lld,%.3g,%.2f,%d,%d,%.4f,%.4f\n",
+    fprintf(csv, "%s,%s,%s,%d,%d,%.0f,%d,%d,%.2f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.0f,%lld,%.3g,%.2f,%d,%d,%.4f,%.4f,%.4f\n",
             scene->name, workload, variant, solver_choice->threads, scene->disks, contacts, repeat, steps, sweeps_med,
             rate_med, rate_min, solver_min, solver_med, broad_min, broad_med, bytes_per_disk, (long long)nonconverged,
-            max_overlap, build_seconds, rep->settle_steps, rep->settled ? 1 : 0, sliding_fraction, rolling_fraction);
+            max_overlap, build_seconds, rep->settle_steps, rep->settled ? 1 : 0, sliding_fraction, rolling_fraction,
+            unloaded_fraction);
     fflush(csv);
     free(s.rate);
     free(s.solver);
@@ -289,7 +294,7 @@ int main(int argc, char **argv) {
     fprintf(csv, "scene,workload,solver,threads,disks,contacts,repeat,steps,sweeps_per_step,updates_per_s_median,updates_per_s_min,"
                  "solver_s_per_step_min,solver_s_per_step_median,broad_s_per_step_min,broad_s_per_step_median,"
                  "bytes_per_disk,nonconverged_steps,max_overlap,build_s,settle_steps,settled,sliding_fraction,"
-                 "rolling_fraction\n");
+                 "rolling_fraction,unloaded_fraction\n");
     int failures = 0;
     for (int s = 0; s < SCENE_COUNT; s++) {
         if (!(any ? selected[s] : !scenes[s].on_request)) continue;

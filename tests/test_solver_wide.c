@@ -11,7 +11,9 @@
  * sweep and for the sweep with the momentum step fused in. The fused sweep
  * (bodies extrapolated, then each contact projecting at its turn) must also
  * give, on a colour, the impulses and velocities of the one-pass momentum
- * step followed by a plain sweep, to rounding. */
+ * step followed by a plain sweep, to rounding. Both shortcuts for contacts
+ * that start without an impulse and stay open (the wide kernel's for whole
+ * groups, sweep_rows' for single rows) are held to the same doubles. */
 #include <string.h>
 
 #include "check.h"
@@ -144,7 +146,9 @@ int main(void) {
     static rcdImpulseGroup previous_groups[MAX_GROUPS];
     static rcdImpulse previous_scalar[MAX_CONTACTS], previous_wide[MAX_CONTACTS];
     static rcdVelocity before_scalar[BODIES], before_wide[BODIES], v_reference[BODIES];
-    static rcdContactRow rows_reference[MAX_CONTACTS];
+    static rcdContactRow rows_reference[MAX_CONTACTS], rows_serial[MAX_CONTACTS];
+    static rcdVelocity v_serial[BODIES];
+    static rcdContactInfo infos_serial[MAX_CONTACTS];
     static rcdImpulse previous_reference[MAX_CONTACTS];
     double worst_velocity_difference = 0.0, worst_impulse_difference = 0.0;
     const int counts[] = {1, 3, 4, 5, 32, 37, MAX_CONTACTS};
@@ -160,7 +164,22 @@ int main(void) {
             double change_s, impulse_s, change_w, impulse_w;
             bool unloaded_before[MAX_GROUPS];
             for (int g = 0; g < (count + 3) / 4; g++) unloaded_before[g] = group_unloaded(rows_scalar, count, g);
+            /* The serial-order sweep (sweep_rows, with its shortcut for the
+             * rows that stay open) on a copy, against the plain updates. */
+            memcpy(rows_serial, rows_scalar, sizeof rows_scalar);
+            memcpy(v_serial, v_scalar, sizeof v_scalar);
+            rcdWorld serial_world = {.velocity = v_serial, .rows = rows_serial, .infos = infos_serial,
+                                     .contact_count = count};
+            double change_serial, impulse_serial;
+            sweep_rows(&serial_world, relaxation, &change_serial, &impulse_serial);
             scalar_sweep(v_scalar, rows_scalar, NULL, 0.0, status_scalar, count, relaxation, &change_s, &impulse_s);
+            bool same_serial = memcmp(&change_s, &change_serial, sizeof change_s) == 0 &&
+                               memcmp(&impulse_s, &impulse_serial, sizeof impulse_s) == 0 &&
+                               memcmp(v_scalar, v_serial, sizeof v_scalar) == 0 &&
+                               memcmp(rows_scalar, rows_serial, (size_t)count * sizeof *rows_scalar) == 0;
+            for (int k = 0; k < count; k++)
+                same_serial &= status_scalar[k] == (uint8_t)(infos_serial[k].sliding | infos_serial[k].rolling << 1);
+            CHECK(same_serial);
             for (int g = 0; g < (count + 3) / 4; g++)
                 groups_left_as_they_were += unloaded_before[g] && group_unloaded(rows_scalar, count, g);
             const int group_count = pack_rows(rows_wide, count, groups);

@@ -6,6 +6,9 @@
 #ifndef ROLLCD_ENGINE_CONTACT_KERNEL_H
 #define ROLLCD_ENGINE_CONTACT_KERNEL_H
 
+#include <stdint.h>
+#include <string.h>
+
 #include "engine/local_solver.h"
 #include "engine/world_internal.h"
 
@@ -174,9 +177,28 @@ static inline rcdContactUpdate update_contact_relaxed(rcdVelocity *restrict v, r
 
 /* One sweep over the rows in storage order, recording each contact's
  * statuses; the sums are those of sweep_relative_change. */
+/* Whether an update would leave a row and its bodies as they are: no
+ * impulse (+0 in every component, since the update turns a -0 into +0)
+ * and opening, Signorini's free normal velocity (update_contact_core's
+ * free_n, the same operations) not negative. The update would then give
+ * the impulse +0, add changes of 0 to the bodies, 0 to the sums and no
+ * status; this test reads the normal velocity only. */
+static inline RCD_ALWAYS_INLINE bool row_stays_open(const rcdVelocity *restrict v, const rcdContactRow *row) {
+    uint64_t bits[3];
+    memcpy(bits, &row->impulse, sizeof bits);
+    if ((bits[0] | bits[1] | bits[2]) != 0) return false;
+    const rcdVelocity vi = v[row->i], vj = v[row->j];
+    const double un = (vj.vx - vi.vx) * row->nx + (vj.vy - vi.vy) * row->ny;
+    return un + row->normal_bias >= 0.0;
+}
+
 static inline void sweep_rows(rcdWorld *w, double relaxation, double *sum_change, double *sum_impulse) {
     double change = 0.0, impulse = 0.0;
     for (int c = 0; c < w->contact_count; c++) {
+        if (row_stays_open(w->velocity, &w->rows[c])) {
+            w->infos[c].sliding = w->infos[c].rolling = false;
+            continue;
+        }
         const rcdContactUpdate u = update_contact_inlined(w->velocity, &w->rows[c], false, relaxation);
         w->infos[c].sliding = u.sliding;
         w->infos[c].rolling = u.rolling;

@@ -12,6 +12,9 @@
  * The colouring copies each colour's rows into groups of four stored field
  * by field (rcdRowGroup), the colour's last group padded, for the wide
  * kernel; the impulses go back into the world's rows after the solve.
+ * Within a colour the rows that start the step without an impulse come
+ * first: a group of four of them that stays open is left alone by the wide
+ * kernel at the cost of a test (contact_kernel_wide.c, group_stays_open).
  *
  * The top wall's vertical velocity is one unknown shared by all of its
  * contacts (about L / <d>). Coloured, each of them would need a colour of
