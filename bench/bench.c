@@ -248,13 +248,7 @@ int main(int argc, char **argv) {
         } else if (strcmp(opt, "--csv") == 0) {
             csv_path = val;
         } else if (strcmp(opt, "--solver") == 0) {
-            bool found = false;
-            for (int v = 0; v < RCD_SOLVER_VARIANT_COUNT; v++)
-                if (strcmp(rcdSolverVariant_String((rcdSolverVariant)v), val) == 0) {
-                    solver_choice.variant = (rcdSolverVariant)v;
-                    found = true;
-                }
-            if (!found) {
+            if (!rcdSolverVariant_FromString(val, &solver_choice.variant)) {
                 fprintf(stderr, "bench: unknown solver '%s' (serial, coloured, accelerated or coloured-accelerated)\n", val);
                 return 2;
             }

@@ -290,6 +290,15 @@ static void test_settings(void) {
     CHECK(strcmp(rcdSolverVariant_String(RCD_SOLVER_COLOURED), "coloured") == 0);
     CHECK(strcmp(rcdSolverVariant_String(RCD_SOLVER_COLOURED_ACCELERATED), "coloured-accelerated") == 0);
     CHECK(rcdSolverVariant_String(RCD_SOLVER_VARIANT_COUNT) == NULL);
+    /* Every name back to its variant; an unknown one leaves the output alone. */
+    for (int v = 0; v < (int)RCD_SOLVER_VARIANT_COUNT; v++) {
+        rcdSolverVariant parsed = RCD_SOLVER_VARIANT_COUNT;
+        CHECK(rcdSolverVariant_FromString(rcdSolverVariant_String((rcdSolverVariant)v), &parsed) &&
+              (int)parsed == v);
+    }
+    rcdSolverVariant untouched = RCD_SOLVER_SERIAL;
+    CHECK(!rcdSolverVariant_FromString("colored", &untouched) && untouched == RCD_SOLVER_SERIAL);
+    CHECK(!rcdSolverVariant_FromString("", &untouched) && untouched == RCD_SOLVER_SERIAL);
     rcdWorld *world = NULL;
     def.solver_threads = -1;
     CHECK(rcdWorld_Create(&def, &world) == RCD_ERR_INVALID_ARGUMENT && !world);

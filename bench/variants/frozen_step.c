@@ -42,9 +42,8 @@ typedef struct Options {
 } Options;
 
 static int parse_variant(const char *name) {
-    for (int v = 0; v < RCD_SOLVER_VARIANT_COUNT; v++)
-        if (strcmp(name, rcdSolverVariant_String((rcdSolverVariant)v)) == 0) return v;
-    return -1;
+    rcdSolverVariant variant;
+    return rcdSolverVariant_FromString(name, &variant) ? (int)variant : -1;
 }
 
 static bool parse_positive(const char *text, double *out) {

@@ -63,6 +63,15 @@ const char *rcdSolverVariant_String(rcdSolverVariant variant) {
     return NULL;
 }
 
+bool rcdSolverVariant_FromString(const char *name, rcdSolverVariant *variant) {
+    for (int v = 0; v < (int)RCD_SOLVER_VARIANT_COUNT; v++)
+        if (strcmp(name, rcdSolverVariant_String((rcdSolverVariant)v)) == 0) {
+            *variant = (rcdSolverVariant)v;
+            return true;
+        }
+    return false;
+}
+
 bool rcdSolverSettings_Valid(rcdSolverVariant variant, int threads) {
     /* Through int: an enum without negative values may be unsigned. */
     const int v = (int)variant;
