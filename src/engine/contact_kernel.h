@@ -182,7 +182,8 @@ static inline rcdContactUpdate update_contact_relaxed(rcdVelocity *restrict v, r
  * and opening, Signorini's free normal velocity (update_contact_core's
  * free_n, the same operations) not negative. The update would then give
  * the impulse +0, add changes of 0 to the bodies, 0 to the sums and no
- * status; this test reads the normal velocity only. */
+ * status (a velocity component of exactly -0 would become +0, the same
+ * zero); this test reads the normal velocity only. */
 static inline RCD_ALWAYS_INLINE bool row_stays_open(const rcdVelocity *restrict v, const rcdContactRow *row) {
     uint64_t bits[3];
     memcpy(bits, &row->impulse, sizeof bits);

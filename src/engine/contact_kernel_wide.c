@@ -232,7 +232,9 @@ static inline RCD_ALWAYS_INLINE void solve_free_lanes(const rcdVelocity *restric
  * impulse means +0 in every component: the update would turn a -0 into +0.
  * Then the full update gives every lane the impulse +0, adds changes of 0
  * to the bodies and 0 to the sums, and sets no status: the group can be
- * left alone. The test reads a third of what the update does (no angular
+ * left alone. (Adding +0 would turn a velocity component of exactly -0
+ * into +0; left alone it stays -0, the same zero to every later sum and
+ * comparison.) The test reads a third of what the update does (no angular
  * velocities, no Delassus block, no division) and writes nothing. */
 static inline RCD_ALWAYS_INLINE bool group_stays_open(const rcdVelocity *restrict v, const rcdRowGroup *group,
                                                       bool fused, const rcdImpulseGroup *previous) {
