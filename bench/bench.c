@@ -124,8 +124,9 @@ static int measure(rcdWorld *world, const Scene *scene, const rcdPackingReport *
     /* The last step's contact states: a contact at a bound costs the local
      * solver a search over the box's edges, a stuck one a single 2x2 solve,
      * so the mix is part of what an update costs; a contact enforced but
-     * carrying nothing can be left alone by the coloured sweeps while it
-     * stays open (contact_kernel_wide.c, group_stays_open). */
+     * carrying nothing is left alone by the sweeps while it stays open
+     * (contact_kernel.h, row_stays_open; contact_kernel_wide.c,
+     * group_stays_open). */
     double sliding_fraction = NAN, rolling_fraction = NAN, unloaded_fraction = NAN;
     const int contact_count = (int)contacts;
     rcdContactData *data = contact_count > 0 ? malloc((size_t)contact_count * sizeof *data) : NULL;
@@ -135,7 +136,8 @@ static int measure(rcdWorld *world, const Scene *scene, const rcdPackingReport *
         for (int c = 0; c < got; c++) {
             sliding += data[c].sliding;
             rolling += data[c].rolling;
-            unloaded += data[c].normal_force == 0.0 && data[c].tangential_force == 0.0 && data[c].rolling_torque == 0.0;
+            const rcdContactData *d = &data[c];
+            unloaded += d->normal_force == 0.0 && d->tangential_force == 0.0 && d->rolling_torque == 0.0;
         }
         if (got > 0) {
             sliding_fraction = (double)sliding / got;

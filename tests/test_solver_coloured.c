@@ -96,6 +96,23 @@ static bool row_unloaded(const rcdContactRow *row) {
     return row->impulse.normal == 0.0 && row->impulse.tangential == 0.0 && row->impulse.rolling == 0.0;
 }
 
+/* Whether a block of the colouring starts at group g. */
+static bool block_starts_at(const rcdColouredSweep *cs, int g) {
+    for (int b = 0; b <= cs->block_count; b++)
+        if (cs->block_first[b] == g) return true;
+    return false;
+}
+
+/* The lowest row of the block that starts at slot first_slot. */
+static int block_lowest_row(const rcdColouredSweep *cs, const rcdWorld *w, int first_slot) {
+    int lowest = w->contact_count;
+    for (int slot = first_slot; slot < 4 * cs->group_count; slot++) {
+        if (slot > first_slot && slot % 4 == 0 && block_starts_at(cs, slot / 4)) break;
+        if (cs->source_row[slot] >= 0 && cs->source_row[slot] < lowest) lowest = cs->source_row[slot];
+    }
+    return lowest;
+}
+
 /* Checks world->coloured against the rows it was built from. */
 static void check_colouring(rcdWorld *w) {
     rcdContacts_Colour(w);
@@ -126,7 +143,7 @@ static void check_colouring(rcdWorld *w) {
     }
     /* Slots are lanes of groups (group = slot / 4); a colour's groups are
      * full but for its last, whose other lanes are pads. */
-    int previous_block_end = 0, unloaded_rows = 0;
+    int previous_block_end = 0, unloaded_rows = 0, colours_with_both = 0, blocks_with_both = 0;
     for (int k = 0; k < cs->colour_count; k++) {
         const int first = cs->block_first[cs->colour_first_block[k]];
         const int end = cs->block_first[cs->colour_first_block[k + 1]];
@@ -138,6 +155,7 @@ static void check_colouring(rcdWorld *w) {
         }
         const uint64_t bit = UINT64_C(1) << k;
         const int slot_end = 4 * (end - 1) + cs->groups[end - 1].lanes;
+        int colour_unloaded = 0, highest_row_so_far = -1;
         for (int r = 4 * first; r < slot_end; r++) {
             const int c = cs->source_row[r];
             CHECK(c >= 0 && c < count);
@@ -150,15 +168,22 @@ static void check_colouring(rcdWorld *w) {
                   copy->ny[lane] == row->ny && copy->w_tm[lane] == row->w_tm &&
                   copy->impulse_m[lane] == row->impulse.rolling);
             CHECK(row->j != BODY_TOP_WALL && row->i != BODY_TOP_WALL);
-            /* Within a colour the rows without an impulse first, then the
-             * others, each part in row order; no disk twice. */
+            /* Within a block the rows without an impulse first, then the
+             * others, each part in row order; the blocks of a colour in row
+             * order; no disk twice. */
             const bool unloaded = row_unloaded(row);
             unloaded_rows += unloaded;
-            if (r > 4 * first) {
+            colour_unloaded += unloaded;
+            const bool block_start = r % 4 == 0 && block_starts_at(cs, r / 4);
+            if (block_start) {
+                CHECK(block_lowest_row(cs, w, r) > highest_row_so_far);
+            } else {
                 const int before = cs->source_row[r - 1];
                 const bool before_unloaded = row_unloaded(&w->rows[before]);
                 CHECK((before_unloaded && !unloaded) || (before_unloaded == unloaded && c > before));
+                blocks_with_both += before_unloaded && !unloaded;
             }
+            if (c > highest_row_so_far) highest_row_so_far = c;
             CHECK(!(colours_at[row->j] & bit));
             colours_at[row->j] |= bit;
             if (row->i != BODY_BOTTOM_WALL) {
@@ -166,10 +191,12 @@ static void check_colouring(rcdWorld *w) {
                 colours_at[row->i] |= bit;
             }
         }
+        colours_with_both += colour_unloaded > 0 && colour_unloaded < slot_end - 4 * first;
     }
     CHECK(previous_block_end == cs->group_count);
-    /* Both parts are there, so the order above was put to the test. */
-    CHECK(unloaded_rows > 0 && unloaded_rows < coloured);
+    /* Colours and blocks with both parts, so that the order above was put
+     * to the test. */
+    CHECK(colours_with_both > 0 && blocks_with_both > 0);
     for (int c = 0; c < count; c++) CHECK(seen[c] == 1);
     /* Greedy: a contact of colour k found colours 0..k-1 taken at its disks. */
     for (int k = 1; k < cs->colour_count; k++) {
@@ -185,8 +212,9 @@ static void check_colouring(rcdWorld *w) {
     /* Blocks: none empty. */
     for (int b = 0; b < cs->block_count; b++) CHECK(cs->block_first[b + 1] > cs->block_first[b]);
     printf("colouring: %d contacts, %d colours, %d blocks, %d in the serial phase (top wall), %d coloured without "
-           "an impulse\n",
-           count, cs->colour_count, cs->block_count, cs->serial_count, unloaded_rows);
+           "an impulse, %d colours and %d blocks with rows of both kinds\n",
+           count, cs->colour_count, cs->block_count, cs->serial_count, unloaded_rows, colours_with_both,
+           blocks_with_both);
     free(seen);
     free(colours_at);
 }
@@ -296,9 +324,9 @@ static void test_settings(void) {
         CHECK(rcdSolverVariant_FromString(rcdSolverVariant_String((rcdSolverVariant)v), &parsed) &&
               (int)parsed == v);
     }
-    rcdSolverVariant untouched = RCD_SOLVER_SERIAL;
-    CHECK(!rcdSolverVariant_FromString("colored", &untouched) && untouched == RCD_SOLVER_SERIAL);
-    CHECK(!rcdSolverVariant_FromString("", &untouched) && untouched == RCD_SOLVER_SERIAL);
+    rcdSolverVariant untouched = RCD_SOLVER_ACCELERATED;
+    CHECK(!rcdSolverVariant_FromString("colored", &untouched) && untouched == RCD_SOLVER_ACCELERATED);
+    CHECK(!rcdSolverVariant_FromString("", &untouched) && untouched == RCD_SOLVER_ACCELERATED);
     rcdWorld *world = NULL;
     def.solver_threads = -1;
     CHECK(rcdWorld_Create(&def, &world) == RCD_ERR_INVALID_ARGUMENT && !world);

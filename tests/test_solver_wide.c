@@ -110,10 +110,21 @@ static int pack_rows(const rcdContactRow *rows, int count, rcdRowGroup *groups) 
 /* Whether the contacts of group g (as pack_rows lays them out) all carry
  * the impulse +0: where an update leaves them so, the wide sweep may skip
  * the group (contact_kernel_wide.c, group_stays_open). */
-static bool group_unloaded(const rcdContactRow *rows, int count, int g) {
+static bool impulse_unloaded(rcdImpulse r) {
     static const rcdImpulse none = {0.0, 0.0, 0.0};
+    return memcmp(&r, &none, sizeof none) == 0;
+}
+
+static bool group_unloaded(const rcdContactRow *rows, int count, int g) {
     for (int k = 4 * g; k < 4 * g + 4 && k < count; k++)
-        if (memcmp(&rows[k].impulse, &none, sizeof none) != 0) return false;
+        if (!impulse_unloaded(rows[k].impulse)) return false;
+    return true;
+}
+
+/* The same for the momentum step's previous impulses. */
+static bool group_previous_unloaded(const rcdImpulse *previous, int count, int g) {
+    for (int k = 4 * g; k < 4 * g + 4 && k < count; k++)
+        if (!impulse_unloaded(previous[k])) return false;
     return true;
 }
 
@@ -152,7 +163,8 @@ int main(void) {
     static rcdImpulse previous_reference[MAX_CONTACTS];
     double worst_velocity_difference = 0.0, worst_impulse_difference = 0.0;
     const int counts[] = {1, 3, 4, 5, 32, 37, MAX_CONTACTS};
-    int states[4] = {0}, opening = 0, clipped = 0, mismatched_trials = 0, groups_left_as_they_were = 0;
+    int states[4] = {0}, opening = 0, clipped = 0, mismatched_trials = 0, groups_left_as_they_were = 0,
+        fused_groups_left_as_they_were = 0;
     for (int trial = 0; trial < 400; trial++) {
         const int count = counts[trial % (int)(sizeof counts / sizeof counts[0])];
         const double relaxation = trial % 3 == 2 ? 0.5 : 1.0;
@@ -204,6 +216,9 @@ int main(void) {
                 const rcdImpulse r = rows_scalar[k].impulse;
                 previous_scalar[k] = (rcdImpulse){r.normal * uniform(&rng, 0.0, 4.0) + uniform(&rng, 0.0, 0.2),
                                                   uniform(&rng, -1, 1), uniform(&rng, -1, 1)};
+                /* Most contacts open in both sweeps, as in a packing, so that
+                 * the fused sweep's shortcut for them is compared too. */
+                if (impulse_unloaded(r) && rcdRandom_Uniform(&rng) < 0.8) previous_scalar[k] = r;
             }
             memcpy(previous_wide, previous_scalar, sizeof previous_scalar);
             /* Where the bodies were with the impulses previous: v + W (previous
@@ -240,12 +255,18 @@ int main(void) {
             }
             scalar_sweep(v_scalar, rows_scalar, previous_scalar, beta, status_scalar, count, relaxation, &change_s,
                          &impulse_s);
+            bool fused_unloaded_before[MAX_GROUPS];
+            for (int g = 0; g < group_count; g++)
+                fused_unloaded_before[g] = group_unloaded(rows_scalar, count, g) &&
+                                           group_previous_unloaded(previous_scalar, count, g);
             pack_rows(rows_wide, count, groups);
             pack_impulses(previous_wide, count, previous_groups);
             rcdWide_SweepGroupsExtrapolated(v_wide, groups, previous_groups, beta, status_wide, group_count,
                                             relaxation, &change_w, &impulse_w);
             unpack_impulses(groups, count, rows_wide);
             unpack_previous(previous_groups, count, previous_wide);
+            for (int g = 0; g < group_count; g++)
+                fused_groups_left_as_they_were += fused_unloaded_before[g] && group_unloaded(rows_scalar, count, g);
             const bool same_fused = memcmp(&change_s, &change_w, sizeof change_s) == 0 &&
                                     memcmp(&impulse_s, &impulse_w, sizeof impulse_s) == 0 &&
                                     memcmp(v_scalar, v_wide, sizeof v_scalar) == 0 &&
@@ -290,11 +311,12 @@ int main(void) {
     CHECK(clipped > 100);
     /* ...and some whole groups must stay open without an impulse, so that
      * the wide sweep's shortcut for them is compared too. */
-    CHECK(groups_left_as_they_were > 20);
+    CHECK(groups_left_as_they_were > 20 && fused_groups_left_as_they_were > 20);
     printf("states after the last sweep (stick, slide, roll, both): %d %d %d %d; opening %d; normals clipped by "
-           "the momentum step %d; groups left without an impulse by a plain sweep %d; trials with a mismatch %d; "
-           "fused momentum step against one pass and a sweep: velocities within %.2g, impulses within %.2g\n",
-           states[0], states[1], states[2], states[3], opening, clipped, groups_left_as_they_were, mismatched_trials,
-           worst_velocity_difference, worst_impulse_difference);
+           "the momentum step %d; groups left without an impulse by a plain sweep %d, by a fused one %d; trials "
+           "with a mismatch %d; fused momentum step against one pass and a sweep: velocities within %.2g, impulses "
+           "within %.2g\n",
+           states[0], states[1], states[2], states[3], opening, clipped, groups_left_as_they_were,
+           fused_groups_left_as_they_were, mismatched_trials, worst_velocity_difference, worst_impulse_difference);
     return check_report("test_solver_wide");
 }

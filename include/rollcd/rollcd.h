@@ -80,8 +80,8 @@ typedef enum rcdSolverVariant {
 /* "serial", "coloured", "accelerated", "coloured-accelerated"; NULL for a
  * value that is not a variant. */
 const char *rcdSolverVariant_String(rcdSolverVariant variant);
-/* The variant of that name into *variant (left alone otherwise); false for
- * a name that is none of them. */
+/* The variant of that name (not NULL) into *variant, left alone
+ * otherwise; false for a name that is none of them. */
 bool rcdSolverVariant_FromString(const char *name, rcdSolverVariant *variant);
 
 /* More threads than this for one world is a mistake, not a machine. */

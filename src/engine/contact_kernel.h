@@ -175,15 +175,14 @@ static inline rcdContactUpdate update_contact_relaxed(rcdVelocity *restrict v, r
     return update_contact_inlined(v, row, body_i_fixed, relaxation);
 }
 
-/* One sweep over the rows in storage order, recording each contact's
- * statuses; the sums are those of sweep_relative_change. */
 /* Whether an update would leave a row and its bodies as they are: no
  * impulse (+0 in every component, since the update turns a -0 into +0)
  * and opening, Signorini's free normal velocity (update_contact_core's
  * free_n, the same operations) not negative. The update would then give
  * the impulse +0, add changes of 0 to the bodies, 0 to the sums and no
- * status (a velocity component of exactly -0 would become +0, the same
- * zero); this test reads the normal velocity only. */
+ * status (a velocity component of exactly -0 may become +0: the same
+ * zero, though not the same bits); this test reads the normal velocity
+ * only. */
 static inline RCD_ALWAYS_INLINE bool row_stays_open(const rcdVelocity *restrict v, const rcdContactRow *row) {
     uint64_t bits[3];
     memcpy(bits, &row->impulse, sizeof bits);
@@ -193,6 +192,8 @@ static inline RCD_ALWAYS_INLINE bool row_stays_open(const rcdVelocity *restrict 
     return un + row->normal_bias >= 0.0;
 }
 
+/* One sweep over the rows in storage order, recording each contact's
+ * statuses; the sums are those of sweep_relative_change. */
 static inline void sweep_rows(rcdWorld *w, double relaxation, double *sum_change, double *sum_impulse) {
     double change = 0.0, impulse = 0.0;
     for (int c = 0; c < w->contact_count; c++) {

@@ -232,9 +232,9 @@ static inline RCD_ALWAYS_INLINE void solve_free_lanes(const rcdVelocity *restric
  * impulse means +0 in every component: the update would turn a -0 into +0.
  * Then the full update gives every lane the impulse +0, adds changes of 0
  * to the bodies and 0 to the sums, and sets no status: the group can be
- * left alone. (Adding +0 would turn a velocity component of exactly -0
- * into +0; left alone it stays -0, the same zero to every later sum and
- * comparison.) The test reads a third of what the update does (no angular
+ * left alone. (Adding +0 may turn a velocity component of exactly -0
+ * into +0; left alone it stays -0: the same zero, not the same bits.) The
+ * test reads a third of what the update does (no angular
  * velocities, no Delassus block, no division) and writes nothing. */
 static inline RCD_ALWAYS_INLINE bool group_stays_open(const rcdVelocity *restrict v, const rcdRowGroup *group,
                                                       bool fused, const rcdImpulseGroup *previous) {
@@ -351,10 +351,11 @@ static inline RCD_ALWAYS_INLINE void sweep_chunks(rcdVelocity *restrict v, rcdRo
             for (int l = 0; l < 4; l++) pick[l] = picked[p + l < picked_count ? p + l : picked_count - 1];
             solve_box_lanes(chunk_groups, &lanes, pick);
         }
-        for (int g = 0; g < size; g++)
-            if (left_alone[g]) memset(&status[4 * (chunk + g)], 0, (size_t)chunk_groups[g].lanes);
-            else finish_lanes(v, &chunk_groups[g], &lanes, 4 * g, &status[4 * (chunk + g)], relaxation, &change,
-                         &impulse, fused);
+        for (int g = 0; g < size; g++) {
+            uint8_t *group_status = &status[4 * (chunk + g)];
+            if (left_alone[g]) memset(group_status, 0, (size_t)chunk_groups[g].lanes);
+            else finish_lanes(v, &chunk_groups[g], &lanes, 4 * g, group_status, relaxation, &change, &impulse, fused);
+        }
     }
     *sum_change = change;
     *sum_impulse = impulse;

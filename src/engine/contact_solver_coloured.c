@@ -12,7 +12,7 @@
  * The colouring copies each colour's rows into groups of four stored field
  * by field (rcdRowGroup), the colour's last group padded, for the wide
  * kernel; the impulses go back into the world's rows after the solve.
- * Within a colour the rows that start the step without an impulse come
+ * Within each block the rows that start the step without an impulse come
  * first: a group of four of them that stays open is left alone by the wide
  * kernel at the cost of a test (contact_kernel_wide.c, group_stays_open).
  *
@@ -177,23 +177,39 @@ void rcdContacts_Colour(rcdWorld *w) {
     }
     cs->colour_first_block[colour_count] = block;
     cs->block_first[block] = first;
-    /* Within a colour the order of the rows does not change the iterates
-     * (they share no body), so the rows that start the step without an
-     * impulse go first: most of them stay open through the solve, and
-     * gathered so, whole groups of them are left alone by the sweeps
-     * (contact_kernel_wide.c, group_stays_open). */
-    for (int pass = 0; pass < 2; pass++)
-        for (int c = 0; c < count; c++) {
-            const int colour = cs->row_colour[c];
-            if (colour == SERIAL_PHASE) {
-                if (pass == 0) cs->serial_rows[serial_count++] = c;
-                continue;
-            }
-            if (row_unloaded(&w->rows[c]) != (pass == 0)) continue;
-            const int slot = next[colour]++;
-            rcdWide_PutRow(&cs->groups[slot / 4], slot % 4, &w->rows[c]);
-            cs->source_row[slot] = c;
+    for (int c = 0; c < count; c++) {
+        const int colour = cs->row_colour[c];
+        if (colour == SERIAL_PHASE) {
+            cs->serial_rows[serial_count++] = c;
+            continue;
         }
+        cs->source_row[next[colour]++] = c;
+    }
+    /* Within a colour the order of the rows does not change the iterates
+     * (they share no body), only the order in which the stopping rule's
+     * sums are added. So within each block the rows that start the step
+     * without an impulse go first: most of them stay open through the
+     * solve, and gathered so, whole groups of them are left alone by the
+     * sweeps (contact_kernel_wide.c, group_stays_open). Block by block, not
+     * across the whole colour: a thread's share of a colour is then still
+     * a run of neighbouring rows, and of both kinds. Gathered over the
+     * whole colour, two threads shared every region of the packing, and
+     * the shear workload at 10^4 disks ran at half the speed
+     * (docs/PERFORMANCE.md, 2026-12-24). */
+    for (int b = 0; b < block; b++) {
+        const int start = 4 * cs->block_first[b], end = 4 * cs->block_first[b + 1];
+        int rows[4 * RCD_WIDE_BLOCK_GROUPS], kept = 0;
+        for (int slot = start; slot < end; slot++)
+            if (cs->source_row[slot] >= 0 && !row_unloaded(&w->rows[cs->source_row[slot]]))
+                rows[kept++] = cs->source_row[slot];
+        int slot_unloaded = start;
+        for (int slot = start; slot < end; slot++)
+            if (cs->source_row[slot] >= 0 && row_unloaded(&w->rows[cs->source_row[slot]]))
+                cs->source_row[slot_unloaded++] = cs->source_row[slot];
+        memcpy(&cs->source_row[slot_unloaded], rows, (size_t)kept * sizeof rows[0]);
+    }
+    for (int slot = 0; slot < 4 * first; slot++)
+        if (cs->source_row[slot] >= 0) rcdWide_PutRow(&cs->groups[slot / 4], slot % 4, &w->rows[cs->source_row[slot]]);
     cs->colour_count = colour_count;
     cs->group_count = first;
     cs->serial_count = serial_count;

@@ -93,8 +93,8 @@ typedef struct rcdImpulseGroup {
  * contact count has peaked a step allocates nothing. A slot is a lane of a
  * group: slot s is lane s % 4 of group s / 4. */
 typedef struct rcdColouredSweep {
-    rcdRowGroup *groups;  /* copies of the coloured rows, by colour; within a colour those
-                             without an impulse first, each part in row order */
+    rcdRowGroup *groups;  /* copies of the coloured rows, by colour in row order, but within each
+                             block those without an impulse first */
     int *source_row;      /* index in rcdWorld.rows of each slot's copy; -1 for a pad */
     uint8_t *status;      /* sliding | rolling << 1 of each slot's last update */
     uint8_t *row_colour;  /* colour of each row of rcdWorld.rows; RCD_COLOUR_LIMIT: serial phase */
