@@ -13,7 +13,8 @@
  *   shear  the top wall driven at the inertial number I = 1e-3 with warm
  *          start: the shear laboratory's workload.
  * Per repeat: solver time per step, broad-phase time per step, sweeps per
- * step, NLGS contact updates per second (local solves / solver time). The
+ * step, NLGS contact updates per second (contacts times sweeps, those left
+ * alone as open included, / solver time). The
  * CSV has one row per scene and workload with the minimum and median over
  * repeats, and the solver variant and thread count it ran with. The packing
  * is always settled with the serial solver, so that every variant is

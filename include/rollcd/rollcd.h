@@ -161,7 +161,7 @@ typedef struct rcdCounters {
     int64_t nonconverged_steps;
     int64_t sweeps;
     int64_t broad_phase_rebuilds;
-    int64_t contact_updates; /* local solves done by NLGS */
+    int64_t contact_updates; /* contacts times sweeps, the ones left alone as open included */
 } rcdCounters;
 
 rcdCounters rcdWorld_GetCounters(const rcdWorld *world);
