@@ -135,9 +135,9 @@ static int measure(rcdWorld *world, const Scene *scene, const rcdPackingReport *
         const int got = rcdWorld_GetContacts(world, 0, contact_count, data);
         int sliding = 0, rolling = 0, unloaded = 0;
         for (int c = 0; c < got; c++) {
-            sliding += data[c].sliding;
-            rolling += data[c].rolling;
             const rcdContactData *d = &data[c];
+            sliding += d->sliding;
+            rolling += d->rolling;
             unloaded += d->normal_force == 0.0 && d->tangential_force == 0.0 && d->rolling_torque == 0.0;
         }
         if (got > 0) {

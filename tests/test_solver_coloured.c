@@ -92,8 +92,10 @@ static void compare_one_step(const rcdWorld *start, const char *label) {
                stats[v].residual, walls[v].top_force_x, walls[v].top_force_y);
 }
 
+/* As the colouring tells them: +0 in every component, bit for bit. */
 static bool row_unloaded(const rcdContactRow *row) {
-    return row->impulse.normal == 0.0 && row->impulse.tangential == 0.0 && row->impulse.rolling == 0.0;
+    static const rcdImpulse none = {0.0, 0.0, 0.0};
+    return memcmp(&row->impulse, &none, sizeof none) == 0;
 }
 
 /* Whether a block of the colouring starts at group g. */

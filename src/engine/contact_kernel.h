@@ -175,6 +175,14 @@ static inline rcdContactUpdate update_contact_relaxed(rcdVelocity *restrict v, r
     return update_contact_inlined(v, row, body_i_fixed, relaxation);
 }
 
+/* All three components +0, bit for bit (a -0 is not: the update turns it
+ * into +0). */
+static inline RCD_ALWAYS_INLINE bool impulse_is_plus_zero(rcdImpulse r) {
+    uint64_t bits[3];
+    memcpy(bits, &r, sizeof bits);
+    return (bits[0] | bits[1] | bits[2]) == 0;
+}
+
 /* Whether an update would leave a row and its bodies as they are: no
  * impulse (+0 in every component, since the update turns a -0 into +0)
  * and opening, Signorini's free normal velocity (update_contact_core's
@@ -184,9 +192,7 @@ static inline rcdContactUpdate update_contact_relaxed(rcdVelocity *restrict v, r
  * zero, though not the same bits); this test reads the normal velocity
  * only. */
 static inline RCD_ALWAYS_INLINE bool row_stays_open(const rcdVelocity *restrict v, const rcdContactRow *row) {
-    uint64_t bits[3];
-    memcpy(bits, &row->impulse, sizeof bits);
-    if ((bits[0] | bits[1] | bits[2]) != 0) return false;
+    if (!impulse_is_plus_zero(row->impulse)) return false;
     const rcdVelocity vi = v[row->i], vj = v[row->j];
     const double un = (vj.vx - vi.vx) * row->nx + (vj.vy - vi.vy) * row->ny;
     return un + row->normal_bias >= 0.0;

@@ -118,10 +118,6 @@ rcdStatus rcdColouredSweep_Reserve(rcdColouredSweep *cs, int contacts, int bodie
     return status == RCD_OK ? grow_bodies(cs, bodies) : status;
 }
 
-static bool row_unloaded(const rcdContactRow *row) {
-    return row->impulse.normal == 0.0 && row->impulse.tangential == 0.0 && row->impulse.rolling == 0.0;
-}
-
 void rcdContacts_Colour(rcdWorld *w) {
     rcdColouredSweep *cs = &w->coloured;
     const int count = w->contact_count;
@@ -197,19 +193,20 @@ void rcdContacts_Colour(rcdWorld *w) {
      * the shear workload at 10^4 disks ran at half the speed
      * (docs/PERFORMANCE.md, 2026-12-24). */
     for (int b = 0; b < block; b++) {
+        /* A stable partition in place: the unloaded rows move down as they
+         * come (never past the slot being read), the others wait in loaded.
+         * Pads lie only at the end of a colour's last block. */
         const int start = 4 * cs->block_first[b], end = 4 * cs->block_first[b + 1];
-        int rows[4 * RCD_WIDE_BLOCK_GROUPS], kept = 0;
-        for (int slot = start; slot < end; slot++)
-            if (cs->source_row[slot] >= 0 && !row_unloaded(&w->rows[cs->source_row[slot]]))
-                rows[kept++] = cs->source_row[slot];
-        int slot_unloaded = start;
-        for (int slot = start; slot < end; slot++)
-            if (cs->source_row[slot] >= 0 && row_unloaded(&w->rows[cs->source_row[slot]]))
-                cs->source_row[slot_unloaded++] = cs->source_row[slot];
-        memcpy(&cs->source_row[slot_unloaded], rows, (size_t)kept * sizeof rows[0]);
+        int loaded[4 * RCD_WIDE_BLOCK_GROUPS], loaded_count = 0, placed = start;
+        for (int slot = start; slot < end && cs->source_row[slot] >= 0; slot++) {
+            const int c = cs->source_row[slot];
+            if (impulse_is_plus_zero(w->rows[c].impulse)) cs->source_row[placed++] = c;
+            else loaded[loaded_count++] = c;
+        }
+        memcpy(&cs->source_row[placed], loaded, (size_t)loaded_count * sizeof loaded[0]);
+        for (int slot = start; slot < placed + loaded_count; slot++)
+            rcdWide_PutRow(&cs->groups[slot / 4], slot % 4, &w->rows[cs->source_row[slot]]);
     }
-    for (int slot = 0; slot < 4 * first; slot++)
-        if (cs->source_row[slot] >= 0) rcdWide_PutRow(&cs->groups[slot / 4], slot % 4, &w->rows[cs->source_row[slot]]);
     cs->colour_count = colour_count;
     cs->group_count = first;
     cs->serial_count = serial_count;
