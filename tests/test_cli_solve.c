@@ -140,6 +140,14 @@ int main(void) {
     check_refused("demo --disks 0", "rollcd demo: option --disks: '0' is not an integer in [1, ");
     check_refused("demo --seed 1.5", "option --seed: '1.5' is not an integer");
     check_refused("demo --mu-s abc", "rollcd demo: option --mu-s: 'abc' is not a finite number");
+    check_refused("demo --variant fast",
+                  "rollcd demo: option --variant: 'fast' is not one of serial coloured accelerated coloured-accelerated");
+    check_refused("demo --threads -1", "rollcd demo: option --threads: '-1' is not an integer in [0, 1024]");
+    /* ... and steps with the variant asked for, the default otherwise. */
+    CHECK(run("demo --disks 40 --steps 3", out, sizeof out) == 0);
+    CHECK(strstr(out, "coloured-accelerated variant") != NULL);
+    CHECK(run("demo --disks 40 --steps 3 --variant serial", out, sizeof out) == 0);
+    CHECK(strstr(out, "serial variant") != NULL && strstr(out, "coloured-accelerated variant") == NULL);
 
     /* A small packing's step, exported and solved again. */
     snprintf(args, sizeof args, "export-problem -o %s/step.dat --disks 40 --seed 2", dir);

@@ -43,7 +43,10 @@ static void usage(FILE *out) {
             "  --mu-s X         sliding friction coefficient (default 0.4)\n"
             "  --mu-r X         rolling friction coefficient (default 0.1)\n"
             "  --steps K        steps run after settling (default 200)\n"
-            "  --tolerance X    NLGS tolerance (default 1e-4)\n");
+            "  --tolerance X    NLGS tolerance (default 1e-4)\n"
+            "  --variant NAME   NLGS variant: serial, coloured, accelerated or coloured-accelerated\n"
+            "                   (default coloured-accelerated)\n"
+            "  --threads N      threads of the coloured variants, 0 for OpenMP's default (default 1)\n");
 }
 
 static int run_demo(int argc, char **argv) {
@@ -75,6 +78,11 @@ static int run_demo(int argc, char **argv) {
         } else if (strcmp(opt, "--steps") == 0) {
             ok = rcdCli_OptionInt("demo", opt, val, 0, 1000000000, &n);
             extra_steps = (int)n;
+        } else if (strcmp(opt, "--threads") == 0) {
+            ok = rcdCli_OptionInt("demo", opt, val, 0, RCD_SOLVER_MAX_THREADS, &n);
+            wdef.solver_threads = (int)n;
+        } else if (strcmp(opt, "--variant") == 0) {
+            ok = rcdCli_OptionVariant("demo", opt, val, &wdef.solver_variant);
         } else if (strcmp(opt, "--mu-s") == 0) ok = rcdCli_OptionNumber("demo", opt, val, false, &wdef.mu_s);
         else if (strcmp(opt, "--mu-r") == 0) ok = rcdCli_OptionNumber("demo", opt, val, false, &wdef.mu_r);
         else if (strcmp(opt, "--tolerance") == 0) ok = rcdCli_OptionNumber("demo", opt, val, false, &wdef.tolerance);
@@ -127,7 +135,8 @@ static int run_demo(int argc, char **argv) {
     const int64_t steps = after.steps - before.steps;
     const double applied = pdef.pressure * rep.box_width;
     if (steps > 0) {
-        printf("over %lld steps at rest (mu_s = %g, mu_r = %g):\n", (long long)steps, wdef.mu_s, wdef.mu_r);
+        printf("over %lld steps at rest (mu_s = %g, mu_r = %g, %s variant):\n", (long long)steps, wdef.mu_s, wdef.mu_r,
+               rcdSolverVariant_String(wdef.solver_variant));
         printf("  applied top force  sigma L = %.6f\n", applied);
         printf("  top wall reaction          = %.6f   (relative misfit %.2e)\n", fy_top / steps,
                fabs(fy_top / steps - applied) / applied);

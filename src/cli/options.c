@@ -32,3 +32,12 @@ bool rcdCli_OptionInt(const char *command, const char *option, const char *text,
     *out = value;
     return true;
 }
+
+bool rcdCli_OptionVariant(const char *command, const char *option, const char *text, rcdSolverVariant *out) {
+    if (rcdSolverVariant_FromString(text, out)) return true;
+    fprintf(stderr, "rollcd %s: option %s: '%s' is not one of", command, option, text);
+    for (int v = 0; v < (int)RCD_SOLVER_VARIANT_COUNT; v++)
+        fprintf(stderr, " %s", rcdSolverVariant_String((rcdSolverVariant)v));
+    fputc('\n', stderr);
+    return false;
+}

@@ -370,12 +370,7 @@ int rcdCommand_ExportProblem(int argc, char **argv) {
             if (k < 0) return 2;
             storage = (rcdMatrixStorage)k;
         } else if (strcmp(opt, "--variant") == 0) {
-            const char *variant_names[RCD_SOLVER_VARIANT_COUNT];
-            for (int v = 0; v < RCD_SOLVER_VARIANT_COUNT; v++)
-                variant_names[v] = rcdSolverVariant_String((rcdSolverVariant)v);
-            const int k = option_choice(command, opt, val, variant_names, RCD_SOLVER_VARIANT_COUNT);
-            if (k < 0) return 2;
-            wdef.solver_variant = (rcdSolverVariant)k;
+            if (!rcdCli_OptionVariant(command, opt, val, &wdef.solver_variant)) return 2;
         } else if (strcmp(opt, "--mu-s") == 0 || strcmp(opt, "--mu-r") == 0 || strcmp(opt, "--wall-mu-s") == 0 ||
                    strcmp(opt, "--wall-mu-r") == 0 || strcmp(opt, "--infinite-mu") == 0 ||
                    strcmp(opt, "--infinite-mu-r") == 0) {
