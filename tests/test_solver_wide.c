@@ -43,9 +43,9 @@ static double random_coefficient(rcdRandom *rng) {
 /* Contact k joins disk 2k+2 (or the bottom wall, body 0) and disk 2k+3, with
  * the Delassus entries rcdContacts_Build would give it. */
 static void random_colour(rcdRandom *rng, rcdContactRow *rows, int count, rcdVelocity *v, int bodies) {
-    v[0] = (rcdVelocity){0.0, 0.0, 0.0};
+    v[0] = (rcdVelocity){0.0, 0.0, 0.0, 0.0};
     for (int b = 1; b < bodies; b++)
-        v[b] = (rcdVelocity){uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -2, 2)};
+        v[b] = (rcdVelocity){uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -2, 2), 0.0};
     for (int k = 0; k < count; k++) {
         const bool wall = rcdRandom_Uniform(rng) < 0.25;
         const Disk di = random_disk(rng), dj = random_disk(rng);

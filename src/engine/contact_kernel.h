@@ -239,7 +239,7 @@ static inline void extrapolate_body(rcdVelocity *restrict v, rcdVelocity *restri
     const rcdVelocity now = *v, was = *before;
     *before = now;
     *v = (rcdVelocity){now.vx + beta * (now.vx - was.vx), now.vy + beta * (now.vy - was.vy),
-                       now.w + beta * (now.w - was.w)};
+                       now.w + beta * (now.w - was.w), 0.0};
 }
 
 /* Then, in the next sweep, each contact at its turn: y and its projection z

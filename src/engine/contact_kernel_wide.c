@@ -10,9 +10,13 @@
  * selected lane by lane, so the local solve has no branch that follows one
  * contact's state, and the arithmetic runs four wide. The rows come in
  * groups of four stored field by field (rcdRowGroup), so that a field of
- * four contacts is one load. Only the box problem's candidates are skipped
- * for the contacts that do not need them: those lanes are packed together
- * first (rcdWide_SweepGroups).
+ * four contacts is one load. A body's velocity is one 32-byte vector
+ * (rcdVelocity), so the four contacts' bodies are read with a load each and
+ * a transpose, and a body is updated with one load, add and store:
+ * gathering and scattering them component by component made a step up to
+ * 1.12 times as long (docs/PERFORMANCE.md, 2026-12-24). Only the box
+ * problem's candidates are skipped for the contacts that do not need them:
+ * those lanes are packed together first (rcdWide_SweepGroups).
  *
  * The result is the scalar update's, bit for bit: every lane does the same
  * IEEE operations in the same order as update_contact_inlined and
@@ -62,6 +66,33 @@ static inline RCD_ALWAYS_INLINE void store_mask4(long long *p, m4 x) { memcpy(p,
 
 #define LANES(field) load4(group->field)
 
+_Static_assert(sizeof(rcdVelocity) == 4 * sizeof(double), "a velocity is one vector");
+
+static inline RCD_ALWAYS_INLINE d4 load_velocity(const rcdVelocity *v) { return load4(&v->vx); }
+
+/* The velocities of four bodies (vx, vy, w, unused each) as three vectors of
+ * four: vx, vy and w. */
+static inline RCD_ALWAYS_INLINE void transpose_in(const d4 body[4], d4 *vx, d4 *vy, d4 *w) {
+    const m4 low = {0, 4, 2, 6}, high = {1, 5, 3, 7}, front = {0, 1, 4, 5}, back = {2, 3, 6, 7};
+    const d4 t0 = __builtin_shuffle(body[0], body[1], low), t1 = __builtin_shuffle(body[0], body[1], high);
+    const d4 t2 = __builtin_shuffle(body[2], body[3], low), t3 = __builtin_shuffle(body[2], body[3], high);
+    *vx = __builtin_shuffle(t0, t2, front);
+    *vy = __builtin_shuffle(t1, t3, front);
+    *w = __builtin_shuffle(t0, t2, back);
+}
+
+/* The inverse: four lanes' (x, y, w) as one vector a lane, unused 0. */
+static inline RCD_ALWAYS_INLINE void transpose_out(d4 x, d4 y, d4 w, d4 lane[4]) {
+    const m4 low = {0, 4, 2, 6}, high = {1, 5, 3, 7}, front = {0, 1, 4, 5}, back = {2, 3, 6, 7};
+    const d4 zero = {0.0, 0.0, 0.0, 0.0};
+    const d4 t0 = __builtin_shuffle(x, y, low), t1 = __builtin_shuffle(x, y, high);
+    const d4 t2 = __builtin_shuffle(w, zero, low), t3 = __builtin_shuffle(w, zero, high);
+    lane[0] = __builtin_shuffle(t0, t2, front);
+    lane[1] = __builtin_shuffle(t1, t3, front);
+    lane[2] = __builtin_shuffle(t0, t2, back);
+    lane[3] = __builtin_shuffle(t1, t3, back);
+}
+
 /* The box problem's candidates with component t (hold_t) or m held at +
  * and then - its bound, as in rcdLocal_SolveBox, each kept where its
  * violation is strictly below the best so far. Where the held bound is not
@@ -106,17 +137,18 @@ static inline RCD_ALWAYS_INLINE void apply_to_lanes_where(rcdVelocity *restrict 
     const d4 dvjw = ij * (-LANES(radius_j) * dt - dm);
     const d4 dvix = mni * dn * nx + mti * dt * tx, dviy = mni * dn * ny + mti * dt * ty;
     const d4 dviw = ii * (-LANES(radius_i) * dt + dm);
+    /* Body i's x and y are decreased: x - y is x + (-y) in IEEE arithmetic,
+     * so adding the negated changes gives the scalar update's bits. */
+    d4 to_j[4], to_i[4];
+    transpose_out(dvjx, dvjy, dvjw, to_j);
+    transpose_out(-dvix, -dviy, dviw, to_i);
     for (int l = 0; l < group->lanes; l++) {
         if (!where[l]) continue;
         rcdVelocity *pj = &v[group->j[l]];
-        pj->vx += dvjx[l];
-        pj->vy += dvjy[l];
-        pj->w += dvjw[l];
+        store4(&pj->vx, load_velocity(pj) + to_j[l]);
         if (group->i[l] != BODY_BOTTOM_WALL) {
             rcdVelocity *pi = &v[group->i[l]];
-            pi->vx -= dvix[l];
-            pi->vy -= dviy[l];
-            pi->w += dviw[l];
+            store4(&pi->vx, load_velocity(pi) + to_i[l]);
         }
     }
 }
@@ -168,15 +200,14 @@ static inline RCD_ALWAYS_INLINE void solve_free_lanes(const rcdVelocity *restric
                                                       ChunkLanes *lanes, int first, bool fused,
                                                       rcdImpulseGroup *previous, d4 beta) {
     const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
-    rcdVelocity vi[4], vj[4];
+    d4 body_i[4], body_j[4];
     for (int l = 0; l < 4; l++) {
-        vi[l] = v[group->i[l]];
-        vj[l] = v[group->j[l]];
+        body_i[l] = load_velocity(&v[group->i[l]]);
+        body_j[l] = load_velocity(&v[group->j[l]]);
     }
-    const d4 vix = {vi[0].vx, vi[1].vx, vi[2].vx, vi[3].vx}, viy = {vi[0].vy, vi[1].vy, vi[2].vy, vi[3].vy};
-    const d4 viw = {vi[0].w, vi[1].w, vi[2].w, vi[3].w};
-    const d4 vjx = {vj[0].vx, vj[1].vx, vj[2].vx, vj[3].vx}, vjy = {vj[0].vy, vj[1].vy, vj[2].vy, vj[3].vy};
-    const d4 vjw = {vj[0].w, vj[1].w, vj[2].w, vj[3].w};
+    d4 vix, viy, viw, vjx, vjy, vjw;
+    transpose_in(body_i, &vix, &viy, &viw);
+    transpose_in(body_j, &vjx, &vjy, &vjw);
     const d4 nx = LANES(nx), ny = LANES(ny), radius_i = LANES(radius_i), radius_j = LANES(radius_j);
 
     /* local_velocity */
@@ -242,12 +273,10 @@ static inline RCD_ALWAYS_INLINE bool group_stays_open(const rcdVelocity *restric
     m4 unloaded = ((m4)LANES(impulse_n) | (m4)LANES(impulse_t) | (m4)LANES(impulse_m)) == none;
     if (fused) unloaded &= ((m4)load4(previous->n) | (m4)load4(previous->t) | (m4)load4(previous->m)) == none;
     if (!(unloaded[0] & unloaded[1] & unloaded[2] & unloaded[3])) return false;
-    d4 dvx, dvy;
-    for (int l = 0; l < 4; l++) {
-        const rcdVelocity *vi = &v[group->i[l]], *vj = &v[group->j[l]];
-        dvx[l] = vj->vx - vi->vx;
-        dvy[l] = vj->vy - vi->vy;
-    }
+    d4 relative[4], dvx, dvy, dvw;
+    for (int l = 0; l < 4; l++) relative[l] = load_velocity(&v[group->j[l]]) - load_velocity(&v[group->i[l]]);
+    transpose_in(relative, &dvx, &dvy, &dvw);
+    (void)dvw;
     const m4 opens = dvx * LANES(nx) + dvy * LANES(ny) + LANES(normal_bias) >= splat4(0.0);
     return opens[0] & opens[1] & opens[2] & opens[3];
 }

@@ -147,7 +147,7 @@ rcdStatus rcdWorld_Create(const rcdWorldDef *def, rcdWorld **out) {
         w->mass[b] = INFINITY;
         w->inv_mass[b] = 0.0;
         w->inv_inertia[b] = 0.0;
-        w->velocity[b] = (rcdVelocity){0.0, 0.0, 0.0};
+        w->velocity[b] = (rcdVelocity){0.0, 0.0, 0.0, 0.0};
     }
     w->y[BODY_BOTTOM_WALL] = def->bottom_wall_y;
     w->y[BODY_TOP_WALL] = def->top_wall_enabled ? def->top_wall_y : INFINITY;
@@ -203,7 +203,7 @@ rcdStatus rcdWorld_AddDisk(rcdWorld *w, const rcdDiskDef *d, int *index) {
     w->mass[b] = mass;
     w->inv_mass[b] = 1.0 / mass;
     w->inv_inertia[b] = 1.0 / inertia;
-    w->velocity[b] = (rcdVelocity){d->velocity_x, d->velocity_y, d->angular_velocity};
+    w->velocity[b] = (rcdVelocity){d->velocity_x, d->velocity_y, d->angular_velocity, 0.0};
     w->bottom_impulse[b] = (rcdImpulse){0};
     w->top_impulse[b] = (rcdImpulse){0};
     w->bottom_active[b] = w->top_active[b] = 0;
@@ -238,7 +238,7 @@ int rcdWorld_GetDisks(const rcdWorld *w, int first, int capacity, rcdDiskState *
 rcdStatus rcdWorld_SetDiskVelocity(rcdWorld *w, int index, double vx, double vy, double omega) {
     if (!w || index < 0 || index >= rcdWorld_GetDiskCount(w)) return RCD_ERR_INVALID_ARGUMENT;
     if (!isfinite(vx) || !isfinite(vy) || !isfinite(omega)) return RCD_ERR_INVALID_ARGUMENT;
-    w->velocity[index + BODY_FIRST_DISK] = (rcdVelocity){vx, vy, omega};
+    w->velocity[index + BODY_FIRST_DISK] = (rcdVelocity){vx, vy, omega, 0.0};
     w->detection_valid = false;
     return RCD_OK;
 }

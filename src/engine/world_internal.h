@@ -15,8 +15,11 @@
 
 enum { BODY_BOTTOM_WALL = 0, BODY_TOP_WALL = 1, BODY_FIRST_DISK = 2 };
 
+/* 32 bytes, so that the coloured sweeps' wide kernel reads and updates a
+ * body's velocity with one vector load and store (contact_kernel_wide.c);
+ * unused stays 0. */
 typedef struct rcdVelocity {
-    double vx, vy, w;
+    double vx, vy, w, unused;
 } rcdVelocity;
 
 typedef struct rcdImpulse {

@@ -159,7 +159,7 @@ static rcdStatus load_bodies(rcdWorld *world, rcdByteReader *r) {
         world->mass[b] = v[4];
         world->inv_mass[b] = v[5];
         world->inv_inertia[b] = v[6];
-        world->velocity[b] = (rcdVelocity){v[7], v[8], v[9]};
+        world->velocity[b] = (rcdVelocity){v[7], v[8], v[9], 0.0};
         world->bottom_gap[b] = v[10];
         world->top_gap[b] = v[11];
         world->broad.x_built[b] = v[12];
