@@ -89,6 +89,9 @@ add_executable(rollcd_bench ${PROJECT_SOURCE_DIR}/bench/bench.c)
 target_include_directories(rollcd_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rollcd_bench PRIVATE rollcd)
 
+add_executable(rollcd_bench_quasistatic ${PROJECT_SOURCE_DIR}/bench/quasistatic/quasistatic.c)
+target_link_libraries(rollcd_bench_quasistatic PRIVATE rollcd)
+
 add_executable(rollcd_step_log ${PROJECT_SOURCE_DIR}/bench/step_log.c)
 target_link_libraries(rollcd_step_log PRIVATE rollcd)
 

@@ -35,6 +35,9 @@ CASES = [
     ("[sample]\n;" + "x" * 250 + "\n", [], "t.ini:2: line longer than 198 characters"),
     ("[sample]\nseed = 1\nd_min = " + "1" * 300 + "\n", [], "t.ini:3: line longer than 198 characters"),
     ("preset = nowhere\n", [], "t.ini:1: key 'preset': unknown preset 'nowhere'"),
+    # A retired key is read only at its old default (as finished runs print it).
+    ("[faults]\nmax_speed_factor = 50\n", [], "t.ini:2: key 'faults.max_speed_factor' was retired: use faults.max_speed"),
+    (None, ["--set", "faults.max_speed_factor=100"], "--set: key 'faults.max_speed_factor' was retired: use faults.max_speed"),
     # --- values
     ("[sample]\nn_particles =\n", [], "t.ini:2: key 'sample.n_particles': empty value (expected an integer)"),
     ("[sample]\nn_particles = -5\n", [], "t.ini:2: key 'sample.n_particles': -5 is out of range"),
@@ -149,6 +152,8 @@ ACCEPTED = [
     ("[sample]\nsettle_variant = solver\n[solver]\nvariant = serial\n", ["settle_variant = solver", "variant = serial"]),
     # Stored as 0, serial must not read back as "solver" (stored as -1).
     ("[sample]\nsettle_variant = serial\n", ["settle_variant = serial", "variant = coloured-accelerated"]),
+    # A finished run's config.ini from before faults.max_speed: the old default reads as the new one.
+    ("[faults]\nmax_speed_factor = 100\n", ["max_speed = 10"]),
     # One key for the pressure of both the settling and the shear.
     ("[shear]\npressure = 2.5\n", ["pressure = 2.5"]),
 ]

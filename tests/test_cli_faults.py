@@ -51,7 +51,7 @@ def main():
     skipped = 0
     try:
         for name, extra, words in [
-            ("runaway", ["--set", "faults.max_speed_factor=0.5"], ["runaway velocity", "largest disk speed"]),
+            ("runaway", ["--set", "faults.max_speed=1e-9"], ["runaway velocity", "largest disk speed"]),
             ("stuck", ["--set", "solver.max_sweeps=1", "--set", "faults.max_nonconverged_streak=5"],
              ["solver not converging", "steps in a row 5"]),
         ]:

@@ -24,6 +24,11 @@ RESULTS = os.path.join(SOURCE, "results", "estrada2008-reduced", "cases")
 # its behaviour (docs/LAB.md: 0 and 'solver' mean the solver's own).
 ADDED_SINCE = {"sample.settle_max_sweeps": "0", "sample.settle_time_step": "0", "sample.settle_variant": "solver"}
 NOT_READ = {"solver.threads"}
+# Keys retired since, at the old default the finished cases hold, and their
+# replacements at the default that the config reader gives them for it
+# (src/io/config.c, retired_keys): a fault rule that never tripped.
+RETIRED = {"faults.max_speed_factor": ("100", "faults.max_speed", "10")}
+REPLACEMENTS = {new: value for _, new, value in RETIRED.values()}
 
 
 def resolved(path):
@@ -64,6 +69,10 @@ with tempfile.TemporaryDirectory() as work:
             if key in NOT_READ or now.get(key) == then.get(key):
                 continue
             if key not in then and ADDED_SINCE.get(key) == now.get(key):
+                continue
+            if key not in now and key in RETIRED and RETIRED[key][0] == then.get(key):
+                continue
+            if key not in then and REPLACEMENTS.get(key) == now.get(key):
                 continue
             problems.append(f"{key}: {then.get(key, '(absent)')} then, {now.get(key, '(absent)')} now")
         if problems:

@@ -100,7 +100,14 @@ typedef struct rcdShearDef {
     int observe_interval;    /* steps between observer calls, default 100 */
     /* Faults stop the run with RCD_ERR_NUMERICAL, the state saying which
      * (rcdShearState.fault); 0 switches a check off. */
-    double max_speed_factor;     /* runaway: a disk faster than this times the wall velocity, default 100 */
+    /* Runaway: a disk faster than the top wall's speed plus this many
+     * sqrt(sigma/rho), default 10. Judged on the pressure's velocity scale,
+     * not the wall's: a dense flow under sigma moves no disk faster than
+     * about sqrt(sigma/rho) relative to the wall (a disk pushed by sigma d
+     * over one diameter reaches 1.6 sqrt(sigma/rho)), whatever the shear
+     * rate, while a rattler's bounce in a quasi-static flow can exceed 100
+     * times the wall's speed (docs/LAB.md, "Faults"). */
+    double max_speed;
     int max_nonconverged_streak; /* this many steps in a row ending at the sweep limit, default 10000 */
     int max_detached_steps;      /* this many steps in a row without a force on the top wall, default 1000 */
 } rcdShearDef;
@@ -143,6 +150,7 @@ typedef struct rcdShearSummary {
     int64_t nonconverged_steps;
     double max_overlap;          /* over the whole run */
     double max_residual;
+    double max_disk_speed;       /* over the whole run, in units of sqrt(sigma/rho) since rho = 1 */
 } rcdShearSummary;
 
 /* Shears a world built by rcdPacking_Create (or any world with a top wall)
@@ -162,6 +170,7 @@ typedef struct rcdShearState {
     int64_t steady_steps;
     double ratio_sum, rate_sum, height_sum; /* over the steady-state window */
     double max_overlap, max_residual;
+    double max_disk_speed;  /* the largest disk speed after any step (the runaway check's quantity) */
     int64_t sweeps_at_start, nonconverged_at_start; /* world counters when the shear began */
     int64_t nonconverged_streak, detached_streak;    /* steps in a row, for the fault checks */
     int64_t closing_rounds;                          /* over the shear, rcdStepStats.contact_rounds summed */

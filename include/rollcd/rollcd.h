@@ -149,8 +149,15 @@ typedef struct rcdStepStats {
     int candidate_count;     /* disk pairs in the broad-phase list */
     bool broad_phase_rebuilt;
     double max_overlap;      /* largest overlap, over all candidates, after the step */
-    double broad_phase_seconds;
-    double solver_seconds;
+    double broad_phase_seconds; /* detection, contact building and integration */
+    double solver_seconds;      /* the solves, closing rounds and residual */
+    /* The same wall time by stage (they add up to the two above): */
+    double detect_seconds;      /* broad phase and narrow phase */
+    double build_seconds;       /* the step's contact rows (local frames, Delassus blocks, colours) */
+    double solve_seconds;       /* the warm start and the first NLGS solve */
+    double closing_seconds;     /* the closing rounds, their rebuilds included */
+    double residual_seconds;    /* the stop-independent residual and storing the impulses */
+    double integrate_seconds;   /* positions */
 } rcdStepStats;
 
 /* Advances one time step. stats may be NULL. */

@@ -678,6 +678,10 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume) {
     fprintf(js, "  \"steady_snapshots\": %lld,\n", (long long)run.averages.snapshot_count);
     fprintf(js, "  \"pdf_frames\": %lld,\n", (long long)run.pooled_frames);
     rcdJson_Number(js, "max_overlap", sum.max_overlap / rep.mean_diameter, true);
+    /* The runaway check's quantity and the wall's speed, in sqrt(sigma/rho):
+     * how far a run stayed from faults.max_speed. */
+    rcdJson_Number(js, "max_disk_speed", sum.max_disk_speed / sqrt(config.shear.pressure), true);
+    rcdJson_Number(js, "wall_velocity", shear_state.wall_velocity / sqrt(config.shear.pressure), true);
     rcdJson_Number(js, "sweeps_mean", sum.sweeps_mean, true);
     rcdJson_Number(js, "closing_rounds_mean", sum.closing_rounds_mean, true);
     fprintf(js, "  \"steps\": %lld,\n", (long long)sum.steps);

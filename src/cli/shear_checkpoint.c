@@ -20,8 +20,9 @@ static const char RUN_MAGIC[8] = {'R', 'C', 'D', 'S', 'H', 'E', 'A', 'R'};
  * refused (with the versions named) rather than resumed with a count that
  * would leave out its first part. Version 4 added the wall time of the
  * packing's settling, so that a resumed run still reports the shear's own
- * time apart from it. */
-enum { RUN_VERSION = 4 };
+ * time apart from it. Version 5 added the largest disk speed, which
+ * summary.json reports. */
+enum { RUN_VERSION = 5 };
 
 static double clock_seconds(void) {
     struct timespec ts;
@@ -70,8 +71,9 @@ static bool get_mean(rcdByteReader *r, rcdRunningMean *m) {
 
 static void put_state(rcdByteWriter *w, const rcdShearState *s) {
     const double values[] = {s->wall_velocity, s->initial_height, s->strain, s->ratio_sum,
-                             s->rate_sum,      s->height_sum,     s->max_overlap, s->max_residual};
-    rcdBytes_PutDoubles(w, values, 8);
+                             s->rate_sum,      s->height_sum,     s->max_overlap, s->max_residual,
+                             s->max_disk_speed};
+    rcdBytes_PutDoubles(w, values, 9);
     const int64_t counts[] = {s->steps,           s->steady_steps,        s->sweeps_at_start,
                               s->nonconverged_at_start, s->nonconverged_streak, s->detached_streak,
                               s->closing_rounds};
@@ -79,16 +81,16 @@ static void put_state(rcdByteWriter *w, const rcdShearState *s) {
 }
 
 static bool get_state(rcdByteReader *r, rcdShearState *s) {
-    double v[8];
-    rcdBytes_GetDoubles(r, v, 8);
+    double v[9];
+    rcdBytes_GetDoubles(r, v, 9);
     int64_t c[7];
     for (int k = 0; k < 7; k++) c[k] = rcdBytes_GetInt(r);
     *s = (rcdShearState){.wall_velocity = v[0], .initial_height = v[1], .strain = v[2], .ratio_sum = v[3],
-                         .rate_sum = v[4], .height_sum = v[5], .max_overlap = v[6], .max_residual = v[7],
+                         .rate_sum = v[4], .height_sum = v[5], .max_overlap = v[6], .max_residual = v[7], .max_disk_speed = v[8],
                          .steps = c[0], .steady_steps = c[1], .sweeps_at_start = c[2], .nonconverged_at_start = c[3],
                          .nonconverged_streak = c[4], .detached_streak = c[5], .closing_rounds = c[6]};
     bool ok = true;
-    for (int k = 0; k < 8; k++) ok = ok && isfinite(v[k]);
+    for (int k = 0; k < 9; k++) ok = ok && isfinite(v[k]);
     for (int k = 0; k < 7; k++) ok = ok && c[k] >= 0;
     return ok && v[1] > 0.0;
 }

@@ -55,19 +55,21 @@ rcdStatus rcdWorld_Step(rcdWorld *w, rcdStepStats *stats_out) {
     memset(&stats, 0, sizeof stats);
     rcdStatus status;
 
-    double t0 = now_seconds();
+    const double t0 = now_seconds();
     if (!w->detection_valid) {
         status = rcdContacts_Detect(w, &stats.broad_phase_rebuilt);
         if (status != RCD_OK) return status;
     }
+    const double t_detected = now_seconds();
     status = rcdContacts_Build(w);
     if (status != RCD_OK) return status;
-    double t1 = now_seconds();
+    const double t1 = now_seconds();
 
     memcpy(w->velocity_start, w->velocity, (size_t)w->body_count * sizeof(rcdVelocity));
     apply_external_impulses(w);
     rcdContacts_WarmStart(w);
     rcdContacts_Solve(w, &stats);
+    const double t_solved = now_seconds();
     /* Pairs the solved step would close without enforcing them: enforce them
      * too and solve the step again from its start, warm-started from the
      * impulses just found (rcdContacts_EnforceClosing says why). A round
@@ -85,10 +87,11 @@ rcdStatus rcdWorld_Step(rcdWorld *w, rcdStepStats *stats_out) {
         sweeps += stats.sweeps;
         stats.contact_rounds++;
     }
+    const double t_closed = now_seconds();
     stats.sweeps = sweeps;
     stats.residual = rcdContacts_Residual(w);
     rcdContacts_StoreImpulses(w);
-    double t2 = now_seconds();
+    const double t2 = now_seconds();
 
     const bool finite = integrate_positions(w);
     w->detection_valid = false;
@@ -99,17 +102,24 @@ rcdStatus rcdWorld_Step(rcdWorld *w, rcdStepStats *stats_out) {
         if (stats_out) *stats_out = stats;
         return RCD_ERR_NUMERICAL;
     }
+    const double t_integrated = now_seconds();
 
     bool rebuilt = false;
     status = rcdContacts_Detect(w, &rebuilt);
     if (status != RCD_OK) return status;
     stats.broad_phase_rebuilt = stats.broad_phase_rebuilt || rebuilt;
-    double t3 = now_seconds();
+    const double t3 = now_seconds();
 
     stats.candidate_count = w->broad.pair_count;
     stats.max_overlap = w->max_overlap;
     stats.broad_phase_seconds = (t1 - t0) + (t3 - t2);
     stats.solver_seconds = t2 - t1;
+    stats.detect_seconds = (t_detected - t0) + (t3 - t_integrated);
+    stats.build_seconds = t1 - t_detected;
+    stats.solve_seconds = t_solved - t1;
+    stats.closing_seconds = t_closed - t_solved;
+    stats.residual_seconds = t2 - t_closed;
+    stats.integrate_seconds = t_integrated - t2;
     if (stats_out) *stats_out = stats;
     return RCD_OK;
 }

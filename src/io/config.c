@@ -94,8 +94,8 @@ static const KeySpec keys[] = {
     {"shear", "strain", KEY_DOUBLE, AT(shear.strain), 0, 1e6, true, "-", "cumulative shear strain to reach"},
     {"shear", "steady_fraction", KEY_DOUBLE, AT(shear.steady_fraction), 0, 1, true, "-",
      "averages over this last fraction of the strain"},
-    {"faults", "max_speed_factor", KEY_DOUBLE, AT(shear.max_speed_factor), 0, 1e12, false, "-",
-     "runaway: stop when a disk moves faster than this times the top wall velocity; 0: off"},
+    {"faults", "max_speed", KEY_DOUBLE, AT(shear.max_speed), 0, 1e12, false, "sqrt(sigma/rho)",
+     "runaway: stop when a disk moves faster than the top wall's speed plus this; 0: off"},
     {"faults", "max_nonconverged_streak", KEY_INT, AT(shear.max_nonconverged_streak), 0, 1e9, false, "steps",
      "stop after this many steps in a row at the sweep limit; 0: off"},
     {"faults", "max_detached_steps", KEY_INT, AT(shear.max_detached_steps), 0, 1e9, false, "steps",
@@ -135,6 +135,30 @@ static const KeySpec keys[] = {
      "wall-clock time between checkpoints; 0: none by time"},
 };
 #undef AT
+
+/* Keys of earlier releases, still printed in the config.ini and case.ini
+ * of finished runs and studies. A retired key is read only at the value
+ * every such file holds unless a user changed it (its old default), and then
+ * stands for the replacement's default: finished cases stay finished and
+ * resumable, since a fault rule that never tripped left the run as it was.
+ * Any other value is refused, naming the replacement. */
+typedef struct RetiredKey {
+    const char *section, *name;
+    double old_default;
+    const char *replacement;
+} RetiredKey;
+static const RetiredKey retired_keys[] = {
+    {"faults", "max_speed_factor", 100.0,
+     "faults.max_speed (the runaway limit is now the wall's speed plus this many sqrt(sigma/rho))"},
+};
+
+static const RetiredKey *find_retired(const char *section, const char *name) {
+    for (size_t k = 0; k < sizeof retired_keys / sizeof retired_keys[0]; k++)
+        if (strcmp(retired_keys[k].section, section) == 0 && strcmp(retired_keys[k].name, name) == 0)
+            return &retired_keys[k];
+    return NULL;
+}
+
 enum { KEY_COUNT = sizeof keys / sizeof keys[0] };
 _Static_assert((int)KEY_COUNT <= (int)RCD_CONFIG_KEY_CAPACITY, "rcdConfig.origin_line is too short for the key table");
 
@@ -486,6 +510,14 @@ static int on_entry(void *user, const char *section, const char *name, const cha
         return s->status == RCD_OK;
     }
     const KeySpec *key = find_key(section, name);
+    const RetiredKey *retired = key ? NULL : find_retired(section, name);
+    if (retired) {
+        char *end = NULL;
+        const double old = strtod(value, &end);
+        if (end != value && *end == '\0' && old == retired->old_default) return 1;
+        refuse(s, "key '%s.%s' was retired: use %s", section, quoted, retired->replacement);
+        return 0;
+    }
     if (!key) {
         const KeySpec *other = find_name(name);
         if (section[0] == '\0' && other)
@@ -604,6 +636,11 @@ rcdStatus rcdConfig_Set(rcdConfig *c, const char *assignment, char *message, siz
     memcpy(name, dot + 1, name_length);
     name[name_length] = '\0';
     const KeySpec *key = find_key(section, name);
+    const RetiredKey *retired = key ? NULL : find_retired(section, name);
+    if (retired) {
+        say(message, capacity, "--set: key '%s.%s' was retired: use %s", section, name, retired->replacement);
+        return RCD_ERR_INVALID_ARGUMENT;
+    }
     if (!key) {
         const KeySpec *other = find_name(name);
         if (other)

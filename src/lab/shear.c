@@ -14,7 +14,7 @@ rcdShearDef rcdDefaultShearDef(void) {
         .mean_diameter = 0.0,
         .steady_fraction = 0.6,
         .observe_interval = 100,
-        .max_speed_factor = 100.0,
+        .max_speed = 10.0,
         .max_nonconverged_streak = 10000,
         .max_detached_steps = 1000,
     };
@@ -28,7 +28,7 @@ static rcdStatus validate(const rcdShearDef *d) {
     if (!(d->mean_diameter > 0.0 && isfinite(d->mean_diameter))) return RCD_ERR_INVALID_ARGUMENT;
     if (!(d->steady_fraction > 0.0 && d->steady_fraction <= 1.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (d->observe_interval < 1) return RCD_ERR_INVALID_ARGUMENT;
-    if (!(d->max_speed_factor >= 0.0 && isfinite(d->max_speed_factor))) return RCD_ERR_INVALID_ARGUMENT;
+    if (!(d->max_speed >= 0.0 && isfinite(d->max_speed))) return RCD_ERR_INVALID_ARGUMENT;
     if (d->max_nonconverged_streak < 0 || d->max_detached_steps < 0) return RCD_ERR_INVALID_ARGUMENT;
     return RCD_OK;
 }
@@ -56,8 +56,11 @@ static rcdStatus check_faults(const rcdWorld *world, const rcdShearDef *def, rcd
                               const rcdStepStats *stats, const rcdWallState *walls) {
     state->nonconverged_streak = stats->converged ? 0 : state->nonconverged_streak + 1;
     state->detached_streak = walls->top_force_y != 0.0 ? 0 : state->detached_streak + 1;
-    if (def->max_speed_factor > 0.0) {
-        const double speed = rcdWorld_GetMaxDiskSpeed(world), limit = def->max_speed_factor * state->wall_velocity;
+    const double speed = rcdWorld_GetMaxDiskSpeed(world);
+    state->max_disk_speed = fmax(state->max_disk_speed, speed);
+    if (def->max_speed > 0.0) {
+        /* rho = 1 in rollcd's units, so sqrt(sigma/rho) = sqrt(sigma). */
+        const double limit = fabs(state->wall_velocity) + def->max_speed * sqrt(def->pressure);
         if (!(speed <= limit)) return fault(state, RCD_SHEAR_FAULT_RUNAWAY, speed, limit);
     }
     if (def->max_nonconverged_streak > 0 && state->nonconverged_streak >= def->max_nonconverged_streak)
@@ -136,6 +139,7 @@ rcdStatus rcdShear_Continue(rcdWorld *world, const rcdShearDef *def, rcdShearSta
     sum.initial_height = state->initial_height;
     sum.max_overlap = state->max_overlap;
     sum.max_residual = state->max_residual;
+    sum.max_disk_speed = state->max_disk_speed;
     if (state->steady_steps > 0) {
         sum.wall_ratio_mean = state->ratio_sum / state->steady_steps;
         sum.inertial_number_mean = state->rate_sum / state->steady_steps * def->mean_diameter / sqrt(def->pressure);

@@ -12,13 +12,16 @@ summary = json.load(open(f"{run}/summary.json"))
 required = ["mu_star", "mu_star_wall", "mu_partial", "k", "nu", "nu_star", "z", "z_load", "alpha_n", "beta_n",
             "alpha_t", "beta_t", "alpha_m", "beta_m", "anisotropy", "xi0", "inertial_number", "mean_diameter",
             "n_particles", "strain", "max_overlap", "sweeps_mean", "nonconverged_steps", "wall_time_s", "mu_s",
-            "mu_r"]
+            "mu_r", "max_disk_speed", "wall_velocity"]
 missing = [k for k in required if k not in summary]
 assert not missing, f"missing keys {missing}"
 # The wall time splits into the packing's settling and the shear.
 settle, shear, wall = summary["settle_wall_time_s"], summary["shear_wall_time_s"], summary["wall_time_s"]
 assert 0 < settle < wall and 0 < shear < wall, (settle, shear, wall)
 assert math.isclose(settle + shear, wall, rel_tol=1e-9), (settle, shear, wall)
+# The disks next to the top wall move with it; none may pass the runaway limit.
+assert summary["wall_velocity"] > 0 and summary["wall_velocity"] <= summary["max_disk_speed"], summary
+assert summary["max_disk_speed"] < summary["wall_velocity"] + 10, summary
 assert set(summary["mu_partial"]) == {"s_nr", "ns_r", "s_r", "ns_nr"}
 # The partial coefficients add up to mu* snapshot by snapshot, hence on average.
 partial = sum(summary["mu_partial"].values())
