@@ -56,6 +56,14 @@ int main(void) {
     snprintf(args, sizeof args, "solve %s/tests/data/fc2d/FrictionContactProblem00237.dat --tolerance 1e-7", source);
     CHECK(run(args, out, sizeof out) == 0);
     CHECK(strstr(out, "376 contacts") && strstr(out, "converged after") && strstr(out, "Siconos error"));
+    /* Momentum by default, the plain NLGS on request. */
+    CHECK(strstr(out, "NLGS with momentum"));
+    snprintf(args, sizeof args, "solve %s/tests/data/fc2d/FrictionContactProblem00237.dat --json --no-momentum", source);
+    CHECK(run(args, out, sizeof out) == 0);
+    CHECK(strstr(out, "\"momentum\": false"));
+    snprintf(args, sizeof args, "solve %s/tests/data/fc2d/FrictionContactProblem00237.dat --json", source);
+    CHECK(run(args, out, sizeof out) == 0);
+    CHECK(strstr(out, "\"momentum\": true"));
     snprintf(args, sizeof args,
              "solve %s/tests/data/fc2d/rolling_fc2d_dense_3contacts.dat --json --tolerance 1e-10 --order symmetric "
              "--solution %s/r.txt",

@@ -9,10 +9,11 @@
  *       cost at 1e-4) and then at I = 1e-4 for gamma = 0.01 (the change of
  *       rate), and writes the world's state image to STATE and what the
  *       preparation measured to STATE.txt.
- *   rollcd_bench_quasistatic measure --state STATE [--steps K] [--threads T]
- *       [--variant NAME] [--label TEXT] [--csv FILE]
- *       shears the prepared state at I = 1e-4 for K steps (default 2000) and
- *       prints, per step: sweeps, the wall time by stage (rcdStepStats), the
+ *   rollcd_bench_quasistatic measure --state STATE [--steps K] [--windows W]
+ *       [--threads T] [--variant NAME] [--label TEXT] [--csv FILE]
+ *       shears the prepared state at I = 1e-4 for W windows (default 1) of
+ *       K steps (default 2000), one after the other, and prints for each
+ *       window, per step: sweeps, the wall time by stage (rcdStepStats), the
  *       measurements the shear command takes at its default interval
  *       (output.sample_strain = 0.01, amortised over the steps between two),
  *       the memory, and the projected cost of one article case: settling
@@ -45,8 +46,8 @@ static double now_seconds(void) {
 
 static int usage(void) {
     fprintf(stderr, "usage: rollcd_bench_quasistatic prepare --disks N [--seed S] -o STATE\n"
-                    "       rollcd_bench_quasistatic measure --state STATE [--steps K] [--threads T] "
-                    "[--variant NAME] [--label TEXT] [--csv FILE]\n");
+                    "       rollcd_bench_quasistatic measure --state STATE [--steps K] [--windows W] "
+                    "[--threads T] [--variant NAME] [--label TEXT] [--csv FILE]\n");
     return 2;
 }
 
@@ -159,7 +160,7 @@ typedef struct Stages {
     double detect, build, solve, closing, residual, integrate;
 } Stages;
 
-static int measure(const char *state, int steps, int threads, const char *variant_name, const char *label,
+static int measure(const char *state, int steps, int windows, int threads, const char *variant_name, const char *label,
                    const char *csv_path) {
     FILE *f = fopen(state, "rb");
     if (!f) {
@@ -202,62 +203,73 @@ static int measure(const char *state, int steps, int threads, const char *varian
     }
     /* The drive is set from the height now, within a fraction of a percent
      * of the preparing run's: the flow goes on at I = 1e-4. */
-    const rcdCounters c0 = rcdWorld_GetCounters(world);
-    Stages t = {0};
-    double max_overlap = 0.0, contacts = 0.0;
-    int64_t rounds = 0;
-    const double t0 = now_seconds();
-    for (int k = 0; k < steps; k++) {
-        rcdStepStats st;
-        const rcdStatus status = rcdWorld_Step(world, &st);
-        if (status != RCD_OK) {
-            fprintf(stderr, "measure: step %d failed: %s\n", k, rcdStatus_String(status));
-            return 1;
-        }
-        t.detect += st.detect_seconds;
-        t.build += st.build_seconds;
-        t.solve += st.solve_seconds;
-        t.closing += st.closing_seconds;
-        t.residual += st.residual_seconds;
-        t.integrate += st.integrate_seconds;
-        rounds += st.contact_rounds;
-        contacts += st.contact_count;
-        max_overlap = fmax(max_overlap, st.max_overlap);
-    }
-    const double total = now_seconds() - t0;
-    const rcdCounters c1 = rcdWorld_GetCounters(world);
-    /* The shear command measures every sample_strain, i.e. every this many
-     * steps at I = 1e-4: the cost of one measurement spread over them. */
-    const double steps_per_measurement =
-        SAMPLE_STRAIN / (QUASI_STATIC_I / diameter * rcdWorld_GetDef(world)->time_step);
-    const double measure_per_step = measurement_seconds(world) / steps_per_measurement;
-    const double step_seconds = total / steps + measure_per_step;
-    const double sweeps = (double)(c1.sweeps - c0.sweeps) / steps;
-    const double nonconverged = (double)(c1.nonconverged_steps - c0.nonconverged_steps) / steps;
-    const double hours = (settle_seconds + ARTICLE_CASE_STEPS * step_seconds) / 3600.0;
-    const double other = total - (t.detect + t.build + t.solve + t.closing + t.residual + t.integrate);
-    const int n = rcdWorld_GetDiskCount(world);
-    const char *header = "label,disks,variant,threads,steps,contacts,sweeps_per_step,closing_rounds_per_step,"
+    const char *header = "label,window,disks,variant,threads,steps,contacts,sweeps_per_step,closing_rounds_per_step,"
                          "nonconverged_fraction,step_ms,detect_ms,build_ms,solve_ms,closing_ms,residual_ms,"
                          "integrate_ms,other_ms,measure_ms,memory_bytes,max_overlap_d,settle_s,article_case_h";
-    char row[1024];
-    snprintf(row, sizeof row,
-             "%s,%d,%s,%d,%d,%.1f,%.2f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%zu,%.3e,%.1f,%.2f",
-             label, n, rcdSolverVariant_String(variant), threads, steps, contacts / steps, sweeps,
-             (double)rounds / steps, nonconverged, 1e3 * step_seconds, 1e3 * t.detect / steps,
-             1e3 * t.build / steps, 1e3 * t.solve / steps, 1e3 * t.closing / steps, 1e3 * t.residual / steps,
-             1e3 * t.integrate / steps, 1e3 * other / steps, 1e3 * measure_per_step, rcdWorld_GetMemoryBytes(world),
-             max_overlap / diameter, settle_seconds, hours);
-    printf("%s\n%s\n", header, row);
+    FILE *csv = NULL;
     if (csv_path) {
-        FILE *csv = fopen(csv_path, "a");
+        csv = fopen(csv_path, "a");
         if (!csv) {
             fprintf(stderr, "measure: cannot open %s\n", csv_path);
             return 1;
         }
         if (ftell(csv) == 0) fprintf(csv, "%s\n", header);
-        fprintf(csv, "%s\n", row);
-        fclose(csv);
+    }
+    printf("%s\n", header);
+    /* The shear command measures every sample_strain, i.e. every this many
+     * steps at I = 1e-4: the cost of one measurement spread over them. */
+    const double steps_per_measurement =
+        SAMPLE_STRAIN / (QUASI_STATIC_I / diameter * rcdWorld_GetDef(world)->time_step);
+    for (int window = 0; window < windows; window++) {
+        const rcdCounters c0 = rcdWorld_GetCounters(world);
+        Stages t = {0};
+        double max_overlap = 0.0, contacts = 0.0;
+        int64_t rounds = 0;
+        const double t0 = now_seconds();
+        for (int k = 0; k < steps; k++) {
+            rcdStepStats st;
+            const rcdStatus status = rcdWorld_Step(world, &st);
+            if (status != RCD_OK) {
+                fprintf(stderr, "measure: step %d failed: %s\n", k, rcdStatus_String(status));
+                return 1;
+            }
+            t.detect += st.detect_seconds;
+            t.build += st.build_seconds;
+            t.solve += st.solve_seconds;
+            t.closing += st.closing_seconds;
+            t.residual += st.residual_seconds;
+            t.integrate += st.integrate_seconds;
+            rounds += st.contact_rounds;
+            contacts += st.contact_count;
+            max_overlap = fmax(max_overlap, st.max_overlap);
+        }
+        const double total = now_seconds() - t0;
+        const rcdCounters c1 = rcdWorld_GetCounters(world);
+        const double measure_per_step = measurement_seconds(world) / steps_per_measurement;
+        const double step_seconds = total / steps + measure_per_step;
+        const double sweeps = (double)(c1.sweeps - c0.sweeps) / steps;
+        const double nonconverged = (double)(c1.nonconverged_steps - c0.nonconverged_steps) / steps;
+        const double hours = (settle_seconds + ARTICLE_CASE_STEPS * step_seconds) / 3600.0;
+        const double other = total - (t.detect + t.build + t.solve + t.closing + t.residual + t.integrate);
+        char row[1024];
+        snprintf(row, sizeof row,
+                 "%s,%d,%d,%s,%d,%d,%.1f,%.2f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%zu,%.3e,"
+                 "%.1f,%.2f",
+                 label, window, rcdWorld_GetDiskCount(world), rcdSolverVariant_String(variant), threads, steps,
+                 contacts / steps, sweeps, (double)rounds / steps, nonconverged, 1e3 * step_seconds,
+                 1e3 * t.detect / steps, 1e3 * t.build / steps, 1e3 * t.solve / steps, 1e3 * t.closing / steps,
+                 1e3 * t.residual / steps, 1e3 * t.integrate / steps, 1e3 * other / steps, 1e3 * measure_per_step,
+                 rcdWorld_GetMemoryBytes(world), max_overlap / diameter, settle_seconds, hours);
+        printf("%s\n", row);
+        fflush(stdout);
+        if (csv) {
+            fprintf(csv, "%s\n", row);
+            fflush(csv);
+        }
+    }
+    if (csv && fclose(csv) != 0) {
+        fprintf(stderr, "measure: cannot write %s\n", csv_path);
+        return 1;
     }
     rcdWorld_Destroy(world);
     return 0;
@@ -266,7 +278,7 @@ static int measure(const char *state, int steps, int threads, const char *varian
 int main(int argc, char **argv) {
     if (argc < 2) return usage();
     const char *mode = argv[1], *out = NULL, *state = NULL, *variant = NULL, *label = "run", *csv = NULL;
-    int disks = 0, steps = 2000, threads = 1;
+    int disks = 0, steps = 2000, windows = 1, threads = 1;
     uint64_t seed = 1;
     for (int a = 2; a < argc; a++) {
         if (a + 1 >= argc) return usage();
@@ -276,6 +288,7 @@ int main(int argc, char **argv) {
         else if (strcmp(opt, "-o") == 0) out = val;
         else if (strcmp(opt, "--state") == 0) state = val;
         else if (strcmp(opt, "--steps") == 0) steps = atoi(val);
+        else if (strcmp(opt, "--windows") == 0) windows = atoi(val);
         else if (strcmp(opt, "--threads") == 0) threads = atoi(val);
         else if (strcmp(opt, "--variant") == 0) variant = val;
         else if (strcmp(opt, "--label") == 0) label = val;
@@ -283,8 +296,9 @@ int main(int argc, char **argv) {
         else return usage();
     }
     if (strcmp(mode, "prepare") == 0) return disks > 0 && out ? prepare(disks, seed, out) : usage();
-    if (strcmp(mode, "measure") == 0) return state && steps > 0 && threads >= 0 ? measure(state, steps, threads,
-                                                                                           variant, label, csv)
-                                                                                     : usage();
+    if (strcmp(mode, "measure") == 0)
+        return state && steps > 0 && windows > 0 && threads >= 0
+                   ? measure(state, steps, windows, threads, variant, label, csv)
+                   : usage();
     return usage();
 }

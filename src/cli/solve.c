@@ -19,7 +19,7 @@
 void rcdCommand_SolveUsage(FILE *out) {
     fprintf(out,
             "  solve FILE.dat [--tolerance X] [--max-sweeps N] [--stop siconos|natural-map|change]\n"
-            "        [--check-interval K] [--order forward|symmetric|shuffle] [--seed S] [--momentum]\n"
+            "        [--check-interval K] [--order forward|symmetric|shuffle] [--seed S] [--no-momentum]\n"
             "        [--json] [--solution OUT] [--breakdown]\n"
             "                   solve a stored Siconos 2D (rolling) frictional contact problem with\n"
             "                   rollcd's NLGS; exit 0 converged, 1 not converged, 2 bad input;\n"
@@ -176,6 +176,10 @@ int rcdCommand_Solve(int argc, char **argv) {
     const char *path = NULL, *solution_path = NULL;
     bool json = false, breakdown = false;
     rcdProblemSolverOptions o = rcdDefaultProblemSolverOptions();
+    /* The command's default is its fastest: with momentum it needs 1.2-5
+     * times fewer sweeps on every stored problem that takes more than two
+     * (docs/PROBLEMS.md); the library's default stays the plain NLGS. */
+    o.momentum = true;
     for (int a = 0; a < argc; a++) {
         const char *opt = argv[a];
         if (strcmp(opt, "-h") == 0 || strcmp(opt, "--help") == 0) {
@@ -187,8 +191,8 @@ int rcdCommand_Solve(int argc, char **argv) {
             json = true;
             continue;
         }
-        if (strcmp(opt, "--momentum") == 0) {
-            o.momentum = true;
+        if (strcmp(opt, "--momentum") == 0 || strcmp(opt, "--no-momentum") == 0) {
+            o.momentum = strcmp(opt, "--momentum") == 0;
             continue;
         }
         if (strcmp(opt, "--breakdown") == 0) {
