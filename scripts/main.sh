@@ -4,6 +4,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh build -DCMAKE_BUILD_TYPE=Release
-# A quick shear test (examples/quick.ini): prints mu*, nu, nu*, k and xi0 and
-# writes its run folder, figures included, to out/quick.
-./build/rollcd shear examples/quick.ini -o out/quick "$@"
+# A shear test at the article's inertial number (examples/quasistatic.ini):
+# prints mu*, nu, nu*, k and xi0 and writes its run folder, figures
+# included, to out/main.
+./build/rollcd shear examples/quasistatic.ini -o out/main "$@"
