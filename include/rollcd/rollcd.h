@@ -46,15 +46,9 @@ typedef enum rcdContactRule {
     RCD_CONTACT_RULE_SPECULATIVE,
     /* DESIGN's rule: enforced when g' <= 0, with u_n >= 0. */
     RCD_CONTACT_RULE_PLAIN,
-    /* The speculative rule with the same law on the other side of contact:
-     * an overlapping contact (g' < 0) must separate at -g'/dt, so that an
-     * overlap decays (to (1 - theta) g' at the end of the step) instead of
-     * staying; LMGC90's gap Signorini. At the NLGS tolerance a long-lived
-     * contact otherwise creeps into overlap step by step (docs/MODEL.md). */
-    RCD_CONTACT_RULE_GAP,
 } rcdContactRule;
 
-/* "speculative", "plain", "gap"; NULL for a value out of range. */
+/* "speculative", "plain"; NULL for a value out of range. */
 const char *rcdContactRule_String(rcdContactRule rule);
 /* How NLGS sweeps the contacts of one step. */
 typedef enum rcdSolverVariant {

@@ -64,7 +64,7 @@ static bool needs_rebuild(const rcdWorld *w) {
     }
     double reach = 2.0 * sqrt(max_disp2) + 2.0 * (1.0 - w->def.theta) * w->def.time_step * sqrt(max_speed2);
     /* The prediction (2 dt v_max) and the margin (2 dt v_max too). */
-    if (rcd_rule_is_speculative(w->def.contact_rule)) reach += 4.0 * w->def.time_step * sqrt(max_speed2);
+    if (w->def.contact_rule == RCD_CONTACT_RULE_SPECULATIVE) reach += 4.0 * w->def.time_step * sqrt(max_speed2);
     return reach >= w->def.alert_distance;
 }
 

@@ -46,7 +46,7 @@ static double pair_normal_velocity(const rcdVelocity *v, int i, int j, double dx
 
 static bool is_enforced(const rcdWorld *w, double gap, double normal_velocity, double lever, double margin) {
     double anticipated = anticipated_gap(w, gap, normal_velocity);
-    if (rcd_rule_is_speculative(w->def.contact_rule)) {
+    if (w->def.contact_rule == RCD_CONTACT_RULE_SPECULATIVE) {
         /* Only approach brings a contact closer: the speculative set
          * contains the plain one. */
         anticipated += w->def.time_step * fmin(normal_velocity, 0.0) - margin;
@@ -63,22 +63,17 @@ static bool is_enforced(const rcdWorld *w, double gap, double normal_velocity, d
  * they could reach, and stops them at contact if they do. The broad phase
  * widens its reach by as much (needs_rebuild). */
 static double speculative_margin(const rcdWorld *w) {
-    if (!rcd_rule_is_speculative(w->def.contact_rule)) return 0.0;
+    if (w->def.contact_rule != RCD_CONTACT_RULE_SPECULATIVE) return 0.0;
     return 2.0 * w->def.time_step * rcdWorld_GetMaxDiskSpeed(w);
 }
 
 /* The closing speed a contact may keep: g'/dt for an open speculative
  * contact, 0 otherwise (closed within the activation tolerance, as for the
- * enforcement itself); under the gap rule also g'/dt < 0 for an
- * overlapping one, the opening speed it must reach. normal_velocity is u_n
- * at the start of the step. */
+ * enforcement itself). normal_velocity is u_n at the start of the step. */
 static double normal_bias(const rcdWorld *w, double gap, double normal_velocity, double lever) {
-    if (!rcd_rule_is_speculative(w->def.contact_rule)) return 0.0;
+    if (w->def.contact_rule != RCD_CONTACT_RULE_SPECULATIVE) return 0.0;
     const double anticipated = anticipated_gap(w, gap, normal_velocity);
-    if (anticipated > ACTIVATION_TOLERANCE * lever) return anticipated / w->def.time_step;
-    if (w->def.contact_rule == RCD_CONTACT_RULE_GAP && anticipated < -ACTIVATION_TOLERANCE * lever)
-        return anticipated / w->def.time_step;
-    return 0.0;
+    return anticipated > ACTIVATION_TOLERANCE * lever ? anticipated / w->def.time_step : 0.0;
 }
 
 rcdStatus rcdContacts_Detect(rcdWorld *w, bool *rebuilt) {
@@ -203,7 +198,7 @@ static double end_gap(const rcdWorld *w, double gap, double u_start, double u_en
  * one. Returns how many were added. The plain rule is DESIGN's and is left
  * as it is. */
 int rcdContacts_EnforceClosing(rcdWorld *w) {
-    if (!rcd_rule_is_speculative(w->def.contact_rule)) return 0;
+    if (w->def.contact_rule != RCD_CONTACT_RULE_SPECULATIVE) return 0;
     const rcdVelocity *v0 = w->velocity_start, *v1 = w->velocity;
     const double L = w->def.box_width;
     const double margin = w->def.time_step * rcdWorld_GetMaxDiskSpeed(w); /* speeds at the end: v1 */

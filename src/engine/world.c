@@ -19,7 +19,6 @@ const char *rcdContactRule_String(rcdContactRule rule) {
     switch (rule) {
     case RCD_CONTACT_RULE_SPECULATIVE: return "speculative";
     case RCD_CONTACT_RULE_PLAIN: return "plain";
-    case RCD_CONTACT_RULE_GAP: return "gap";
     }
     return NULL;
 }

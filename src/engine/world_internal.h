@@ -217,9 +217,6 @@ void rcdContacts_Colour(rcdWorld *world);
 void rcdColouredSweep_Free(rcdColouredSweep *sweep);
 size_t rcdColouredSweep_MemoryBytes(const rcdColouredSweep *sweep);
 
-/* The speculative set and its closing rounds: every rule but the plain one. */
-static inline bool rcd_rule_is_speculative(rcdContactRule rule) { return rule != RCD_CONTACT_RULE_PLAIN; }
-
 static inline double rcd_wrap_periodic(double x, double width) {
     x = fmod(x, width);
     if (x < 0.0) x += width;

@@ -50,11 +50,9 @@ static rcdWorldDef get_def(rcdByteReader *r) {
     d.top_wall_enabled = enabled != 0;
     d.max_sweeps = sweeps >= 1 && sweeps <= INT32_MAX ? (int)sweeps : 0;
     d.warm_start = warm != 0;
-    d.contact_rule = rule == RCD_CONTACT_RULE_PLAIN ? RCD_CONTACT_RULE_PLAIN
-                     : rule == RCD_CONTACT_RULE_GAP ? RCD_CONTACT_RULE_GAP
-                                                    : RCD_CONTACT_RULE_SPECULATIVE;
+    d.contact_rule = rule == RCD_CONTACT_RULE_PLAIN ? RCD_CONTACT_RULE_PLAIN : RCD_CONTACT_RULE_SPECULATIVE;
     if ((enabled != 0 && enabled != 1) || (warm != 0 && warm != 1) ||
-        (rule != RCD_CONTACT_RULE_SPECULATIVE && rule != RCD_CONTACT_RULE_PLAIN && rule != RCD_CONTACT_RULE_GAP))
+        (rule != RCD_CONTACT_RULE_SPECULATIVE && rule != RCD_CONTACT_RULE_PLAIN))
         r->failed = true;
     /* In range before the casts; rcdWorld_Create checks the rest. */
     if (variant < 0 || variant >= RCD_SOLVER_VARIANT_COUNT || threads < 0 || threads > RCD_SOLVER_MAX_THREADS) {
