@@ -24,6 +24,9 @@ mkdir -p "$out"
 out=$(cd "$out" && pwd)
 case_args=(--set sample.n_particles="$n" --set material.mu_s=0.4 --set material.mu_r=0.3
            --set shear.inertial_number=1e-4)
+# At the article's size the case is the estrada2008 preset itself (7,500
+# disks, 100 <d> wide, dt = 0.01, I = 1e-4) at this friction pair, cut short.
+[ "$n" = 7500 ] && case_args=(--preset estrada2008 --set material.mu_s=0.4 --set material.mu_r=0.3)
 rm -rf "$out/rollcd_packing" "$out/rollcd"
 echo "quasistatic.sh: rollcd settles $n disks for the snapshot"
 nice -n 5 "$ROLLCD" shear "${case_args[@]}" --set shear.strain=1e-5 --set output.sample_strain=1e-5 \

@@ -277,6 +277,7 @@ static int measure(const char *state, int steps, int windows, int threads, const
 
 int main(int argc, char **argv) {
     if (argc < 2) return usage();
+    setvbuf(stdout, NULL, _IOLBF, 0); /* progress of a long prepare, also into a file */
     const char *mode = argv[1], *out = NULL, *state = NULL, *variant = NULL, *label = "run", *csv = NULL;
     int disks = 0, steps = 2000, windows = 1, threads = 1;
     uint64_t seed = 1;
