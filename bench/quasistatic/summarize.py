@@ -33,7 +33,7 @@ def main(path):
     for row in csv.DictReader(lines):
         runs.setdefault(row["label"], []).append(row)
     print("| run | disks | threads | windows × steps | sweeps a step | ms a step | "
-          "sweeps share | stages outside the sweeps (ms) | memory (B a disk) | largest overlap / ⟨d⟩ | "
+          "solve share | stages outside the solve (ms) | memory (B a disk) | largest overlap / ⟨d⟩ | "
           "settling (s) | article case (h) | target |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for label, rows in runs.items():
@@ -41,8 +41,8 @@ def main(path):
         step, step_err = mean_and_error([float(r["step_ms"]) for r in rows])
         sweeps, sweeps_err = mean_and_error([float(r["sweeps_per_step"]) for r in rows])
         stage = {s: sum(float(r[s]) for r in rows) / len(rows) for s in STAGES}
-        solve = stage["solve_ms"] + stage["closing_ms"]
-        outside = ", ".join(f"{s[:-3]} {stage[s]:.3f}" for s in STAGES if s not in ("solve_ms", "closing_ms"))
+        solve = stage["solve_ms"]
+        outside = ", ".join(f"{s[:-3]} {stage[s]:.3f}" for s in STAGES if s != "solve_ms")
         settle = float(rows[0]["settle_s"])
         hours = (settle + ARTICLE_STEPS * step / 1e3) / 3600
         hours_err = ARTICLE_STEPS * step_err / 1e3 / 3600
