@@ -43,7 +43,8 @@ with tempfile.TemporaryDirectory() as work:
     for row in rows:
         step = float(row["step_ms"])
         stages = sum(float(row[s]) for s in STAGES)
-        check(0 < stages <= step * 1.0001, f"the stages ({stages}) within the step ({step})")
+        # Each value is printed to 1e-4 ms: seven roundings of 5e-5 at most.
+        check(0 < stages <= step + 7 * 5e-5, f"the stages ({stages}) within the step ({step})")
         check(float(row["sweeps_per_step"]) >= 1, f"sweeps: {row['sweeps_per_step']}")
         hours = (float(row["settle_s"]) + 5e6 * step / 1e3) / 3600
         check(abs(hours - float(row["article_case_h"])) <= 0.006, f"the projection: {hours} {row['article_case_h']}")
