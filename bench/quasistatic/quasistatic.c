@@ -97,17 +97,21 @@ static int prepare(int disks, uint64_t seed, const char *out) {
     }
     printf("settled %d disks in %d steps, %.1f s (settled: %s)\n", disks, rep.settle_steps, settle_seconds,
            rep.settled ? "yes" : "no");
-    if (shear_to(world, 1e-3, 0.2, rep.mean_diameter) || shear_to(world, QUASI_STATIC_I, 0.01, rep.mean_diameter))
+    if (shear_to(world, 1e-3, 0.2, rep.mean_diameter) || shear_to(world, QUASI_STATIC_I, 0.01, rep.mean_diameter)) {
+        rcdWorld_Destroy(world);
         return 1;
+    }
     uint8_t *image = NULL;
     size_t size = 0;
     status = rcdWorld_SaveState(world, &image, &size);
+    rcdWorld_Destroy(world);
     FILE *f = status == RCD_OK ? fopen(out, "wb") : NULL;
-    if (!f || fwrite(image, 1, size, f) != size || fclose(f) != 0) {
+    const bool written = f && fwrite(image, 1, size, f) == size;
+    free(image);
+    if (!f || fclose(f) != 0 || !written) {
         fprintf(stderr, "prepare: cannot write %s\n", out);
         return 1;
     }
-    free(image);
     char info[4096];
     snprintf(info, sizeof info, "%s.txt", out);
     f = fopen(info, "w");
@@ -118,8 +122,10 @@ static int prepare(int disks, uint64_t seed, const char *out) {
     fprintf(f, "disks = %d\nseed = %llu\nmean_diameter = %.17g\nsettle_steps = %d\nsettle_seconds = %.3f\n"
                "settled = %d\n",
             disks, (unsigned long long)seed, rep.mean_diameter, rep.settle_steps, settle_seconds, rep.settled ? 1 : 0);
-    fclose(f);
-    rcdWorld_Destroy(world);
+    if (fclose(f) != 0) {
+        fprintf(stderr, "prepare: cannot write %s\n", info);
+        return 1;
+    }
     return 0;
 }
 
@@ -143,7 +149,11 @@ static double measurement_seconds(const rcdWorld *world) {
     const int n = rcdWorld_GetDiskCount(world), m = rcdWorld_GetContactCount(world);
     rcdDiskState *disks = malloc((size_t)n * sizeof *disks);
     rcdContactData *contacts = malloc((size_t)(m > 0 ? m : 1) * sizeof *contacts);
-    if (!disks || !contacts) return NAN;
+    if (!disks || !contacts) {
+        free(disks);
+        free(contacts);
+        return NAN;
+    }
     rcdWorld_GetDisks(world, 0, n, disks);
     rcdWorld_GetContacts(world, 0, m, contacts);
     const rcdWallState walls = rcdWorld_GetWallState(world);
@@ -160,28 +170,29 @@ typedef struct Stages {
     double detect, build, solve, closing, residual, integrate;
 } Stages;
 
-static int measure(const char *state, int steps, int windows, int threads, const char *variant_name, const char *label,
-                   const char *csv_path) {
+/* The world of a state image; NULL (after saying why) when there is none. */
+static rcdWorld *load_world(const char *state) {
     FILE *f = fopen(state, "rb");
     if (!f) {
         fprintf(stderr, "measure: cannot open %s (make it with 'prepare')\n", state);
-        return 2;
+        return NULL;
     }
-    fseek(f, 0, SEEK_END);
-    const long size = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    uint8_t *image = malloc((size_t)size);
-    if (!image || fread(image, 1, (size_t)size, f) != (size_t)size) {
-        fprintf(stderr, "measure: cannot read %s\n", state);
-        return 2;
-    }
+    long size = -1;
+    if (fseek(f, 0, SEEK_END) == 0) size = ftell(f);
+    uint8_t *image = size > 0 ? malloc((size_t)size) : NULL;
+    const bool read = image && fseek(f, 0, SEEK_SET) == 0 && fread(image, 1, (size_t)size, f) == (size_t)size;
     fclose(f);
     rcdWorld *world = NULL;
-    if (rcdWorld_CreateFromState(image, (size_t)size, &world) != RCD_OK) {
+    if (!read) fprintf(stderr, "measure: cannot read %s\n", state);
+    else if (rcdWorld_CreateFromState(image, (size_t)size, &world) != RCD_OK)
         fprintf(stderr, "measure: %s is not a state image of this build (run 'prepare' again)\n", state);
-        return 2;
-    }
     free(image);
+    return world;
+}
+
+/* The windows of one run from a loaded world (the caller destroys it). */
+static int measure_world(rcdWorld *world, const char *state, int steps, int windows, int threads,
+                         const char *variant_name, const char *label, const char *csv_path) {
     rcdSolverVariant variant = rcdWorld_GetDef(world)->solver_variant;
     if (variant_name && !rcdSolverVariant_FromString(variant_name, &variant)) {
         fprintf(stderr, "measure: unknown variant '%s'\n", variant_name);
@@ -231,6 +242,7 @@ static int measure(const char *state, int steps, int windows, int threads, const
             const rcdStatus status = rcdWorld_Step(world, &st);
             if (status != RCD_OK) {
                 fprintf(stderr, "measure: step %d failed: %s\n", k, rcdStatus_String(status));
+                if (csv) fclose(csv);
                 return 1;
             }
             t.detect += st.detect_seconds;
@@ -271,8 +283,16 @@ static int measure(const char *state, int steps, int windows, int threads, const
         fprintf(stderr, "measure: cannot write %s\n", csv_path);
         return 1;
     }
-    rcdWorld_Destroy(world);
     return 0;
+}
+
+static int measure(const char *state, int steps, int windows, int threads, const char *variant_name, const char *label,
+                   const char *csv_path) {
+    rcdWorld *world = load_world(state);
+    if (!world) return 2;
+    const int status = measure_world(world, state, steps, windows, threads, variant_name, label, csv_path);
+    rcdWorld_Destroy(world);
+    return status;
 }
 
 int main(int argc, char **argv) {
