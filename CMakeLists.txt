@@ -11,6 +11,11 @@ endif()
 option(ROLLCD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 add_compile_options(-Wall -Wextra -Werror)
+# No fused multiply-adds unless written: the bitwise claims (the wide kernel
+# equal to the scalar one, the same bits for every thread count, the golden
+# test's checksums) need every product rounded. gcc's ISO C mode already
+# contracts nothing; clang's default (the fuzz build) would.
+add_compile_options(-ffp-contract=off)
 add_compile_definitions(_DEFAULT_SOURCE _POSIX_C_SOURCE=200809L)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O2)
