@@ -27,7 +27,7 @@ static uint64_t hash_doubles(uint64_t hash, const double *values, size_t count) 
 }
 
 typedef struct Golden {
-    char lines[8][LINE];
+    char lines[12][LINE];
     int count;
 } Golden;
 
@@ -91,6 +91,7 @@ static int run(const char *source, Golden *g) {
     add(g, "mu_star_last %.17g", measures.mu_star);
     add(g, "wall_ratio_mean %.17g", sum.wall_ratio_mean);
     add(g, "max_overlap %.17g", sum.max_overlap);
+    add(g, "max_residual %.17g", sum.max_residual);
     free(disks);
     free(contacts);
     rcdWorld_Destroy(world);

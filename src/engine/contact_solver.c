@@ -26,6 +26,29 @@
 
 #include "engine/contact_kernel.h"
 
+#ifdef _OPENMP
+#include <omp.h>
+#define OMP(directive) _Pragma(#directive)
+#else
+#define OMP(directive)
+#endif
+
+/* Threads for the passes over every pair of a step (detection, the closing
+ * scan): the coloured variants' count, one for the others and inside a
+ * caller's parallel region. Each pair's verdict is its own and the
+ * reductions (a largest value, a count) are exact, so the bits do not
+ * depend on it. */
+static int pass_threads(const rcdWorld *w) {
+#ifdef _OPENMP
+    const rcdSolverVariant v = w->def.solver_variant;
+    if ((v != RCD_SOLVER_COLOURED && v != RCD_SOLVER_COLOURED_ACCELERATED) || omp_in_parallel()) return 1;
+    return w->def.solver_threads > 0 ? w->def.solver_threads : omp_get_max_threads();
+#else
+    (void)w;
+    return 1;
+#endif
+}
+
 /* A contact that has just been solved to u_n = 0 often ends with u_n of
  * round-off size and either sign; with a strict threshold a resting contact
  * would then be dropped for a step and fall into an overlap. Anticipated gaps
@@ -84,6 +107,8 @@ rcdStatus rcdContacts_Detect(rcdWorld *w, bool *rebuilt) {
     const double margin = speculative_margin(w);
     const double wall_margin = 0.5 * margin + w->def.time_step * fabs(w->velocity[BODY_TOP_WALL].vy);
     rcdBroadPhase *broad = &w->broad;
+    const int threads = pass_threads(w);
+    OMP(omp parallel for num_threads(threads) if(threads > 1) schedule(static) reduction(max : max_overlap))
     for (int p = 0; p < broad->pair_count; p++) {
         rcdPair *pair = &broad->pairs[p];
         const int i = pair->i, j = pair->j;
@@ -204,6 +229,8 @@ int rcdContacts_EnforceClosing(rcdWorld *w) {
     const double margin = w->def.time_step * rcdWorld_GetMaxDiskSpeed(w); /* speeds at the end: v1 */
     int added = 0;
     rcdBroadPhase *broad = &w->broad;
+    const int threads = pass_threads(w);
+    OMP(omp parallel for num_threads(threads) if(threads > 1) schedule(static) reduction(+ : added))
     for (int p = 0; p < broad->pair_count; p++) {
         rcdPair *pair = &broad->pairs[p];
         if (pair->active) continue;

@@ -136,7 +136,7 @@ void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
         else sweep_rows(w, FALLBACK_RELAXATION, &sum_change, &sum_impulse);
         sweep++;
         change = sweep_relative_change(sum_change, sum_impulse);
-        converged = sum_change <= tol2 * sum_impulse && rcdContacts_Residual(w) <= w->def.tolerance;
+        converged = sum_change <= tol2 * sum_impulse && rcdContacts_ResidualStops(w, w->def.tolerance);
         if (converged || sweep >= w->def.max_sweeps) break;
 
         if (!have_previous || change > RCD_RESTART_GROWTH * change_previous) {

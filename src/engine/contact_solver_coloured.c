@@ -302,7 +302,7 @@ static void run_sweeps(rcdWorld *w, SolveState *shared, bool momentum) {
             shared->change = sweep_relative_change(sum_change, sum_impulse);
             if (momentum && shared->converged) {
                 copy_impulses_back(w);
-                shared->converged = rcdContacts_Residual(w) <= w->def.tolerance;
+                shared->converged = rcdContacts_ResidualStops(w, w->def.tolerance);
             }
             done = shared->converged || shared->sweep >= w->def.max_sweeps;
             extrapolate = false;

@@ -68,6 +68,7 @@ rcdStatus rcdWorld_Step(rcdWorld *w, rcdStepStats *stats_out) {
     memcpy(w->velocity_start, w->velocity, (size_t)w->body_count * sizeof(rcdVelocity));
     apply_external_impulses(w);
     rcdContacts_WarmStart(w);
+    w->solve_residual_valid = false;
     rcdContacts_Solve(w, &stats);
     const double t_solved = now_seconds();
     /* Pairs the solved step would close without enforcing them: enforce them
@@ -83,13 +84,16 @@ rcdStatus rcdWorld_Step(rcdWorld *w, rcdStepStats *stats_out) {
         if (status != RCD_OK) return status;
         apply_external_impulses(w);
         rcdContacts_WarmStart(w);
+        w->solve_residual_valid = false;
         rcdContacts_Solve(w, &stats);
         sweeps += stats.sweeps;
         stats.contact_rounds++;
     }
     const double t_closed = now_seconds();
     stats.sweeps = sweeps;
-    stats.residual = rcdContacts_Residual(w);
+    /* A solve that stopped on the residual has just computed it for this
+     * very state (no closing round came after): the same value. */
+    stats.residual = w->solve_residual_valid ? w->solve_residual : rcdContacts_Residual(w);
     rcdContacts_StoreImpulses(w);
     const double t2 = now_seconds();
 

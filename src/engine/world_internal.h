@@ -166,6 +166,11 @@ struct rcdWorld {
     rcdBroadPhase broad;
     bool detection_valid; /* gaps and verdicts match the current state */
     double max_overlap;   /* over all candidates, from the last detection */
+    /* The residual a solve stopped on, when its stop test computed it and
+     * nothing moved after: the step's own residual is then that value, not
+     * another pass over the rows (reset before every solve). */
+    bool solve_residual_valid;
+    double solve_residual;
 
     rcdContactRow *rows;
     rcdContactInfo *infos;
@@ -197,6 +202,15 @@ void rcdContacts_WarmStart(rcdWorld *world);
 /* Sweeps with the world's solver variant. */
 void rcdContacts_Solve(rcdWorld *world, rcdStepStats *stats);
 double rcdContacts_Residual(const rcdWorld *world);
+/* The stop test's residual: rcdContacts_Residual, remembered as the final
+ * one when it ends the solve (converged). */
+static inline bool rcdContacts_ResidualStops(rcdWorld *world, double tolerance) {
+    const double residual = rcdContacts_Residual(world);
+    const bool stops = residual <= tolerance;
+    world->solve_residual_valid = stops;
+    world->solve_residual = residual;
+    return stops;
+}
 void rcdContacts_StoreImpulses(rcdWorld *world);
 
 /* contact_solver_accelerated.c */
