@@ -23,7 +23,9 @@ RESULTS = ["summary.json", "timeseries.csv"]
 def shear(folder, extra, environment=None):
     p = subprocess.run([BIN, "shear"] + BASE + extra + ["-o", folder], capture_output=True, text=True,
                        env=environment)
-    return p.returncode, p.stderr.strip().splitlines()
+    # Off a terminal the run reports progress on stderr too (output.progress_seconds);
+    # the fault's own report is every other line.
+    return p.returncode, [line for line in p.stderr.strip().splitlines() if not line.startswith("progress: ")]
 
 
 def no_results(folder, label):

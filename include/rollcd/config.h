@@ -25,6 +25,7 @@ typedef struct rcdConfig {
     double pdf_strain;        /* strain between frames pooled into the force PDFs */
     double checkpoint_strain;  /* strain between checkpoints; 0: none by strain */
     double checkpoint_seconds; /* wall-clock seconds between checkpoints; 0: none by time */
+    double progress_seconds;   /* wall-clock seconds between progress lines off a terminal; 0: none */
     char preset[32];          /* the preset applied first, "" for none */
     /* Where each key got its value, so that a cross-key check (Validate)
      * names the line a user has to edit: indexed like the key table, a line

@@ -157,6 +157,9 @@ static int run_demo(int argc, char **argv) {
 }
 
 int main(int argc, char **argv) {
+    /* Line by line also into a pipe or a log file, so that the report lines
+     * and the progress lines on stderr come in the order they were made. */
+    setvbuf(stdout, NULL, _IOLBF, 0);
     if (argc < 2) {
         usage(stderr);
         return 2;

@@ -144,6 +144,32 @@ static rcdStatus write_snapshot(ShearRun *run, const rcdWorld *world, const rcdF
     return status;
 }
 
+/* Progress: on a terminal a live line at every measurement; elsewhere (a
+ * pipe, nohup, a batch job) a line at the first measurement and then every
+ * output.progress_seconds. The rate and the time left count the shear of
+ * this process alone, not the settling before it. */
+static void report_progress(ShearRun *run, const rcdShearProgress *p, double mu_star, double sweeps) {
+    if (run->quiet) return;
+    const double now = now_seconds();
+    const bool line = !run->tty && run->config->progress_seconds > 0.0 &&
+                      (run->last_progress_clock == 0.0 || now - run->last_progress_clock >= run->config->progress_seconds);
+    if (!run->tty && !line) return;
+    const double shearing = now - run->shear_clock;
+    const double rate = (p->strain - run->resumed_strain) / fmax(shearing, 1e-9);
+    const double left = fmax(0.0, (run->config->shear.strain - p->strain) / fmax(rate, 1e-12));
+    const double used = run->elapsed_before + (now - run->started_clock);
+    if (run->tty) {
+        fprintf(stderr, "\rstrain %.4f / %.4f  mu* %+.3f  %.3g strain/s  %lld steps  time left %.0f s   ",
+                p->strain, run->config->shear.strain, mu_star, rate, (long long)p->step, left);
+    } else {
+        fprintf(stderr, "progress: strain %.4f / %.4f, mu* %+.4f, %lld steps, %.1f sweeps a step, %.0f s used, "
+                "%.0f s left\n", p->strain, run->config->shear.strain, mu_star, (long long)p->step, sweeps, used,
+                left);
+        run->last_progress_clock = now;
+    }
+    fflush(stderr);
+}
+
 static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user) {
     ShearRun *run = user;
     rcdFrame frame;
@@ -248,25 +274,20 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
         if (rcdShearRun_WriteCheckpoint(run, world) != 0) return 1;
         while (run->next_checkpoint_strain <= p->strain) run->next_checkpoint_strain += run->config->checkpoint_strain;
     }
-    if (run->tty) {
-        const double elapsed = now_seconds() - run->started_clock;
-        const double rate = (p->strain - run->resumed_strain) / fmax(elapsed, 1e-9);
-        const double left = (run->config->shear.strain - p->strain) / fmax(rate, 1e-12);
-        fprintf(stderr, "\rstrain %.4f / %.4f  mu* %+.3f  %.3g strain/s  %lld steps  time left %.0f s   ",
-                p->strain, run->config->shear.strain, m.mu_star, rate, (long long)p->step, left);
-        fflush(stderr);
-    }
+    report_progress(run, p, m.mu_star, sweeps);
     return 0;
 }
 
-static int run_shear(const rcdConfig *config, const char *dir, bool resume);
+static int run_shear(const rcdConfig *config, const char *dir, bool resume, bool quiet);
 
 static void usage(FILE *out) {
     fprintf(out,
-            "usage: rollcd shear [CONFIG.ini] [--preset NAME] [--set section.key=value]... [-o DIR]\n"
+            "usage: rollcd shear [CONFIG.ini] [--preset NAME] [--set section.key=value]... [-o DIR] [--quiet]\n"
             "  One simple-shear test under constant pressure. Writes DIR/config.ini (the resolved\n"
             "  configuration), DIR/timeseries.csv and DIR/summary.json (steady-state averages).\n"
-            "  Keys: docs/CONFIG.md or 'rollcd config-reference'. Default DIR: rollcd-shear.\n");
+            "  Keys: docs/CONFIG.md or 'rollcd config-reference'. Default DIR: rollcd-shear.\n"
+            "  Progress goes to stderr: a live line on a terminal, else a line every\n"
+            "  output.progress_seconds (60 s); --quiet: none.\n");
 }
 
 int rcdCommand_Shear(int argc, char **argv) {
@@ -276,6 +297,7 @@ int rcdCommand_Shear(int argc, char **argv) {
     const char *config_path = NULL;
     /* Order of precedence: preset, then the file, then each --set in turn. */
     const char *preset = NULL;
+    bool quiet = false;
     for (int a = 0; a < argc; a++) {
         if (strcmp(argv[a], "--preset") == 0) {
             if (a + 1 >= argc || argv[a + 1][0] == '-') {
@@ -296,6 +318,8 @@ int rcdCommand_Shear(int argc, char **argv) {
         const char *arg = argv[a];
         if (strcmp(arg, "--preset") == 0) {
             a++;
+        } else if (strcmp(arg, "--quiet") == 0) {
+            quiet = true;
         } else if (strcmp(arg, "--set") == 0 || strcmp(arg, "-o") == 0) {
             if (a + 1 >= argc || argv[a + 1][0] == '-') {
                 fprintf(stderr, "rollcd shear: %s needs a value\n", arg);
@@ -330,7 +354,7 @@ int rcdCommand_Shear(int argc, char **argv) {
         return 2;
     }
 
-    return run_shear(&config, dir, false);
+    return run_shear(&config, dir, false, quiet);
 }
 
 static volatile sig_atomic_t stop_signal = 0;
@@ -369,7 +393,7 @@ static int make_run_folder(const rcdConfig *config, const char *dir) {
 /* A shear test from the start (resume false: builds the folder and the
  * packing) or from DIR/checkpoint.h5 (resume true), to the end: summary,
  * time series, snapshots and figures. */
-static int run_shear(const rcdConfig *config_in, const char *dir, bool resume) {
+static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, bool quiet) {
     rcdConfig config = *config_in;
     const char *command = resume ? "rollcd resume" : "rollcd shear";
     if (!resume) {
@@ -385,6 +409,7 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume) {
     run.analysis = rcdAnalysisDef_FromWorldDef(&config.world);
     run.steady_start = (1.0 - config.shear.steady_fraction) * config.shear.strain;
     run.tty = isatty(fileno(stderr));
+    run.quiet = quiet;
     run.dir = dir;
     run.config_checksum = rcdShearRun_FileChecksum(config_path);
     run.stop_signal = &stop_signal;
@@ -488,8 +513,9 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume) {
                                    config.world.time_step;
     sdef.observe_interval = (int)fmax(1.0, nearbyint(config.sample_strain / strain_per_step));
     rcdShearSummary sum;
+    run.shear_clock = now_seconds();
     status = rcdShear_Continue(world, &sdef, &shear_state, observe, &run, &sum);
-    if (run.tty) fprintf(stderr, "\n");
+    if (run.tty && !run.quiet) fprintf(stderr, "\n");
     if (status != RCD_OK) {
         if (stop_signal) {
             fprintf(stderr, "%s: %s; continue with: rollcd resume %s\n", command, run.message, dir);
@@ -764,7 +790,7 @@ int rcdCommand_Resume(int argc, char **argv) {
     snprintf(path, sizeof path, "%s/checkpoint.h5", dir);
     if (access(path, F_OK) != 0) {
         printf("rollcd resume: %s has no checkpoint yet; starting the run again\n", dir);
-        return run_shear(&config, dir, false);
+        return run_shear(&config, dir, false, false);
     }
-    return run_shear(&config, dir, true);
+    return run_shear(&config, dir, true, false);
 }

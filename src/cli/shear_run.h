@@ -54,6 +54,9 @@ typedef struct ShearRun {
     double elapsed_before;      /* wall seconds spent before this process resumed the run */
     double settle_seconds;      /* wall seconds of building the packing (deposition and settling) */
     double started_clock;       /* when this process started */
+    double shear_clock;         /* when this process began to shear (after settling, or resumed) */
+    double last_progress_clock; /* of the last progress line; 0 before the first */
+    bool quiet;                 /* no progress at all (rollcd shear --quiet) */
     double resumed_strain;      /* strain when this process started */
     const volatile sig_atomic_t *stop_signal; /* set by SIGINT / SIGTERM */
     bool tty;

@@ -131,6 +131,9 @@ static const KeySpec keys[] = {
      "strain between frames pooled into the force PDFs (steady state)"},
     {"output", "checkpoint_strain", KEY_DOUBLE, AT(checkpoint_strain), 0, 1e6, false, "-",
      "strain between checkpoints (rollcd resume); 0: none by strain"},
+    {"output", "progress_seconds", KEY_DOUBLE, AT(progress_seconds), 0, 1e9, false, "s",
+     "off a terminal (pipe, nohup, batch job): a progress line on stderr this often, and at the first "
+     "measurement; 0: none (rollcd shear --quiet: none anywhere)"},
     {"output", "checkpoint_seconds", KEY_DOUBLE, AT(checkpoint_seconds), 0, 1e9, false, "s",
      "wall-clock time between checkpoints; 0: none by time"},
 };
@@ -175,6 +178,7 @@ rcdConfig rcdDefaultConfig(void) {
     c.pdf_strain = 0.05;
     c.checkpoint_strain = 0.1;
     c.checkpoint_seconds = 600.0;
+    c.progress_seconds = 60.0;
     return c;
 }
 
