@@ -21,6 +21,10 @@
 #include "cli/shear_run.h"
 #include "cli/study.h"
 
+/* The largest overlap a rigid-contact run should keep, in <d> (the design's
+ * bound for quasi-static shear): a run past it is flagged, not stopped. */
+#define RCD_OVERLAP_BOUND 1e-3
+
 static double now_seconds(void) {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -582,10 +586,12 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
            100.0 * config.shear.steady_fraction, sum.strain, (long long)run.averages.snapshot_count, mu_star,
            rcdMeasure_Mean(&run.averages, RCD_MEASURE_WALL_RATIO), rcdMeasure_Mean(&run.averages, RCD_MEASURE_SOLID_FRACTION),
            rcdMeasure_Mean(&run.averages, RCD_MEASURE_LOAD_SOLID_FRACTION), rcdMeasure_Mean(&run.averages, RCD_MEASURE_K), xi0);
-    printf("solver: %lld steps, %.1f sweeps/step, %lld not converged, largest overlap %.2e <d>; %.1f s "
+    const bool overlap_above = sum.max_overlap / rep.mean_diameter > RCD_OVERLAP_BOUND;
+    printf("solver: %lld steps, %.1f sweeps/step, %lld not converged, largest overlap %.2e <d>%s; %.1f s "
            "(settling %.1f s)\n",
            (long long)sum.steps, sum.sweeps_mean, (long long)sum.nonconverged_steps,
-           sum.max_overlap / rep.mean_diameter, wall_time, run.settle_seconds);
+           sum.max_overlap / rep.mean_diameter, overlap_above ? " (above the bound of 1e-3 <d>)" : "", wall_time,
+           run.settle_seconds);
 
     /* Figures of the final state and of the steady-state statistics. */
     {
@@ -704,6 +710,8 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
     fprintf(js, "  \"steady_snapshots\": %lld,\n", (long long)run.averages.snapshot_count);
     fprintf(js, "  \"pdf_frames\": %lld,\n", (long long)run.pooled_frames);
     rcdJson_Number(js, "max_overlap", sum.max_overlap / rep.mean_diameter, true);
+    fprintf(js, "  \"max_overlap_above_bound\": %s,\n",
+            sum.max_overlap / rep.mean_diameter > RCD_OVERLAP_BOUND ? "true" : "false");
     /* The runaway check's quantity and the wall's speed, in sqrt(sigma/rho):
      * how far a run stayed from faults.max_speed. */
     rcdJson_Number(js, "max_disk_speed", sum.max_disk_speed / sqrt(config.shear.pressure), true);

@@ -19,6 +19,8 @@ assert not missing, f"missing keys {missing}"
 settle, shear, wall = summary["settle_wall_time_s"], summary["shear_wall_time_s"], summary["wall_time_s"]
 assert 0 < settle < wall and 0 < shear < wall, (settle, shear, wall)
 assert math.isclose(settle + shear, wall, rel_tol=1e-9), (settle, shear, wall)
+# The overlap flag says whether max_overlap passed the bound of 1e-3 <d>.
+assert summary["max_overlap_above_bound"] == (summary["max_overlap"] > 1e-3), summary
 # The disks next to the top wall move with it; none may pass the runaway limit.
 assert summary["wall_velocity"] > 0 and summary["wall_velocity"] <= summary["max_disk_speed"], summary
 assert summary["max_disk_speed"] < summary["wall_velocity"] + 10, summary
