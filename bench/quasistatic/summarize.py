@@ -2,9 +2,11 @@
 """The quasi-static benchmark's table (docs/PERFORMANCE.md): for each run
 of bench/quasistatic/run.sh's CSV, the mean over its windows of the time a
 step takes by stage, the sweeps, the memory, and one article case projected
-from them (settling plus 5e6 steps), against issue 36's targets.
+from them (settling plus 5e6 steps), against issue 36's targets. With
+--paired, paired.sh's CSV instead: per run, each window's fastest round of
+either build, whether their sweeps agree, and the ratio of the means.
 
-    /usr/bin/python3 bench/quasistatic/summarize.py RESULT.csv
+    /usr/bin/python3 bench/quasistatic/summarize.py [--paired] RESULT.csv
 """
 import csv
 import math
@@ -60,5 +62,33 @@ def main(path):
               f"{settle:.0f} | {hours:.1f} ± {hours_err:.1f} | {verdict} |")
 
 
+def paired(path):
+    with open(path) as f:
+        lines = [line for line in f if not line.startswith("#")]
+    best = {}  # (side, run) -> window -> fastest row
+    for row in csv.DictReader(lines):
+        side, _, rest = row["label"].partition("-")
+        run = rest.rsplit("-r", 1)[0]
+        windows = best.setdefault((side, run), {})
+        w = int(row["window"])
+        if w not in windows or float(row["step_ms"]) < float(windows[w]["step_ms"]):
+            windows[w] = row
+    print("| run | windows | sweeps a step | base ms a step | new ms a step | new / base | the same sweeps |")
+    print("|---|---|---|---|---|---|---|")
+    for (side, run), base in best.items():
+        if side != "base" or ("new", run) not in best:
+            continue
+        new = best[("new", run)]
+        ws = sorted(set(base) & set(new))
+        b = sum(float(base[w]["step_ms"]) for w in ws) / len(ws)
+        n = sum(float(new[w]["step_ms"]) for w in ws) / len(ws)
+        sweeps = sum(float(base[w]["sweeps_per_step"]) for w in ws) / len(ws)
+        same = all(base[w]["sweeps_per_step"] == new[w]["sweeps_per_step"] for w in ws)
+        print(f"| {run} | {len(ws)} | {sweeps:.1f} | {b:.3f} | {n:.3f} | {n / b:.3f} | {'yes' if same else 'no'} |")
+
+
 if __name__ == "__main__":
-    main(sys.argv[1])
+    if sys.argv[1] == "--paired":
+        paired(sys.argv[2])
+    else:
+        main(sys.argv[1])

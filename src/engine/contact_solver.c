@@ -26,29 +26,6 @@
 
 #include "engine/contact_kernel.h"
 
-#ifdef _OPENMP
-#include <omp.h>
-#define OMP(directive) _Pragma(#directive)
-#else
-#define OMP(directive)
-#endif
-
-/* Threads for the passes over every pair of a step (detection, the closing
- * scan): the coloured variants' count, one for the others and inside a
- * caller's parallel region. Each pair's verdict is its own and the
- * reductions (a largest value, a count) are exact, so the bits do not
- * depend on it. */
-static int pass_threads(const rcdWorld *w) {
-#ifdef _OPENMP
-    const rcdSolverVariant v = w->def.solver_variant;
-    if ((v != RCD_SOLVER_COLOURED && v != RCD_SOLVER_COLOURED_ACCELERATED) || omp_in_parallel()) return 1;
-    return w->def.solver_threads > 0 ? w->def.solver_threads : omp_get_max_threads();
-#else
-    (void)w;
-    return 1;
-#endif
-}
-
 /* A contact that has just been solved to u_n = 0 often ends with u_n of
  * round-off size and either sign; with a strict threshold a resting contact
  * would then be dropped for a step and fall into an overlap. Anticipated gaps
@@ -107,8 +84,6 @@ rcdStatus rcdContacts_Detect(rcdWorld *w, bool *rebuilt) {
     const double margin = speculative_margin(w);
     const double wall_margin = 0.5 * margin + w->def.time_step * fabs(w->velocity[BODY_TOP_WALL].vy);
     rcdBroadPhase *broad = &w->broad;
-    const int threads = pass_threads(w);
-    OMP(omp parallel for num_threads(threads) if(threads > 1) schedule(static) reduction(max : max_overlap))
     for (int p = 0; p < broad->pair_count; p++) {
         rcdPair *pair = &broad->pairs[p];
         const int i = pair->i, j = pair->j;
@@ -229,8 +204,6 @@ int rcdContacts_EnforceClosing(rcdWorld *w) {
     const double margin = w->def.time_step * rcdWorld_GetMaxDiskSpeed(w); /* speeds at the end: v1 */
     int added = 0;
     rcdBroadPhase *broad = &w->broad;
-    const int threads = pass_threads(w);
-    OMP(omp parallel for num_threads(threads) if(threads > 1) schedule(static) reduction(+ : added))
     for (int p = 0; p < broad->pair_count; p++) {
         rcdPair *pair = &broad->pairs[p];
         if (pair->active) continue;
@@ -261,51 +234,6 @@ int rcdContacts_EnforceClosing(rcdWorld *w) {
     return added;
 }
 
-/* The rows of the enforced pairs in list order, from row `first` on; returns
- * the row after the last. On several threads each takes a run of the list,
- * counts its enforced pairs, and fills its rows from where the runs before
- * it end: the same rows in the same places as on one. */
-static int fill_pair_rows(rcdWorld *w, int first) {
-    const rcdBroadPhase *broad = &w->broad;
-    const double L = w->def.box_width;
-    const int pairs = broad->pair_count;
-    int end = first;
-    int run_rows[RCD_SOLVER_MAX_THREADS + 1];
-    const int threads = pass_threads(w);
-    OMP(omp parallel num_threads(threads) if(threads > 1))
-    {
-        int team = 1, me = 0;
-#ifdef _OPENMP
-        team = omp_get_num_threads();
-        me = omp_get_thread_num();
-#endif
-        const int from = (int)((int64_t)pairs * me / team), to = (int)((int64_t)pairs * (me + 1) / team);
-        int count = 0;
-        for (int p = from; p < to; p++) count += broad->pairs[p].active;
-        run_rows[me + 1] = count;
-        OMP(omp barrier)
-        OMP(omp single)
-        {
-            run_rows[0] = first;
-            for (int t = 0; t < team; t++) run_rows[t + 1] += run_rows[t];
-            end = run_rows[team];
-        }
-        int c = run_rows[me];
-        for (int p = from; p < to; p++) {
-            const rcdPair *pair = &broad->pairs[p];
-            if (!pair->active) continue;
-            const double dx = rcd_minimum_image(w->x[pair->j] - w->x[pair->i], L);
-            const double dy = w->y[pair->j] - w->y[pair->i];
-            const double inv_distance = 1.0 / sqrt(dx * dx + dy * dy);
-            fill_row(w, &w->rows[c], pair->i, pair->j, dx * inv_distance, dy * inv_distance, w->def.mu_s,
-                     w->def.mu_r, pair->gap, pair->impulse);
-            w->infos[c] = (rcdContactInfo){CONTACT_DISK_DISK, p, pair->gap, false, false};
-            c++;
-        }
-    }
-    return end;
-}
-
 rcdStatus rcdContacts_Build(rcdWorld *w) {
     const rcdBroadPhase *broad = &w->broad;
     int needed = 0;
@@ -319,6 +247,7 @@ rcdStatus rcdContacts_Build(rcdWorld *w) {
         status = rcdColouredSweep_Reserve(&w->coloured, needed, w->body_count);
     if (status != RCD_OK) return status;
 
+    const double L = w->def.box_width;
     int c = 0;
     /* Bottom wall contacts first, then disk pairs in list order, then the top
      * wall: sweeps run from the fixed support towards the loaded wall. */
@@ -329,7 +258,17 @@ rcdStatus rcdContacts_Build(rcdWorld *w) {
         w->infos[c] = (rcdContactInfo){CONTACT_BOTTOM_WALL, b, w->bottom_gap[b], false, false};
         c++;
     }
-    c = fill_pair_rows(w, c);
+    for (int p = 0; p < broad->pair_count; p++) {
+        const rcdPair *pair = &broad->pairs[p];
+        if (!pair->active) continue;
+        const double dx = rcd_minimum_image(w->x[pair->j] - w->x[pair->i], L);
+        const double dy = w->y[pair->j] - w->y[pair->i];
+        const double inv_distance = 1.0 / sqrt(dx * dx + dy * dy);
+        fill_row(w, &w->rows[c], pair->i, pair->j, dx * inv_distance, dy * inv_distance, w->def.mu_s,
+                 w->def.mu_r, pair->gap, pair->impulse);
+        w->infos[c] = (rcdContactInfo){CONTACT_DISK_DISK, p, pair->gap, false, false};
+        c++;
+    }
     for (int b = BODY_FIRST_DISK; b < w->body_count; b++) {
         if (!w->top_active[b]) continue;
         fill_row(w, &w->rows[c], b, BODY_TOP_WALL, 0.0, 1.0, w->def.wall_mu_s, w->def.wall_mu_r,
