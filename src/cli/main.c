@@ -10,6 +10,7 @@
 #include "rollcd/config.h"
 #include "rollcd/lab.h"
 #include "rollcd/rollcd.h"
+#include "util/nearest.h"
 
 static double now_seconds(void) {
     struct timespec ts;
@@ -183,7 +184,20 @@ int main(int argc, char **argv) {
         usage(stdout);
         return 0;
     }
-    fprintf(stderr, "rollcd: unknown command '%s'\n", argv[1]);
-    usage(stderr);
+    /* One line, with the nearest command when the name is a typo of one. */
+    static const char *const commands[] = {"shear", "resume", "sweep", "analyze", "solve", "export-problem",
+                                           "demo", "config-reference"};
+    const char *nearest = NULL;
+    int best = rcdNearest_Reach(argv[1]) + 1;
+    for (size_t k = 0; k < sizeof commands / sizeof commands[0]; k++) {
+        const int d = rcdNearest_Distance(argv[1], commands[k]);
+        if (d < best) {
+            best = d;
+            nearest = commands[k];
+        }
+    }
+    if (nearest) fprintf(stderr, "rollcd: unknown command '%s' (did you mean %s?); rollcd --help lists them\n",
+                         argv[1], nearest);
+    else fprintf(stderr, "rollcd: unknown command '%s'; rollcd --help lists the commands\n", argv[1]);
     return 2;
 }

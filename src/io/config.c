@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 
 #include "rollcd/config.h"
+#include "util/nearest.h"
 
 /* KEY_SOLVER_VARIANT, KEY_CONTACT_RULE: enums of the engine, written as one
  * of their names (choice_name). KEY_SETTLE_VARIANT: a variant, or "solver"
@@ -214,6 +215,24 @@ static const KeySpec *find_name(const char *name) {
     for (int k = 0; k < KEY_COUNT; k++)
         if (strcmp(keys[k].name, name) == 0) return &keys[k];
     return NULL;
+}
+
+/* The key nearest to section.name by edit distance, within reach; NULL
+ * when none is near enough (a typo, not another key). */
+static const KeySpec *find_near(const char *section, const char *name) {
+    char wanted[160], candidate[160];
+    snprintf(wanted, sizeof wanted, "%s.%s", section, name);
+    const KeySpec *best = NULL;
+    int best_distance = rcdNearest_Reach(wanted) + 1;
+    for (int k = 0; k < KEY_COUNT; k++) {
+        snprintf(candidate, sizeof candidate, "%s.%s", keys[k].section, keys[k].name);
+        const int d = rcdNearest_Distance(wanted, candidate);
+        if (d < best_distance) {
+            best = &keys[k];
+            best_distance = d;
+        }
+    }
+    return best;
 }
 
 static bool is_section(const char *name) {
@@ -532,6 +551,8 @@ static int on_entry(void *user, const char *section, const char *name, const cha
             refuse(s, "unknown key '%s.%s' (did you mean %s.%s?)", section, quoted, other->section, other->name);
         else if (strcmp(name, "preset") == 0)
             refuse(s, "unknown key '%s.preset' (preset goes before any section)", section);
+        else if ((other = find_near(section, name)) != NULL)
+            refuse(s, "unknown key '%s.%s' (did you mean %s.%s?)", section, quoted, other->section, other->name);
         else
             refuse(s, "unknown key '%s.%s'", section, quoted);
         return 0;
@@ -647,6 +668,7 @@ rcdStatus rcdConfig_Set(rcdConfig *c, const char *assignment, char *message, siz
     }
     if (!key) {
         const KeySpec *other = find_name(name);
+        if (!other) other = find_near(section, name);
         if (other)
             say(message, capacity, "--set: unknown key '%s.%s' (did you mean %s.%s?)", section, name,
                 other->section, other->name);
