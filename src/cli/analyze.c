@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli/commands.h"
@@ -58,7 +59,17 @@ int rcdCommand_Analyze(int argc, char **argv) {
     const char *dir = argv[0];
     char path[4300], message[768] = "";
     rcdConfig config = rcdDefaultConfig();
+    struct stat info;
+    if (stat(dir, &info) != 0 || !S_ISDIR(info.st_mode)) {
+        fprintf(stderr, "rollcd analyze: %s is not a run folder (no such folder)\n", dir);
+        return 2;
+    }
     snprintf(path, sizeof path, "%s/config.ini", dir);
+    if (access(path, F_OK) != 0) {
+        fprintf(stderr, "rollcd analyze: %s is not a run folder (no config.ini: rollcd shear -o %s makes one)\n", dir,
+                dir);
+        return 2;
+    }
     if (rcdConfig_LoadFile(&config, path, message, sizeof message) != RCD_OK) {
         fprintf(stderr, "rollcd analyze: %s\n", message);
         return 2;
