@@ -126,7 +126,7 @@ int main(void) {
     CHECK(analyze_status == 0);
     snprintf(command, sizeof command, "%s analyze %s/nowhere 2>&1", bin, work);
     CHECK(run_command(command, output, sizeof output) == 2);
-    CHECK(strstr(output, "nowhere/config.ini") != NULL);
+    CHECK(strstr(output, "nowhere is not a run folder") != NULL);
     /* The resolved config is itself a valid configuration. */
     snprintf(command, sizeof command, "%s shear %s/run/config.ini --set shear.strain=0.01 -o %s/rerun > /dev/null 2>&1",
              bin, work, work);

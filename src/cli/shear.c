@@ -698,7 +698,10 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
     rcdJson_Number(js, "alpha_m", pdf_alpha[RCD_QUANTITY_TORQUE], true);
     rcdJson_Number(js, "beta_m", pdf_beta[RCD_QUANTITY_TORQUE], true);
     rcdJson_Number(js, "xi0", xi0, true);
-    fprintf(js, "  \"xi0_crossed\": %s,\n", crossed ? "true" : "false");
+    /* Which of the three cases xi0 is (docs/ANALYSIS.md): a boolean
+     * "crossed" read as a contradiction beside xi0 = 0. */
+    fprintf(js, "  \"xi0_status\": \"%s\",\n",
+            !crossed ? "negative throughout" : xi0 == 0.0 ? "never negative" : "crossed");
     rcdJson_Number(js, "inertial_number", sum.inertial_number_mean, true);
     rcdJson_Number(js, "dissipation_rate", mu_star * sum.inertial_number_mean / rep.mean_diameter *
                                              sqrt(config.shear.pressure) *

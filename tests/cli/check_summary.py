@@ -19,6 +19,9 @@ assert not missing, f"missing keys {missing}"
 settle, shear, wall = summary["settle_wall_time_s"], summary["shear_wall_time_s"], summary["wall_time_s"]
 assert 0 < settle < wall and 0 < shear < wall, (settle, shear, wall)
 assert math.isclose(settle + shear, wall, rel_tol=1e-9), (settle, shear, wall)
+# xi0_status names the case of xi0: 0 exactly when a' was never negative.
+assert summary["xi0_status"] in ("crossed", "never negative", "negative throughout"), summary["xi0_status"]
+assert (summary["xi0_status"] == "never negative") == (summary["xi0"] == 0), (summary["xi0"], summary["xi0_status"])
 # The overlap flag says whether max_overlap passed the bound of 1e-3 <d>.
 assert summary["max_overlap_above_bound"] == (summary["max_overlap"] > 1e-3), summary
 # The disks next to the top wall move with it; none may pass the runaway limit.
