@@ -25,6 +25,13 @@
  * bound for quasi-static shear): a run past it is flagged, not stopped. */
 #define RCD_OVERLAP_BOUND 1e-3
 
+/* timeseries.csv's header, and the units of its columns (timeseries_units.csv). */
+#define SERIES_HEADER                                                                                            \
+    "strain,wall_ratio,mu_star,volume_over_d2,y_wall,z,sliding_fraction,rolling_fraction,sweeps,residual,"        \
+    "max_overlap,sigma_yy,mu_s_nr,mu_ns_r,mu_s_r,mu_ns_nr,k,nu,nu_star,z_load,anisotropy,signed_anisotropy,"      \
+    "load_carrying_fraction\n"
+#define SERIES_UNITS "1,1,1,<d>^2,d,1,1,1,1,1,d,sigma,1,1,1,1,1,1,1,1,1,1,1\n"
+
 static double now_seconds(void) {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -486,9 +493,7 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
         }
         rcdWorld_GetDisks(world, 0, n, run.disks);
         for (int k = 0; k < n; k++) run.previous_x[k] = run.disks[k].x;
-        fprintf(run.series, "strain,wall_ratio,mu_star,volume_over_d2,y_wall,z,sliding_fraction,rolling_fraction,"
-                            "sweeps,residual,max_overlap,sigma_yy,mu_s_nr,mu_ns_r,mu_s_r,mu_ns_nr,k,nu,nu_star,"
-                            "z_load,anisotropy,signed_anisotropy,load_carrying_fraction\n");
+        fputs(SERIES_HEADER, run.series);
         status = rcdShear_Start(world, &sdef, &shear_state);
         if (status != RCD_OK) {
             fprintf(stderr, "%s: cannot start the shear: %s\n", command, rcdStatus_String(status));
@@ -680,6 +685,18 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
             goto done;
         }
     }
+    {
+        /* The time series' units, column for column (its header, then one
+         * row), beside it: a second row in timeseries.csv would trip CSV
+         * readers that take every row for data. */
+        char units_temporary[4200];
+        FILE *units = open_temporary(dir, "timeseries_units.csv", units_temporary, sizeof units_temporary);
+        if (units) fprintf(units, "%s%s", SERIES_HEADER, SERIES_UNITS);
+        if (!units || commit_temporary(units, units_temporary, dir, "timeseries_units.csv") != 0) {
+            fprintf(stderr, "%s: cannot write %s/timeseries_units.csv\n", command, dir);
+            goto done;
+        }
+    }
     char summary_temporary[4200];
     FILE *js = open_temporary(dir, "summary.json", summary_temporary, sizeof summary_temporary);
     if (!js) {
@@ -729,7 +746,13 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
      * rollcd's settled packing (bench/lammps) times the shear alone. */
     rcdJson_Number(js, "settle_wall_time_s", run.settle_seconds, true);
     rcdJson_Number(js, "shear_wall_time_s", wall_time - run.settle_seconds, true);
-    fprintf(js, "  \"rollcd_version\": \"%s\"\n", rcdCli_Version());
+    fprintf(js, "  \"rollcd_version\": \"%s\",\n", rcdCli_Version());
+    /* rollcd's units (d the reference diameter, rho, sigma): every value not
+     * named here is a pure number. */
+    fprintf(js, "  \"units\": {\"mean_diameter\": \"d\", \"box_width\": \"d\", \"max_overlap\": \"<d>\", "
+                "\"max_disk_speed\": \"sqrt(sigma/rho)\", \"wall_velocity\": \"sqrt(sigma/rho)\", "
+                "\"dissipation_rate\": \"sigma sqrt(sigma/rho) / d\", \"wall_time_s\": \"s\", "
+                "\"settle_wall_time_s\": \"s\", \"shear_wall_time_s\": \"s\", \"other\": \"1\"}\n");
     fprintf(js, "}\n");
     if (commit_temporary(js, summary_temporary, dir, "summary.json") != 0) {
         fprintf(stderr, "%s: cannot write %s/summary.json\n", command, dir);

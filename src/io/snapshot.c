@@ -31,41 +31,45 @@
 
 typedef enum FieldKind { KIND_F64, KIND_I64, KIND_I32, KIND_U8 } FieldKind;
 
+/* units: written as each dataset's "units" attribute, in rollcd's units
+ * (d the reference diameter, rho the density, sigma the pressure; forces
+ * per unit thickness); "1" for a pure number. */
 typedef struct ArrayField {
     const char *name;
     size_t offset; /* of the array pointer in rcdSnapshot */
     FieldKind kind;
     bool optional;
+    const char *units;
 } ArrayField;
 
-#define ARRAY_F64(member) {#member, offsetof(rcdSnapshot, member), KIND_F64, false}
+#define ARRAY_F64(member, units) {#member, offsetof(rcdSnapshot, member), KIND_F64, false, units}
 
 static const ArrayField disk_fields[] = {
-    ARRAY_F64(x),
-    ARRAY_F64(y),
-    ARRAY_F64(angle),
-    ARRAY_F64(velocity_x),
-    ARRAY_F64(velocity_y),
-    ARRAY_F64(angular_velocity),
-    ARRAY_F64(radius),
-    ARRAY_F64(mass),
-    ARRAY_F64(inertia),
-    {"displacement_x", offsetof(rcdSnapshot, displacement_x), KIND_F64, true},
+    ARRAY_F64(x, "d"),
+    ARRAY_F64(y, "d"),
+    ARRAY_F64(angle, "rad"),
+    ARRAY_F64(velocity_x, "sqrt(sigma/rho)"),
+    ARRAY_F64(velocity_y, "sqrt(sigma/rho)"),
+    ARRAY_F64(angular_velocity, "sqrt(sigma/rho)/d"),
+    ARRAY_F64(radius, "d"),
+    ARRAY_F64(mass, "rho d^2"),
+    ARRAY_F64(inertia, "rho d^4"),
+    {"displacement_x", offsetof(rcdSnapshot, displacement_x), KIND_F64, true, "d"},
 };
 
 static const ArrayField contact_fields[] = {
-    {"body_i", offsetof(rcdSnapshot, body_i), KIND_I32, false},
-    {"body_j", offsetof(rcdSnapshot, body_j), KIND_I32, false},
-    ARRAY_F64(normal_x),
-    ARRAY_F64(normal_y),
-    ARRAY_F64(point_x),
-    ARRAY_F64(point_y),
-    ARRAY_F64(gap),
-    ARRAY_F64(normal_force),
-    ARRAY_F64(tangential_force),
-    ARRAY_F64(rolling_torque),
-    {"sliding", offsetof(rcdSnapshot, sliding), KIND_U8, false},
-    {"rolling", offsetof(rcdSnapshot, rolling), KIND_U8, false},
+    {"body_i", offsetof(rcdSnapshot, body_i), KIND_I32, false, "index (-1 bottom wall, -2 top wall)"},
+    {"body_j", offsetof(rcdSnapshot, body_j), KIND_I32, false, "index (-1 bottom wall, -2 top wall)"},
+    ARRAY_F64(normal_x, "1"),
+    ARRAY_F64(normal_y, "1"),
+    ARRAY_F64(point_x, "d"),
+    ARRAY_F64(point_y, "d"),
+    ARRAY_F64(gap, "d"),
+    ARRAY_F64(normal_force, "sigma d"),
+    ARRAY_F64(tangential_force, "sigma d"),
+    ARRAY_F64(rolling_torque, "sigma d^2"),
+    {"sliding", offsetof(rcdSnapshot, sliding), KIND_U8, false, "boolean"},
+    {"rolling", offsetof(rcdSnapshot, rolling), KIND_U8, false, "boolean"},
 };
 
 #define COUNT_OF(a) (sizeof(a) / sizeof((a)[0]))
@@ -73,25 +77,26 @@ static const ArrayField contact_fields[] = {
 typedef struct ScalarField {
     const char *name;
     size_t offset; /* of a double in rcdSnapshot */
+    const char *units; /* as ArrayField's; all of them in the file's "units" attribute */
 } ScalarField;
 
 static const ScalarField scalar_fields[] = {
-    {"time", offsetof(rcdSnapshot, meta.time)},
-    {"strain", offsetof(rcdSnapshot, meta.strain)},
-    {"box_width", offsetof(rcdSnapshot, meta.box_width)},
-    {"mu_s", offsetof(rcdSnapshot, meta.mu_s)},
-    {"mu_r", offsetof(rcdSnapshot, meta.mu_r)},
-    {"wall_mu_s", offsetof(rcdSnapshot, meta.wall_mu_s)},
-    {"wall_mu_r", offsetof(rcdSnapshot, meta.wall_mu_r)},
-    {"bottom_wall_y", offsetof(rcdSnapshot, wall.bottom_y)},
-    {"top_wall_y", offsetof(rcdSnapshot, wall.top_y)},
-    {"top_wall_velocity_x", offsetof(rcdSnapshot, wall.top_velocity_x)},
-    {"top_wall_velocity_y", offsetof(rcdSnapshot, wall.top_velocity_y)},
-    {"top_wall_x_displacement", offsetof(rcdSnapshot, wall.top_x_displacement)},
-    {"bottom_wall_force_x", offsetof(rcdSnapshot, wall.bottom_force_x)},
-    {"bottom_wall_force_y", offsetof(rcdSnapshot, wall.bottom_force_y)},
-    {"top_wall_force_x", offsetof(rcdSnapshot, wall.top_force_x)},
-    {"top_wall_force_y", offsetof(rcdSnapshot, wall.top_force_y)},
+    {"time", offsetof(rcdSnapshot, meta.time), "d sqrt(rho/sigma)"},
+    {"strain", offsetof(rcdSnapshot, meta.strain), "1"},
+    {"box_width", offsetof(rcdSnapshot, meta.box_width), "d"},
+    {"mu_s", offsetof(rcdSnapshot, meta.mu_s), "1"},
+    {"mu_r", offsetof(rcdSnapshot, meta.mu_r), "1"},
+    {"wall_mu_s", offsetof(rcdSnapshot, meta.wall_mu_s), "1"},
+    {"wall_mu_r", offsetof(rcdSnapshot, meta.wall_mu_r), "1"},
+    {"bottom_wall_y", offsetof(rcdSnapshot, wall.bottom_y), "d"},
+    {"top_wall_y", offsetof(rcdSnapshot, wall.top_y), "d"},
+    {"top_wall_velocity_x", offsetof(rcdSnapshot, wall.top_velocity_x), "sqrt(sigma/rho)"},
+    {"top_wall_velocity_y", offsetof(rcdSnapshot, wall.top_velocity_y), "sqrt(sigma/rho)"},
+    {"top_wall_x_displacement", offsetof(rcdSnapshot, wall.top_x_displacement), "d"},
+    {"bottom_wall_force_x", offsetof(rcdSnapshot, wall.bottom_force_x), "sigma d"},
+    {"bottom_wall_force_y", offsetof(rcdSnapshot, wall.bottom_force_y), "sigma d"},
+    {"top_wall_force_x", offsetof(rcdSnapshot, wall.top_force_x), "sigma d"},
+    {"top_wall_force_y", offsetof(rcdSnapshot, wall.top_force_y), "sigma d"},
 };
 
 static size_t kind_size(FieldKind kind) {
@@ -461,17 +466,36 @@ static bool write_attribute(const rcdIoReport *r, hid_t object, const char *name
     return ok;
 }
 
-static bool write_format(const rcdIoReport *r, hid_t object) {
+/* A fixed-length, NUL-terminated string attribute. */
+static bool write_text_attribute(const rcdIoReport *r, hid_t object, const char *name, const char *text) {
     hid_t type = H5Tcopy(H5T_C_S1);
-    bool ok = type >= 0 && H5Tset_size(type, sizeof FORMAT_NAME) >= 0 && H5Tset_strpad(type, H5T_STR_NULLTERM) >= 0;
+    bool ok = type >= 0 && H5Tset_size(type, strlen(text) + 1) >= 0 && H5Tset_strpad(type, H5T_STR_NULLTERM) >= 0;
     hid_t space = ok ? H5Screate(H5S_SCALAR) : -1;
-    hid_t attribute = space < 0 ? -1 : H5Acreate2(object, "format", type, space, H5P_DEFAULT, H5P_DEFAULT);
-    ok = attribute >= 0 && H5Awrite(attribute, type, FORMAT_NAME) >= 0;
+    hid_t attribute = space < 0 ? -1 : H5Acreate2(object, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+    ok = attribute >= 0 && H5Awrite(attribute, type, text) >= 0;
     if (attribute >= 0 && H5Aclose(attribute) < 0) ok = false;
     if (space >= 0) H5Sclose(space);
     if (type >= 0) H5Tclose(type);
-    if (!ok) rcdIo_ReportHdf5(r, "cannot write attribute 'format'");
+    if (!ok) {
+        char what[128];
+        snprintf(what, sizeof what, "cannot write attribute '%s'", name);
+        rcdIo_ReportHdf5(r, what);
+    }
     return ok;
+}
+
+static bool write_format(const rcdIoReport *r, hid_t object) { return write_text_attribute(r, object, "format", FORMAT_NAME); }
+
+/* The file's "units" attribute: "name: unit" for each scalar attribute,
+ * separated by "; ". */
+static bool write_scalar_units(const rcdIoReport *r, hid_t file) {
+    char text[2048];
+    size_t used = 0;
+    text[0] = '\0';
+    for (size_t k = 0; k < COUNT_OF(scalar_fields) && used < sizeof text; k++)
+        used += (size_t)snprintf(text + used, sizeof text - used, "%s%s: %s", k ? "; " : "", scalar_fields[k].name,
+                                 scalar_fields[k].units);
+    return write_text_attribute(r, file, "units", text);
 }
 
 static bool write_array(const rcdIoReport *r, hid_t group, const char *group_name, const ArrayField *f, size_t count,
@@ -492,6 +516,7 @@ static bool write_array(const rcdIoReport *r, hid_t group, const char *group_nam
     hid_t dataset = ok ? H5Dcreate2(group, f->name, file_type(f->kind), space, H5P_DEFAULT, dcpl, H5P_DEFAULT) : -1;
     ok = dataset >= 0;
     if (ok && count > 0) ok = H5Dwrite(dataset, memory_type(f->kind), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0;
+    if (ok) ok = write_text_attribute(r, dataset, "units", f->units);
     if (dataset >= 0 && H5Dclose(dataset) < 0) ok = false;
     if (dcpl >= 0) H5Pclose(dcpl);
     if (space >= 0) H5Sclose(space);
@@ -542,6 +567,7 @@ static bool write_content(const rcdIoReport *r, hid_t file, const rcdSnapshot *s
         const double value = scalar_get(s, &scalar_fields[k]);
         if (!write_attribute(r, file, scalar_fields[k].name, KIND_F64, &value)) return false;
     }
+    if (!write_scalar_units(r, file)) return false;
     return write_group(r, file, "disks", disk_fields, COUNT_OF(disk_fields), (size_t)s->disk_count, s) &&
            write_group(r, file, "contacts", contact_fields, COUNT_OF(contact_fields), (size_t)s->contact_count, s);
 }

@@ -19,6 +19,12 @@ assert not missing, f"missing keys {missing}"
 settle, shear, wall = summary["settle_wall_time_s"], summary["shear_wall_time_s"], summary["wall_time_s"]
 assert 0 < settle < wall and 0 < shear < wall, (settle, shear, wall)
 assert math.isclose(settle + shear, wall, rel_tol=1e-9), (settle, shear, wall)
+# Units: summary.json's object, timeseries_units.csv column for column.
+assert summary["units"]["max_overlap"] == "<d>" and summary["units"]["other"] == "1", summary["units"]
+units_rows = list(csv.reader(open(f"{run}/timeseries_units.csv")))
+series_header = next(csv.reader(open(f"{run}/timeseries.csv")))
+assert len(units_rows) == 2 and units_rows[0] == series_header and len(units_rows[1]) == len(series_header), units_rows
+assert dict(zip(*units_rows))["sigma_yy"] == "sigma" and dict(zip(*units_rows))["y_wall"] == "d", units_rows
 # xi0_status names the case of xi0: 0 exactly when a' was never negative.
 assert summary["xi0_status"] in ("crossed", "never negative", "negative throughout"), summary["xi0_status"]
 assert (summary["xi0_status"] == "never negative") == (summary["xi0"] == 0), (summary["xi0"], summary["xi0_status"])

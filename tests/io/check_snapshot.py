@@ -3,7 +3,8 @@
 
 usage: check_snapshot.py FILE N M [EXPECT ...]
 
-Checks the format attributes, that every dataset of /disks has N elements
+Checks the format attributes, the units (each dataset's "units" attribute,
+the root's "units" for the scalar attributes), that every dataset of /disks has N elements
 and every dataset of /contacts M, their types, and the contact index range.
 Each EXPECT is 'group/name:index=value' (a dataset element) or '@name=value'
 (a root attribute); values are compared exactly (floats are given with 17
@@ -43,6 +44,9 @@ def check_dataset(f, path, count, kind):
         fail(f"{path} has shape {d.shape}, expected ({count},)")
     if d.dtype.kind != kind[0] or d.dtype.itemsize != kind[1]:
         fail(f"{path} has dtype {d.dtype}, expected {kind}")
+    units = d.attrs.get("units")
+    if not isinstance(units, (bytes, str)) or not units:
+        fail(f"{path} has no units attribute")
     return d[()]
 
 
@@ -68,6 +72,13 @@ def main():
             fail(f"version is {f.attrs.get('version')!r}")
         if int(f.attrs["disk_count"]) != n or int(f.attrs["contact_count"]) != m:
             fail(f"counts are {f.attrs['disk_count']}, {f.attrs['contact_count']}, expected {n}, {m}")
+        units = f.attrs.get("units", b"")
+        units = units.decode() if isinstance(units, bytes) else units
+        named = dict(part.split(": ", 1) for part in units.split("; ") if ": " in part)
+        if set(named) != set(FLOAT_ATTRIBUTES):
+            fail(f"the file's units attribute names {sorted(named)}")
+        if named.get("time") != "d sqrt(rho/sigma)" or named.get("top_wall_force_y") != "sigma d":
+            fail(f"units: {units}")
         for a in FLOAT_ATTRIBUTES + ["step"]:
             if a not in f.attrs:
                 fail(f"missing attribute {a}")
