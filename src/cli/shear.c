@@ -731,7 +731,7 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
     fprintf(js, "  \"pdf_frames\": %lld,\n", (long long)run.pooled_frames);
     rcdJson_Number(js, "max_overlap", sum.max_overlap / rep.mean_diameter, true);
     fprintf(js, "  \"max_overlap_above_bound\": %s,\n",
-            sum.max_overlap / rep.mean_diameter > RCD_OVERLAP_BOUND ? "true" : "false");
+            overlap_above ? "true" : "false");
     /* The runaway check's quantity and the wall's speed, in sqrt(sigma/rho):
      * how far a run stayed from faults.max_speed. */
     rcdJson_Number(js, "max_disk_speed", sum.max_disk_speed / sqrt(config.shear.pressure), true);
@@ -748,9 +748,10 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
     rcdJson_Number(js, "shear_wall_time_s", wall_time - run.settle_seconds, true);
     fprintf(js, "  \"rollcd_version\": \"%s\",\n", rcdCli_Version());
     /* rollcd's units (d the reference diameter, rho, sigma): every value not
-     * named here is a pure number. */
+     * named here is a pure number; a NAME_error has NAME's unit. */
     fprintf(js, "  \"units\": {\"mean_diameter\": \"d\", \"box_width\": \"d\", \"max_overlap\": \"<d>\", "
                 "\"max_disk_speed\": \"sqrt(sigma/rho)\", \"wall_velocity\": \"sqrt(sigma/rho)\", "
+                "\"sigma_yy\": \"sigma\", \"tau\": \"sigma\", \"pressure\": \"sigma\", "
                 "\"dissipation_rate\": \"sigma sqrt(sigma/rho) / d\", \"wall_time_s\": \"s\", "
                 "\"settle_wall_time_s\": \"s\", \"shear_wall_time_s\": \"s\", \"other\": \"1\"}\n");
     fprintf(js, "}\n");

@@ -21,6 +21,7 @@ assert 0 < settle < wall and 0 < shear < wall, (settle, shear, wall)
 assert math.isclose(settle + shear, wall, rel_tol=1e-9), (settle, shear, wall)
 # Units: summary.json's object, timeseries_units.csv column for column.
 assert summary["units"]["max_overlap"] == "<d>" and summary["units"]["other"] == "1", summary["units"]
+assert summary["units"]["sigma_yy"] == summary["units"]["tau"] == "sigma", summary["units"]
 units_rows = list(csv.reader(open(f"{run}/timeseries_units.csv")))
 series_header = next(csv.reader(open(f"{run}/timeseries.csv")))
 assert len(units_rows) == 2 and units_rows[0] == series_header and len(units_rows[1]) == len(series_header), units_rows
