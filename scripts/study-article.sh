@@ -50,24 +50,9 @@ while [ $# -gt 0 ]; do
          "--results DIR, --out DIR)" >&2; exit 2 ;;
   esac
 done
-engine=$(tr -d ' \n' < "$results/ENGINE")
-source_dir=build-study/src
-if [ ! -d "$source_dir" ]; then
-  git worktree prune
-  git worktree add --detach "$source_dir" "$engine" > /dev/null
-fi
-if [ "$(git -C "$source_dir" rev-parse HEAD)" != "$(git rev-parse "$engine^{commit}")" ]; then
-  echo "study-article.sh: $source_dir is not at the pinned engine $engine: remove build-study/" >&2
-  exit 2
-fi
-bash scripts/setup.sh
-cmake -S "$source_dir" -B build-study/build -DCMAKE_BUILD_TYPE=Release > /dev/null
-cmake --build build-study/build -j"$(nproc)" --target rollcd_cli > /dev/null
-rollcd=build-study/build/rollcd
-case "$($rollcd --version)" in
-  *"($(git -C "$source_dir" rev-parse --short=12 HEAD))") ;;
-  *) echo "study-article.sh: $rollcd is not the pinned engine: $($rollcd --version)" >&2; exit 2 ;;
-esac
+engine_file=$results/ENGINE
+build_root=build-study
+. scripts/pinned-engine.sh
 case $study_file in
   /*) study=$study_file ;;
   *) study=$source_dir/$study_file ;;
