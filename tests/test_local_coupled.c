@@ -12,7 +12,7 @@
  * random and inf. */
 #include "check.h"
 #include "engine/local_coupled.h"
-#include "engine/local_solver.h"
+#include "engine/contact_law.h"
 #include "lab/random.h"
 
 #include <stdbool.h>

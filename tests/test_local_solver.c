@@ -2,7 +2,7 @@
  * from real disk pairs (radius ratios up to 4), disk-wall contacts with finite
  * and inhibited ("inf") coefficients, mu = 0 and mu = inf. */
 #include "check.h"
-#include "engine/local_solver.h"
+#include "engine/contact_law.h"
 #include "lab/random.h"
 
 #include <stdbool.h>

@@ -117,6 +117,12 @@ typedef struct rcdWorldDef {
  * alert 0.1, tolerance 1e-4, 1000 sweeps, warm start, coloured-accelerated
  * solver on one thread,
  * speculative contacts. */
+/* The lever l of the rolling law |M| <= mu_r l f_n for a contact between
+ * radii radius_i and radius_j (a wall counts as radius 0): the article's
+ * R_i + R_j. One definition for the engine and the analysis that classifies
+ * contacts from stored forces. */
+double rcdContactLaw_RollingLever(double radius_i, double radius_j);
+
 rcdWorldDef rcdDefaultWorldDef(void);
 
 typedef struct rcdDiskDef {

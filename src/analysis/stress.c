@@ -63,12 +63,17 @@ rcdStatus rcdFrame_Validate(const rcdFrame *frame) {
     return RCD_OK;
 }
 
-/* The lever of the rolling law, l = R_i + R_j, a wall counting as radius 0. */
+/* A contact's body radius, a wall counting as radius 0. */
+static double body_radius(const rcdFrame *frame, int body) { return body >= 0 ? frame->disks[body].radius : 0.0; }
+
+/* The rolling law's lever (the engine's definition). */
 static double rolling_lever(const rcdFrame *frame, const rcdContactData *c) {
-    double lever = 0.0;
-    if (c->body_i >= 0) lever += frame->disks[c->body_i].radius;
-    if (c->body_j >= 0) lever += frame->disks[c->body_j].radius;
-    return lever;
+    return rcdContactLaw_RollingLever(body_radius(frame, c->body_i), body_radius(frame, c->body_j));
+}
+
+/* The centre-to-centre distance R_i + R_j + g (centre to wall: R + g). */
+static double branch_length(const rcdFrame *frame, const rcdContactData *c) {
+    return body_radius(frame, c->body_i) + body_radius(frame, c->body_j) + c->gap;
 }
 
 rcdStatus rcdAnalysis_ClassifyContacts(const rcdFrame *frame, const rcdAnalysisDef *def,
@@ -109,7 +114,7 @@ static void add_contact_stress(const rcdFrame *frame, const rcdContactData *c, r
     const double tx = -ny, ty = nx;
     const double fx = c->normal_force * nx + c->tangential_force * tx;
     const double fy = c->normal_force * ny + c->tangential_force * ty;
-    const double branch = rolling_lever(frame, c) + c->gap;
+    const double branch = branch_length(frame, c);
     sum->xx += branch * fx * nx;
     sum->xy += branch * fx * ny;
     sum->yx += branch * fy * nx;

@@ -9,23 +9,12 @@
 #include <stdint.h>
 #include <string.h>
 
-#include "engine/local_solver.h"
+#include "engine/contact_law.h"
 #include "engine/world_internal.h"
 
-/* gcc 12 at -O2, left to its size heuristics, kept the update below as an
- * out-of-line call per contact in the serial-order sweeps: in a perf
- * profile of the quick test 39 % of the accelerated variant's samples sat
- * on the return, where the 24-byte result comes back through memory.
- * Forced inline there, the sums stay in registers: about 10 % more contact
- * updates a second, the same bits (docs/PERFORMANCE.md, 2026-12-17). The
- * coloured sweeps' colours go through contact_kernel_wide.c instead, four
- * contacts at a time; they call the update below only for their serial
- * phase. */
-#if defined(__GNUC__)
-#define RCD_ALWAYS_INLINE __attribute__((always_inline))
-#else
-#define RCD_ALWAYS_INLINE
-#endif
+/* The coloured sweeps' colours go through contact_kernel_wide.c instead,
+ * four contacts at a time; they call the update below only for their
+ * serial phase. */
 
 /* The halves of an impulse change (dn, dt, dm) on body j (+r) and body i
  * (-r, +m). */
@@ -79,13 +68,6 @@ typedef struct rcdContactUpdate {
     bool sliding, rolling;
 } rcdContactUpdate;
 
-/* value clamped to [-bound, bound]. */
-static inline double clamp_bound(double value, double bound) {
-    if (value > bound) return bound;
-    if (value < -bound) return -bound;
-    return value;
-}
-
 /* The momentum step's impulse for one contact: y = r + beta (r - previous),
  * and y projected onto the admissible set (r_n >= 0, |r_t| <= mu_s r_n,
  * |m| <= mu_r l r_n). */
@@ -100,9 +82,7 @@ static inline RCD_ALWAYS_INLINE rcdExtrapolatedImpulse extrapolate_impulse(const
                           r.tangential + beta * (r.tangential - previous.tangential),
                           r.rolling + beta * (r.rolling - previous.rolling)};
     rcdImpulse z = y;
-    if (!(z.normal > 0.0)) z.normal = 0.0;
-    if (!isinf(row->mu_s)) z.tangential = clamp_bound(z.tangential, row->mu_s * z.normal);
-    if (!isinf(row->mu_r)) z.rolling = clamp_bound(z.rolling, row->mu_r * row->lever * z.normal);
+    rcdLaw_project(row->mu_s, row->mu_r, row->lever, &z.normal, &z.tangential, &z.rolling);
     return (rcdExtrapolatedImpulse){y, z};
 }
 
@@ -151,13 +131,10 @@ static inline RCD_ALWAYS_INLINE rcdContactUpdate update_contact_core(rcdVelocity
     else apply_impulse_unless_fixed(v, row, body_i_fixed, rdn, rdt, rdm);
     row->impulse = relaxation == 1.0 ? (rcdImpulse){s.impulse_n, s.impulse_t, s.impulse_m}
                                      : (rcdImpulse){old.normal + rdn, old.tangential + rdt, old.rolling + rdm};
-    /* Torque impulses enter the norm divided by the lever, so all three
-     * components are impulses. */
     const double inv_lever = 1.0 / row->lever;
     return (rcdContactUpdate){
-        .change = dn * dn + dt * dt + dm * dm * inv_lever * inv_lever,
-        .impulse = s.impulse_n * s.impulse_n + s.impulse_t * s.impulse_t +
-                   s.impulse_m * s.impulse_m * inv_lever * inv_lever,
+        .change = rcdLaw_impulse_norm2(dn, dt, dm, inv_lever),
+        .impulse = rcdLaw_impulse_norm2(s.impulse_n, s.impulse_t, s.impulse_m, inv_lever),
         .sliding = s.sliding,
         .rolling = s.rolling,
     };

@@ -48,11 +48,15 @@ static inline RCD_ALWAYS_INLINE d4 abs4(d4 x) {
 
 static inline RCD_ALWAYS_INLINE d4 splat4(double x) { return (d4){x, x, x, x}; }
 
-/* clamp_bound, lane by lane: bound where above, -bound where below, the
- * value otherwise (a NaN stays a NaN, as in the scalar test order). */
-static inline RCD_ALWAYS_INLINE d4 clamp4(d4 value, d4 bound) {
-    return select4(value > bound, bound, select4(value < -bound, -bound, value));
-}
+/* The contact law, four lanes at a time: the very formulas of the scalar
+ * kernel (contact_law_formulas.h), on vectors. */
+#define LAW_REAL d4
+#define LAW_MASK m4
+#define LAW_FN(name) law4_##name
+#define LAW_SELECT(mask, yes, no) select4((mask), (yes), (no))
+#define LAW_ABS(x) abs4(x)
+#define LAW_CONSTANT(x) splat4(x)
+#include "engine/contact_law_formulas.h"
 
 static inline RCD_ALWAYS_INLINE d4 load4(const double *p) {
     d4 x;
@@ -97,26 +101,14 @@ static inline RCD_ALWAYS_INLINE void transpose_out(d4 x, d4 y, d4 w, d4 lane[4])
  * and then - its bound, as in rcdLocal_SolveBox, each kept where its
  * violation is strictly below the best so far. Where the held bound is not
  * finite the candidates are skipped there (violation +inf never wins, as
- * the scalar loop's continue). The sums keep the scalar order, the t term
- * before the m term. */
+ * the scalar loop's continue). */
 static inline RCD_ALWAYS_INLINE void box_candidates(bool hold_t, d4 a, d4 c, d4 d, d4 bt, d4 bm, d4 Bt, d4 Bm,
                                                     d4 *best_violation, d4 *best_t, d4 *best_m) {
-    const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
+    const d4 infinity = splat4(INFINITY);
     const m4 finite = abs4(hold_t ? Bt : Bm) < infinity;
     for (int sign = 1; sign >= -1; sign -= 2) {
-        const d4 s = splat4((double)sign);
-        d4 xt, xm, held_velocity;
-        if (hold_t) {
-            xt = s * Bt;
-            xm = clamp4(-(bm + c * xt) / d, Bm);
-            held_velocity = a * xt + c * xm + bt;
-        } else {
-            xm = s * Bm;
-            xt = clamp4(-(bt + c * xm) / a, Bt);
-            held_velocity = c * xt + d * xm + bm;
-        }
-        const d4 pushed = s * held_velocity;
-        const d4 violation = select4(pushed > zero, pushed, zero) / (hold_t ? a : d);
+        d4 xt, xm;
+        const d4 violation = law4_box_candidate(hold_t, splat4((double)sign), a, c, d, bt, bm, Bt, Bm, &xt, &xm);
         const d4 candidate = select4(finite, violation, infinity);
         const m4 better = candidate < *best_violation;
         *best_violation = select4(better, candidate, *best_violation);
@@ -175,16 +167,15 @@ typedef struct ChunkLanes {
  * projection onto the cone into *z; previous becomes r. */
 static inline RCD_ALWAYS_INLINE void extrapolate_lanes(const rcdRowGroup *group, rcdImpulseGroup *previous,
                                                        d4 beta, d4 y[3], d4 z[3]) {
-    const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
     const d4 r_n = LANES(impulse_n), r_t = LANES(impulse_t), r_m = LANES(impulse_m);
     const d4 p_n = load4(previous->n), p_t = load4(previous->t), p_m = load4(previous->m);
     y[0] = r_n + beta * (r_n - p_n);
     y[1] = r_t + beta * (r_t - p_t);
     y[2] = r_m + beta * (r_m - p_m);
-    z[0] = select4(y[0] > zero, y[0], zero);
-    const d4 mu_s = LANES(mu_s), mu_r = LANES(mu_r);
-    z[1] = select4(abs4(mu_s) == infinity, y[1], clamp4(y[1], mu_s * z[0]));
-    z[2] = select4(abs4(mu_r) == infinity, y[2], clamp4(y[2], mu_r * LANES(lever) * z[0]));
+    z[0] = y[0];
+    z[1] = y[1];
+    z[2] = y[2];
+    law4_project(LANES(mu_s), LANES(mu_r), LANES(lever), &z[0], &z[1], &z[2]);
     store4(previous->n, r_n);
     store4(previous->t, r_t);
     store4(previous->m, r_m);
@@ -199,7 +190,7 @@ static inline RCD_ALWAYS_INLINE void extrapolate_lanes(const rcdRowGroup *group,
 static inline RCD_ALWAYS_INLINE void solve_free_lanes(const rcdVelocity *restrict v, const rcdRowGroup *group,
                                                       ChunkLanes *lanes, int first, bool fused,
                                                       rcdImpulseGroup *previous, d4 beta) {
-    const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
+    const d4 zero = splat4(0.0);
     d4 body_i[4], body_j[4];
     for (int l = 0; l < 4; l++) {
         body_i[l] = load_velocity(&v[group->i[l]]);
@@ -236,14 +227,12 @@ static inline RCD_ALWAYS_INLINE void solve_free_lanes(const rcdVelocity *restric
     const d4 bm = wr - c * held_t - d * held_m;
 
     /* rcdLocal_Solve: Signorini, then the box problem's free solution. */
-    const d4 rn_trial = -free_n / w_nn;
+    const d4 rn_trial = law4_signorini_impulse(w_nn, free_n);
     const m4 closed = rn_trial > zero;
-    const d4 mu_s = LANES(mu_s), mu_r = LANES(mu_r), lever = LANES(lever);
-    const d4 Bt = select4(abs4(mu_s) == infinity, infinity, mu_s * rn_trial);
-    const d4 Bm = select4(abs4(mu_r) == infinity, infinity, mu_r * lever * rn_trial);
-    const d4 det = a * d - c * c;
-    const d4 xt_free = (c * bm - d * bt) / det;
-    const d4 xm_free = (c * bt - a * bm) / det;
+    const d4 Bt = law4_sliding_threshold(LANES(mu_s), rn_trial);
+    const d4 Bm = law4_rolling_threshold(LANES(mu_r), LANES(lever), rn_trial);
+    d4 xt_free, xm_free;
+    law4_box_free(a, c, d, bt, bm, &xt_free, &xm_free);
     const m4 inside = (abs4(xt_free) <= Bt) & (abs4(xm_free) <= Bm);
 
     store4(&lanes->bt[first], bt);
@@ -310,15 +299,15 @@ static inline RCD_ALWAYS_INLINE void solve_box_lanes(const rcdRowGroup *groups, 
 static inline RCD_ALWAYS_INLINE void finish_lanes(rcdVelocity *restrict v, rcdRowGroup *group,
                                                   const ChunkLanes *lanes, int first, uint8_t *restrict status,
                                                   double relaxation, double *change, double *impulse, bool fused) {
-    const d4 zero = splat4(0.0), infinity = splat4(INFINITY);
+    const d4 zero = splat4(0.0);
     const d4 rn_trial = load4(&lanes->rn_trial[first]);
     const m4 closed = rn_trial > zero;
     const d4 Bt = load4(&lanes->Bt[first]), Bm = load4(&lanes->Bm[first]);
     const d4 box_t = load4(&lanes->box_t[first]), box_m = load4(&lanes->box_m[first]);
     const d4 new_n = select4(closed, rn_trial, zero);
     const d4 new_t = select4(closed, box_t, zero), new_m = select4(closed, box_m, zero);
-    const m4 sliding = closed & (abs4(Bt) < infinity) & (abs4(box_t) >= Bt);
-    const m4 rolling = closed & (abs4(Bm) < infinity) & (abs4(box_m) >= Bm);
+    const m4 sliding = closed & law4_at_threshold(box_t, Bt);
+    const m4 rolling = closed & law4_at_threshold(box_m, Bm);
 
     const d4 old_n = fused ? load4(&lanes->base_n[first]) : LANES(impulse_n);
     const d4 old_t = fused ? load4(&lanes->base_t[first]) : LANES(impulse_t);
@@ -337,8 +326,8 @@ static inline RCD_ALWAYS_INLINE void finish_lanes(rcdVelocity *restrict v, rcdRo
     store4(group->impulse_m, full ? new_m : old_m + rdm);
 
     const d4 inv_lever = splat4(1.0) / LANES(lever);
-    const d4 lane_change = dn * dn + dt * dt + dm * dm * inv_lever * inv_lever;
-    const d4 lane_impulse = new_n * new_n + new_t * new_t + new_m * new_m * inv_lever * inv_lever;
+    const d4 lane_change = law4_impulse_norm2(dn, dt, dm, inv_lever);
+    const d4 lane_impulse = law4_impulse_norm2(new_n, new_t, new_m, inv_lever);
     for (int l = 0; l < group->lanes; l++) {
         status[l] = (uint8_t)((sliding[l] != 0) | (rolling[l] != 0) << 1);
         *change += lane_change[l];

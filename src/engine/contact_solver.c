@@ -166,7 +166,7 @@ static void fill_row(const rcdWorld *w, rcdContactRow *row, int i, int j, double
     row->w_mm = Ii + Ij;
     row->mu_s = mu_s;
     row->mu_r = mu_r;
-    row->lever = ri + rj; /* a wall has radius 0: the lever is the disk's R */
+    row->lever = rcdLaw_lever(ri, rj);
     /* Build runs before the external impulses: the velocities are those at
      * the start of the step, as in the detection that enforced the row. */
     const rcdVelocity vi = w->velocity[i], vj = w->velocity[j];
@@ -320,9 +320,7 @@ void rcdContacts_Solve(rcdWorld *w, rcdStepStats *stats) {
 
 
 /* The natural-map residual of the contact laws at the final velocities and
- * impulses: r - proj(r - u / w), component by component with the diagonal of
- * the Delassus block as the scaling, relative to the impulse norm. It is zero
- * exactly at a solution whatever stopped the sweeps. */
+ * impulses (rcdLaw_ResidualTerms), relative to the impulse norm. */
 double rcdContacts_Residual(const rcdWorld *w) {
     double sum_error = 0.0, sum_impulse = 0.0;
     for (int c = 0; c < w->contact_count; c++) {
@@ -330,18 +328,11 @@ double rcdContacts_Residual(const rcdWorld *w) {
         double un, ut, wr;
         local_velocity(w->velocity, row, &un, &ut, &wr);
         const rcdImpulse r = row->impulse;
-        const double en = r.normal - fmax(0.0, r.normal - (un + row->normal_bias) / row->w_nn);
-        /* An opening contact (r_n = 0) has zero bounds whatever mu is: with
-         * mu = inf, inf * 0 would leave its sliding velocity as an error no
-         * solver can remove. */
-        const double rn = fmax(r.normal, 0.0);
-        const double bound_t = rn == 0.0 ? 0.0 : isinf(row->mu_s) ? INFINITY : row->mu_s * rn;
-        const double bound_m = rn == 0.0 ? 0.0 : isinf(row->mu_r) ? INFINITY : row->mu_r * row->lever * rn;
-        const double et = r.tangential - clamp_bound(r.tangential - ut / row->w_tt, bound_t);
-        const double em = (r.rolling - clamp_bound(r.rolling - wr / row->w_mm, bound_m)) / row->lever;
-        sum_error += en * en + et * et + em * em;
-        const double rm = r.rolling / row->lever;
-        sum_impulse += r.normal * r.normal + r.tangential * r.tangential + rm * rm;
+        const rcdLawResidualTerms terms = rcdLaw_ResidualTerms(
+            (const double[3]){r.normal, r.tangential, r.rolling}, (const double[3]){un + row->normal_bias, ut, wr},
+            (const double[3]){row->w_nn, row->w_tt, row->w_mm}, row->mu_s, row->mu_r, row->lever, row->lever);
+        sum_error += terms.error2;
+        sum_impulse += terms.impulse2;
     }
     if (sum_impulse > 0.0) return sqrt(sum_error / sum_impulse);
     return sqrt(sum_error);

@@ -3,7 +3,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "engine/local_solver.h"
+#include "engine/contact_law.h"
 
 /* A state whose relative violation is below this is exact: its conditions
  * hold up to the round-off of a 3x3 solve on a reasonably conditioned block. */

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "engine/contact_law.h"
 #include "rollcd/problem.h"
 #include "util/vector.h"
 
@@ -159,36 +160,28 @@ void rcdFrictionProblem_Velocity(const rcdFrictionProblem *p, const double *r, d
     }
 }
 
-static inline double clamp_symmetric(double x, double bound) {
-    if (x > bound) return bound;
-    if (x < -bound) return -bound;
-    return x;
-}
-
+/* The engine's residual (rcdLaw_ResidualTerms) on a stored problem's
+ * blocks: the diagonal of each contact's own block as the scaling (1 where
+ * it is not positive), lever 1 (its mu_r bounds m by mu_r r_n), and the
+ * torque row over sqrt(W_tt / W_mm) in place of the lever it does not
+ * store. */
 double rcdFrictionProblem_NaturalMapResidual(const rcdFrictionProblem *p, const double *r, const double *u) {
     const int d = p->dimension;
     double sum_error = 0.0, sum_impulse = 0.0;
     for (int c = 0; c < p->contact_count; c++) {
         const double *W = rcdBlockMatrix_Find(&p->W, c, c);
         const double *rc = r + (int64_t)c * d, *uc = u + (int64_t)c * d;
-        double diag[3] = {1.0, 1.0, 1.0};
-        for (int k = 0; k < d; k++)
-            if (W && W[k * d + k] > 0.0) diag[k] = W[k * d + k];
-        const double rn_plus = fmax(rc[0], 0.0);
-        const double en = rc[0] - fmax(0.0, rc[0] - uc[0] / diag[0]);
-        const double bound_t = isinf(p->mu[c]) ? INFINITY : p->mu[c] * rn_plus;
-        const double et = rc[1] - clamp_symmetric(rc[1] - uc[1] / diag[1], bound_t);
-        sum_error += en * en + et * et;
-        sum_impulse += rc[0] * rc[0] + rc[1] * rc[1];
-        if (d == 3) {
-            /* sqrt(W_mm / W_tt) turns a torque impulse into a force impulse
-             * (for a disk it is about 1/R), so the sum mixes like units. */
-            const double weight = W && W[4] > 0.0 && W[8] > 0.0 ? sqrt(W[8] / W[4]) : 1.0;
-            const double bound_m = isinf(p->mu_r[c]) ? INFINITY : p->mu_r[c] * rn_plus;
-            const double em = (rc[2] - clamp_symmetric(rc[2] - uc[2] / diag[2], bound_m)) * weight;
-            sum_error += em * em;
-            sum_impulse += rc[2] * rc[2] * weight * weight;
+        double diagonal[3] = {1.0, 1.0, 1.0}, impulse[3] = {0.0, 0.0, 0.0}, velocity[3] = {0.0, 0.0, 0.0};
+        for (int k = 0; k < d; k++) {
+            if (W && W[k * d + k] > 0.0) diagonal[k] = W[k * d + k];
+            impulse[k] = rc[k];
+            velocity[k] = uc[k];
         }
+        const double torque_length = d == 3 && W && W[4] > 0.0 && W[8] > 0.0 ? sqrt(W[4] / W[8]) : 1.0;
+        const rcdLawResidualTerms terms =
+            rcdLaw_ResidualTerms(impulse, velocity, diagonal, p->mu[c], d == 3 ? p->mu_r[c] : 0.0, 1.0, torque_length);
+        sum_error += terms.error2;
+        sum_impulse += terms.impulse2;
     }
     return sum_impulse > 0.0 ? sqrt(sum_error / sum_impulse) : sqrt(sum_error);
 }

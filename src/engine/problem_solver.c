@@ -8,6 +8,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "engine/contact_law.h"
 #include "engine/local_coupled.h"
 #include "engine/momentum.h"
 #include "rollcd/problem.h"
@@ -46,24 +47,18 @@ static bool valid_options(const rcdProblemSolverOptions *o) {
 }
 
 /* Moves r along r - previous by beta and projects it onto each contact's
- * cone (r_n >= 0, |r_t| <= mu r_n, |m| <= mu_r r_n); previous receives r
- * as it was. */
+ * admissible set (rcdLaw_project, lever 1: the stored mu_r bounds m by
+ * mu_r r_n); previous receives r as it was. */
 static void extrapolate(const rcdFrictionProblem *p, double beta, double *r, double *previous) {
     const int d = p->dimension;
     for (int c = 0; c < p->contact_count; c++) {
         double *rc = r + (int64_t)c * d, *pc = previous + (int64_t)c * d;
-        double y[3];
+        double y[3] = {0.0, 0.0, 0.0};
         for (int k = 0; k < d; k++) {
             y[k] = rc[k] + beta * (rc[k] - pc[k]);
             pc[k] = rc[k];
         }
-        if (!(y[0] > 0.0)) y[0] = 0.0;
-        const double bound_t = p->mu[c] * y[0];
-        y[1] = fmax(-bound_t, fmin(bound_t, y[1]));
-        if (d == 3) {
-            const double bound_m = p->mu_r[c] * y[0];
-            y[2] = fmax(-bound_m, fmin(bound_m, y[2]));
-        }
+        rcdLaw_project(p->mu[c], d == 3 ? p->mu_r[c] : 0.0, 1.0, &y[0], &y[1], &y[2]);
         for (int k = 0; k < d; k++) rc[k] = y[k];
     }
 }

@@ -1,0 +1,5 @@
+#include "engine/contact_law.h"
+
+#include "rollcd/rollcd.h"
+
+double rcdContactLaw_RollingLever(double radius_i, double radius_j) { return rcdLaw_lever(radius_i, radius_j); }
