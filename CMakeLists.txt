@@ -144,7 +144,7 @@ foreach(test_source ${ROLLCD_TEST_SOURCES})
   add_test(NAME ${test_name} COMMAND ${test_name})
   # Tests that exercise the command or external readers find them here.
   set_tests_properties(${test_name} PROPERTIES ENVIRONMENT
-    "ROLLCD_BIN=$<TARGET_FILE:rollcd_cli>;ROLLCD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    "ROLLCD_BIN=$<TARGET_FILE:rollcd_cli>;ROLLCD_SOURCE_DIR=${PROJECT_SOURCE_DIR};ROLLCD_BUILD_DIR=${CMAKE_BINARY_DIR}")
   # Exit status 77: skipped (data or a tool the test needs is missing).
   set_tests_properties(${test_name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 endforeach()
@@ -160,7 +160,7 @@ foreach(test_script ${ROLLCD_PYTHON_TESTS})
   get_filename_component(test_name ${test_script} NAME_WE)
   add_test(NAME ${test_name} COMMAND /usr/bin/python3 ${test_script})
   set_tests_properties(${test_name} PROPERTIES ENVIRONMENT
-    "ROLLCD_BIN=$<TARGET_FILE:rollcd_cli>;ROLLCD_FROZEN_STEP_BIN=$<TARGET_FILE:rollcd_frozen_step>;ROLLCD_QUASISTATIC_BIN=$<TARGET_FILE:rollcd_bench_quasistatic>;ROLLCD_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "ROLLCD_BIN=$<TARGET_FILE:rollcd_cli>;ROLLCD_FROZEN_STEP_BIN=$<TARGET_FILE:rollcd_frozen_step>;ROLLCD_QUASISTATIC_BIN=$<TARGET_FILE:rollcd_bench_quasistatic>;ROLLCD_SOURCE_DIR=${PROJECT_SOURCE_DIR};ROLLCD_BUILD_DIR=${CMAKE_BINARY_DIR}"
     TIMEOUT 600 SKIP_RETURN_CODE 77)
 endforeach()
 # Valgrind cannot run a binary built with AddressSanitizer.

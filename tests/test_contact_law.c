@@ -13,26 +13,10 @@
 
 #include "check.h"
 #include "engine/contact_law.h"
+#include "engine/contact_law_lanes.h"
 #include "lab/random.h"
 #include "rollcd/problem.h"
 #include "rollcd/rollcd.h"
-
-#pragma GCC diagnostic ignored "-Wpsabi"
-typedef double d4 __attribute__((vector_size(32)));
-typedef long long m4 __attribute__((vector_size(32)));
-static inline d4 select4(m4 mask, d4 yes, d4 no) { return (d4)(((m4)yes & mask) | ((m4)no & ~mask)); }
-static inline d4 abs4(d4 x) {
-    const m4 magnitude = {INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX};
-    return (d4)((m4)x & magnitude);
-}
-static inline d4 splat4(double x) { return (d4){x, x, x, x}; }
-#define LAW_REAL d4
-#define LAW_MASK m4
-#define LAW_FN(name) law4_##name
-#define LAW_SELECT(mask, yes, no) select4((mask), (yes), (no))
-#define LAW_ABS(x) abs4(x)
-#define LAW_CONSTANT(x) splat4(x)
-#include "engine/contact_law_formulas.h"
 
 static bool same_bits(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
 

@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "engine/contact_solver_coloured.h"
 #include "engine/world_internal.h"
 #include "rollcd/lab.h"
 #include "rollcd/rollcd.h"
@@ -115,10 +116,10 @@ static int block_lowest_row(const rcdColouredSweep *cs, const rcdWorld *w, int f
     return lowest;
 }
 
-/* Checks world->coloured against the rows it was built from. */
+/* Checks the coloured working set against the rows it was built from. */
 static void check_colouring(rcdWorld *w) {
     rcdContacts_Colour(w);
-    const rcdColouredSweep *cs = &w->coloured;
+    const rcdColouredSweep *cs = w->solver_workspace;
     const int count = w->contact_count;
     CHECK(count > 0);
     int coloured = 0;

@@ -17,10 +17,9 @@
  * Each sweep visits the contacts in order, computes a contact's local
  * velocity from the current body velocities, removes its own current
  * impulse to get the free local velocity, solves the local problem exactly
- * and applies the change of impulse to both bodies at once. This file has
- * the reference, serial sweep; the coloured and accelerated variants are in
- * contact_solver_coloured.c and contact_solver_accelerated.c, the
- * per-contact update shared by all in contact_kernel.h. */
+ * and applies the change of impulse to both bodies at once. The sweeps
+ * themselves are the solver variants' (solver_variants.c lists them), all
+ * built on the per-contact update of contact_kernel.h. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -240,11 +239,7 @@ rcdStatus rcdContacts_Build(rcdWorld *w) {
     for (int p = 0; p < broad->pair_count; p++) needed += broad->pairs[p].active;
     for (int b = BODY_FIRST_DISK; b < w->body_count; b++) needed += w->bottom_active[b] + w->top_active[b];
     rcdStatus status = ensure_contacts(w, needed);
-    if (status == RCD_OK && w->def.solver_variant == RCD_SOLVER_ACCELERATED)
-        status = rcdAcceleratedSweep_Reserve(&w->accelerated, needed);
-    if (status == RCD_OK && (w->def.solver_variant == RCD_SOLVER_COLOURED ||
-                             w->def.solver_variant == RCD_SOLVER_COLOURED_ACCELERATED))
-        status = rcdColouredSweep_Reserve(&w->coloured, needed, w->body_count);
+    if (status == RCD_OK) status = rcdSolverWorkspace_Reserve(w, needed);
     if (status != RCD_OK) return status;
 
     const double L = w->def.box_width;
@@ -289,53 +284,6 @@ void rcdContacts_WarmStart(rcdWorld *w) {
         const rcdContactRow *row = &w->rows[c];
         apply_impulse(w->velocity, row, row->impulse.normal, row->impulse.tangential, row->impulse.rolling);
     }
-}
-
-/* The reference sweep: one thread, the contacts in row order. */
-static void solve_serial(rcdWorld *w, rcdStepStats *stats) {
-    const double tol2 = w->def.tolerance * w->def.tolerance;
-    int sweep = 0;
-    double change = 0.0;
-    bool converged = w->contact_count == 0;
-    while (!converged && sweep < w->def.max_sweeps) {
-        double sum_change, sum_impulse;
-        sweep_rows(w, 1.0, &sum_change, &sum_impulse);
-        sweep++;
-        converged = sum_change <= tol2 * sum_impulse;
-        change = sweep_relative_change(sum_change, sum_impulse);
-    }
-    record_solve(w, stats, sweep, converged, change);
-}
-
-void rcdContacts_Solve(rcdWorld *w, rcdStepStats *stats) {
-    switch (w->def.solver_variant) {
-    case RCD_SOLVER_COLOURED: rcdContacts_SolveColoured(w, stats); return;
-    case RCD_SOLVER_ACCELERATED: rcdContacts_SolveAccelerated(w, stats); return;
-    case RCD_SOLVER_COLOURED_ACCELERATED: rcdContacts_SolveColouredAccelerated(w, stats); return;
-    case RCD_SOLVER_SERIAL:
-    case RCD_SOLVER_VARIANT_COUNT: break;
-    }
-    solve_serial(w, stats);
-}
-
-
-/* The natural-map residual of the contact laws at the final velocities and
- * impulses (rcdLaw_ResidualTerms), relative to the impulse norm. */
-double rcdContacts_Residual(const rcdWorld *w) {
-    double sum_error = 0.0, sum_impulse = 0.0;
-    for (int c = 0; c < w->contact_count; c++) {
-        const rcdContactRow *row = &w->rows[c];
-        double un, ut, wr;
-        local_velocity(w->velocity, row, &un, &ut, &wr);
-        const rcdImpulse r = row->impulse;
-        const rcdLawResidualTerms terms = rcdLaw_ResidualTerms(
-            (const double[3]){r.normal, r.tangential, r.rolling}, (const double[3]){un + row->normal_bias, ut, wr},
-            (const double[3]){row->w_nn, row->w_tt, row->w_mm}, row->mu_s, row->mu_r, row->lever, row->lever);
-        sum_error += terms.error2;
-        sum_impulse += terms.impulse2;
-    }
-    if (sum_impulse > 0.0) return sqrt(sum_error / sum_impulse);
-    return sqrt(sum_error);
 }
 
 void rcdContacts_StoreImpulses(rcdWorld *w) {

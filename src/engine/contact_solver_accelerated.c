@@ -41,13 +41,36 @@
  * it, the restart still resets t whenever a cycle makes the change grow.
  * With relaxation the final impulses lie half-way between the last two
  * local solutions; at the stop they differ by less than the tolerance. */
-#define FALLBACK_RELAXATION 0.5
 #include <stdlib.h>
+
+#include "engine/contact_solver_accelerated.h"
 
 #include "engine/contact_kernel.h"
 #include "engine/momentum.h"
 
-rcdStatus rcdAcceleratedSweep_Reserve(rcdAcceleratedSweep *s, int contacts) {
+/* The accelerated variant's working set (contact_solver_accelerated.c): the
+ * height keys that sort the rows into the sweep order (the rows and their
+ * infos are permuted in place) and the impulses of the sweep before, for
+ * the extrapolation. */
+typedef struct rcdHeightKey {
+    double height;
+    int row;
+} rcdHeightKey;
+
+typedef struct rcdAcceleratedSweep {
+    rcdHeightKey *keys;
+    rcdImpulse *previous;
+    int capacity;
+} rcdAcceleratedSweep;
+
+
+rcdStatus rcdAcceleratedSweep_Reserve(void **workspace, int contacts, int bodies) {
+    (void)bodies;
+    if (!*workspace) {
+        *workspace = calloc(1, sizeof(rcdAcceleratedSweep));
+        if (!*workspace) return RCD_ERR_OUT_OF_MEMORY;
+    }
+    rcdAcceleratedSweep *s = *workspace;
     if (contacts <= s->capacity) return RCD_OK;
     int capacity = s->capacity ? s->capacity : 1024;
     while (capacity < contacts) capacity *= 2;
@@ -61,10 +84,17 @@ rcdStatus rcdAcceleratedSweep_Reserve(rcdAcceleratedSweep *s, int contacts) {
     return RCD_OK;
 }
 
-void rcdAcceleratedSweep_Free(rcdAcceleratedSweep *s) {
+void rcdAcceleratedSweep_Destroy(void *workspace) {
+    rcdAcceleratedSweep *s = workspace;
+    if (!s) return;
     free(s->keys);
     free(s->previous);
-    *s = (rcdAcceleratedSweep){0};
+    free(s);
+}
+
+size_t rcdAcceleratedSweep_MemoryBytes(const void *workspace) {
+    const rcdAcceleratedSweep *s = workspace;
+    return s ? sizeof *s + (size_t)s->capacity * (sizeof *s->keys + sizeof *s->previous) : 0;
 }
 
 /* Ties (the wall contacts) keep row order, so the sort is deterministic. */
@@ -102,7 +132,7 @@ static void permute_rows(rcdWorld *w, rcdHeightKey *keys, int count) {
 }
 
 void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
-    rcdAcceleratedSweep *s = &w->accelerated;
+    rcdAcceleratedSweep *s = w->solver_workspace;
     const int count = w->contact_count;
     for (int c = 0; c < count; c++) {
         const rcdContactRow *row = &w->rows[c];
@@ -127,30 +157,22 @@ void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
     rcdVelocity *v = w->velocity;
     const double tol2 = w->def.tolerance * w->def.tolerance;
     int sweep = 0;
-    double change = 0.0, change_previous = INFINITY, t = 1.0;
-    bool converged = count == 0, have_previous = false;
-    const int fallback_sweep = w->def.max_sweeps / 2;
+    double change = 0.0;
+    bool converged = count == 0;
+    rcdMomentum momentum = rcdMomentum_Start();
     while (!converged && sweep < w->def.max_sweeps) {
         double sum_change, sum_impulse;
-        if (sweep < fallback_sweep) sweep_rows(w, 1.0, &sum_change, &sum_impulse);
-        else sweep_rows(w, FALLBACK_RELAXATION, &sum_change, &sum_impulse);
+        sweep_rows(w, rcdMomentum_Relaxation(sweep, w->def.max_sweeps, true), &sum_change, &sum_impulse);
         sweep++;
         change = sweep_relative_change(sum_change, sum_impulse);
         converged = sum_change <= tol2 * sum_impulse && rcdContacts_ResidualStops(w, w->def.tolerance);
         if (converged || sweep >= w->def.max_sweeps) break;
 
-        if (!have_previous || change > RCD_RESTART_GROWTH * change_previous) {
-            t = 1.0;
+        double beta;
+        if (rcdMomentum_Next(&momentum, change, &beta))
+            for (int c = 0; c < count; c++) extrapolate_row(v, &w->rows[c], &s->previous[c], beta, false);
+        else
             for (int c = 0; c < count; c++) s->previous[c] = w->rows[c].impulse;
-            have_previous = true;
-            change_previous = change;
-            continue;
-        }
-        const double t_next = 0.5 * (1.0 + sqrt(1.0 + 4.0 * t * t));
-        const double beta = (t - 1.0) / t_next;
-        t = t_next;
-        change_previous = change;
-        for (int c = 0; c < count; c++) extrapolate_row(v, &w->rows[c], &s->previous[c], beta, false);
     }
     record_solve(w, stats, sweep, converged, change);
 }

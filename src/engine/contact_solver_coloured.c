@@ -55,12 +55,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "engine/contact_solver_coloured.h"
+
 #include "engine/contact_kernel.h"
 #include "engine/contact_kernel_wide.h"
 #include "engine/momentum.h"
-
-/* As in the accelerated variant: the fallback's relaxation. */
-#define FALLBACK_RELAXATION 0.5
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -113,13 +112,18 @@ static rcdStatus grow_bodies(rcdColouredSweep *cs, int needed) {
     return RCD_OK;
 }
 
-rcdStatus rcdColouredSweep_Reserve(rcdColouredSweep *cs, int contacts, int bodies) {
+rcdStatus rcdColouredSweep_Reserve(void **workspace, int contacts, int bodies) {
+    if (!*workspace) {
+        *workspace = calloc(1, sizeof(rcdColouredSweep));
+        if (!*workspace) return RCD_ERR_OUT_OF_MEMORY;
+    }
+    rcdColouredSweep *cs = *workspace;
     const rcdStatus status = grow_rows(cs, contacts);
     return status == RCD_OK ? grow_bodies(cs, bodies) : status;
 }
 
 void rcdContacts_Colour(rcdWorld *w) {
-    rcdColouredSweep *cs = &w->coloured;
+    rcdColouredSweep *cs = w->solver_workspace;
     const int count = w->contact_count;
     memset(cs->body_colours, 0, (size_t)w->body_count * sizeof *cs->body_colours);
 
@@ -228,7 +232,7 @@ static void sweep_block(rcdColouredSweep *cs, rcdVelocity *v, int block, double 
 /* The coloured copies' impulses back into the world's rows, which the
  * residual and everything after the solve read. */
 static void copy_impulses_back(rcdWorld *w) {
-    const rcdColouredSweep *cs = &w->coloured;
+    const rcdColouredSweep *cs = w->solver_workspace;
     for (int g = 0; g < cs->group_count; g++)
         for (int lane = 0; lane < cs->groups[g].lanes; lane++)
             w->rows[cs->source_row[4 * g + lane]].impulse = rcdWide_LaneImpulse(&cs->groups[g], lane);
@@ -244,8 +248,9 @@ static int thread_count(const rcdWorld *w) {
  * by the one thread of each sweep's serial phase only. */
 typedef struct SolveState {
     int sweep;
-    double change, change_previous, t;
-    bool converged, have_previous;
+    double change;
+    bool converged;
+    rcdMomentum momentum;
 } SolveState;
 
 /* The sweeps of one solve, run by every thread of the team, or by the
@@ -255,10 +260,9 @@ typedef struct SolveState {
  * them: one a colour and one or two more a sweep (docs/PERFORMANCE.md,
  * 2026-12-23, "one thread without a team"). */
 static void run_sweeps(rcdWorld *w, SolveState *shared, bool momentum) {
-    rcdColouredSweep *cs = &w->coloured;
+    rcdColouredSweep *cs = w->solver_workspace;
     rcdVelocity *v = w->velocity;
     const double tol2 = w->def.tolerance * w->def.tolerance;
-    const int fallback_sweep = momentum ? w->def.max_sweeps / 2 : w->def.max_sweeps;
     /* Each thread's own copy of the loop condition and of the momentum
      * factor, handed out by copyprivate: a shared one could be rewritten
      * by the next serial phase before a slow thread had read it (with no
@@ -268,7 +272,7 @@ static void run_sweeps(rcdWorld *w, SolveState *shared, bool momentum) {
     double beta = 0.0;
     int sweeps_here = 0;
     while (!done) {
-        const double relaxation = sweeps_here++ < fallback_sweep ? 1.0 : FALLBACK_RELAXATION;
+        const double relaxation = rcdMomentum_Relaxation(sweeps_here++, w->def.max_sweeps, momentum);
         /* The momentum step decided after the sweep before, whose bodies
          * moved below; its contacts take it at their turn. */
         const bool extrapolating = extrapolate;
@@ -307,8 +311,10 @@ static void run_sweeps(rcdWorld *w, SolveState *shared, bool momentum) {
             done = shared->converged || shared->sweep >= w->def.max_sweeps;
             extrapolate = false;
             if (momentum && !done) {
-                if (!shared->have_previous || shared->change > RCD_RESTART_GROWTH * shared->change_previous) {
-                    shared->t = 1.0;
+                /* beta is 0 on the first sweep after a restart, and the
+                 * extrapolation then only moves previous on. */
+                extrapolate = rcdMomentum_Next(&shared->momentum, shared->change, &beta);
+                if (!extrapolate) {
                     for (int g = 0; g < cs->group_count; g++) {
                         const rcdRowGroup *group = &cs->groups[g];
                         rcdImpulseGroup *p = &cs->previous[g];
@@ -319,16 +325,7 @@ static void run_sweeps(rcdWorld *w, SolveState *shared, bool momentum) {
                     for (int s = 0; s < cs->serial_count; s++)
                         cs->serial_previous[s] = w->rows[cs->serial_rows[s]].impulse;
                     memcpy(cs->velocity_before, v, (size_t)w->body_count * sizeof *v);
-                    shared->have_previous = true;
-                } else {
-                    /* beta is 0 on the first sweep after a restart, and the
-                     * extrapolation then only moves previous on. */
-                    const double t = shared->t, t_next = 0.5 * (1.0 + sqrt(1.0 + 4.0 * t * t));
-                    beta = (t - 1.0) / t_next;
-                    shared->t = t_next;
-                    extrapolate = true;
                 }
-                shared->change_previous = shared->change;
             }
         }
         if (extrapolate) {
@@ -340,8 +337,8 @@ static void run_sweeps(rcdWorld *w, SolveState *shared, bool momentum) {
 
 static void solve_coloured(rcdWorld *w, rcdStepStats *stats, bool momentum) {
     rcdContacts_Colour(w);
-    rcdColouredSweep *cs = &w->coloured;
-    SolveState shared = {.change_previous = INFINITY, .t = 1.0, .converged = w->contact_count == 0};
+    rcdColouredSweep *cs = w->solver_workspace;
+    SolveState shared = {.converged = w->contact_count == 0, .momentum = rcdMomentum_Start()};
 #ifdef _OPENMP
     /* Inside a caller's parallel region (one world a thread, say) orphaned
      * constructs would bind to the caller's team: there even one thread
@@ -370,7 +367,9 @@ void rcdContacts_SolveColoured(rcdWorld *w, rcdStepStats *stats) { solve_coloure
 
 void rcdContacts_SolveColouredAccelerated(rcdWorld *w, rcdStepStats *stats) { solve_coloured(w, stats, true); }
 
-void rcdColouredSweep_Free(rcdColouredSweep *cs) {
+void rcdColouredSweep_Destroy(void *workspace) {
+    rcdColouredSweep *cs = workspace;
+    if (!cs) return;
     free(cs->groups);
     free(cs->source_row);
     free(cs->status);
@@ -383,15 +382,17 @@ void rcdColouredSweep_Free(rcdColouredSweep *cs) {
     free(cs->block_impulse);
     free(cs->body_colours);
     free(cs->velocity_before);
-    memset(cs, 0, sizeof *cs);
+    free(cs);
 }
 
-size_t rcdColouredSweep_MemoryBytes(const rcdColouredSweep *cs) {
+size_t rcdColouredSweep_MemoryBytes(const void *workspace) {
+    const rcdColouredSweep *cs = workspace;
+    if (!cs) return 0;
     const size_t per_group = sizeof *cs->groups + sizeof *cs->previous + 4 * (sizeof *cs->source_row + sizeof *cs->status);
     const size_t per_row = sizeof *cs->row_colour + sizeof *cs->serial_rows + sizeof *cs->serial_previous;
     const size_t groups = cs->row_capacity ? (size_t)groups_needed(cs->row_capacity) : 0;
     const size_t blocks = cs->row_capacity ? (size_t)blocks_needed((int)groups) : 0;
-    return groups * per_group + (size_t)cs->row_capacity * per_row + blocks * (sizeof(int) + 2 * sizeof(double)) +
+    return sizeof *cs + groups * per_group + (size_t)cs->row_capacity * per_row + blocks * (sizeof(int) + 2 * sizeof(double)) +
            (cs->row_capacity ? sizeof(int) : 0) +
            (size_t)cs->body_capacity * (sizeof *cs->body_colours + sizeof *cs->velocity_before);
 }

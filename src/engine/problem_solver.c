@@ -130,8 +130,8 @@ rcdStatus rcdFrictionProblem_Solve(const rcdFrictionProblem *p, const rcdProblem
     double change_threshold = tol; /* for the adaptive residual check */
     uint64_t rng = options->seed;
     int sweep = 0;
-    double change = 0.0, change_before = INFINITY, t = 1.0;
-    bool have_previous = false;
+    double change = 0.0;
+    rcdMomentum momentum = rcdMomentum_Start();
     /* A start that already solves the problem (r = 0 when no contact
      * closes, a warm start at the solution) needs no sweep. */
     bool converged = options->stop != RCD_STOP_CHANGE && stop_residual(p, options->stop, r, velocity) <= tol;
@@ -170,16 +170,9 @@ rcdStatus rcdFrictionProblem_Solve(const rcdFrictionProblem *p, const rcdProblem
              * packings restarting on any growth left the 1,000-disk
              * rolling export unconverged at 10^-4 after 20,000 sweeps;
              * with the margin it converges in 10,815 (docs/PERFORMANCE.md). */
-            if (!have_previous || change > RCD_RESTART_GROWTH * change_before) {
-                t = 1.0;
-                memcpy(previous, r, (size_t)n * sizeof *r);
-                have_previous = true;
-            } else {
-                const double t_next = 0.5 * (1.0 + sqrt(1.0 + 4.0 * t * t));
-                extrapolate(p, (t - 1.0) / t_next, r, previous);
-                t = t_next;
-            }
-            change_before = change;
+            double beta;
+            if (rcdMomentum_Next(&momentum, change, &beta)) extrapolate(p, beta, r, previous);
+            else memcpy(previous, r, (size_t)n * sizeof *r);
         }
     }
 

@@ -52,26 +52,6 @@ rcdWorldDef rcdDefaultWorldDef(void) {
     return def;
 }
 
-const char *rcdSolverVariant_String(rcdSolverVariant variant) {
-    switch (variant) {
-    case RCD_SOLVER_SERIAL: return "serial";
-    case RCD_SOLVER_COLOURED: return "coloured";
-    case RCD_SOLVER_ACCELERATED: return "accelerated";
-    case RCD_SOLVER_COLOURED_ACCELERATED: return "coloured-accelerated";
-    case RCD_SOLVER_VARIANT_COUNT: break;
-    }
-    return NULL;
-}
-
-bool rcdSolverVariant_FromString(const char *name, rcdSolverVariant *variant) {
-    for (int v = 0; v < (int)RCD_SOLVER_VARIANT_COUNT; v++)
-        if (strcmp(name, rcdSolverVariant_String((rcdSolverVariant)v)) == 0) {
-            *variant = (rcdSolverVariant)v;
-            return true;
-        }
-    return false;
-}
-
 bool rcdSolverSettings_Valid(rcdSolverVariant variant, int threads) {
     /* Through int: an enum without negative values may be unsigned. */
     const int v = (int)variant;
@@ -170,8 +150,7 @@ void rcdWorld_Destroy(rcdWorld *w) {
     free(w->bottom_active); free(w->top_active);
     rcdBroadPhase_Free(&w->broad);
     free(w->rows); free(w->infos);
-    rcdColouredSweep_Free(&w->coloured);
-    rcdAcceleratedSweep_Free(&w->accelerated);
+    rcdSolverWorkspace_Free(w);
     free(w);
 }
 
@@ -273,6 +252,8 @@ rcdStatus rcdWorld_SetTimeStep(rcdWorld *w, double time_step) {
 
 rcdStatus rcdWorld_SetSolverVariant(rcdWorld *w, rcdSolverVariant variant, int threads) {
     if (!w || !rcdSolverSettings_Valid(variant, threads)) return RCD_ERR_INVALID_ARGUMENT;
+    /* Each variant has a working set of its own (or none). */
+    if (variant != w->def.solver_variant) rcdSolverWorkspace_Free(w);
     w->def.solver_variant = variant;
     w->def.solver_threads = threads;
     return RCD_OK;
@@ -370,7 +351,6 @@ size_t rcdWorld_GetMemoryBytes(const rcdWorld *w) {
     bytes += (size_t)w->broad.scratch_capacity * sizeof(rcdPair);
     bytes += (size_t)(w->broad.cell_capacity + 1) * sizeof(int) + (size_t)w->broad.item_capacity * sizeof(int);
     bytes += (size_t)w->contact_capacity * (sizeof(rcdContactRow) + sizeof(rcdContactInfo));
-    bytes += rcdColouredSweep_MemoryBytes(&w->coloured);
-    bytes += (size_t)w->accelerated.capacity * (sizeof(rcdHeightKey) + sizeof(rcdImpulse));
+    bytes += rcdSolverWorkspace_MemoryBytes(w);
     return bytes;
 }

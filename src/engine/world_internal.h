@@ -91,48 +91,6 @@ typedef struct rcdImpulseGroup {
     double n[4], t[4], m[4];
 } rcdImpulseGroup;
 
-/* The coloured variant's working set for one step (contact_solver_coloured.c).
- * Arrays grow like the contact rows and never shrink, so that once the
- * contact count has peaked a step allocates nothing. A slot is a lane of a
- * group: slot s is lane s % 4 of group s / 4. */
-typedef struct rcdColouredSweep {
-    rcdRowGroup *groups;  /* copies of the coloured rows, by colour in row order, but within each
-                             block those without an impulse first */
-    int *source_row;      /* index in rcdWorld.rows of each slot's copy; -1 for a pad */
-    uint8_t *status;      /* sliding | rolling << 1 of each slot's last update */
-    uint8_t *row_colour;  /* colour of each row of rcdWorld.rows; RCD_COLOUR_LIMIT: serial phase */
-    int *serial_rows;     /* rows solved one by one after the colours, in row order: the top wall's,
-                             and any that found no colour */
-    rcdImpulseGroup *previous; /* coloured-accelerated: the sweep before's impulses of the groups */
-    rcdImpulse *serial_previous; /* ... and of the serial rows */
-    int row_capacity; /* groups and blocks follow from it (contact_solver_coloured.c) */
-    /* Each colour is cut into blocks of consecutive groups; a block's sums
-     * are added in order by the one thread that sweeps it, and the block sums
-     * in block order, so the sums do not depend on the thread count. */
-    int *block_first;     /* first group of each block, and the end as the last entry */
-    double *block_change, *block_impulse;
-    int colour_first_block[RCD_COLOUR_LIMIT + 1];
-    uint64_t *body_colours; /* colours taken by each body's contacts, while colouring */
-    rcdVelocity *velocity_before; /* coloured-accelerated: each body's velocity after the sweep before */
-    int body_capacity;
-    int colour_count, group_count, serial_count, block_count;
-} rcdColouredSweep;
-
-/* The accelerated variant's working set (contact_solver_accelerated.c): the
- * height keys that sort the rows into the sweep order (the rows and their
- * infos are permuted in place) and the impulses of the sweep before, for
- * the extrapolation. */
-typedef struct rcdHeightKey {
-    double height;
-    int row;
-} rcdHeightKey;
-
-typedef struct rcdAcceleratedSweep {
-    rcdHeightKey *keys;
-    rcdImpulse *previous;
-    int capacity;
-} rcdAcceleratedSweep;
-
 typedef struct rcdBroadPhase {
     rcdPair *pairs;
     int pair_count, pair_capacity;
@@ -175,8 +133,10 @@ struct rcdWorld {
     rcdContactRow *rows;
     rcdContactInfo *infos;
     int contact_count, contact_capacity;
-    rcdColouredSweep coloured;
-    rcdAcceleratedSweep accelerated;
+    /* The solver variant's own working set, which only its file reads
+     * (solver_variants.c's table creates, grows and frees it); NULL until
+     * the variant's first step, and for the serial variant. */
+    void *solver_workspace;
 
     rcdWallState walls;
     rcdCounters counters;
@@ -199,8 +159,9 @@ rcdStatus rcdContacts_Build(rcdWorld *world);
  * them; returns how many (rcdWorld_Step then solves again). */
 int rcdContacts_EnforceClosing(rcdWorld *world);
 void rcdContacts_WarmStart(rcdWorld *world);
-/* Sweeps with the world's solver variant. */
-void rcdContacts_Solve(rcdWorld *world, rcdStepStats *stats);
+void rcdContacts_StoreImpulses(rcdWorld *world);
+
+/* contact_residual.c */
 double rcdContacts_Residual(const rcdWorld *world);
 /* The stop test's residual: rcdContacts_Residual, remembered as the final
  * one when it ends the solve (converged). */
@@ -211,25 +172,16 @@ static inline bool rcdContacts_ResidualStops(rcdWorld *world, double tolerance) 
     world->solve_residual = residual;
     return stops;
 }
-void rcdContacts_StoreImpulses(rcdWorld *world);
 
-/* contact_solver_accelerated.c */
-rcdStatus rcdAcceleratedSweep_Reserve(rcdAcceleratedSweep *sweep, int contacts);
-void rcdAcceleratedSweep_Free(rcdAcceleratedSweep *sweep);
-void rcdContacts_SolveAccelerated(rcdWorld *world, rcdStepStats *stats);
-
-/* contact_solver_coloured.c */
-/* Grows the working set for that many contacts and bodies; rcdContacts_Build
- * calls it for the coloured variant, before the step changes anything. */
-rcdStatus rcdColouredSweep_Reserve(rcdColouredSweep *sweep, int contacts, int bodies);
-void rcdContacts_SolveColoured(rcdWorld *world, rcdStepStats *stats);
-void rcdContacts_SolveColouredAccelerated(rcdWorld *world, rcdStepStats *stats);
-/* Colours the current rows into world->coloured, whose capacity must have
- * been reserved for them: the first part of rcdContacts_SolveColoured,
- * separate so that tests can check it. */
-void rcdContacts_Colour(rcdWorld *world);
-void rcdColouredSweep_Free(rcdColouredSweep *sweep);
-size_t rcdColouredSweep_MemoryBytes(const rcdColouredSweep *sweep);
+/* solver_variants.c: the table of solver variants. */
+/* Sweeps with the world's solver variant. */
+void rcdContacts_Solve(rcdWorld *world, rcdStepStats *stats);
+/* Grows the variant's working set for that many contacts and the world's
+ * bodies; rcdContacts_Build calls it before the step changes anything. */
+rcdStatus rcdSolverWorkspace_Reserve(rcdWorld *world, int contacts);
+/* Frees the working set (a variant change, or the world's end). */
+void rcdSolverWorkspace_Free(rcdWorld *world);
+size_t rcdSolverWorkspace_MemoryBytes(const rcdWorld *world);
 
 static inline double rcd_wrap_periodic(double x, double width) {
     x = fmod(x, width);

@@ -1,0 +1,96 @@
+"""No two files of src/ call into each other in a loop (issue 38): from
+the build's object files, an edge A -> B for every function A calls that B
+defines (read with nm, so that calls made through inline functions of a
+header count as the caller's), and no strongly connected component of more
+than one file. Needs the build folder (ROLLCD_BUILD_DIR) and nm."""
+import collections
+import glob
+import os
+import shutil
+import subprocess
+import sys
+
+build = os.environ.get("ROLLCD_BUILD_DIR")
+if not build or not shutil.which("nm"):
+    print("skipped: no ROLLCD_BUILD_DIR or no nm")
+    sys.exit(77)
+objects = []
+for target in ("rollcd", "rollcd_cli"):
+    objects += glob.glob(os.path.join(build, "CMakeFiles", target + ".dir", "src", "**", "*.o"), recursive=True)
+if len(objects) < 40:
+    print(f"FAIL: only {len(objects)} object files of src/ under {build}")
+    sys.exit(1)
+
+defined, undefined = {}, {}
+for path in objects:
+    name = "src/" + path.split(os.sep + "src" + os.sep, 1)[1][: -len(".c.o")] + ".c"
+    listing = subprocess.run(["nm", path], capture_output=True, text=True, check=True).stdout
+    for line in listing.splitlines():
+        fields = line.split()
+        if len(fields) == 3 and fields[1] in "TDBR":
+            defined[fields[2]] = name
+        elif len(fields) == 2 and fields[0] == "U":
+            undefined.setdefault(name, set()).add(fields[1])
+
+calls = collections.defaultdict(set)
+reasons = collections.defaultdict(set)
+for caller, symbols in undefined.items():
+    for symbol in symbols:
+        callee = defined.get(symbol) or defined.get(symbol.split(".")[0])
+        if callee and callee != caller:
+            calls[caller].add(callee)
+            reasons[(caller, callee)].add(symbol)
+if sum(len(v) for v in calls.values()) < 40:
+    print("FAIL: too few calls between files found: is nm reading the objects?")
+    sys.exit(1)
+
+# Tarjan's strongly connected components, iteratively.
+index, low, on_stack, stack, components = {}, {}, set(), [], []
+counter = 0
+for root in sorted(set(calls) | {c for v in calls.values() for c in v}):
+    if root in index:
+        continue
+    work = [(root, iter(sorted(calls[root])))]
+    index[root] = low[root] = counter
+    counter += 1
+    stack.append(root)
+    on_stack.add(root)
+    while work:
+        node, children = work[-1]
+        advanced = False
+        for child in children:
+            if child not in index:
+                index[child] = low[child] = counter
+                counter += 1
+                stack.append(child)
+                on_stack.add(child)
+                work.append((child, iter(sorted(calls[child]))))
+                advanced = True
+                break
+            if child in on_stack:
+                low[node] = min(low[node], index[child])
+        if advanced:
+            continue
+        work.pop()
+        if work:
+            low[work[-1][0]] = min(low[work[-1][0]], low[node])
+        if low[node] == index[node]:
+            component = []
+            while True:
+                member = stack.pop()
+                on_stack.discard(member)
+                component.append(member)
+                if member == node:
+                    break
+            if len(component) > 1:
+                components.append(sorted(component))
+
+if components:
+    for component in components:
+        print("FAIL: these files call each other in a loop:", ", ".join(component))
+        for a in component:
+            for b in sorted(calls[a]):
+                if b in component:
+                    print(f"  {a} -> {b}: {', '.join(sorted(reasons[(a, b)])[:5])}")
+    sys.exit(1)
+print(f"ok: {len(objects)} files, {sum(len(v) for v in calls.values())} calls between them, no loop")
