@@ -40,31 +40,42 @@ if(ROLLCD_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-file(GLOB ROLLCD_LIB_SOURCES CONFIGURE_DEPENDS
-  ${PROJECT_SOURCE_DIR}/src/engine/*.c
-  ${PROJECT_SOURCE_DIR}/src/lab/*.c
-  ${PROJECT_SOURCE_DIR}/src/analysis/*.c
-  ${PROJECT_SOURCE_DIR}/src/io/*.c)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
-add_library(rollcd STATIC ${ROLLCD_LIB_SOURCES})
-target_include_directories(rollcd
-  PUBLIC ${PROJECT_SOURCE_DIR}/include
-  PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(rollcd PUBLIC m PkgConfig::HDF5 PkgConfig::INIH)
+# One library per layer of src/, each linking only the layers below it:
+# util (headers only) < engine < lab, analysis < io; the command (src/cli)
+# sits on top. `rollcd` is all of them. tests/test_layers.py checks, from
+# the object files' symbols, that no layer calls a layer above it or beside
+# it and that no two files call each other in a loop.
+add_library(rollcd_util INTERFACE)
+target_include_directories(rollcd_util INTERFACE ${PROJECT_SOURCE_DIR}/include)
+function(rollcd_layer layer)
+  file(GLOB layer_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${layer}/*.c)
+  add_library(rollcd_${layer} STATIC ${layer_sources})
+  target_include_directories(rollcd_${layer}
+    PUBLIC ${PROJECT_SOURCE_DIR}/include
+    PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(rollcd_${layer} PUBLIC ${ARGN})
+endfunction()
+rollcd_layer(engine rollcd_util m)
+rollcd_layer(lab rollcd_engine)
+rollcd_layer(analysis rollcd_engine)
+rollcd_layer(io rollcd_lab rollcd_analysis rollcd_engine PkgConfig::HDF5 PkgConfig::INIH)
+add_library(rollcd INTERFACE)
+target_link_libraries(rollcd INTERFACE rollcd_io rollcd_lab rollcd_analysis rollcd_engine)
 # OpenMP is optional: it runs the coloured NLGS variant on several threads
 # (src/engine/contact_solver_coloured.c); without it that variant runs on one
 # thread, with the same results. PRIVATE: only the engine's sources need the
-# flag, and CMake still links the runtime into whatever links the static
-# library.
+# flag, and CMake still links the runtime into whatever links the engine's
+# static library.
 option(ROLLCD_OPENMP "Use OpenMP for the coloured solver variant when the compiler has it" ON)
 if(ROLLCD_OPENMP)
   find_package(OpenMP COMPONENTS C)
 endif()
 if(ROLLCD_OPENMP AND OpenMP_C_FOUND)
   message(STATUS "OpenMP ${OpenMP_C_VERSION} found: the coloured solver runs on threads")
-  target_link_libraries(rollcd PRIVATE OpenMP::OpenMP_C)
+  target_link_libraries(rollcd_engine PRIVATE OpenMP::OpenMP_C)
 else()
   message(STATUS "OpenMP off or not found: the coloured solver runs on one thread")
 endif()

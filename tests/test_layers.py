@@ -1,8 +1,12 @@
-"""No two files of src/ call into each other in a loop (issue 38): from
-the build's object files, an edge A -> B for every function A calls that B
-defines (read with nm, so that calls made through inline functions of a
-header count as the caller's), and no strongly connected component of more
-than one file. Needs the build folder (ROLLCD_BUILD_DIR) and nm."""
+"""The layering of src/, from the build's object files: an edge A -> B for
+every function file A calls that file B defines (read with nm, so that
+calls made through a header's inline functions count as the caller's).
+- Each layer calls only the layers below it: util < engine < lab, analysis
+  < io < cli (lab and analysis not each other), as CMakeLists.txt's layer
+  libraries link.
+- No two files call into each other in a loop (no strongly connected
+  component of more than one file).
+Needs the build folder (ROLLCD_BUILD_DIR) and nm."""
 import collections
 import glob
 import os
@@ -14,9 +18,8 @@ build = os.environ.get("ROLLCD_BUILD_DIR")
 if not build or not shutil.which("nm"):
     print("skipped: no ROLLCD_BUILD_DIR or no nm")
     sys.exit(77)
-objects = []
-for target in ("rollcd", "rollcd_cli"):
-    objects += glob.glob(os.path.join(build, "CMakeFiles", target + ".dir", "src", "**", "*.o"), recursive=True)
+objects = glob.glob(os.path.join(build, "CMakeFiles", "rollcd_*.dir", "src", "**", "*.o"), recursive=True)
+RANK = {"util": 0, "engine": 1, "lab": 2, "analysis": 2, "io": 3, "cli": 4}
 if len(objects) < 40:
     print(f"FAIL: only {len(objects)} object files of src/ under {build}")
     sys.exit(1)
@@ -43,6 +46,14 @@ for caller, symbols in undefined.items():
 if sum(len(v) for v in calls.values()) < 40:
     print("FAIL: too few calls between files found: is nm reading the objects?")
     sys.exit(1)
+
+failed = False
+for caller in sorted(calls):
+    for callee in sorted(calls[caller]):
+        a, b = caller.split("/")[1], callee.split("/")[1]
+        if a != b and not RANK[b] < RANK[a]:
+            print(f"FAIL: {caller} ({a}) calls {callee} ({b}): {', '.join(sorted(reasons[(caller, callee)])[:5])}")
+            failed = True
 
 # Tarjan's strongly connected components, iteratively.
 index, low, on_stack, stack, components = {}, {}, set(), [], []
@@ -93,4 +104,6 @@ if components:
                 if b in component:
                     print(f"  {a} -> {b}: {', '.join(sorted(reasons[(a, b)])[:5])}")
     sys.exit(1)
-print(f"ok: {len(objects)} files, {sum(len(v) for v in calls.values())} calls between them, no loop")
+if failed:
+    sys.exit(1)
+print(f"ok: every layer calls only those below it; {len(objects)} files, {sum(len(v) for v in calls.values())} calls between them, no loop")
