@@ -44,8 +44,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 # One library per layer of src/, each linking only the layers below it:
-# util (headers only) < engine < lab, analysis < io; the command (src/cli)
-# sits on top. `rollcd` is all of them. tests/test_layers.py checks, from
+# util (headers only) < engine < analysis < lab < io; the command (src/cli)
+# sits on top. The lab is above the analysis because the experiment (a
+# shear run and its measurements) reads its packings with it. `rollcd` is all of them. tests/test_layers.py checks, from
 # the object files' symbols, that no layer calls a layer above it or beside
 # it and that no two files call each other in a loop.
 add_library(rollcd_util INTERFACE)
@@ -59,8 +60,8 @@ function(rollcd_layer layer)
   target_link_libraries(rollcd_${layer} PUBLIC ${ARGN})
 endfunction()
 rollcd_layer(engine rollcd_util m)
-rollcd_layer(lab rollcd_engine)
 rollcd_layer(analysis rollcd_engine)
+rollcd_layer(lab rollcd_analysis rollcd_engine)
 rollcd_layer(io rollcd_lab rollcd_analysis rollcd_engine PkgConfig::HDF5 PkgConfig::INIH)
 add_library(rollcd INTERFACE)
 target_link_libraries(rollcd INTERFACE rollcd_io rollcd_lab rollcd_analysis rollcd_engine)

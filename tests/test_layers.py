@@ -1,9 +1,8 @@
 """The layering of src/, from the build's object files: an edge A -> B for
 every function file A calls that file B defines (read with nm, so that
 calls made through a header's inline functions count as the caller's).
-- Each layer calls only the layers below it: util < engine < lab, analysis
-  < io < cli (lab and analysis not each other), as CMakeLists.txt's layer
-  libraries link.
+- Each layer calls only the layers below it: util < engine < analysis <
+  lab < io < cli, as CMakeLists.txt's layer libraries link.
 - No two files call into each other in a loop (no strongly connected
   component of more than one file).
 Needs the build folder (ROLLCD_BUILD_DIR) and nm."""
@@ -19,7 +18,7 @@ if not build or not shutil.which("nm"):
     print("skipped: no ROLLCD_BUILD_DIR or no nm")
     sys.exit(77)
 objects = glob.glob(os.path.join(build, "CMakeFiles", "rollcd_*.dir", "src", "**", "*.o"), recursive=True)
-RANK = {"util": 0, "engine": 1, "lab": 2, "analysis": 2, "io": 3, "cli": 4}
+RANK = {"util": 0, "engine": 1, "analysis": 2, "lab": 3, "io": 4, "cli": 5}
 if len(objects) < 40:
     print(f"FAIL: only {len(objects)} object files of src/ under {build}")
     sys.exit(1)

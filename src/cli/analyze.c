@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "rollcd/analysis.h"
 #include "rollcd/config.h"
+#include "rollcd/experiment.h"
 #include "rollcd/snapshot.h"
 
 static int compare_names(const void *a, const void *b) {
@@ -82,13 +83,25 @@ int rcdCommand_Analyze(int argc, char **argv) {
         return 2;
     }
     const double steady_start = (1.0 - config.shear.steady_fraction) * config.shear.strain;
-    const rcdAnalysisDef adef = rcdAnalysisDef_FromWorldDef(&config.world);
-    rcdMeasureAverages averages;
-    rcdMeasureAverages_Init(&averages);
-    const rcdForcePoolDef pool_def = rcdDefaultForcePoolDef();
-    rcdForcePool pool;
-    rcdForcePool_Init(&pool, &pool_def);
-    int exit_code = 2, used = 0;
+    /* The live run's measurements (rcdShearMeasurement), over the stored
+     * snapshots: every steady snapshot's forces are pooled, since the
+     * snapshots are already spaced by output.snapshot_strain. */
+    const rcdShearMeasurementDef mdef = {
+        .analysis = rcdAnalysisDef_FromWorldDef(&config.world),
+        .steady_start = steady_start,
+        .pdf_strain = 0.0,
+        .mean_diameter = 1.0,
+    };
+    rcdShearMeasurement measurement;
+    rcdShearResults results;
+    memset(&results, 0, sizeof results);
+    int exit_code = 2;
+    if (rcdShearMeasurement_Init(&measurement, &mdef) != RCD_OK) {
+        fprintf(stderr, "rollcd analyze: %s/config.ini: cannot set up the measurements\n", dir);
+        for (int k = 0; k < count; k++) free(names[k]);
+        free(names);
+        return 2;
+    }
     rcdDiskState *disks = NULL;
     rcdContactData *contacts = NULL;
     for (int k = 0; k < count; k++) {
@@ -108,12 +121,7 @@ int rcdCommand_Analyze(int argc, char **argv) {
             const rcdFrame frame = {disks, snapshot.disk_count, contacts, snapshot.contact_count,
                                     snapshot.meta.box_width, snapshot.wall.bottom_y, snapshot.wall.top_y};
             rcdSnapshotMeasures m;
-            status = rcdAnalysis_MeasureSnapshot(&frame, &adef, &m);
-            if (status == RCD_OK && snapshot.meta.strain >= steady_start) {
-                status = rcdMeasureAverages_Add(&averages, &m);
-                if (status == RCD_OK) status = rcdForcePool_AddFrame(&pool, &frame);
-                used++;
-            }
+            status = rcdShearMeasurement_Observe(&measurement, &frame, snapshot.meta.strain, NAN, &m);
         }
         rcdSnapshot_Free(&snapshot);
         if (status != RCD_OK) {
@@ -121,21 +129,12 @@ int rcdCommand_Analyze(int argc, char **argv) {
             goto done;
         }
     }
-    const rcdPdfDef pdf_def = rcdDefaultPdfDef();
-    const int bins = rcdPdfDef_BinCount(&pdf_def);
-    double *edges = malloc((size_t)(bins + 1) * sizeof(double)), *density = malloc((size_t)bins * sizeof(double));
-    double alpha[RCD_QUANTITY_COUNT], beta[RCD_QUANTITY_COUNT];
-    for (int q = 0; q < RCD_QUANTITY_COUNT; q++) {
-        rcdPdf pdf;
-        alpha[q] = beta[q] = NAN;
-        if (edges && density && used > 0 &&
-            rcdForcePool_Pdf(&pool, (rcdForceQuantity)q, &pdf_def, edges, density, NULL, &pdf) == RCD_OK) {
-            if (pdf.alpha_defined) alpha[q] = pdf.alpha;
-            if (pdf.beta_defined) beta[q] = pdf.beta;
-        }
+    if (rcdShearMeasurement_Finish(&measurement, &results) != RCD_OK) {
+        fprintf(stderr, "rollcd analyze: out of memory finishing the measurements\n");
+        goto done;
     }
-    free(edges);
-    free(density);
+    const rcdMeasureAverages *averages = &measurement.averages;
+    const int used = (int)averages->snapshot_count;
     char temporary[4300];
     snprintf(temporary, sizeof temporary, "%s/.analysis.json.tmp.%ld", dir, (long)getpid());
     FILE *js = fopen(temporary, "w");
@@ -146,13 +145,13 @@ int rcdCommand_Analyze(int argc, char **argv) {
     }
     fprintf(js, "{\n  \"snapshots\": %d,\n  \"steady_snapshots\": %d,\n", count, used);
     rcdJson_Number(js, "steady_from_strain", steady_start, true);
-    rcdJson_Averages(js, &averages);
-    rcdJson_Number(js, "alpha_n", alpha[0], true);
-    rcdJson_Number(js, "beta_n", beta[0], true);
-    rcdJson_Number(js, "alpha_t", alpha[1], true);
-    rcdJson_Number(js, "beta_t", beta[1], true);
-    rcdJson_Number(js, "alpha_m", alpha[2], true);
-    rcdJson_Number(js, "beta_m", beta[2], false);
+    rcdJson_Averages(js, averages);
+    rcdJson_Number(js, "alpha_n", results.alpha[0], true);
+    rcdJson_Number(js, "beta_n", results.beta[0], true);
+    rcdJson_Number(js, "alpha_t", results.alpha[1], true);
+    rcdJson_Number(js, "beta_t", results.beta[1], true);
+    rcdJson_Number(js, "alpha_m", results.alpha[2], true);
+    rcdJson_Number(js, "beta_m", results.beta[2], false);
     fprintf(js, "}\n");
     snprintf(path, sizeof path, "%s/analysis.json", dir);
     if (fflush(js) != 0 || ferror(js) || fclose(js) != 0 || rename(temporary, path) != 0) {
@@ -162,9 +161,9 @@ int rcdCommand_Analyze(int argc, char **argv) {
         goto done;
     }
     printf("%d snapshots (%d in the steady state from strain %.3g): mu* = %.4f, nu = %.4f, nu* = %.4f, k = %.3f\n",
-           count, used, steady_start, rcdMeasure_Mean(&averages, RCD_MEASURE_MU_STAR),
-           rcdMeasure_Mean(&averages, RCD_MEASURE_SOLID_FRACTION),
-           rcdMeasure_Mean(&averages, RCD_MEASURE_LOAD_SOLID_FRACTION), rcdMeasure_Mean(&averages, RCD_MEASURE_K));
+           count, used, steady_start, rcdMeasure_Mean(averages, RCD_MEASURE_MU_STAR),
+           rcdMeasure_Mean(averages, RCD_MEASURE_SOLID_FRACTION),
+           rcdMeasure_Mean(averages, RCD_MEASURE_LOAD_SOLID_FRACTION), rcdMeasure_Mean(averages, RCD_MEASURE_K));
     printf("written: %s\n", path);
     exit_code = 0;
 done:
@@ -172,6 +171,7 @@ done:
     free(names);
     free(disks);
     free(contacts);
-    rcdForcePool_Destroy(&pool);
+    rcdShearResults_Free(&results);
+    rcdShearMeasurement_Destroy(&measurement);
     return exit_code;
 }

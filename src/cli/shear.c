@@ -121,7 +121,7 @@ static rcdStatus write_snapshot(ShearRun *run, const rcdWorld *world, const rcdF
         free(analysed);
         return RCD_ERR_OUT_OF_MEMORY;
     }
-    status = rcdAnalysis_ClassifyContacts(frame, &run->analysis, analysed);
+    status = rcdAnalysis_ClassifyContacts(frame, &run->measurement.def.analysis, analysed);
     for (int c = 0; c < frame->contact_count; c++) classes[c] = (int)analysed[c];
     free(analysed);
     snprintf(run->particle_files[k], sizeof run->particle_files[k], "vtk/particles_%05d.vtp", k);
@@ -189,10 +189,10 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
         return 1;
     }
     rcdSnapshotMeasures m;
-    rcdStatus status = rcdAnalysis_MeasureSnapshot(&frame, &run->analysis, &m);
+    const rcdStatus status = rcdShearMeasurement_Observe(&run->measurement, &frame, p->strain, p->wall_ratio, &m);
     if (status != RCD_OK) {
         snprintf(run->message, sizeof run->message, "measurement failed at strain %.4f: %s", p->strain,
-                 rcdStatus_String(status));
+                 status == RCD_ERR_NUMERICAL ? "a measure is not finite" : rcdStatus_String(status));
         return 1;
     }
     const rcdCounters counters = rcdWorld_GetCounters(world);
@@ -201,28 +201,6 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
     run->steps_at_last = counters.steps;
     run->sweeps_at_last = counters.sweeps;
     const double d2 = run->mean_diameter * run->mean_diameter;
-    if (run->series_count == run->series_capacity) {
-        const int capacity = run->series_capacity ? 2 * run->series_capacity : 256;
-        double *arrays[4] = {run->series_strain, run->series_wall_ratio, run->series_mu_star, run->series_volume};
-        for (int a = 0; a < 4; a++) {
-            double *grown = realloc(arrays[a], (size_t)capacity * sizeof(double));
-            if (!grown) {
-                snprintf(run->message, sizeof run->message, "out of memory keeping the time series");
-                return 1;
-            }
-            arrays[a] = grown;
-        }
-        run->series_strain = arrays[0];
-        run->series_wall_ratio = arrays[1];
-        run->series_mu_star = arrays[2];
-        run->series_volume = arrays[3];
-        run->series_capacity = capacity;
-    }
-    run->series_strain[run->series_count] = p->strain;
-    run->series_wall_ratio[run->series_count] = p->wall_ratio;
-    run->series_mu_star[run->series_count] = m.mu_star;
-    run->series_volume[run->series_count] = m.volume / d2;
-    run->series_count++;
     fprintf(run->series, "%.6f,%.6f,%.6f,%.4f,%.6f,%.4f,%.4f,%.4f,%.2f,%.3e,%.3e", p->strain, p->wall_ratio,
             m.mu_star, m.volume / d2, p->height, m.network.coordination, m.sliding_fraction, m.rolling_fraction,
             sweeps, p->stats.residual, p->stats.max_overlap);
@@ -235,41 +213,6 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
     if (p->strain >= run->next_snapshot_strain) {
         if (write_snapshot(run, world, &frame, p->strain) != RCD_OK) return 1;
         run->next_snapshot_strain += run->config->snapshot_strain;
-    }
-    if (p->strain >= run->steady_start) {
-        if (rcdMeasureAverages_Add(&run->averages, &m) != RCD_OK) {
-            snprintf(run->message, sizeof run->message, "non-finite measure at strain %.4f", p->strain);
-            return 1;
-        }
-        double thresholds[LEVEL_COUNT];
-        for (int k = 0; k < LEVEL_COUNT; k++) thresholds[k] = 0.25 * k;
-        rcdForceLevel levels[LEVEL_COUNT];
-        if (rcdAnalysis_ForceLevels(&frame, thresholds, LEVEL_COUNT, RCD_FORCE_LEVEL_BANDS,
-                                    m.principal.major_direction, levels, NULL) == RCD_OK) {
-            for (int k = 0; k < LEVEL_COUNT; k++) {
-                if (levels[k].contact_count == 0) continue;
-                run->level_xi_sum[k] += levels[k].xi;
-                run->level_ap_sum[k] += levels[k].signed_anisotropy;
-                run->level_mu_sum[k] += levels[k].mu_star;
-                run->level_samples[k]++;
-            }
-        }
-        double strong[ORIENTATION_BINS], weak[ORIENTATION_BINS];
-        if (rcdAnalysis_OrientationDistribution(&frame, ORIENTATION_BINS, strong, weak, NULL, NULL) == RCD_OK) {
-            for (int k = 0; k < ORIENTATION_BINS; k++) {
-                run->strong_sum[k] += strong[k];
-                run->weak_sum[k] += weak[k];
-            }
-            run->orientation_samples++;
-        }
-        if (p->strain >= run->next_pdf_strain) {
-            if (rcdForcePool_AddFrame(&run->pool, &frame) != RCD_OK) {
-                snprintf(run->message, sizeof run->message, "out of memory pooling forces");
-                return 1;
-            }
-            run->pooled_frames++;
-            run->next_pdf_strain = p->strain + run->config->pdf_strain;
-        }
     }
     if (*run->stop_signal) {
         /* Interrupted: the state is consistent here, between two steps. */
@@ -417,8 +360,6 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
     ShearRun run;
     memset(&run, 0, sizeof run);
     run.config = &config;
-    run.analysis = rcdAnalysisDef_FromWorldDef(&config.world);
-    run.steady_start = (1.0 - config.shear.steady_fraction) * config.shear.strain;
     run.tty = isatty(fileno(stderr));
     run.quiet = quiet;
     run.dir = dir;
@@ -426,16 +367,14 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
     run.stop_signal = &stop_signal;
     run.started_clock = now_seconds();
     run.last_checkpoint_clock = run.started_clock;
-    rcdMeasureAverages_Init(&run.averages);
-    const rcdForcePoolDef pool_def = rcdDefaultForcePoolDef();
-    rcdForcePool_Init(&run.pool, &pool_def);
     rcdShearState shear_state;
     run.shear_state = &shear_state;
     char series_path[4200];
     snprintf(series_path, sizeof series_path, "%s/timeseries.csv.partial", dir);
     rcdWorld *world = NULL;
     int exit_code = 1;
-    double *pdf_edges[RCD_QUANTITY_COUNT] = {NULL}, *pdf_density[RCD_QUANTITY_COUNT] = {NULL};
+    rcdShearResults results;
+    memset(&results, 0, sizeof results);
     bool *load_carrying = NULL;
     double *segment_buffer = NULL;
     rcdStatus status;
@@ -478,7 +417,11 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
                rep->settled ? "" : " (step limit: NOT at rest)");
         sdef.mean_diameter = rep->mean_diameter;
         run.mean_diameter = rep->mean_diameter;
-        run.next_pdf_strain = run.steady_start;
+        const rcdShearMeasurementDef mdef = rcdShearRun_MeasurementDef(&config, rep->mean_diameter);
+        if (rcdShearMeasurement_Init(&run.measurement, &mdef) != RCD_OK) {
+            fprintf(stderr, "%s: cannot start the measurements\n", command);
+            goto done;
+        }
         run.next_snapshot_strain = config.snapshot_strain > 0.0 ? config.snapshot_strain : INFINITY;
         run.next_checkpoint_strain = config.checkpoint_strain > 0.0 ? config.checkpoint_strain : INFINITY;
         const int n = rep->disk_count;
@@ -553,44 +496,19 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
             goto done;
         }
     }
-    /* xi0 from a'(xi) averaged over the steady-state snapshots. */
-    double xi[LEVEL_COUNT], ap[LEVEL_COUNT], mu_xi[LEVEL_COUNT];
-    int levels = 0;
-    for (int k = 0; k < LEVEL_COUNT; k++) {
-        if (run.level_samples[k] == 0) continue;
-        xi[levels] = run.level_xi_sum[k] / run.level_samples[k];
-        ap[levels] = run.level_ap_sum[k] / run.level_samples[k];
-        mu_xi[levels] = run.level_mu_sum[k] / run.level_samples[k];
-        if (levels > 0 && xi[levels] <= xi[levels - 1]) continue;
-        levels++;
+    if (rcdShearMeasurement_Finish(&run.measurement, &results) != RCD_OK) {
+        fprintf(stderr, "%s: out of memory finishing the measurements\n", command);
+        goto done;
     }
-    double xi0 = NAN;
-    bool crossed = false;
-    if (levels > 0) rcdForceLevels_SignChange(xi, ap, levels, &xi0, &crossed);
-
-    double pdf_alpha[RCD_QUANTITY_COUNT], pdf_beta[RCD_QUANTITY_COUNT];
-    const rcdPdfDef pdf_def = rcdDefaultPdfDef();
-    const int bins = rcdPdfDef_BinCount(&pdf_def);
-    rcdPdf pdfs[RCD_QUANTITY_COUNT];
-    bool pdf_ok[RCD_QUANTITY_COUNT];
-    for (int q = 0; q < RCD_QUANTITY_COUNT; q++) {
-        pdf_edges[q] = malloc((size_t)(bins + 1) * sizeof(double));
-        pdf_density[q] = malloc((size_t)bins * sizeof(double));
-        pdf_alpha[q] = pdf_beta[q] = NAN;
-        pdf_ok[q] = pdf_edges[q] && pdf_density[q] &&
-                    rcdForcePool_Pdf(&run.pool, (rcdForceQuantity)q, &pdf_def, pdf_edges[q], pdf_density[q], NULL,
-                                     &pdfs[q]) == RCD_OK;
-        if (pdf_ok[q] && pdfs[q].alpha_defined) pdf_alpha[q] = pdfs[q].alpha;
-        if (pdf_ok[q] && pdfs[q].beta_defined) pdf_beta[q] = pdfs[q].beta;
-    }
-
-    const double mu_star = rcdMeasure_Mean(&run.averages, RCD_MEASURE_MU_STAR);
+    const rcdMeasureAverages *averages = &run.measurement.averages;
+    const double xi0 = results.xi0;
+    const double mu_star = rcdMeasure_Mean(averages, RCD_MEASURE_MU_STAR);
     const double wall_time = run.elapsed_before + (now_seconds() - run.started_clock);
     printf("steady state (last %.0f%% of gamma = %.3g, %lld snapshots): mu* = %.4f (wall %.4f), nu = %.4f, "
            "nu* = %.4f, k = %.3f, xi0 = %.3f\n",
-           100.0 * config.shear.steady_fraction, sum.strain, (long long)run.averages.snapshot_count, mu_star,
-           rcdMeasure_Mean(&run.averages, RCD_MEASURE_WALL_RATIO), rcdMeasure_Mean(&run.averages, RCD_MEASURE_SOLID_FRACTION),
-           rcdMeasure_Mean(&run.averages, RCD_MEASURE_LOAD_SOLID_FRACTION), rcdMeasure_Mean(&run.averages, RCD_MEASURE_K), xi0);
+           100.0 * config.shear.steady_fraction, sum.strain, (long long)averages->snapshot_count, mu_star,
+           rcdMeasure_Mean(averages, RCD_MEASURE_WALL_RATIO), rcdMeasure_Mean(averages, RCD_MEASURE_SOLID_FRACTION),
+           rcdMeasure_Mean(averages, RCD_MEASURE_LOAD_SOLID_FRACTION), rcdMeasure_Mean(averages, RCD_MEASURE_K), xi0);
     const bool overlap_above = sum.max_overlap / rep.mean_diameter > RCD_OVERLAP_BOUND;
     printf("solver: %lld steps, %.1f sweeps/step, %lld not converged, largest overlap %.2e <d>%s; %.1f s "
            "(settling %.1f s)\n",
@@ -632,31 +550,30 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
                                              mean_fn};
         char label[96];
         snprintf(label, sizeof label, "μ_s = %g, μ_r = %g", config.world.mu_s, config.world.mu_r);
-        const rcdStrainSeries series = {label, run.series_count, run.series_strain, run.series_wall_ratio,
-                                        run.series_mu_star, run.series_volume};
+        const rcdShearMeasurement *mm = &run.measurement;
+        const rcdStrainSeries series = {label, mm->series_count, mm->series_strain, mm->series_wall_ratio,
+                                        mm->series_mu_star, mm->series_volume};
         const rcdProfileCurve profile_curve = {label, profile, NULL, NULL, 20};
         rcdPdfCurve pdf_curves[RCD_QUANTITY_COUNT];
         rcdFigureSet set;
         memset(&set, 0, sizeof set);
         set.packing = &packing;
-        set.strain_series = run.series_count > 0 ? &series : NULL;
-        set.strain_series_count = run.series_count > 0 ? 1 : 0;
+        set.strain_series = mm->series_count > 0 ? &series : NULL;
+        set.strain_series_count = mm->series_count > 0 ? 1 : 0;
         set.profiles = profile_ok ? &profile_curve : NULL;
         set.profile_count = profile_ok ? 1 : 0;
         set.network = &net_figure;
         for (int q = 0; q < RCD_QUANTITY_COUNT; q++) {
-            pdf_curves[q] = (rcdPdfCurve){label, bins, pdf_edges[q], pdf_density[q], &pdfs[q]};
-            set.pdfs[q] = pdf_ok[q] ? &pdf_curves[q] : NULL;
-            set.pdf_counts[q] = pdf_ok[q] ? 1 : 0;
+            pdf_curves[q] = (rcdPdfCurve){label, results.pdf_bins, results.pdf_edges[q], results.pdf_density[q],
+                                          &results.pdfs[q]};
+            set.pdfs[q] = results.pdf_ok[q] ? &pdf_curves[q] : NULL;
+            set.pdf_counts[q] = results.pdf_ok[q] ? 1 : 0;
         }
-        double strong[ORIENTATION_BINS], weak[ORIENTATION_BINS];
-        for (int k = 0; k < ORIENTATION_BINS; k++) {
-            strong[k] = run.orientation_samples ? run.strong_sum[k] / run.orientation_samples : 0.0;
-            weak[k] = run.orientation_samples ? run.weak_sum[k] / run.orientation_samples : 0.0;
-        }
-        const rcdOrientationFigure orientation = {label, ORIENTATION_BINS, strong, weak};
-        set.orientation = run.orientation_samples ? &orientation : NULL;
-        const rcdForceLevelCurve level_curve = {label, NULL, xi, ap, mu_xi, levels, xi0, levels > 0 && crossed};
+        const rcdOrientationFigure orientation = {label, RCD_ORIENTATION_BINS, results.strong, results.weak};
+        set.orientation = results.have_orientation ? &orientation : NULL;
+        const int levels = results.level_count;
+        const rcdForceLevelCurve level_curve = {label,   NULL, results.xi, results.signed_anisotropy,
+                                                results.mu_star, levels, xi0, levels > 0 && results.crossed};
         set.force_levels = levels > 0 ? &level_curve : NULL;
         set.force_level_count = levels > 0 ? 1 : 0;
         char figures_dir[4200];
@@ -706,29 +623,29 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
     fprintf(js, "{\n");
     rcdJson_Number(js, "mu_s", config.world.mu_s, true);
     rcdJson_Number(js, "mu_r", config.world.mu_r, true);
-    rcdJson_Averages(js, &run.averages);
+    rcdJson_Averages(js, averages);
     rcdJson_Number(js, "pressure", config.shear.pressure, true);
-    rcdJson_Number(js, "alpha_n", pdf_alpha[RCD_QUANTITY_NORMAL], true);
-    rcdJson_Number(js, "beta_n", pdf_beta[RCD_QUANTITY_NORMAL], true);
-    rcdJson_Number(js, "alpha_t", pdf_alpha[RCD_QUANTITY_TANGENTIAL], true);
-    rcdJson_Number(js, "beta_t", pdf_beta[RCD_QUANTITY_TANGENTIAL], true);
-    rcdJson_Number(js, "alpha_m", pdf_alpha[RCD_QUANTITY_TORQUE], true);
-    rcdJson_Number(js, "beta_m", pdf_beta[RCD_QUANTITY_TORQUE], true);
+    rcdJson_Number(js, "alpha_n", results.alpha[RCD_QUANTITY_NORMAL], true);
+    rcdJson_Number(js, "beta_n", results.beta[RCD_QUANTITY_NORMAL], true);
+    rcdJson_Number(js, "alpha_t", results.alpha[RCD_QUANTITY_TANGENTIAL], true);
+    rcdJson_Number(js, "beta_t", results.beta[RCD_QUANTITY_TANGENTIAL], true);
+    rcdJson_Number(js, "alpha_m", results.alpha[RCD_QUANTITY_TORQUE], true);
+    rcdJson_Number(js, "beta_m", results.beta[RCD_QUANTITY_TORQUE], true);
     rcdJson_Number(js, "xi0", xi0, true);
     /* Which of the three cases xi0 is (docs/ANALYSIS.md): a boolean
      * "crossed" read as a contradiction beside xi0 = 0. */
     fprintf(js, "  \"xi0_status\": \"%s\",\n",
-            !crossed ? "negative throughout" : xi0 == 0.0 ? "never negative" : "crossed");
+            !results.crossed ? "negative throughout" : xi0 == 0.0 ? "never negative" : "crossed");
     rcdJson_Number(js, "inertial_number", sum.inertial_number_mean, true);
     rcdJson_Number(js, "dissipation_rate", mu_star * sum.inertial_number_mean / rep.mean_diameter *
                                              sqrt(config.shear.pressure) *
-                                             rcdMeasure_Mean(&run.averages, RCD_MEASURE_PRESSURE), true);
+                                             rcdMeasure_Mean(averages, RCD_MEASURE_PRESSURE), true);
     rcdJson_Number(js, "mean_diameter", rep.mean_diameter, true);
     rcdJson_Number(js, "box_width", rep.box_width, true);
     fprintf(js, "  \"n_particles\": %d,\n", rep.disk_count);
     rcdJson_Number(js, "strain", sum.strain, true);
-    fprintf(js, "  \"steady_snapshots\": %lld,\n", (long long)run.averages.snapshot_count);
-    fprintf(js, "  \"pdf_frames\": %lld,\n", (long long)run.pooled_frames);
+    fprintf(js, "  \"steady_snapshots\": %lld,\n", (long long)averages->snapshot_count);
+    fprintf(js, "  \"pdf_frames\": %lld,\n", (long long)run.measurement.pooled_frames);
     rcdJson_Number(js, "max_overlap", sum.max_overlap / rep.mean_diameter, true);
     fprintf(js, "  \"max_overlap_above_bound\": %s,\n",
             overlap_above ? "true" : "false");
@@ -763,22 +680,15 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
            "and vtk/ with particles.pvd and contacts.pvd)\n", dir, run.snapshot_count);
     exit_code = 0;
 done:
-    for (int q = 0; q < RCD_QUANTITY_COUNT; q++) {
-        free(pdf_edges[q]);
-        free(pdf_density[q]);
-    }
+    rcdShearResults_Free(&results);
     free(load_carrying);
     free(segment_buffer);
     free(run.particle_files);
     free(run.contact_files);
     free(run.snapshot_times);
-    free(run.series_strain);
-    free(run.series_wall_ratio);
-    free(run.series_mu_star);
-    free(run.series_volume);
     /* A run that stops early keeps its partial series for rollcd resume. */
     if (run.series) fclose(run.series);
-    rcdForcePool_Destroy(&run.pool);
+    rcdShearMeasurement_Destroy(&run.measurement);
     free(run.disks);
     free(run.previous_x);
     free(run.displacement_x);

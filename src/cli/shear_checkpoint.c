@@ -21,8 +21,9 @@ static const char RUN_MAGIC[8] = {'R', 'C', 'D', 'S', 'H', 'E', 'A', 'R'};
  * would leave out its first part. Version 4 added the wall time of the
  * packing's settling, so that a resumed run still reports the shear's own
  * time apart from it. Version 5 added the largest disk speed, which
- * summary.json reports. */
-enum { RUN_VERSION = 5 };
+ * summary.json reports. Version 6 holds the measurements as their own image
+ * (rcdShearMeasurement_Save). */
+enum { RUN_VERSION = 6 };
 
 static double clock_seconds(void) {
     struct timespec ts;
@@ -44,29 +45,6 @@ uint64_t rcdShearRun_FileChecksum(const char *path) {
 
 static void series_path(const ShearRun *run, char *path, size_t capacity) {
     snprintf(path, capacity, "%s/timeseries.csv.partial", run->dir);
-}
-
-static void put_mean(rcdByteWriter *w, const rcdRunningMean *m) {
-    rcdBytes_PutInt(w, m->count);
-    rcdBytes_PutDouble(w, m->sum);
-    rcdBytes_PutInt(w, m->batch_size);
-    rcdBytes_PutInt(w, m->batch_count);
-    rcdBytes_PutDoubles(w, m->batch_sums, RCD_BATCH_CAPACITY);
-    rcdBytes_PutDouble(w, m->open_sum);
-    rcdBytes_PutInt(w, m->open_count);
-}
-
-static bool get_mean(rcdByteReader *r, rcdRunningMean *m) {
-    m->count = rcdBytes_GetInt(r);
-    m->sum = rcdBytes_GetDouble(r);
-    m->batch_size = rcdBytes_GetInt(r);
-    const int64_t batches = rcdBytes_GetInt(r);
-    rcdBytes_GetDoubles(r, m->batch_sums, RCD_BATCH_CAPACITY);
-    m->open_sum = rcdBytes_GetDouble(r);
-    m->open_count = rcdBytes_GetInt(r);
-    m->batch_count = batches >= 0 && batches <= RCD_BATCH_CAPACITY ? (int)batches : 0;
-    return batches >= 0 && batches <= RCD_BATCH_CAPACITY && m->count >= 0 && m->batch_size >= 0 &&
-           m->open_count >= 0 && isfinite(m->sum) && isfinite(m->open_sum);
 }
 
 static void put_state(rcdByteWriter *w, const rcdShearState *s) {
@@ -129,32 +107,20 @@ static rcdStatus save_run(const ShearRun *run, int64_t series_bytes, uint8_t **i
     put_packing(&w, &run->packing);
     put_state(&w, run->shear_state);
     const double elapsed = run->elapsed_before + (clock_seconds() - run->started_clock);
-    const double scalars[] = {run->next_pdf_strain, run->next_snapshot_strain, run->next_checkpoint_strain, elapsed,
-                              run->settle_seconds};
-    rcdBytes_PutDoubles(&w, scalars, 5);
+    const double scalars[] = {run->next_snapshot_strain, run->next_checkpoint_strain, elapsed, run->settle_seconds};
+    rcdBytes_PutDoubles(&w, scalars, 4);
     rcdBytes_PutInt(&w, series_bytes);
-    rcdBytes_PutInt(&w, run->pooled_frames);
     rcdBytes_PutInt(&w, run->sweeps_at_last);
     rcdBytes_PutInt(&w, run->steps_at_last);
     rcdBytes_PutInt(&w, run->disk_count);
     rcdBytes_PutDoubles(&w, run->previous_x, (size_t)run->disk_count);
     rcdBytes_PutDoubles(&w, run->displacement_x, (size_t)run->disk_count);
-    rcdBytes_PutDoubles(&w, run->level_xi_sum, LEVEL_COUNT);
-    rcdBytes_PutDoubles(&w, run->level_ap_sum, LEVEL_COUNT);
-    rcdBytes_PutDoubles(&w, run->level_mu_sum, LEVEL_COUNT);
-    for (int k = 0; k < LEVEL_COUNT; k++) rcdBytes_PutInt(&w, run->level_samples[k]);
-    rcdBytes_PutDoubles(&w, run->strong_sum, ORIENTATION_BINS);
-    rcdBytes_PutDoubles(&w, run->weak_sum, ORIENTATION_BINS);
-    rcdBytes_PutInt(&w, run->orientation_samples);
-    rcdBytes_PutInt(&w, run->averages.snapshot_count);
-    for (int m = 0; m < RCD_MEASURE_COUNT; m++) put_mean(&w, &run->averages.series[m]);
-    rcdBytes_PutInt(&w, run->pool.count);
-    for (int q = 0; q < RCD_QUANTITY_COUNT; q++) rcdBytes_PutDoubles(&w, run->pool.values[q], (size_t)run->pool.count);
-    rcdBytes_PutInt(&w, run->series_count);
-    rcdBytes_PutDoubles(&w, run->series_strain, (size_t)run->series_count);
-    rcdBytes_PutDoubles(&w, run->series_wall_ratio, (size_t)run->series_count);
-    rcdBytes_PutDoubles(&w, run->series_mu_star, (size_t)run->series_count);
-    rcdBytes_PutDoubles(&w, run->series_volume, (size_t)run->series_count);
+    uint8_t *measurement = NULL;
+    size_t measurement_size = 0;
+    if (rcdShearMeasurement_Save(&run->measurement, &measurement, &measurement_size) != RCD_OK) w.failed = true;
+    rcdBytes_PutInt(&w, (int64_t)measurement_size);
+    rcdBytes_Put(&w, measurement, measurement_size);
+    free(measurement);
     rcdBytes_PutInt(&w, run->snapshot_count);
     rcdBytes_PutDoubles(&w, run->snapshot_times, (size_t)run->snapshot_count);
     rcdBytes_Seal(&w);
@@ -231,60 +197,31 @@ static bool load_run(ShearRun *run, rcdShearState *state, const uint8_t *image, 
         return false;
     }
     bool ok = get_packing(&r, &run->packing) && get_state(&r, state);
-    double scalars[5];
-    rcdBytes_GetDoubles(&r, scalars, 5);
-    run->next_pdf_strain = scalars[0];
-    run->next_snapshot_strain = scalars[1]; /* +inf when snapshots are off */
-    run->next_checkpoint_strain = scalars[2];
-    run->elapsed_before = scalars[3];
-    run->settle_seconds = scalars[4];
-    ok = ok && isfinite(scalars[0]) && !isnan(scalars[1]) && !isnan(scalars[2]) && isfinite(scalars[3]) &&
-         isfinite(scalars[4]) && scalars[4] >= 0.0;
+    double scalars[4];
+    rcdBytes_GetDoubles(&r, scalars, 4);
+    run->next_snapshot_strain = scalars[0]; /* +inf when snapshots are off */
+    run->next_checkpoint_strain = scalars[1];
+    run->elapsed_before = scalars[2];
+    run->settle_seconds = scalars[3];
+    ok = ok && !isnan(scalars[0]) && !isnan(scalars[1]) && isfinite(scalars[2]) && isfinite(scalars[3]) &&
+         scalars[3] >= 0.0;
     *series_bytes = rcdBytes_GetInt(&r);
-    run->pooled_frames = rcdBytes_GetInt(&r);
     run->sweeps_at_last = rcdBytes_GetInt(&r);
     run->steps_at_last = rcdBytes_GetInt(&r);
-    ok = ok && *series_bytes > 0 && run->pooled_frames >= 0 && run->sweeps_at_last >= 0 && run->steps_at_last >= 0;
+    ok = ok && *series_bytes > 0 && run->sweeps_at_last >= 0 && run->steps_at_last >= 0;
     ok = ok && rcdBytes_GetInt(&r) == disk_count && run->packing.disk_count == disk_count;
     if (!ok) return false;
     rcdBytes_GetDoubles(&r, run->previous_x, (size_t)disk_count);
     rcdBytes_GetDoubles(&r, run->displacement_x, (size_t)disk_count);
     ok = all_finite(run->previous_x, disk_count) && all_finite(run->displacement_x, disk_count);
-    rcdBytes_GetDoubles(&r, run->level_xi_sum, LEVEL_COUNT);
-    rcdBytes_GetDoubles(&r, run->level_ap_sum, LEVEL_COUNT);
-    rcdBytes_GetDoubles(&r, run->level_mu_sum, LEVEL_COUNT);
-    for (int k = 0; k < LEVEL_COUNT; k++) {
-        const int64_t samples = rcdBytes_GetInt(&r);
-        ok = ok && samples >= 0 && samples <= INT32_MAX;
-        run->level_samples[k] = ok ? (int)samples : 0;
-    }
-    rcdBytes_GetDoubles(&r, run->strong_sum, ORIENTATION_BINS);
-    rcdBytes_GetDoubles(&r, run->weak_sum, ORIENTATION_BINS);
-    const int64_t orientation_samples = rcdBytes_GetInt(&r);
-    ok = ok && orientation_samples >= 0 && orientation_samples <= INT32_MAX;
-    run->orientation_samples = ok ? (int)orientation_samples : 0;
-    run->averages.snapshot_count = rcdBytes_GetInt(&r);
-    ok = ok && run->averages.snapshot_count >= 0;
-    for (int m = 0; m < RCD_MEASURE_COUNT; m++) ok = get_mean(&r, &run->averages.series[m]) && ok;
-    if (!ok || r.failed) return false;
-
-    const int64_t pooled = get_count(&r, RCD_QUANTITY_COUNT, INT64_MAX / 16);
-    if (r.failed) return false;
-    run->pool.count = pooled;
-    run->pool.capacity = pooled;
-    for (int q = 0; q < RCD_QUANTITY_COUNT; q++) {
-        run->pool.values[q] = take_doubles(&r, pooled);
-        if (!run->pool.values[q] || !all_finite(run->pool.values[q], pooled)) return false;
-    }
-    const int64_t series = get_count(&r, 4, INT32_MAX);
-    if (r.failed) return false;
-    run->series_capacity = (int)(series > 0 ? series : 1);
-    run->series_count = (int)series;
-    run->series_strain = take_doubles(&r, series);
-    run->series_wall_ratio = take_doubles(&r, series);
-    run->series_mu_star = take_doubles(&r, series);
-    run->series_volume = take_doubles(&r, series);
-    if (!run->series_strain || !run->series_wall_ratio || !run->series_mu_star || !run->series_volume) return false;
+    /* The measurements, in a run of this configuration on this packing. */
+    const rcdShearMeasurementDef mdef = rcdShearRun_MeasurementDef(run->config, run->packing.mean_diameter);
+    const int64_t measurement_size = rcdBytes_GetInt(&r);
+    ok = ok && !r.failed && measurement_size > 0 && (uint64_t)measurement_size <= rcdBytes_Remaining(&r) &&
+         rcdShearMeasurement_Init(&run->measurement, &mdef) == RCD_OK &&
+         rcdShearMeasurement_Load(&run->measurement, r.data + r.offset, (size_t)measurement_size);
+    if (!ok) return false;
+    r.offset += (size_t)measurement_size;
     const int64_t snapshots = get_count(&r, 1, 1 << 24);
     if (r.failed) return false;
     run->snapshot_capacity = (int)(snapshots > 0 ? snapshots : 1);

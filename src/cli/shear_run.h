@@ -10,34 +10,22 @@
 
 #include "rollcd/analysis.h"
 #include "rollcd/config.h"
+#include "rollcd/experiment.h"
 #include "rollcd/lab.h"
-
-enum { LEVEL_COUNT = 17 };      /* force levels xi = 0, 0.25, ..., 4 */
-enum { ORIENTATION_BINS = 18 }; /* 10 degree bins over [0, pi) */
 
 typedef struct ShearRun {
     const rcdConfig *config;
-    rcdAnalysisDef analysis;
     double mean_diameter;
-    double steady_start;
-    double next_pdf_strain;
     FILE *series; /* DIR/timeseries.csv.partial until the run ends */
-    rcdMeasureAverages averages;
-    rcdForcePool pool;
-    int64_t pooled_frames;
+    /* The article's measurements (lab/measurement.c); the rest of this
+     * state is the command's: files, snapshots, checkpoints, progress. */
+    rcdShearMeasurement measurement;
     int disk_count;
     rcdDiskState *disks;
     double *previous_x, *displacement_x;
     rcdContactData *contacts;
     int contact_capacity;
-    double level_xi_sum[LEVEL_COUNT], level_ap_sum[LEVEL_COUNT], level_mu_sum[LEVEL_COUNT];
-    int level_samples[LEVEL_COUNT];
     int64_t sweeps_at_last, steps_at_last;
-    /* The time series kept for the figures. */
-    double *series_strain, *series_wall_ratio, *series_mu_star, *series_volume;
-    int series_count, series_capacity;
-    double strong_sum[ORIENTATION_BINS], weak_sum[ORIENTATION_BINS];
-    int orientation_samples;
     /* Stored snapshots: HDF5 and VTK, with the ParaView time index. */
     const char *dir;
     double next_snapshot_strain;
@@ -62,6 +50,17 @@ typedef struct ShearRun {
     bool tty;
     char message[9000]; /* holds two paths */
 } ShearRun;
+
+/* The measurement of a run of that configuration on a packing of that
+ * mean diameter. */
+static inline rcdShearMeasurementDef rcdShearRun_MeasurementDef(const rcdConfig *config, double mean_diameter) {
+    return (rcdShearMeasurementDef){
+        .analysis = rcdAnalysisDef_FromWorldDef(&config->world),
+        .steady_start = (1.0 - config->shear.steady_fraction) * config->shear.strain,
+        .pdf_strain = config->pdf_strain,
+        .mean_diameter = mean_diameter,
+    };
+}
 
 /* Makes the series file durable, then writes DIR/checkpoint.h5 atomically.
  * Non-zero (with run->message set) on failure. */
