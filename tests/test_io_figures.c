@@ -25,6 +25,18 @@ static char *join(const char *folder, const char *name, const char *suffix) {
     return path;
 }
 
+/* Whether a writer's temporary (io/atomic_file.h: .NAME.tmp.HOST.PID) is
+ * left in folder. */
+static bool temporaries_left(const char *folder) {
+    DIR *dir = opendir(folder);
+    if (!dir) return true;
+    bool found = false;
+    for (struct dirent *entry; (entry = readdir(dir)) != NULL;)
+        if (strstr(entry->d_name, ".tmp.")) found = true;
+    closedir(dir);
+    return found;
+}
+
 static bool exists(const char *folder, const char *name, const char *suffix) {
     char *path = join(folder, name, suffix);
     struct stat info;
@@ -427,7 +439,7 @@ int main(void) {
     status = rcdFigure_Orientation(&def, "s2_orientation", &orientation, message, sizeof message);
     CHECK(status == RCD_OK);
     check_figure(folder, "s2_orientation", 3, 2 * ANGLE_BINS + 1);
-    CHECK(!exists(folder, ".s2_orientation", ".dat.tmp.0")); /* no temporaries left */
+    CHECK(!temporaries_left(folder));
     CHECK_OK(rcdFigure_Render(&def, "s2_orientation", message, sizeof message));
 
     /* ---- absent inputs are skipped */

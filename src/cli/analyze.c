@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "cli/commands.h"
+#include "io/atomic_file.h"
 #include "rollcd/analysis.h"
 #include "rollcd/config.h"
 #include "rollcd/experiment.h"
@@ -135,9 +136,9 @@ int rcdCommand_Analyze(int argc, char **argv) {
     }
     const rcdMeasureAverages *averages = &measurement.averages;
     const int used = (int)averages->snapshot_count;
-    char temporary[4300];
-    snprintf(temporary, sizeof temporary, "%s/.analysis.json.tmp.%ld", dir, (long)getpid());
-    FILE *js = fopen(temporary, "w");
+    snprintf(path, sizeof path, "%s/analysis.json", dir);
+    rcdAtomicFile file;
+    FILE *js = rcdAtomicFile_Open(&file, path) == 0 ? file.stream : NULL;
     if (!js) {
         fprintf(stderr, "rollcd analyze: cannot write %s/analysis.json\n", dir);
         exit_code = 1;
@@ -153,9 +154,7 @@ int rcdCommand_Analyze(int argc, char **argv) {
     rcdJson_Number(js, "alpha_m", results.alpha[2], true);
     rcdJson_Number(js, "beta_m", results.beta[2], false);
     fprintf(js, "}\n");
-    snprintf(path, sizeof path, "%s/analysis.json", dir);
-    if (fflush(js) != 0 || ferror(js) || fclose(js) != 0 || rename(temporary, path) != 0) {
-        remove(temporary);
+    if (rcdAtomicFile_Commit(&file) != 0) {
         fprintf(stderr, "rollcd analyze: cannot write %s\n", path);
         exit_code = 1;
         goto done;

@@ -19,6 +19,7 @@
 #include "rollcd/vtk.h"
 
 #include "cli/shear_run.h"
+#include "io/atomic_file.h"
 #include "cli/study.h"
 
 /* The largest overlap a rigid-contact run should keep, in <d> (the design's
@@ -38,22 +39,28 @@ static double now_seconds(void) {
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* Files are written to a temporary name and renamed when complete, so a
- * killed run never leaves a truncated file under the final name. */
-static FILE *open_temporary(const char *dir, const char *name, char *temporary, size_t capacity) {
-    snprintf(temporary, capacity, "%s/.%s.tmp.%ld", dir, name, (long)getpid());
-    return fopen(temporary, "w");
+/* DIR/NAME written atomically (io/atomic_file.h), so a killed run never
+ * leaves a truncated file under the final name: the stream, or NULL with
+ * errno set. */
+static FILE *open_atomic(rcdAtomicFile *file, const char *dir, const char *name) {
+    char path[4300];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    const int error = rcdAtomicFile_Open(file, path);
+    errno = error;
+    return error == 0 ? file->stream : NULL;
 }
 
-static int commit_temporary(FILE *file, const char *temporary, const char *dir, const char *name) {
-    char final_path[4096];
-    snprintf(final_path, sizeof final_path, "%s/%s", dir, name);
-    const bool ok = fflush(file) == 0 && !ferror(file) && fsync(fileno(file)) == 0;
-    if (fclose(file) != 0 || !ok || rename(temporary, final_path) != 0) {
-        remove(temporary);
+/* ok false (a write failed): the file is abandoned. Returns 0, or -1 with
+ * errno set. */
+static int commit_atomic(rcdAtomicFile *file, bool ok) {
+    if (!ok) {
+        rcdAtomicFile_Abort(file);
+        errno = EIO;
         return -1;
     }
-    return 0;
+    const int error = rcdAtomicFile_Commit(file);
+    errno = error;
+    return error == 0 ? 0 : -1;
 }
 
 static rcdStatus read_frame(ShearRun *run, const rcdWorld *world, rcdFrame *frame) {
@@ -334,10 +341,9 @@ static int make_run_folder(const rcdConfig *config, const char *dir) {
         fprintf(stderr, "rollcd shear: cannot create output folder '%s': %s\n", dir, strerror(mkdir_error));
         return 2;
     }
-    char temporary[4200];
-    FILE *resolved = open_temporary(dir, "config.ini", temporary, sizeof temporary);
-    if (!resolved || rcdConfig_Print(config, resolved) != RCD_OK ||
-        commit_temporary(resolved, temporary, dir, "config.ini") != 0) {
+    rcdAtomicFile file;
+    FILE *resolved = open_atomic(&file, dir, "config.ini");
+    if (!resolved || commit_atomic(&file, rcdConfig_Print(config, resolved) == RCD_OK) != 0) {
         fprintf(stderr, "rollcd shear: cannot write %s/config.ini: %s\n", dir, strerror(errno));
         return 1;
     }
@@ -606,16 +612,16 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
         /* The time series' units, column for column (its header, then one
          * row), beside it: a second row in timeseries.csv would trip CSV
          * readers that take every row for data. */
-        char units_temporary[4200];
-        FILE *units = open_temporary(dir, "timeseries_units.csv", units_temporary, sizeof units_temporary);
+        rcdAtomicFile units_file;
+        FILE *units = open_atomic(&units_file, dir, "timeseries_units.csv");
         if (units) fprintf(units, "%s%s", SERIES_HEADER, SERIES_UNITS);
-        if (!units || commit_temporary(units, units_temporary, dir, "timeseries_units.csv") != 0) {
+        if (!units || commit_atomic(&units_file, true) != 0) {
             fprintf(stderr, "%s: cannot write %s/timeseries_units.csv\n", command, dir);
             goto done;
         }
     }
-    char summary_temporary[4200];
-    FILE *js = open_temporary(dir, "summary.json", summary_temporary, sizeof summary_temporary);
+    rcdAtomicFile summary_file;
+    FILE *js = open_atomic(&summary_file, dir, "summary.json");
     if (!js) {
         fprintf(stderr, "%s: cannot write %s/summary.json\n", command, dir);
         goto done;
@@ -672,7 +678,7 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
                 "\"dissipation_rate\": \"sigma sqrt(sigma/rho) / d\", \"wall_time_s\": \"s\", "
                 "\"settle_wall_time_s\": \"s\", \"shear_wall_time_s\": \"s\", \"other\": \"1\"}\n");
     fprintf(js, "}\n");
-    if (commit_temporary(js, summary_temporary, dir, "summary.json") != 0) {
+    if (commit_atomic(&summary_file, true) != 0) {
         fprintf(stderr, "%s: cannot write %s/summary.json\n", command, dir);
         goto done;
     }

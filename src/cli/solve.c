@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "cli/commands.h"
+#include "io/atomic_file.h"
 #include "cli/solve.h"
 #include "util/vector.h"
 #include "rollcd/lab.h"
@@ -148,27 +149,19 @@ static void print_breakdown(const ErrorBreakdown *b, int dimension, bool json) {
     }
 }
 
-/* r, one contact a line, written to a temporary file then renamed. */
+/* r, one contact a line, written atomically (io/atomic_file.h). */
 static bool write_solution(const char *path, const double *r, int contacts, int dimension) {
-    const size_t size = strlen(path) + 32;
-    char *tmp = malloc(size);
-    if (!tmp) return false;
-    snprintf(tmp, size, "%s.tmp.%ld", path, (long)getpid());
-    FILE *f = fopen(tmp, "w");
-    bool ok = f != NULL;
-    if (ok) {
+    rcdAtomicFile file;
+    int error = rcdAtomicFile_Open(&file, path);
+    if (error == 0) {
         for (int c = 0; c < contacts; c++) {
             for (int k = 0; k < dimension; k++)
-                fprintf(f, "%.17g%s", r[(int64_t)c * dimension + k], k + 1 < dimension ? " " : "\n");
+                fprintf(file.stream, "%.17g%s", r[(int64_t)c * dimension + k], k + 1 < dimension ? " " : "\n");
         }
-        ok = fflush(f) == 0 && !ferror(f) && fsync(fileno(f)) == 0;
-        ok = fclose(f) == 0 && ok;
-        ok = ok && rename(tmp, path) == 0;
-        if (!ok) unlink(tmp);
+        error = rcdAtomicFile_Commit(&file);
     }
-    if (!ok) fprintf(stderr, "rollcd solve: %s: cannot write the solution: %s\n", path, strerror(errno));
-    free(tmp);
-    return ok;
+    if (error != 0) fprintf(stderr, "rollcd solve: %s: cannot write the solution: %s\n", path, strerror(error));
+    return error == 0;
 }
 
 int rcdCommand_Solve(int argc, char **argv) {

@@ -2,23 +2,105 @@
 
 #include <errno.h>
 #include <fcntl.h>
-#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
-int rcdFile_WriteAtomic(const char *path, const void *data, size_t length) {
+static char *temporary_name(const char *path) {
     char host[64] = "host";
     gethostname(host, sizeof host);
     host[sizeof host - 1] = '\0';
     const char *slash = strrchr(path, '/');
     const int folder_length = slash ? (int)(slash - path + 1) : 0;
-    char temporary[4352];
-    if (snprintf(temporary, sizeof temporary, "%.*s.%s.tmp.%s.%ld", folder_length, path, slash ? slash + 1 : path,
-                 host, (long)getpid()) >= (int)sizeof temporary)
-        return ENAMETOOLONG;
-    const int fd = open(temporary, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-    if (fd < 0) return errno;
+    const char *name = slash ? slash + 1 : path;
+    const size_t size = strlen(path) + strlen(host) + 48;
+    char *temporary = malloc(size);
+    if (temporary) snprintf(temporary, size, "%.*s.%s.tmp.%s.%ld", folder_length, path, name, host, (long)getpid());
+    return temporary;
+}
+
+static int begin(rcdAtomicFile *f, const char *path, int *fd) {
+    memset(f, 0, sizeof *f);
+    f->path = strdup(path);
+    f->temporary = f->path ? temporary_name(path) : NULL;
+    if (!f->temporary) {
+        free(f->path);
+        memset(f, 0, sizeof *f);
+        return ENOMEM;
+    }
+    /* Created here, with the usual 0666 & ~umask permissions, so that a
+     * failure is a plain errno ("No such file or directory", "Permission
+     * denied") whoever writes the file. */
+    *fd = open(f->temporary, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (*fd < 0) {
+        const int error = errno;
+        free(f->path);
+        free(f->temporary);
+        memset(f, 0, sizeof *f);
+        return error;
+    }
+    return 0;
+}
+
+int rcdAtomicFile_Begin(rcdAtomicFile *f, const char *path) {
+    int fd;
+    const int error = begin(f, path, &fd);
+    if (error == 0) close(fd);
+    return error;
+}
+
+int rcdAtomicFile_Open(rcdAtomicFile *f, const char *path) {
+    int fd;
+    const int error = begin(f, path, &fd);
+    if (error != 0) return error;
+    f->stream = fdopen(fd, "w");
+    if (!f->stream) {
+        const int saved = errno;
+        close(fd);
+        rcdAtomicFile_Abort(f);
+        return saved;
+    }
+    return 0;
+}
+
+static void release(rcdAtomicFile *f) {
+    free(f->path);
+    free(f->temporary);
+    memset(f, 0, sizeof *f);
+}
+
+void rcdAtomicFile_Abort(rcdAtomicFile *f) {
+    if (f->stream) fclose(f->stream);
+    if (f->temporary) unlink(f->temporary);
+    release(f);
+}
+
+int rcdAtomicFile_Commit(rcdAtomicFile *f) {
     int error = 0;
+    if (f->stream) {
+        /* Without fsync a crash can leave the new name on an empty file. */
+        errno = 0;
+        if (fflush(f->stream) != 0 || ferror(f->stream)) error = errno ? errno : EIO;
+        if (error == 0 && fsync(fileno(f->stream)) != 0) error = errno;
+        if (fclose(f->stream) != 0 && error == 0) error = errno ? errno : EIO;
+        f->stream = NULL;
+    } else {
+        const int fd = open(f->temporary, O_RDONLY | O_CLOEXEC);
+        if (fd < 0 || fsync(fd) != 0) error = errno;
+        if (fd >= 0 && close(fd) != 0 && error == 0) error = errno;
+    }
+    if (error == 0 && rename(f->temporary, f->path) != 0) error = errno;
+    if (error == 0) rcdFile_SyncParentDirectory(f->path);
+    else unlink(f->temporary);
+    release(f);
+    return error;
+}
+
+int rcdFile_WriteAtomic(const char *path, const void *data, size_t length) {
+    rcdAtomicFile f;
+    int fd;
+    int error = begin(&f, path, &fd);
+    if (error != 0) return error;
     for (const char *p = data; length > 0 && error == 0;) {
         const ssize_t written = write(fd, p, length);
         if (written < 0) {
@@ -28,10 +110,26 @@ int rcdFile_WriteAtomic(const char *path, const void *data, size_t length) {
         p += written;
         length -= (size_t)written;
     }
-    /* Without fsync a crash can leave the new name on an empty file. */
     if (error == 0 && fsync(fd) != 0) error = errno;
     if (close(fd) != 0 && error == 0) error = errno;
-    if (error == 0 && rename(temporary, path) != 0) error = errno;
-    if (error != 0) unlink(temporary);
+    if (error == 0 && rename(f.temporary, f.path) != 0) error = errno;
+    if (error == 0) rcdFile_SyncParentDirectory(f.path);
+    else unlink(f.temporary);
+    release(&f);
     return error;
+}
+
+void rcdFile_SyncParentDirectory(const char *path) {
+    const char *slash = strrchr(path, '/');
+    char *dir = NULL;
+    if (!slash) dir = strdup(".");
+    else if (slash == path) dir = strdup("/");
+    else dir = strndup(path, (size_t)(slash - path));
+    if (!dir) return;
+    const int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd >= 0) {
+        (void)fsync(fd);
+        close(fd);
+    }
+    free(dir);
 }

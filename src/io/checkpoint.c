@@ -63,19 +63,17 @@ static bool write_part(const rcdIoReport *r, hid_t file, const rcdCheckpointPart
 
 static rcdStatus write_checkpoint(const rcdIoReport *r, const char *path, const rcdCheckpointPart *parts, int count,
                                   double strain, int64_t step) {
-    char *tmp = NULL;
-    const hid_t file = rcdIo_CreateFile(r, path, H5P_DEFAULT, &tmp);
+    rcdAtomicFile atomic;
+    const hid_t file = rcdIo_CreateFile(r, path, H5P_DEFAULT, &atomic);
     if (file < 0) return RCD_ERR_INVALID_ARGUMENT;
     bool ok = write_format(r, file) && write_scalar(r, file, "strain", H5T_NATIVE_DOUBLE, &strain) &&
               write_scalar(r, file, "step", H5T_NATIVE_INT64, &step);
     for (int k = 0; k < count && ok; k++) ok = write_part(r, file, &parts[k]);
     if (!ok) {
-        H5Fclose(file);
-        remove(tmp);
-        free(tmp);
+        rcdIo_AbandonFile(file, &atomic);
         return RCD_ERR_INVALID_ARGUMENT;
     }
-    return rcdIo_PublishFile(r, file, &tmp, path) ? RCD_OK : RCD_ERR_INVALID_ARGUMENT;
+    return rcdIo_PublishFile(r, file, &atomic) ? RCD_OK : RCD_ERR_INVALID_ARGUMENT;
 }
 
 rcdStatus rcdCheckpoint_Write(const char *path, const rcdCheckpointPart *parts, int count, double strain,

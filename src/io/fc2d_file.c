@@ -33,6 +33,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "io/atomic_file.h"
 #include "io/message.h"
 #include "rollcd/problem.h"
 
@@ -629,47 +630,32 @@ rcdStatus rcdFrictionProblem_Write(const char *path, const rcdFrictionProblem *p
             return RCD_ERR_OUT_OF_MEMORY;
         }
     }
-    const size_t tmp_size = strlen(path) + 48;
-    char *tmp = malloc(tmp_size);
-    int fd = -1;
-    for (int attempt = 0; tmp && attempt < 100 && fd < 0; attempt++) {
-        snprintf(tmp, tmp_size, "%s.tmp.%ld.%d", path, (long)getpid(), attempt);
-        fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-        if (fd < 0 && errno != EEXIST) break;
-    }
-    if (!tmp || fd < 0) {
-        set_message(message, capacity, "%s: cannot write problem: %s", path, tmp ? strerror(errno) : "out of memory");
-        free(tmp);
+    rcdAtomicFile atomic;
+    const int opened = rcdAtomicFile_Open(&atomic, path);
+    if (opened != 0) {
+        set_message(message, capacity, "%s: cannot write problem: %s", path, strerror(opened));
         free(dense);
-        return tmp ? RCD_ERR_INVALID_ARGUMENT : RCD_ERR_OUT_OF_MEMORY;
+        return opened == ENOMEM ? RCD_ERR_OUT_OF_MEMORY : RCD_ERR_INVALID_ARGUMENT;
     }
-    FILE *f = fdopen(fd, "w");
+    FILE *f = atomic.stream;
     rcdStatus s = RCD_OK;
-    if (!f) {
-        close(fd);
-        s = RCD_ERR_INVALID_ARGUMENT;
+    fprintf(f, "%d\n%d\n%d\n%d\n%d\n", p->dimension, p->contact_count, (int)storage, n, n);
+    if (storage == RCD_STORAGE_DENSE) write_dense(f, p, dense, n);
+    else if (storage == RCD_STORAGE_SPARSE_BLOCK) write_sparse_block(f, p);
+    else s = write_sparse(f, p, n);
+    write_vector(f, p->q, n);
+    write_vector(f, p->mu, p->contact_count);
+    if (p->dimension == 3) write_vector(f, p->mu_r, p->contact_count);
+    if (s != RCD_OK) {
+        rcdAtomicFile_Abort(&atomic);
+        set_message(message, capacity, "%s: out of memory", path);
     } else {
-        fprintf(f, "%d\n%d\n%d\n%d\n%d\n", p->dimension, p->contact_count, (int)storage, n, n);
-        if (storage == RCD_STORAGE_DENSE) write_dense(f, p, dense, n);
-        else if (storage == RCD_STORAGE_SPARSE_BLOCK) write_sparse_block(f, p);
-        else s = write_sparse(f, p, n);
-        write_vector(f, p->q, n);
-        write_vector(f, p->mu, p->contact_count);
-        if (p->dimension == 3) write_vector(f, p->mu_r, p->contact_count);
-        const bool ok = fflush(f) == 0 && !ferror(f) && fsync(fileno(f)) == 0;
-        const int saved = errno;
-        if (fclose(f) != 0 || !ok) {
-            if (s == RCD_OK) s = RCD_ERR_INVALID_ARGUMENT;
-            errno = saved;
+        const int error = rcdAtomicFile_Commit(&atomic);
+        if (error != 0) {
+            s = RCD_ERR_INVALID_ARGUMENT;
+            set_message(message, capacity, "%s: cannot write problem: %s", path, strerror(error));
         }
     }
-    if (s == RCD_OK && rename(tmp, path) != 0) s = RCD_ERR_INVALID_ARGUMENT;
-    if (s != RCD_OK) {
-        if (s == RCD_ERR_OUT_OF_MEMORY) set_message(message, capacity, "%s: out of memory", path);
-        else set_message(message, capacity, "%s: cannot write problem: %s", path, strerror(errno));
-        unlink(tmp);
-    }
-    free(tmp);
     free(dense);
     return s;
 }

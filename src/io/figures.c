@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "io/atomic_file.h"
 #include "io/gnuplot_outputs.h"
 #include "rollcd/figures.h"
 
@@ -178,65 +179,17 @@ static rcdStatus check_directory(const char *figure, const char *directory, Repo
     return RCD_OK;
 }
 
-static bool write_all(int fd, const char *data, size_t length) {
-    while (length > 0) {
-        ssize_t written = write(fd, data, length);
-        if (written < 0) {
-            if (errno == EINTR) continue;
-            return false;
-        }
-        data += written;
-        length -= (size_t)written;
-    }
-    return true;
-}
-
-/* Temporary file in the same folder, then rename: a reader (or a crash)
- * sees the old file or the new one, never a part. The temporary name is
- * made unique by pid and retry rather than mkstemp so that the file gets
- * the usual 0666 & ~umask permissions. fsync before rename: otherwise a
- * crash can leave the new name pointing at an empty file. */
+/* A figure's file, written atomically (io/atomic_file.h): a reader (or a
+ * crash) sees the old file or the new one, never a part. */
 static rcdStatus write_atomic(const char *figure, const char *directory, const char *name,
                               const char *suffix, const Text *text, Report *report) {
     char *final_path = path_join(directory, "", name, suffix);
-    char *temporary = NULL;
     if (!final_path) return fail(report, RCD_ERR_OUT_OF_MEMORY, "figure '%s': out of memory", figure);
-    int fd = -1;
-    for (int attempt = 0; attempt < 100 && fd < 0; attempt++) {
-        char tail[64];
-        snprintf(tail, sizeof tail, "%s.tmp.%ld.%d", suffix, (long)getpid(), attempt);
-        free(temporary);
-        temporary = path_join(directory, ".", name, tail);
-        if (!temporary) break;
-        fd = open(temporary, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-        if (fd < 0 && errno != EEXIST) break;
-    }
-    rcdStatus status = RCD_OK;
-    if (!temporary) {
-        status = fail(report, RCD_ERR_OUT_OF_MEMORY, "figure '%s': out of memory", figure);
-    } else if (fd < 0) {
-        status = fail(report, RCD_ERR_STATE, "figure '%s': cannot create '%s': %s", figure,
-                      final_path, strerror(errno));
-        free(temporary);
-        temporary = NULL; /* nothing was created */
-    } else {
-        bool ok = write_all(fd, text->data, text->length) && fsync(fd) == 0;
-        int saved = errno;
-        if (close(fd) != 0 && ok) {
-            ok = false;
-            saved = errno;
-        }
-        if (ok && rename(temporary, final_path) != 0) {
-            ok = false;
-            saved = errno;
-        }
-        if (!ok) {
-            unlink(temporary);
-            status = fail(report, RCD_ERR_STATE, "figure '%s': cannot write '%s': %s", figure,
-                          final_path, strerror(saved));
-        }
-    }
-    free(temporary);
+    const int error = rcdFile_WriteAtomic(final_path, text->data, text->length);
+    const rcdStatus status =
+        error == 0 ? RCD_OK
+                   : fail(report, error == ENOMEM ? RCD_ERR_OUT_OF_MEMORY : RCD_ERR_STATE,
+                          "figure '%s': cannot write '%s': %s", figure, final_path, strerror(error));
     free(final_path);
     return status;
 }

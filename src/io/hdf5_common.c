@@ -12,6 +12,8 @@
 #include <hdf5.h>
 
 #include "io/hdf5_common.h"
+
+#include "io/atomic_file.h"
 #include "io/message.h"
 
 void rcdIo_Report(const rcdIoReport *r, const char *format, ...) {
@@ -50,21 +52,6 @@ void rcdIo_ReportHdf5(const rcdIoReport *r, const char *what) {
 
 void rcdIo_Hdf5Silence(void) { H5Eset_auto2(H5E_DEFAULT, NULL, NULL); }
 
-void rcdIo_SyncParentDirectory(const char *path) {
-    const char *slash = strrchr(path, '/');
-    char *dir = NULL;
-    if (!slash) dir = strdup(".");
-    else if (slash == path) dir = strdup("/");
-    else dir = strndup(path, (size_t)(slash - path));
-    if (!dir) return;
-    int fd = open(dir, O_RDONLY | O_DIRECTORY);
-    if (fd >= 0) {
-        (void)fsync(fd);
-        close(fd);
-    }
-    free(dir);
-}
-
 bool rcdIo_HasHdf5Signature(const char *path) {
     static const unsigned char signature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
     FILE *f = fopen(path, "rb");
@@ -80,67 +67,48 @@ bool rcdIo_HasHdf5Signature(const char *path) {
     return found;
 }
 
-hid_t rcdIo_CreateFile(const rcdIoReport *r, const char *path, hid_t fcpl, char **tmp) {
-    const size_t tmp_size = strlen(path) + 32;
-    *tmp = malloc(tmp_size);
-    if (!*tmp) {
-        rcdIo_Report(r, "out of memory");
+hid_t rcdIo_CreateFile(const rcdIoReport *r, const char *path, hid_t fcpl, rcdAtomicFile *out) {
+    const int error = rcdAtomicFile_Begin(out, path);
+    if (error != 0) {
+        rcdIo_Report(r, "cannot create a temporary file beside it: %s", strerror(error));
         return -1;
     }
-    snprintf(*tmp, tmp_size, "%s.tmp.%ld", path, (long)getpid());
-    /* Created here first for a plain errno message ("No such file or
-     * directory", "Permission denied") rather than HDF5's driver text. */
-    const int fd = open(*tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-    if (fd < 0) {
-        rcdIo_Report(r, "cannot create temporary file '%s': %s", *tmp, strerror(errno));
-        free(*tmp);
-        *tmp = NULL;
-        return -1;
-    }
-    close(fd);
     hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
     /* The 1.10 object formats checksum all metadata. */
     bool ok = fapl >= 0 && H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110) >= 0 &&
               H5Pset_fapl_core(fapl, 1 << 20, 1) >= 0;
     errno = 0;
-    hid_t file = ok ? H5Fcreate(*tmp, H5F_ACC_TRUNC, fcpl, fapl) : -1;
+    hid_t file = ok ? H5Fcreate(out->temporary, H5F_ACC_TRUNC, fcpl, fapl) : -1;
     const int saved = errno;
     if (fapl >= 0) H5Pclose(fapl);
     if (file < 0) {
         char what[256];
         snprintf(what, sizeof what, "cannot create HDF5 file%s%s", saved ? ": " : "", saved ? strerror(saved) : "");
         rcdIo_ReportHdf5(r, what);
-        remove(*tmp);
-        free(*tmp);
-        *tmp = NULL;
+        rcdAtomicFile_Abort(out);
     }
     return file;
 }
 
-bool rcdIo_PublishFile(const rcdIoReport *r, hid_t file, char **tmp, const char *path) {
+void rcdIo_AbandonFile(hid_t file, rcdAtomicFile *out) {
+    H5Fclose(file);
+    rcdAtomicFile_Abort(out);
+}
+
+bool rcdIo_PublishFile(const rcdIoReport *r, hid_t file, rcdAtomicFile *out) {
     errno = 0;
-    bool ok = H5Fclose(file) >= 0;
-    if (!ok) {
+    if (H5Fclose(file) < 0) {
         const int saved = errno;
         char what[256];
-        snprintf(what, sizeof what, "cannot write '%s'%s%s", *tmp, saved ? ": " : "", saved ? strerror(saved) : "");
+        snprintf(what, sizeof what, "cannot write '%s'%s%s", out->temporary, saved ? ": " : "",
+                 saved ? strerror(saved) : "");
         rcdIo_ReportHdf5(r, what);
+        rcdAtomicFile_Abort(out);
+        return false;
     }
-    if (ok) {
-        const int fd = open(*tmp, O_RDONLY);
-        ok = fd >= 0 && fsync(fd) == 0;
-        if (fd >= 0 && close(fd) != 0) ok = false;
-        if (!ok) rcdIo_Report(r, "cannot sync '%s': %s", *tmp, strerror(errno));
-    }
-    if (ok && rename(*tmp, path) != 0) {
-        rcdIo_Report(r, "cannot rename '%s' onto it: %s", *tmp, strerror(errno));
-        ok = false;
-    }
-    if (ok) rcdIo_SyncParentDirectory(path);
-    else remove(*tmp);
-    free(*tmp);
-    *tmp = NULL;
-    return ok;
+    const int error = rcdAtomicFile_Commit(out);
+    if (error != 0) rcdIo_Report(r, "cannot write it: %s", strerror(error));
+    return error == 0;
 }
 
 hid_t rcdIo_OpenFile(const rcdIoReport *r, const char *path) {

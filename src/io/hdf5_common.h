@@ -9,6 +9,8 @@
 
 #include <hdf5.h>
 
+#include "io/atomic_file.h"
+
 typedef struct rcdIoReport {
     const char *path;   /* prefixed to the message when not NULL */
     const char *action; /* e.g. "cannot write snapshot", after the path */
@@ -26,20 +28,20 @@ void rcdIo_ReportHdf5(const rcdIoReport *r, const char *what);
  * a metadata checksum failure (HDFGroup/hdf5#3790, fixed in 1.14.5), long
  * after the call that could have restored the caller's setting. */
 void rcdIo_Hdf5Silence(void);
-/* Best effort: persists the rename itself. */
-void rcdIo_SyncParentDirectory(const char *path);
 /* Writing an HDF5 file atomically: the file is built in memory (HDF5's core
  * driver) and written out in one piece when closed, to a temporary name
  * that is then synced and renamed onto path. HDF5 1.10 with its default
  * driver crashed at exit after failing to close a file on a full disk; the
  * core driver fails cleanly. (Its H5Fget_file_image, which would let us do
  * the writing, returns images that 1.10.8 cannot read back for the 1.10
- * formats.) rcdIo_CreateFile returns the file or -1 (reported), with *tmp
- * the temporary name (allocated); fcpl may be H5P_DEFAULT. rcdIo_PublishFile
- * closes the file whatever happens, frees *tmp, and returns true when path
- * holds the complete file. */
-hid_t rcdIo_CreateFile(const rcdIoReport *r, const char *path, hid_t fcpl, char **tmp);
-bool rcdIo_PublishFile(const rcdIoReport *r, hid_t file, char **tmp, const char *path);
+ * formats.) The temporary is io/atomic_file's. rcdIo_CreateFile returns
+ * the file or -1 (reported), with *out the atomic file being written; fcpl
+ * may be H5P_DEFAULT. rcdIo_PublishFile closes the file whatever happens
+ * and returns true when the path holds the complete file;
+ * rcdIo_AbandonFile closes it and removes the temporary. */
+hid_t rcdIo_CreateFile(const rcdIoReport *r, const char *path, hid_t fcpl, rcdAtomicFile *out);
+bool rcdIo_PublishFile(const rcdIoReport *r, hid_t file, rcdAtomicFile *out);
+void rcdIo_AbandonFile(hid_t file, rcdAtomicFile *out);
 /* Opens path read-only; -1 (reported: missing, not a regular file, not
  * HDF5, or truncated or corrupt) on failure. */
 hid_t rcdIo_OpenFile(const rcdIoReport *r, const char *path);

@@ -582,17 +582,15 @@ static rcdStatus write_snapshot(const char *path, const rcdSnapshot *s, const rc
         if (fcpl >= 0) H5Pclose(fcpl);
         return RCD_ERR_INVALID_ARGUMENT;
     }
-    char *tmp = NULL;
-    const hid_t file = rcdIo_CreateFile(r, path, fcpl, &tmp);
+    rcdAtomicFile atomic;
+    const hid_t file = rcdIo_CreateFile(r, path, fcpl, &atomic);
     H5Pclose(fcpl);
     if (file < 0) return RCD_ERR_INVALID_ARGUMENT;
     if (!write_content(r, file, s)) {
-        H5Fclose(file);
-        remove(tmp);
-        free(tmp);
+        rcdIo_AbandonFile(file, &atomic);
         return RCD_ERR_INVALID_ARGUMENT;
     }
-    return rcdIo_PublishFile(r, file, &tmp, path) ? RCD_OK : RCD_ERR_INVALID_ARGUMENT;
+    return rcdIo_PublishFile(r, file, &atomic) ? RCD_OK : RCD_ERR_INVALID_ARGUMENT;
 }
 
 rcdStatus rcdSnapshot_Write(const char *path, const rcdSnapshot *s, char *message, size_t capacity) {

@@ -10,6 +10,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "io/atomic_file.h"
 #include "io/message.h"
 #include "rollcd/vtk.h"
 
@@ -40,11 +41,9 @@ static void clear_message(const Report *r) {
 
 /* ------------------------------------------------------ atomic text files */
 
-/* The same publish-by-rename protocol as snapshot.c, which writes through
- * HDF5 rather than stdio and so cannot share this. */
+/* A text file written atomically (io/atomic_file.h), in the C locale. */
 typedef struct TextFile {
-    const char *path;
-    char *tmp;
+    rcdAtomicFile atomic;
     FILE *file;
     locale_t c_locale; /* numbers must not follow the user's LC_NUMERIC */
     locale_t previous;
@@ -52,21 +51,12 @@ typedef struct TextFile {
 
 static rcdStatus text_open(TextFile *t, const char *path, const Report *r) {
     memset(t, 0, sizeof *t);
-    t->path = path;
-    const size_t size = strlen(path) + 32;
-    t->tmp = malloc(size);
-    if (!t->tmp) {
-        report(r, "cannot write: out of memory");
-        return RCD_ERR_OUT_OF_MEMORY;
+    const int error = rcdAtomicFile_Open(&t->atomic, path);
+    if (error != 0) {
+        report(r, "cannot write: cannot create a temporary file beside it: %s", strerror(error));
+        return error == ENOMEM ? RCD_ERR_OUT_OF_MEMORY : RCD_ERR_INVALID_ARGUMENT;
     }
-    snprintf(t->tmp, size, "%s.tmp.%ld", path, (long)getpid());
-    t->file = fopen(t->tmp, "w");
-    if (!t->file) {
-        report(r, "cannot write: cannot create temporary file '%s': %s", t->tmp, strerror(errno));
-        free(t->tmp);
-        t->tmp = NULL;
-        return RCD_ERR_INVALID_ARGUMENT;
-    }
+    t->file = t->atomic.stream;
     /* uselocale is per thread: other threads keep their locale. */
     t->c_locale = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
     if (t->c_locale != (locale_t)0) t->previous = uselocale(t->c_locale);
@@ -83,21 +73,10 @@ static void text_release_locale(TextFile *t) {
 
 static rcdStatus text_commit(TextFile *t, const Report *r) {
     text_release_locale(t);
-    bool ok = !ferror(t->file) && fflush(t->file) == 0;
-    int error = ok ? 0 : errno;
-    if (ok && fsync(fileno(t->file)) != 0) ok = false, error = errno;
-    if (fclose(t->file) != 0 && ok) ok = false, error = errno;
     t->file = NULL;
-    if (!ok) {
-        report(r, "cannot write '%s': %s", t->tmp, strerror(error ? error : EIO));
-    } else if (rename(t->tmp, t->path) != 0) {
-        report(r, "cannot write: cannot rename '%s' onto it: %s", t->tmp, strerror(errno));
-        ok = false;
-    }
-    if (!ok) remove(t->tmp);
-    free(t->tmp);
-    t->tmp = NULL;
-    return ok ? RCD_OK : RCD_ERR_INVALID_ARGUMENT;
+    const int error = rcdAtomicFile_Commit(&t->atomic);
+    if (error != 0) report(r, "cannot write: %s", strerror(error));
+    return error == 0 ? RCD_OK : RCD_ERR_INVALID_ARGUMENT;
 }
 
 /* -------------------------------------------------------------- DataArray */
