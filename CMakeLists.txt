@@ -43,6 +43,7 @@ endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 # One library per layer of src/, each linking only the layers below it:
 # util (headers only) < engine < analysis < lab < io; the command (src/cli)
 # sits on top. The lab is above the analysis because the experiment (a
@@ -93,7 +94,7 @@ add_dependencies(rollcd_cli rollcd_revision)
 set_target_properties(rollcd_cli PROPERTIES OUTPUT_NAME rollcd)
 target_include_directories(rollcd_cli PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/generated)
 target_compile_definitions(rollcd_cli PRIVATE ROLLCD_VERSION="${PROJECT_VERSION}")
-target_link_libraries(rollcd_cli PRIVATE rollcd)
+target_link_libraries(rollcd_cli PRIVATE rollcd PkgConfig::CJSON)
 # MPI is optional: without it `rollcd sweep` runs its local pool and Slurm
 # arrays, and only `mpirun ... rollcd sweep` is refused (src/cli/sweep_mpi.c).
 find_package(MPI COMPONENTS C)

@@ -2,10 +2,10 @@
 # Installs the Debian packages rollcd needs, when any is missing.
 set -euo pipefail
 # Build: compiler, CMake, pkg-config; libraries: HDF5 (snapshots), libinih
-# (config files); tools the program and its tests call: gnuplot (figures),
+# (config files), cJSON (summary.json and the study table); tools the program and its tests call: gnuplot (figures),
 # h5dump, and Python readers (h5py, VTK) that check the files written; Open MPI
 # (the sweep over MPI ranks) and valgrind (a memory-check test).
-packages=(build-essential cmake pkg-config libhdf5-dev hdf5-tools libinih-dev gnuplot-nox
+packages=(build-essential cmake pkg-config libhdf5-dev hdf5-tools libinih-dev libcjson-dev gnuplot-nox
           python3 python3-h5py python3-vtk9 libopenmpi-dev openmpi-bin valgrind)
 missing=()
 for p in "${packages[@]}"; do

@@ -41,6 +41,17 @@ static void check_refused(const char *args, const char *needle) {
         fprintf(stderr, "rollcd %s: status %d, output '%s'\n", args, status, out);
 }
 
+/* Whether the JSON text has "key": followed (after spaces) by value. */
+static bool json_value_is(const char *text, const char *key, const char *value) {
+    char quoted[64];
+    snprintf(quoted, sizeof quoted, "\"%s\":", key);
+    const char *p = strstr(text, quoted);
+    if (!p) return false;
+    p += strlen(quoted);
+    while (*p == ' ' || *p == '\t') p++;
+    return strncmp(p, value, strlen(value)) == 0;
+}
+
 int main(void) {
     bin = getenv("ROLLCD_BIN");
     const char *source = getenv("ROLLCD_SOURCE_DIR");
@@ -60,16 +71,17 @@ int main(void) {
     CHECK(strstr(out, "NLGS with momentum"));
     snprintf(args, sizeof args, "solve %s/tests/data/fc2d/FrictionContactProblem00237.dat --json --no-momentum", source);
     CHECK(run(args, out, sizeof out) == 0);
-    CHECK(strstr(out, "\"momentum\": false"));
+    CHECK(json_value_is(out, "momentum", "false"));
     snprintf(args, sizeof args, "solve %s/tests/data/fc2d/FrictionContactProblem00237.dat --json", source);
     CHECK(run(args, out, sizeof out) == 0);
-    CHECK(strstr(out, "\"momentum\": true"));
+    CHECK(json_value_is(out, "momentum", "true"));
     snprintf(args, sizeof args,
              "solve %s/tests/data/fc2d/rolling_fc2d_dense_3contacts.dat --json --tolerance 1e-10 --order symmetric "
              "--solution %s/r.txt",
              source, dir);
     CHECK(run(args, out, sizeof out) == 0);
-    CHECK(strstr(out, "\"converged\": true") && strstr(out, "\"dimension\": 3") && strstr(out, "\"siconos_error\": "));
+    CHECK(json_value_is(out, "converged", "true") && json_value_is(out, "dimension", "3") &&
+          strstr(out, "\"siconos_error\":"));
     {
         /* The JSON parses (python3 is one of scripts/setup.sh's packages). */
         char check[8192];

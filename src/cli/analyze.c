@@ -9,7 +9,7 @@
 #include <unistd.h>
 
 #include "cli/commands.h"
-#include "io/atomic_file.h"
+#include "cli/json.h"
 #include "rollcd/analysis.h"
 #include "rollcd/config.h"
 #include "rollcd/experiment.h"
@@ -136,26 +136,22 @@ int rcdCommand_Analyze(int argc, char **argv) {
     }
     const rcdMeasureAverages *averages = &measurement.averages;
     const int used = (int)averages->snapshot_count;
+    rcdJson js;
+    rcdJson_Start(&js);
+    rcdJson_Number(&js, "snapshots", count);
+    rcdJson_Number(&js, "steady_snapshots", used);
+    rcdJson_Number(&js, "steady_from_strain", steady_start);
+    rcdJson_Averages(&js, averages);
+    rcdJson_Number(&js, "alpha_n", results.alpha[0]);
+    rcdJson_Number(&js, "beta_n", results.beta[0]);
+    rcdJson_Number(&js, "alpha_t", results.alpha[1]);
+    rcdJson_Number(&js, "beta_t", results.beta[1]);
+    rcdJson_Number(&js, "alpha_m", results.alpha[2]);
+    rcdJson_Number(&js, "beta_m", results.beta[2]);
     snprintf(path, sizeof path, "%s/analysis.json", dir);
-    rcdAtomicFile file;
-    FILE *js = rcdAtomicFile_Open(&file, path) == 0 ? file.stream : NULL;
-    if (!js) {
-        fprintf(stderr, "rollcd analyze: cannot write %s/analysis.json\n", dir);
-        exit_code = 1;
-        goto done;
-    }
-    fprintf(js, "{\n  \"snapshots\": %d,\n  \"steady_snapshots\": %d,\n", count, used);
-    rcdJson_Number(js, "steady_from_strain", steady_start, true);
-    rcdJson_Averages(js, averages);
-    rcdJson_Number(js, "alpha_n", results.alpha[0], true);
-    rcdJson_Number(js, "beta_n", results.beta[0], true);
-    rcdJson_Number(js, "alpha_t", results.alpha[1], true);
-    rcdJson_Number(js, "beta_t", results.beta[1], true);
-    rcdJson_Number(js, "alpha_m", results.alpha[2], true);
-    rcdJson_Number(js, "beta_m", results.beta[2], false);
-    fprintf(js, "}\n");
-    if (rcdAtomicFile_Commit(&file) != 0) {
-        fprintf(stderr, "rollcd analyze: cannot write %s\n", path);
+    const int error = rcdJson_WriteFile(&js, path);
+    if (error != 0) {
+        fprintf(stderr, "rollcd analyze: cannot write %s: %s\n", path, strerror(error));
         exit_code = 1;
         goto done;
     }

@@ -24,15 +24,4 @@ bool rcdCli_OptionVariant(const char *command, const char *option, const char *t
 /* "0.1.0 (git revision)": the release and the source it was built from. */
 const char *rcdCli_Version(void);
 
-/* One "key": value line of a flat JSON object (null when not finite). */
-void rcdJson_Number(FILE *f, const char *key, double value, bool comma);
-/* "key" (mean) and "key_error" (standard error) of a running average. */
-void rcdJson_Measure(FILE *f, const rcdMeasureAverages *a, rcdMeasureId id, const char *key);
-/* The steady-state averages both summary.json and analysis.json carry:
- * mu*, the wall ratio, partial coefficients, stresses, k, nu, nu*, z, z*,
- * fractions and anisotropies, each with its error. */
-void rcdJson_Averages(FILE *f, const rcdMeasureAverages *a);
-/* The mean of a running average, NaN when it has no value. */
-double rcdMeasure_Mean(const rcdMeasureAverages *a, rcdMeasureId id);
-
 #endif

@@ -18,6 +18,7 @@
 #include "rollcd/snapshot.h"
 #include "rollcd/vtk.h"
 
+#include "cli/json.h"
 #include "cli/shear_run.h"
 #include "io/atomic_file.h"
 #include "cli/study.h"
@@ -620,67 +621,68 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
             goto done;
         }
     }
-    rcdAtomicFile summary_file;
-    FILE *js = open_atomic(&summary_file, dir, "summary.json");
-    if (!js) {
-        fprintf(stderr, "%s: cannot write %s/summary.json\n", command, dir);
-        goto done;
-    }
-    fprintf(js, "{\n");
-    rcdJson_Number(js, "mu_s", config.world.mu_s, true);
-    rcdJson_Number(js, "mu_r", config.world.mu_r, true);
-    rcdJson_Averages(js, averages);
-    rcdJson_Number(js, "pressure", config.shear.pressure, true);
-    rcdJson_Number(js, "alpha_n", results.alpha[RCD_QUANTITY_NORMAL], true);
-    rcdJson_Number(js, "beta_n", results.beta[RCD_QUANTITY_NORMAL], true);
-    rcdJson_Number(js, "alpha_t", results.alpha[RCD_QUANTITY_TANGENTIAL], true);
-    rcdJson_Number(js, "beta_t", results.beta[RCD_QUANTITY_TANGENTIAL], true);
-    rcdJson_Number(js, "alpha_m", results.alpha[RCD_QUANTITY_TORQUE], true);
-    rcdJson_Number(js, "beta_m", results.beta[RCD_QUANTITY_TORQUE], true);
-    rcdJson_Number(js, "xi0", xi0, true);
+    rcdJson js;
+    rcdJson_Start(&js);
+    rcdJson_Number(&js, "mu_s", config.world.mu_s);
+    rcdJson_Number(&js, "mu_r", config.world.mu_r);
+    rcdJson_Averages(&js, averages);
+    rcdJson_Number(&js, "pressure", config.shear.pressure);
+    rcdJson_Number(&js, "alpha_n", results.alpha[RCD_QUANTITY_NORMAL]);
+    rcdJson_Number(&js, "beta_n", results.beta[RCD_QUANTITY_NORMAL]);
+    rcdJson_Number(&js, "alpha_t", results.alpha[RCD_QUANTITY_TANGENTIAL]);
+    rcdJson_Number(&js, "beta_t", results.beta[RCD_QUANTITY_TANGENTIAL]);
+    rcdJson_Number(&js, "alpha_m", results.alpha[RCD_QUANTITY_TORQUE]);
+    rcdJson_Number(&js, "beta_m", results.beta[RCD_QUANTITY_TORQUE]);
+    rcdJson_Number(&js, "xi0", xi0);
     /* Which of the three cases xi0 is (docs/ANALYSIS.md): a boolean
      * "crossed" read as a contradiction beside xi0 = 0. */
-    fprintf(js, "  \"xi0_status\": \"%s\",\n",
-            !results.crossed ? "negative throughout" : xi0 == 0.0 ? "never negative" : "crossed");
-    rcdJson_Number(js, "inertial_number", sum.inertial_number_mean, true);
-    rcdJson_Number(js, "dissipation_rate", mu_star * sum.inertial_number_mean / rep.mean_diameter *
-                                             sqrt(config.shear.pressure) *
-                                             rcdMeasure_Mean(averages, RCD_MEASURE_PRESSURE), true);
-    rcdJson_Number(js, "mean_diameter", rep.mean_diameter, true);
-    rcdJson_Number(js, "box_width", rep.box_width, true);
-    fprintf(js, "  \"n_particles\": %d,\n", rep.disk_count);
-    rcdJson_Number(js, "strain", sum.strain, true);
-    fprintf(js, "  \"steady_snapshots\": %lld,\n", (long long)averages->snapshot_count);
-    fprintf(js, "  \"pdf_frames\": %lld,\n", (long long)run.measurement.pooled_frames);
-    rcdJson_Number(js, "max_overlap", sum.max_overlap / rep.mean_diameter, true);
-    fprintf(js, "  \"max_overlap_above_bound\": %s,\n",
-            overlap_above ? "true" : "false");
+    rcdJson_String(&js, "xi0_status",
+                   !results.crossed ? "negative throughout" : xi0 == 0.0 ? "never negative" : "crossed");
+    rcdJson_Number(&js, "inertial_number", sum.inertial_number_mean);
+    rcdJson_Number(&js, "dissipation_rate", mu_star * sum.inertial_number_mean / rep.mean_diameter *
+                                                 sqrt(config.shear.pressure) *
+                                                 rcdMeasure_Mean(averages, RCD_MEASURE_PRESSURE));
+    rcdJson_Number(&js, "mean_diameter", rep.mean_diameter);
+    rcdJson_Number(&js, "box_width", rep.box_width);
+    rcdJson_Number(&js, "n_particles", rep.disk_count);
+    rcdJson_Number(&js, "strain", sum.strain);
+    rcdJson_Number(&js, "steady_snapshots", (double)averages->snapshot_count);
+    rcdJson_Number(&js, "pdf_frames", (double)run.measurement.pooled_frames);
+    rcdJson_Number(&js, "max_overlap", sum.max_overlap / rep.mean_diameter);
+    rcdJson_Bool(&js, "max_overlap_above_bound", overlap_above);
     /* The runaway check's quantity and the wall's speed, in sqrt(sigma/rho):
      * how far a run stayed from faults.max_speed. */
-    rcdJson_Number(js, "max_disk_speed", sum.max_disk_speed / sqrt(config.shear.pressure), true);
-    rcdJson_Number(js, "wall_velocity", shear_state.wall_velocity / sqrt(config.shear.pressure), true);
-    rcdJson_Number(js, "sweeps_mean", sum.sweeps_mean, true);
-    rcdJson_Number(js, "closing_rounds_mean", sum.closing_rounds_mean, true);
-    fprintf(js, "  \"steps\": %lld,\n", (long long)sum.steps);
-    fprintf(js, "  \"nonconverged_steps\": %lld,\n", (long long)sum.nonconverged_steps);
-    fprintf(js, "  \"settled\": %s,\n", rep.settled ? "true" : "false");
-    rcdJson_Number(js, "wall_time_s", wall_time, true);
+    rcdJson_Number(&js, "max_disk_speed", sum.max_disk_speed / sqrt(config.shear.pressure));
+    rcdJson_Number(&js, "wall_velocity", shear_state.wall_velocity / sqrt(config.shear.pressure));
+    rcdJson_Number(&js, "sweeps_mean", sum.sweeps_mean);
+    rcdJson_Number(&js, "closing_rounds_mean", sum.closing_rounds_mean);
+    rcdJson_Number(&js, "steps", (double)sum.steps);
+    rcdJson_Number(&js, "nonconverged_steps", (double)sum.nonconverged_steps);
+    rcdJson_Bool(&js, "settled", rep.settled);
+    rcdJson_Number(&js, "wall_time_s", wall_time);
     /* The settling apart: a comparison with another code started from
      * rollcd's settled packing (bench/lammps) times the shear alone. */
-    rcdJson_Number(js, "settle_wall_time_s", run.settle_seconds, true);
-    rcdJson_Number(js, "shear_wall_time_s", wall_time - run.settle_seconds, true);
-    fprintf(js, "  \"rollcd_version\": \"%s\",\n", rcdCli_Version());
+    rcdJson_Number(&js, "settle_wall_time_s", run.settle_seconds);
+    rcdJson_Number(&js, "shear_wall_time_s", wall_time - run.settle_seconds);
+    rcdJson_String(&js, "rollcd_version", rcdCli_Version());
     /* rollcd's units (d the reference diameter, rho, sigma): every value not
      * named here is a pure number; a NAME_error has NAME's unit. */
-    fprintf(js, "  \"units\": {\"mean_diameter\": \"d\", \"box_width\": \"d\", \"max_overlap\": \"<d>\", "
-                "\"max_disk_speed\": \"sqrt(sigma/rho)\", \"wall_velocity\": \"sqrt(sigma/rho)\", "
-                "\"sigma_yy\": \"sigma\", \"tau\": \"sigma\", \"pressure\": \"sigma\", "
-                "\"dissipation_rate\": \"sigma sqrt(sigma/rho) / d\", \"wall_time_s\": \"s\", "
-                "\"settle_wall_time_s\": \"s\", \"shear_wall_time_s\": \"s\", \"other\": \"1\"}\n");
-    fprintf(js, "}\n");
-    if (commit_atomic(&summary_file, true) != 0) {
-        fprintf(stderr, "%s: cannot write %s/summary.json\n", command, dir);
-        goto done;
+    static const char *const units[][2] = {
+        {"mean_diameter", "d"}, {"box_width", "d"}, {"max_overlap", "<d>"},
+        {"max_disk_speed", "sqrt(sigma/rho)"}, {"wall_velocity", "sqrt(sigma/rho)"}, {"sigma_yy", "sigma"},
+        {"tau", "sigma"}, {"pressure", "sigma"}, {"dissipation_rate", "sigma sqrt(sigma/rho) / d"},
+        {"wall_time_s", "s"}, {"settle_wall_time_s", "s"}, {"shear_wall_time_s", "s"}, {"other", "1"},
+    };
+    rcdJson unit_object = rcdJson_Nested(&js, "units");
+    for (size_t k = 0; k < sizeof units / sizeof units[0]; k++) rcdJson_String(&unit_object, units[k][0], units[k][1]);
+    {
+        char summary_path[4300];
+        snprintf(summary_path, sizeof summary_path, "%s/summary.json", dir);
+        const int error = rcdJson_WriteFile(&js, summary_path);
+        if (error != 0) {
+            fprintf(stderr, "%s: cannot write %s/summary.json: %s\n", command, dir, strerror(error));
+            goto done;
+        }
     }
     printf("results in %s/ (config.ini, timeseries.csv, summary.json, figures/, %d snapshots in snapshots/ "
            "and vtk/ with particles.pvd and contacts.pvd)\n", dir, run.snapshot_count);

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "cli/commands.h"
+#include "cli/json.h"
 #include "io/atomic_file.h"
 #include "cli/solve.h"
 #include "util/vector.h"
@@ -56,17 +57,6 @@ static const char *order_name(rcdSweepOrder o) { return (unsigned)o < 3 ? order_
 
 static const char *problem_name(int dimension) {
     return dimension == 3 ? "RollingFrictionContactProblem 2D" : "FrictionContactProblem 2D";
-}
-
-/* A JSON string value, escaped. */
-static void json_string(FILE *f, const char *key, const char *value) {
-    fprintf(f, "  \"%s\": \"", key);
-    for (const unsigned char *p = (const unsigned char *)value; *p; p++) {
-        if (*p == '"' || *p == '\\') fprintf(f, "\\%c", *p);
-        else if (*p < 0x20) fprintf(f, "\\u%04x", *p);
-        else fputc(*p, f);
-    }
-    fprintf(f, "\",\n");
 }
 
 /* Where Siconos's error sits (--breakdown): its squared terms summed by the
@@ -122,21 +112,30 @@ static bool error_breakdown(const rcdFrictionProblem *p, const double *r, ErrorB
 
 static double share(double part, double total) { return total > 0.0 ? part / total : 0.0; }
 
-static void print_breakdown(const ErrorBreakdown *b, int dimension, bool json) {
+/* The breakdown as the "breakdown" object of the JSON output. */
+static void add_breakdown(rcdJson *json, const ErrorBreakdown *b, int dimension) {
     const int states = dimension == 3 ? STATE_COUNT : 3;
-    if (json) {
-        printf("  \"breakdown\": {\"divisor\": %.17g, \"norm_r\": %.17g, \"norm_u\": %.17g, \"norm_q\": %.17g, "
-               "\"error_from_terms\": %.17g, \"states\": [\n",
-               b->divisor, b->norm_r, b->norm_u, b->norm_q, sqrt(b->squares_total) / b->divisor);
-        for (int s = 0; s < states; s++) {
-            printf("    {\"state\": \"%s\", \"contacts\": %d", state_names[s], b->contacts[s]);
-            for (int k = 0; k < dimension; k++)
-                printf(", \"%s_share\": %.17g", component_names[k], share(b->squares[s][k], b->squares_total));
-            printf("}%s\n", s + 1 < states ? "," : "");
+    rcdJson object = rcdJson_Nested(json, "breakdown");
+    rcdJson_Number(&object, "divisor", b->divisor);
+    rcdJson_Number(&object, "norm_r", b->norm_r);
+    rcdJson_Number(&object, "norm_u", b->norm_u);
+    rcdJson_Number(&object, "norm_q", b->norm_q);
+    rcdJson_Number(&object, "error_from_terms", sqrt(b->squares_total) / b->divisor);
+    rcdJson list = rcdJson_Array(&object, "states");
+    for (int s = 0; s < states; s++) {
+        rcdJson state = rcdJson_Element(&list);
+        rcdJson_String(&state, "state", state_names[s]);
+        rcdJson_Number(&state, "contacts", b->contacts[s]);
+        for (int k = 0; k < dimension; k++) {
+            char key[32];
+            snprintf(key, sizeof key, "%s_share", component_names[k]);
+            rcdJson_Number(&state, key, share(b->squares[s][k], b->squares_total));
         }
-        printf("  ]},\n");
-        return;
     }
+}
+
+static void print_breakdown(const ErrorBreakdown *b, int dimension) {
+    const int states = dimension == 3 ? STATE_COUNT : 3;
     printf("Siconos error by contact state: shares of its square; divided by %.3e (|r| %.3e, |u| %.3e, |q| %.3e)\n",
            b->divisor, b->norm_r, b->norm_u, b->norm_q);
     printf("  %-11s %9s", "state", "contacts");
@@ -263,7 +262,7 @@ int rcdCommand_Solve(int argc, char **argv) {
         return 1;
     }
     const long long blocks = (long long)rcdBlockMatrix_BlockCount(&p.W);
-    ErrorBreakdown parts;
+    ErrorBreakdown parts = {0};
     if (breakdown && !error_breakdown(&p, r, &parts)) {
         fprintf(stderr, "rollcd solve: %s: out of memory\n", path);
         free(r);
@@ -271,27 +270,28 @@ int rcdCommand_Solve(int argc, char **argv) {
         return 1;
     }
     if (json) {
-        printf("{\n");
-        json_string(stdout, "file", path);
-        json_string(stdout, "problem", problem_name(p.dimension));
-        rcdJson_Number(stdout, "dimension", p.dimension, true);
-        rcdJson_Number(stdout, "contacts", p.contact_count, true);
-        json_string(stdout, "storage", storage_name(p.storage));
-        rcdJson_Number(stdout, "blocks", (double)blocks, true);
-        json_string(stdout, "stop", stop_name(o.stop));
-        rcdJson_Number(stdout, "tolerance", o.tolerance, true);
-        rcdJson_Number(stdout, "max_sweeps", o.max_sweeps, true);
-        json_string(stdout, "order", order_name(o.order));
-        printf("  \"momentum\": %s,\n", o.momentum ? "true" : "false");
-        printf("  \"converged\": %s,\n", rep.converged ? "true" : "false");
-        rcdJson_Number(stdout, "sweeps", rep.sweeps, true);
-        rcdJson_Number(stdout, "seconds", rep.seconds, true);
-        rcdJson_Number(stdout, "siconos_error", rep.siconos_error, true);
-        rcdJson_Number(stdout, "natural_map", rep.natural_map, true);
-        rcdJson_Number(stdout, "change", rep.change, true);
-        if (breakdown) print_breakdown(&parts, p.dimension, true);
-        rcdJson_Number(stdout, "inexact_local_solves", (double)rep.inexact_local_solves, false);
-        printf("}\n");
+        rcdJson js;
+        rcdJson_Start(&js);
+        rcdJson_String(&js, "file", path);
+        rcdJson_String(&js, "problem", problem_name(p.dimension));
+        rcdJson_Number(&js, "dimension", p.dimension);
+        rcdJson_Number(&js, "contacts", p.contact_count);
+        rcdJson_String(&js, "storage", storage_name(p.storage));
+        rcdJson_Number(&js, "blocks", (double)blocks);
+        rcdJson_String(&js, "stop", stop_name(o.stop));
+        rcdJson_Number(&js, "tolerance", o.tolerance);
+        rcdJson_Number(&js, "max_sweeps", o.max_sweeps);
+        rcdJson_String(&js, "order", order_name(o.order));
+        rcdJson_Bool(&js, "momentum", o.momentum);
+        rcdJson_Bool(&js, "converged", rep.converged);
+        rcdJson_Number(&js, "sweeps", rep.sweeps);
+        rcdJson_Number(&js, "seconds", rep.seconds);
+        rcdJson_Number(&js, "siconos_error", rep.siconos_error);
+        rcdJson_Number(&js, "natural_map", rep.natural_map);
+        rcdJson_Number(&js, "change", rep.change);
+        if (breakdown) add_breakdown(&js, &parts, p.dimension);
+        rcdJson_Number(&js, "inexact_local_solves", (double)rep.inexact_local_solves);
+        if (rcdJson_Print(&js, stdout) != 0) fprintf(stderr, "rollcd solve: out of memory writing the JSON\n");
     } else {
         printf("%s: %s, %d contacts, W %s (%lld blocks of %dx%d)\n", path, problem_name(p.dimension),
                p.contact_count, storage_name(p.storage), blocks, p.dimension, p.dimension);
@@ -314,7 +314,7 @@ int rcdCommand_Solve(int argc, char **argv) {
         if (rep.inexact_local_solves > 0)
             printf("local problems without an exact solution: %lld (least violation kept)\n",
                    (long long)rep.inexact_local_solves);
-        if (breakdown) print_breakdown(&parts, p.dimension, false);
+        if (breakdown) print_breakdown(&parts, p.dimension);
     }
     bool ok = true;
     if (solution_path) ok = write_solution(solution_path, r, p.contact_count, p.dimension);

@@ -9,10 +9,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <cJSON.h>
+
 #include "cli/study.h"
 #include "rollcd/study_figures.h"
 
-/* ------------------------------------------------- summary.json, tolerantly */
+/* --------------------------------------------------------- summary.json */
 
 typedef struct SummaryValue {
     char key[64];
@@ -24,42 +26,6 @@ typedef struct Summary {
     SummaryValue *values;
     int count, capacity;
 } Summary;
-
-static void skip_space(const char **p) {
-    while (isspace((unsigned char)**p)) (*p)++;
-}
-
-/* Past a string starting at its opening quote; false when unterminated. */
-static bool skip_string(const char **p, char *copy, size_t capacity) {
-    size_t used = 0;
-    for ((*p)++; **p; (*p)++) {
-        if (**p == '"') {
-            (*p)++;
-            if (copy && capacity) copy[used < capacity ? used : capacity - 1] = '\0';
-            return true;
-        }
-        if (**p == '\\' && (*p)[1]) (*p)++;
-        if (copy && used + 1 < capacity) copy[used++] = **p;
-    }
-    return false;
-}
-
-/* Past a nested object or array: only the flat numbers are kept. */
-static bool skip_nested(const char **p) {
-    int depth = 0;
-    while (**p) {
-        const char c = **p;
-        if (c == '"') {
-            if (!skip_string(p, NULL, 0)) return false;
-            continue;
-        }
-        if (c == '{' || c == '[') depth++;
-        if (c == '}' || c == ']') depth--;
-        (*p)++;
-        if (depth == 0) return true;
-    }
-    return false;
-}
 
 static bool summary_add(Summary *s, const char *key, const char *text, double value) {
     for (int k = 0; k < s->count; k++)
@@ -89,8 +55,17 @@ static bool summary_add_string(Summary *s, const char *key, const char *string) 
     return summary_add(s, key, quoted, NAN);
 }
 
-/* The top-level "key": number (true, false, null) pairs of a JSON object
- * and its short plain strings; nested values are passed over. */
+/* A number as cJSON writes it: the shortest of 15 or 17 significant digits
+ * that reads back as the same double. A summary written with fewer digits
+ * (10, before cJSON) gives its own text back, since 15 digits reproduce any
+ * decimal of up to 15. */
+static void number_text(double value, char *text, size_t capacity) {
+    snprintf(text, capacity, "%1.15g", value);
+    if (strtod(text, NULL) != value) snprintf(text, capacity, "%1.17g", value);
+}
+
+/* The top-level numbers (true, false, null) of a JSON object and its short
+ * plain strings (cJSON); nested values are passed over. */
 static bool summary_read(const char *path, Summary *s, char *message, size_t capacity) {
     memset(s, 0, sizeof *s);
     char *text = rcdSweep_ReadFile(path, NULL);
@@ -98,56 +73,34 @@ static bool summary_read(const char *path, Summary *s, char *message, size_t cap
         rcdSweep_Say(message, capacity, "cannot read %s: %s", path, strerror(errno));
         return false;
     }
-    const char *p = text;
-    bool ok = true;
-    skip_space(&p);
-    if (*p != '{') ok = false;
-    else p++;
-    while (ok) {
-        skip_space(&p);
-        if (*p == '}') break;
-        char key[64];
-        if (*p != '"' || !skip_string(&p, key, sizeof key)) {
-            ok = false;
-            break;
-        }
-        skip_space(&p);
-        if (*p != ':') {
-            ok = false;
-            break;
-        }
-        p++;
-        skip_space(&p);
-        if (*p == '{' || *p == '[') {
-            ok = skip_nested(&p);
-        } else if (*p == '"') {
-            char string[sizeof s->values[0].text];
-            ok = skip_string(&p, string, sizeof string) && summary_add_string(s, key, string);
-        } else if (strncmp(p, "true", 4) == 0 || strncmp(p, "false", 5) == 0) {
-            const bool yes = *p == 't';
-            p += yes ? 4 : 5;
-            ok = summary_add(s, key, yes ? "1" : "0", yes ? 1.0 : 0.0);
-        } else if (strncmp(p, "null", 4) == 0) {
-            p += 4;
-            ok = summary_add(s, key, "", NAN);
-        } else {
-            char *end = NULL;
-            const double value = strtod(p, &end);
-            if (end == p || (size_t)(end - p) >= sizeof s->values[0].text) {
-                ok = false;
-                break;
-            }
-            char number_text[40];
-            memcpy(number_text, p, (size_t)(end - p));
-            number_text[end - p] = '\0';
-            p = end;
-            ok = summary_add(s, key, number_text, value);
-        }
-        skip_space(&p);
-        if (*p == ',') p++;
-        else if (*p != '}') ok = false;
+    const char *end = NULL;
+    cJSON *root = cJSON_ParseWithOpts(text, &end, true);
+    if (!cJSON_IsObject(root)) {
+        rcdSweep_Say(message, capacity, "%s: malformed JSON near byte %ld", path,
+                     (long)(end && end >= text ? end - text : 0));
+        cJSON_Delete(root);
+        free(text);
+        return false;
     }
-    if (!ok) rcdSweep_Say(message, capacity, "%s: malformed JSON near byte %ld", path, (long)(p - text));
+    bool ok = true;
+    for (const cJSON *item = root->child; item && ok; item = item->next) {
+        const char *key = item->string ? item->string : "";
+        if (strlen(key) >= sizeof s->values[0].key) continue;
+        if (cJSON_IsNumber(item)) {
+            char number[sizeof s->values[0].text];
+            number_text(item->valuedouble, number, sizeof number);
+            ok = summary_add(s, key, number, item->valuedouble);
+        } else if (cJSON_IsBool(item)) {
+            const bool yes = cJSON_IsTrue(item);
+            ok = summary_add(s, key, yes ? "1" : "0", yes ? 1.0 : 0.0);
+        } else if (cJSON_IsNull(item)) {
+            ok = summary_add(s, key, "", NAN);
+        } else if (cJSON_IsString(item)) {
+            ok = summary_add_string(s, key, item->valuestring);
+        }
+    }
+    if (!ok) rcdSweep_Say(message, capacity, "%s: out of memory", path);
+    cJSON_Delete(root);
     free(text);
     return ok;
 }

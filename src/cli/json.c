@@ -1,0 +1,121 @@
+#include "cli/json.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io/atomic_file.h"
+
+void rcdJson_Start(rcdJson *root) {
+    root->object = cJSON_CreateObject();
+    root->own_failed = root->object == NULL;
+    root->failed = &root->own_failed;
+}
+
+/* Adds item under key (or to an array when key is NULL), remembering a failure. */
+static void add(rcdJson *j, const char *key, cJSON *item) {
+    const bool added = j->object && item &&
+                       (key ? cJSON_AddItemToObject(j->object, key, item) : cJSON_AddItemToArray(j->object, item));
+    if (!added) {
+        cJSON_Delete(item);
+        *j->failed = true;
+    }
+}
+
+rcdJson rcdJson_Nested(rcdJson *parent, const char *key) {
+    cJSON *child = cJSON_CreateObject();
+    add(parent, key, child);
+    return (rcdJson){*parent->failed ? NULL : child, parent->failed, false};
+}
+
+rcdJson rcdJson_Array(rcdJson *parent, const char *key) {
+    cJSON *child = cJSON_CreateArray();
+    add(parent, key, child);
+    return (rcdJson){*parent->failed ? NULL : child, parent->failed, false};
+}
+
+rcdJson rcdJson_Element(rcdJson *array) {
+    cJSON *child = cJSON_CreateObject();
+    add(array, NULL, child);
+    return (rcdJson){*array->failed ? NULL : child, array->failed, false};
+}
+
+void rcdJson_Number(rcdJson *j, const char *key, double value) {
+    add(j, key, isfinite(value) ? cJSON_CreateNumber(value) : cJSON_CreateNull());
+}
+
+void rcdJson_Bool(rcdJson *j, const char *key, bool value) { add(j, key, cJSON_CreateBool(value)); }
+
+void rcdJson_String(rcdJson *j, const char *key, const char *value) { add(j, key, cJSON_CreateString(value)); }
+
+double rcdMeasure_Mean(const rcdMeasureAverages *a, rcdMeasureId id) {
+    const rcdMeanEstimate e = rcdRunningMean_Estimate(&a->series[id]);
+    return e.count > 0 ? e.mean : NAN;
+}
+
+void rcdJson_Measure(rcdJson *j, const rcdMeasureAverages *a, rcdMeasureId id, const char *key) {
+    const rcdMeanEstimate e = rcdRunningMean_Estimate(&a->series[id]);
+    rcdJson_Number(j, key, e.count > 0 ? e.mean : NAN);
+    char error_key[96];
+    snprintf(error_key, sizeof error_key, "%s_error", key);
+    rcdJson_Number(j, error_key, e.error_defined ? e.standard_error : NAN);
+}
+
+void rcdJson_Averages(rcdJson *j, const rcdMeasureAverages *a) {
+    rcdJson_Measure(j, a, RCD_MEASURE_MU_STAR, "mu_star");
+    rcdJson_Measure(j, a, RCD_MEASURE_WALL_RATIO, "mu_star_wall");
+    rcdJson partial = rcdJson_Nested(j, "mu_partial");
+    rcdJson_Number(&partial, "s_nr", rcdMeasure_Mean(a, RCD_MEASURE_MU_S_NR));
+    rcdJson_Number(&partial, "ns_r", rcdMeasure_Mean(a, RCD_MEASURE_MU_NS_R));
+    rcdJson_Number(&partial, "s_r", rcdMeasure_Mean(a, RCD_MEASURE_MU_S_R));
+    rcdJson_Number(&partial, "ns_nr", rcdMeasure_Mean(a, RCD_MEASURE_MU_NS_NR));
+    static const struct {
+        rcdMeasureId id;
+        const char *key;
+    } fields[] = {
+        {RCD_MEASURE_MU_S_NR, "mu_s_nr"}, {RCD_MEASURE_MU_NS_R, "mu_ns_r"}, {RCD_MEASURE_MU_S_R, "mu_s_r"},
+        {RCD_MEASURE_MU_NS_NR, "mu_ns_nr"}, {RCD_MEASURE_PRESSURE, "sigma_yy"}, {RCD_MEASURE_SHEAR_STRESS, "tau"},
+        {RCD_MEASURE_K, "k"}, {RCD_MEASURE_SOLID_FRACTION, "nu"}, {RCD_MEASURE_LOAD_SOLID_FRACTION, "nu_star"},
+        {RCD_MEASURE_COORDINATION, "z"}, {RCD_MEASURE_LOAD_COORDINATION, "z_load"},
+        {RCD_MEASURE_SLIDING_FRACTION, "sliding_fraction"}, {RCD_MEASURE_ROLLING_FRACTION, "rolling_fraction"},
+        {RCD_MEASURE_ANISOTROPY, "anisotropy"}, {RCD_MEASURE_SIGNED_ANISOTROPY, "signed_anisotropy"},
+        {RCD_MEASURE_WALL_SLIDING_FRACTION, "wall_sliding_fraction"},
+        {RCD_MEASURE_WALL_ROLLING_FRACTION, "wall_rolling_fraction"},
+    };
+    for (size_t k = 0; k < sizeof fields / sizeof fields[0]; k++) rcdJson_Measure(j, a, fields[k].id, fields[k].key);
+}
+
+/* The root's text with a final newline, freed with free(); NULL when any
+ * allocation failed. The root is freed. */
+static char *finish(rcdJson *root) {
+    char *text = *root->failed ? NULL : cJSON_Print(root->object);
+    cJSON_Delete(root->object);
+    root->object = NULL;
+    if (!text) return NULL;
+    const size_t length = strlen(text);
+    char *line = realloc(text, length + 2);
+    if (!line) {
+        free(text);
+        return NULL;
+    }
+    line[length] = '\n';
+    line[length + 1] = '\0';
+    return line;
+}
+
+int rcdJson_WriteFile(rcdJson *root, const char *path) {
+    char *text = finish(root);
+    if (!text) return ENOMEM;
+    const int error = rcdFile_WriteAtomic(path, text, strlen(text));
+    free(text);
+    return error;
+}
+
+int rcdJson_Print(rcdJson *root, FILE *stream) {
+    char *text = finish(root);
+    if (!text) return ENOMEM;
+    const int error = fputs(text, stream) < 0 ? EIO : 0;
+    free(text);
+    return error;
+}
