@@ -45,8 +45,8 @@ pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 # One library per layer of src/, each linking only the layers below it:
-# util (headers only) < engine < analysis < lab < io; the command (src/cli)
-# sits on top. The lab is above the analysis because the experiment (a
+# util (headers only) < engine < analysis < lab < io < plot; the command
+# (src/cli) sits on top. The lab is above the analysis because the experiment (a
 # shear run and its measurements) reads its packings with it. `rollcd` is all of them. tests/test_layers.py checks, from
 # the object files' symbols, that no layer calls a layer above it or beside
 # it and that no two files call each other in a loop.
@@ -64,8 +64,9 @@ rollcd_layer(engine rollcd_util m)
 rollcd_layer(analysis rollcd_engine)
 rollcd_layer(lab rollcd_analysis rollcd_engine)
 rollcd_layer(io rollcd_lab rollcd_analysis rollcd_engine PkgConfig::HDF5 PkgConfig::INIH)
+rollcd_layer(plot rollcd_io rollcd_analysis rollcd_engine)
 add_library(rollcd INTERFACE)
-target_link_libraries(rollcd INTERFACE rollcd_io rollcd_lab rollcd_analysis rollcd_engine)
+target_link_libraries(rollcd INTERFACE rollcd_plot rollcd_io rollcd_lab rollcd_analysis rollcd_engine)
 # OpenMP is optional: it runs the coloured NLGS variant on several threads
 # (src/engine/contact_solver_coloured.c); without it that variant runs on one
 # thread, with the same results. PRIVATE: only the engine's sources need the

@@ -2,7 +2,7 @@
 every function file A calls that file B defines (read with nm, so that
 calls made through a header's inline functions count as the caller's).
 - Each layer calls only the layers below it: util < engine < analysis <
-  lab < io < cli, as CMakeLists.txt's layer libraries link.
+  lab < io < plot < cli, as CMakeLists.txt's layer libraries link.
 - No two files call into each other in a loop (no strongly connected
   component of more than one file).
 Needs the build folder (ROLLCD_BUILD_DIR) and nm."""
@@ -17,8 +17,14 @@ build = os.environ.get("ROLLCD_BUILD_DIR")
 if not build or not shutil.which("nm"):
     print("skipped: no ROLLCD_BUILD_DIR or no nm")
     sys.exit(77)
-objects = glob.glob(os.path.join(build, "CMakeFiles", "rollcd_*.dir", "src", "**", "*.o"), recursive=True)
-RANK = {"util": 0, "engine": 1, "analysis": 2, "lab": 3, "io": 4, "cli": 5}
+source = os.environ.get("ROLLCD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), ".."))
+# An object whose source is gone (moved since that build) is left out.
+objects = [
+    path
+    for path in glob.glob(os.path.join(build, "CMakeFiles", "rollcd_*.dir", "src", "**", "*.o"), recursive=True)
+    if os.path.exists(os.path.join(source, "src", path.split(os.sep + "src" + os.sep, 1)[1][: -len(".o")]))
+]
+RANK = {"util": 0, "engine": 1, "analysis": 2, "lab": 3, "io": 4, "plot": 5, "cli": 6}
 if len(objects) < 40:
     print(f"FAIL: only {len(objects)} object files of src/ under {build}")
     sys.exit(1)

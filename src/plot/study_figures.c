@@ -11,158 +11,30 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "io/atomic_file.h"
-#include "io/gnuplot_outputs.h"
+#include "plot/plot.h"
 #include "rollcd/study_figures.h"
-
-static rcdStatus fail(char *message, size_t size, rcdStatus status, const char *format, ...)
-    __attribute__((format(printf, 4, 5)));
-
-static rcdStatus fail(char *message, size_t size, rcdStatus status, const char *format, ...) {
-    if (message && size > 0) {
-        va_list args;
-        va_start(args, format);
-        vsnprintf(message, size, format, args);
-        va_end(args);
-    }
-    return status;
-}
-
-/* ------------------------------------------------------------- writing */
-
-typedef struct Buffer {
-    char *data;
-    size_t length;
-    FILE *file;
-} Buffer;
-
-static bool buffer_open(Buffer *b) {
-    b->data = NULL;
-    b->length = 0;
-    b->file = open_memstream(&b->data, &b->length);
-    return b->file != NULL;
-}
-
-/* Closes the stream; false when any write failed (memory). */
-static bool buffer_close(Buffer *b) {
-    if (!b->file) return false;
-    const bool ok = !ferror(b->file);
-    const bool closed = fclose(b->file) == 0;
-    b->file = NULL;
-    return ok && closed && b->data;
-}
-
-static void buffer_free(Buffer *b) {
-    if (b->file) fclose(b->file);
-    free(b->data);
-    b->data = NULL;
-    b->file = NULL;
-}
-
-static rcdStatus write_atomic(const char *directory, const char *name, const char *suffix, const Buffer *b,
-                              char *message, size_t size) {
-    char path[4096];
-    snprintf(path, sizeof path, "%s/%s%s", directory, name, suffix);
-    const int error = rcdFile_WriteAtomic(path, b->data, b->length);
-    if (error == 0) return RCD_OK;
-    return fail(message, size, RCD_ERR_STATE, "figure '%s': cannot write '%s': %s", name, path, strerror(error));
-}
-
-/* Data first, then the script, then gnuplot: a script never exists
- * without its data. Frees both buffers. */
-static rcdStatus finish(const rcdFigureDef *def, const char *name, Buffer *dat, Buffer *gp, char *message,
-                        size_t size) {
-    rcdStatus status = RCD_OK;
-    const bool dat_ok = buffer_close(dat), gp_ok = buffer_close(gp);
-    if (!dat_ok || !gp_ok) status = fail(message, size, RCD_ERR_OUT_OF_MEMORY, "figure '%s': out of memory", name);
-    struct stat info;
-    if (status == RCD_OK && (stat(def->directory, &info) != 0 || !S_ISDIR(info.st_mode)))
-        status = fail(message, size, RCD_ERR_STATE, "figure '%s': '%s' is not a folder", name, def->directory);
-    if (status == RCD_OK) status = write_atomic(def->directory, name, ".dat", dat, message, size);
-    if (status == RCD_OK) status = write_atomic(def->directory, name, ".gp", gp, message, size);
-    buffer_free(dat);
-    buffer_free(gp);
-    if (status == RCD_OK && def->render) status = rcdFigure_Render(def, name, message, size);
-    return status;
-}
-
-static void number(FILE *f, double value) {
-    if (isfinite(value)) fprintf(f, "%.10g", value);
-    else fputs("NaN", f);
-}
-
-/* A single-quoted gnuplot string ('' is a quote); control characters
- * become spaces. */
-static void quoted(FILE *f, const char *text) {
-    fputc('\'', f);
-    for (const char *p = text ? text : ""; *p; p++) {
-        if (*p == '\'') fputs("''", f);
-        else if ((unsigned char)*p < 0x20) fputc(' ', f);
-        else fputc(*p, f);
-    }
-    fputc('\'', f);
-}
-
-static int pick(int requested, int fallback) { return requested > 0 ? requested : fallback; }
-
-static void script_begin(FILE *gp, const char *name, const char *what, int width, int height) {
-    fprintf(gp, "# %s.gp: %s\n", name, what);
-    fprintf(gp,
-            "# Written by rollcd sweep. Draws %s.dat (beside this script) into %s.png and %s.svg;\n"
-            "# edit and redraw with 'gnuplot %s.gp' in this folder.\n",
-            name, name, name, name);
-    fprintf(gp, "set encoding utf8\ndatafile = '%s.dat'\nwidth = %d; height = %d\nfont_spec = 'Sans,12'\n", name,
-            width, height);
-    static const char *const colours[] = {"#000000", "#d62728", "#1f77b4", "#2ca02c",
-                                          "#ff7f0e", "#9467bd", "#8c564b", "#7f7f7f"};
-    for (int k = 0; k < 8; k++) fprintf(gp, "set linetype %d lc rgb '%s' lw 1.5 pt 7 ps 0.7\n", k + 1, colours[k]);
-    fprintf(gp, "set linetype cycle 8\n");
-}
-
-/* One copy of the plot commands for both formats; `reset` makes the two
- * passes alike. */
-static void outputs_open(FILE *gp, const char *name) {
-    fprintf(gp, RCD_GNUPLOT_BOTH_FORMATS, name);
-}
-
-static void outputs_close(FILE *gp) { fputs("set output\n}\n", gp); }
 
 /* ------------------------------------------------------------- checks */
 
-static bool valid_name(const char *name) {
-    const size_t length = strlen(name);
-    if (length == 0 || length > 128 || name[0] == '.') return false;
-    for (size_t k = 0; k < length; k++) {
-        const char c = name[k];
-        if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
-              c == '.'))
-            return false;
-    }
-    return true;
-}
-
 static rcdStatus check_common(const rcdFigureDef *def, const char *name, const rcdStudyGrid *grid,
-                              const rcdStudyQuantity *quantity, char *message, size_t size) {
-    if (!def || !def->directory || !def->directory[0])
-        return fail(message, size, RCD_ERR_INVALID_ARGUMENT, "figure '%s': no folder given", name);
-    if (!valid_name(name))
-        return fail(message, size, RCD_ERR_INVALID_ARGUMENT,
-                    "figure '%s': a name takes letters, digits, '_', '-' and '.' only", name);
+                              const rcdStudyQuantity *quantity, rcdPlotReport *report) {
+    const rcdStatus status = rcdPlot_CheckDef(def, name, report);
+    if (status != RCD_OK) return status;
     if (!grid || grid->mu_s_count < 1 || grid->mu_r_count < 1 || !grid->mu_s || !grid->mu_r)
-        return fail(message, size, RCD_ERR_INVALID_ARGUMENT, "figure '%s': no grid", name);
+        return rcdPlot_Fail(report, RCD_ERR_INVALID_ARGUMENT, "figure '%s': no grid", name);
     for (int i = 0; i < grid->mu_s_count; i++)
         if (!isfinite(grid->mu_s[i]) || (i > 0 && !(grid->mu_s[i] > grid->mu_s[i - 1])))
-            return fail(message, size, RCD_ERR_INVALID_ARGUMENT, "figure '%s': mu_s is not ascending", name);
+            return rcdPlot_Fail(report, RCD_ERR_INVALID_ARGUMENT, "figure '%s': mu_s is not ascending", name);
     for (int j = 0; j < grid->mu_r_count; j++)
         if (!isfinite(grid->mu_r[j]) || (j > 0 && !(grid->mu_r[j] > grid->mu_r[j - 1])))
-            return fail(message, size, RCD_ERR_INVALID_ARGUMENT, "figure '%s': mu_r is not ascending", name);
+            return rcdPlot_Fail(report, RCD_ERR_INVALID_ARGUMENT, "figure '%s': mu_r is not ascending", name);
     if (!quantity || !quantity->value || !quantity->key)
-        return fail(message, size, RCD_ERR_INVALID_ARGUMENT, "figure '%s': no quantity", name);
+        return rcdPlot_Fail(report, RCD_ERR_INVALID_ARGUMENT, "figure '%s': no quantity", name);
     const int n = grid->mu_s_count * grid->mu_r_count;
     int finite = 0;
     for (int k = 0; k < n; k++) finite += isfinite(quantity->value[k]) ? 1 : 0;
     if (finite == 0)
-        return fail(message, size, RCD_ERR_INVALID_ARGUMENT, "figure '%s': %s has no value in the grid", name,
+        return rcdPlot_Fail(report, RCD_ERR_INVALID_ARGUMENT, "figure '%s': %s has no value in the grid", name,
                     quantity->key);
     return RCD_OK;
 }
@@ -197,7 +69,7 @@ static void cell(const double *values, int count, int k, double *low, double *hi
 
 /* The segments of value == level through the grid, each "x y level" twice
  * and a blank line; cells with a missing corner are left out. */
-static int trace_level(FILE *f, const rcdStudyGrid *g, const rcdStudyQuantity *q, double level) {
+static int trace_level(rcdPlotText *f, const rcdStudyGrid *g, const rcdStudyQuantity *q, double level) {
     int segments = 0;
     for (int i = 0; i + 1 < g->mu_s_count; i++) {
         for (int j = 0; j + 1 < g->mu_r_count; j++) {
@@ -224,7 +96,7 @@ static int trace_level(FILE *f, const rcdStudyGrid *g, const rcdStudyQuantity *q
                 int ends[2], e = 0;
                 for (int k = 0; k < 4; k++)
                     if (above[k] != above[(k + 1) % 4]) ends[e++] = k;
-                fprintf(f, "%.10g %.10g %.10g\n%.10g %.10g %.10g\n\n", px[ends[0]], py[ends[0]], level, px[ends[1]],
+                rcdPlotText_Add(f, "%.10g %.10g %.10g\n%.10g %.10g %.10g\n\n", px[ends[0]], py[ends[0]], level, px[ends[1]],
                         py[ends[1]], level);
                 segments++;
                 continue;
@@ -235,7 +107,7 @@ static int trace_level(FILE *f, const rcdStudyGrid *g, const rcdStudyQuantity *q
             for (int k = 0; k < 4; k++) {
                 if (above[k] == centre) continue;
                 const int before = (k + 3) % 4;
-                fprintf(f, "%.10g %.10g %.10g\n%.10g %.10g %.10g\n\n", px[before], py[before], level, px[k], py[k],
+                rcdPlotText_Add(f, "%.10g %.10g %.10g\n%.10g %.10g %.10g\n\n", px[before], py[before], level, px[k], py[k],
                         level);
                 segments++;
             }
@@ -244,7 +116,9 @@ static int trace_level(FILE *f, const rcdStudyGrid *g, const rcdStudyQuantity *q
     return segments;
 }
 
-static double nice_step(double span) {
+/* The spacing of a map's contour levels: about eight over span, rounded to
+ * 1, 2 or 5 times a power of ten (tics are rcdPlot_NiceStep's). */
+static double contour_step(double span) {
     if (!(span > 0.0)) return 1.0;
     const double raw = span / 8.0, magnitude = pow(10.0, floor(log10(raw))), r = raw / magnitude;
     return magnitude * (r < 1.5 ? 1.0 : r < 3.5 ? 2.0 : r < 7.5 ? 5.0 : 10.0);
@@ -255,28 +129,26 @@ static double nice_step(double span) {
 rcdStatus rcdStudyFigure_Map(const rcdFigureDef *def, const char *name, const rcdStudyGrid *grid,
                              const rcdStudyQuantity *quantity, const rcdStudyQuantity *boundary,
                              const char *boundary_label, char *message, size_t message_size) {
-    if (message && message_size) message[0] = '\0';
+    rcdPlotReport report = {message, message_size};
+    rcdPlotReport_Clear(&report);
     if (!name) name = quantity && quantity->key ? quantity->key : "map";
-    rcdStatus status = check_common(def, name, grid, quantity, message, message_size);
+    rcdStatus status = check_common(def, name, grid, quantity, &report);
     if (status != RCD_OK) return status;
     if (grid->mu_s_count < 2 || grid->mu_r_count < 2)
-        return fail(message, message_size, RCD_ERR_INVALID_ARGUMENT,
+        return rcdPlot_Fail(&report, RCD_ERR_INVALID_ARGUMENT,
                     "figure '%s': a map needs two values of mu_s and of mu_r at least", name);
     if (boundary && !boundary->value) boundary = NULL;
-    Buffer dat, gp;
-    if (!buffer_open(&dat) || !buffer_open(&gp)) {
-        buffer_free(&dat);
-        buffer_free(&gp);
-        return fail(message, message_size, RCD_ERR_OUT_OF_MEMORY, "figure '%s': out of memory", name);
-    }
+    rcdPlotText dat, gp;
+    rcdPlotText_Init(&dat);
+    rcdPlotText_Init(&gp);
     const char *label = quantity->label ? quantity->label : quantity->key;
-    FILE *f = dat.file;
-    fprintf(f, "# %s.dat: %s over the (mu_s, mu_r) grid of the study\n", name, quantity->key);
-    fprintf(f, "# block 0, one row per case: mu_s mu_r %s %s_error %s mu_s_low mu_s_high mu_r_low mu_r_high\n",
+    rcdPlotText *f = &dat;
+    rcdPlotText_Add(f, "# %s.dat: %s over the (mu_s, mu_r) grid of the study\n", name, quantity->key);
+    rcdPlotText_Add(f, "# block 0, one row per case: mu_s mu_r %s %s_error %s mu_s_low mu_s_high mu_r_low mu_r_high\n",
             quantity->key, quantity->key, boundary ? boundary->key : "boundary");
-    fprintf(f, "#   (the last four: the cell drawn; NaN: no value)\n");
-    fprintf(f, "# block 1: contour lines of %s (x y level, two points a segment)\n", quantity->key);
-    fprintf(f, "# block 2: the line %s = 0 (x y 0)\n", boundary ? boundary->key : "(none)");
+    rcdPlotText_Add(f, "#   (the last four: the cell drawn; NaN: no value)\n");
+    rcdPlotText_Add(f, "# block 1: contour lines of %s (x y level, two points a segment)\n", quantity->key);
+    rcdPlotText_Add(f, "# block 2: the line %s = 0 (x y 0)\n", boundary ? boundary->key : "(none)");
     double low = INFINITY, high = -INFINITY;
     for (int i = 0; i < grid->mu_s_count; i++) {
         for (int j = 0; j < grid->mu_r_count; j++) {
@@ -286,27 +158,27 @@ rcdStatus rcdStudyFigure_Map(const rcdFigureDef *def, const char *name, const rc
             const double row[9] = {grid->mu_s[i], grid->mu_r[j], at(quantity, grid, i, j),
                                    error_at(quantity, grid, i, j), at(boundary, grid, i, j), xl, xh, yl, yh};
             for (int c = 0; c < 9; c++) {
-                if (c) fputc(' ', f);
-                number(f, row[c]);
+                if (c) rcdPlotText_Add(f, " ");
+                rcdPlotText_Number(f, row[c]);
             }
-            fputc('\n', f);
+            rcdPlotText_Add(f, "\n");
             if (isfinite(row[2])) {
                 low = fmin(low, row[2]);
                 high = fmax(high, row[2]);
             }
         }
     }
-    fprintf(f, "\n\n# contour lines\n");
+    rcdPlotText_Add(f, "\n\n# contour lines\n");
     int iso = 0;
-    const double step = nice_step(high - low);
+    const double step = contour_step(high - low);
     if (high > low)
         for (double level = ceil(low / step) * step; level <= high + 1e-12 * step; level += step)
             iso += trace_level(f, grid, quantity, fabs(level) < 1e-12 * step ? 0.0 : level);
     /* A block gnuplot can index even when it is empty. */
-    if (iso == 0) fprintf(f, "NaN NaN NaN\n");
-    fprintf(f, "\n\n# zero line of %s\n", boundary ? boundary->key : "(none)");
+    if (iso == 0) rcdPlotText_Add(f, "NaN NaN NaN\n");
+    rcdPlotText_Add(f, "\n\n# zero line of %s\n", boundary ? boundary->key : "(none)");
     const int zero = boundary ? trace_level(f, grid, boundary, 0.0) : 0;
-    if (zero == 0) fprintf(f, "NaN NaN NaN\n");
+    if (zero == 0) rcdPlotText_Add(f, "NaN NaN NaN\n");
 
     double xl, xh, yl, yh, ignored;
     cell(grid->mu_s, grid->mu_s_count, 0, &xl, &ignored);
@@ -316,31 +188,31 @@ rcdStatus rcdStudyFigure_Map(const rcdFigureDef *def, const char *name, const rc
     char what[256];
     snprintf(what, sizeof what, "map of %s over (mu_s, mu_r)%s (Estrada et al. 2008, study figures)", quantity->key,
              boundary ? " with its phase boundary" : "");
-    FILE *g = gp.file;
-    script_begin(g, name, what, pick(def->width, 760), pick(def->height, 620));
-    fprintf(g, "iso_colour = '#303030'; iso_width = 0.8\n");
-    fprintf(g, "boundary_colour = '#d62728'; boundary_width = 3\n");
-    outputs_open(g, name);
+    rcdPlotText *g = &gp;
+    rcdPlot_ScriptBegin(g, "rollcd sweep", 0.7, name, what, rcdPlot_Size(def->width, 760), rcdPlot_Size(def->height, 620));
+    rcdPlotText_Add(g, "iso_colour = '#303030'; iso_width = 0.8\n");
+    rcdPlotText_Add(g, "boundary_colour = '#d62728'; boundary_width = 3\n");
+    rcdPlot_OutputsOpen(g, name);
     /* Viridis: ordered in lightness, readable in grey. */
-    fprintf(g, "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n");
+    rcdPlotText_Add(g, "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n");
     if (grid->title) {
-        fprintf(g, "set title ");
-        quoted(g, grid->title);
-        fprintf(g, " noenhanced\n");
+        rcdPlotText_Add(g, "set title ");
+        rcdPlotText_Quoted(g, grid->title);
+        rcdPlotText_Add(g, " noenhanced\n");
     }
-    fprintf(g, "set xlabel 'μ_s'\nset ylabel 'μ_r'\nset cblabel ");
-    quoted(g, label);
-    fprintf(g, "\nset xrange [%.10g:%.10g]\nset yrange [%.10g:%.10g]\n", xl, xh, yl, yh);
-    fprintf(g, "set key below\nset tics out\n");
-    fprintf(g, "plot datafile index 0 using 1:2:6:7:8:9:3 with boxxyerror fs solid 1.0 noborder lc palette notitle");
-    if (iso > 0) fprintf(g, ", \\\n     datafile index 1 using 1:2 with lines lc rgb iso_colour lw iso_width notitle");
+    rcdPlotText_Add(g, "set xlabel 'μ_s'\nset ylabel 'μ_r'\nset cblabel ");
+    rcdPlotText_Quoted(g, label);
+    rcdPlotText_Add(g, "\nset xrange [%.10g:%.10g]\nset yrange [%.10g:%.10g]\n", xl, xh, yl, yh);
+    rcdPlotText_Add(g, "set key below\nset tics out\n");
+    rcdPlotText_Add(g, "plot datafile index 0 using 1:2:6:7:8:9:3 with boxxyerror fs solid 1.0 noborder lc palette notitle");
+    if (iso > 0) rcdPlotText_Add(g, ", \\\n     datafile index 1 using 1:2 with lines lc rgb iso_colour lw iso_width notitle");
     if (zero > 0) {
-        fprintf(g, ", \\\n     datafile index 2 using 1:2 with lines lc rgb boundary_colour lw boundary_width title ");
-        quoted(g, boundary_label ? boundary_label : "0");
+        rcdPlotText_Add(g, ", \\\n     datafile index 2 using 1:2 with lines lc rgb boundary_colour lw boundary_width title ");
+        rcdPlotText_Quoted(g, boundary_label ? boundary_label : "0");
     }
-    fprintf(g, "\n");
-    outputs_close(g);
-    return finish(def, name, &dat, &gp, message, message_size);
+    rcdPlotText_Add(g, "\n");
+    rcdPlot_OutputsClose(g);
+    return rcdPlot_Finish(def, name, &dat, &gp, &report);
 }
 
 /* ----------------------------------------------------------------- cuts */
@@ -370,89 +242,90 @@ static int spread_cuts(const rcdStudyGrid *grid, const rcdStudyQuantity *quantit
  * row, so that the line joins its neighbours: a NaN row would break it, and
  * a study still running, its cases every few grid steps, would draw
  * scattered points. */
-static void write_cut(FILE *f, const rcdStudyGrid *grid, const rcdStudyQuantity *quantity, bool along_mu_s,
+static void write_cut(rcdPlotText *f, const rcdStudyGrid *grid, const rcdStudyQuantity *quantity, bool along_mu_s,
                       int fixed, int block) {
-    fprintf(f, "%s# block %d: %s = %.10g\n", block ? "\n\n" : "", block, along_mu_s ? "mu_r" : "mu_s",
+    rcdPlotText_Add(f, "%s# block %d: %s = %.10g\n", block ? "\n\n" : "", block, along_mu_s ? "mu_r" : "mu_s",
             along_mu_s ? grid->mu_r[fixed] : grid->mu_s[fixed]);
     const int count = along_mu_s ? grid->mu_s_count : grid->mu_r_count;
     for (int k = 0; k < count; k++) {
         const int i = along_mu_s ? k : fixed, j = along_mu_s ? fixed : k;
         if (!isfinite(at(quantity, grid, i, j))) continue;
-        fprintf(f, "%.10g ", along_mu_s ? grid->mu_s[i] : grid->mu_r[j]);
-        number(f, at(quantity, grid, i, j));
-        fputc(' ', f);
-        number(f, error_at(quantity, grid, i, j));
-        fputc('\n', f);
+        rcdPlotText_Add(f, "%.10g ", along_mu_s ? grid->mu_s[i] : grid->mu_r[j]);
+        rcdPlotText_Number(f, at(quantity, grid, i, j));
+        rcdPlotText_Add(f, " ");
+        rcdPlotText_Number(f, error_at(quantity, grid, i, j));
+        rcdPlotText_Add(f, "\n");
     }
 }
 
 rcdStatus rcdStudyFigure_Cuts(const rcdFigureDef *def, const char *name, const rcdStudyGrid *grid,
                               const rcdStudyQuantity *quantity, int max_curves, char *message,
                               size_t message_size) {
-    if (message && message_size) message[0] = '\0';
+    rcdPlotReport report = {message, message_size};
+    rcdPlotReport_Clear(&report);
     if (!name) name = "cuts";
-    rcdStatus status = check_common(def, name, grid, quantity, message, message_size);
+    rcdStatus status = check_common(def, name, grid, quantity, &report);
     if (status != RCD_OK) return status;
     const bool panel_a = grid->mu_s_count >= 2, panel_b = grid->mu_r_count >= 2;
     if (!panel_a && !panel_b)
-        return fail(message, message_size, RCD_ERR_INVALID_ARGUMENT,
+        return rcdPlot_Fail(&report, RCD_ERR_INVALID_ARGUMENT,
                     "figure '%s': a cut needs two values of mu_s or of mu_r at least", name);
     int *along_s = malloc((size_t)grid->mu_r_count * sizeof *along_s);
     int *along_r = malloc((size_t)grid->mu_s_count * sizeof *along_r);
-    Buffer dat = {0}, gp = {0};
-    if (!along_s || !along_r || !buffer_open(&dat) || !buffer_open(&gp)) {
+    if (!along_s || !along_r) {
         free(along_s);
         free(along_r);
-        buffer_free(&dat);
-        buffer_free(&gp);
-        return fail(message, message_size, RCD_ERR_OUT_OF_MEMORY, "figure '%s': out of memory", name);
+        return rcdPlot_Fail(&report, RCD_ERR_OUT_OF_MEMORY, "figure '%s': out of memory", name);
     }
+    rcdPlotText dat, gp;
+    rcdPlotText_Init(&dat);
+    rcdPlotText_Init(&gp);
     /* Curves of (a) run along mu_s, one per chosen mu_r; (b) the other way. */
     const int curves_a = panel_a ? spread_cuts(grid, quantity, true, max_curves, along_s) : 0;
     const int curves_b = panel_b ? spread_cuts(grid, quantity, false, max_curves, along_r) : 0;
     const char *label = quantity->label ? quantity->label : quantity->key;
-    FILE *f = dat.file;
-    fprintf(f, "# %s.dat: %s against mu_s at fixed mu_r (blocks 0..%d) and against mu_r at fixed mu_s "
+    rcdPlotText *f = &dat;
+    rcdPlotText_Add(f, "# %s.dat: %s against mu_s at fixed mu_r (blocks 0..%d) and against mu_r at fixed mu_s "
                "(blocks %d..%d)\n",
             name, quantity->key, curves_a - 1, curves_a, curves_a + curves_b - 1);
-    fprintf(f, "# columns: abscissa (mu_s or mu_r) %s %s_error; cases without a value left out. Blocks two "
+    rcdPlotText_Add(f, "# columns: abscissa (mu_s or mu_r) %s %s_error; cases without a value left out. Blocks two "
                "blank lines apart (gnuplot index).\n",
             quantity->key, quantity->key);
     int block = 0;
     for (int c = 0; c < curves_a; c++) write_cut(f, grid, quantity, true, along_s[c], block++);
     for (int c = 0; c < curves_b; c++) write_cut(f, grid, quantity, false, along_r[c], block++);
-    FILE *g = gp.file;
+    rcdPlotText *g = &gp;
     const int panels = (curves_a > 0 ? 1 : 0) + (curves_b > 0 ? 1 : 0);
     char what[192];
     snprintf(what, sizeof what, "%s against mu_s at fixed mu_r and against mu_r at fixed mu_s (Estrada et al. "
                                 "2008, Fig. 7)",
              quantity->key);
-    script_begin(g, name, what, pick(def->width, panels == 2 ? 1200 : 640), pick(def->height, 520));
-    outputs_open(g, name);
-    if (panels == 2) fprintf(g, "set multiplot layout 1,2\n");
-    fprintf(g, "set grid\nset key top left\nset offsets graph 0.04, graph 0.04, 0, 0\nset ylabel ");
-    quoted(g, label);
-    fprintf(g, "\n");
+    rcdPlot_ScriptBegin(g, "rollcd sweep", 0.7, name, what, rcdPlot_Size(def->width, panels == 2 ? 1200 : 640), rcdPlot_Size(def->height, 520));
+    rcdPlot_OutputsOpen(g, name);
+    if (panels == 2) rcdPlotText_Add(g, "set multiplot layout 1,2\n");
+    rcdPlotText_Add(g, "set grid\nset key top left\nset offsets graph 0.04, graph 0.04, 0, 0\nset ylabel ");
+    rcdPlotText_Quoted(g, label);
+    rcdPlotText_Add(g, "\n");
     block = 0;
     for (int panel = 0; panel < 2; panel++) {
         const int curves = panel == 0 ? curves_a : curves_b;
         if (curves == 0) continue;
         if (panels == 2)
-            fprintf(g, "set label 1 '(%c)' at graph 0, graph 1 offset character -2, character 1 front\n",
+            rcdPlotText_Add(g, "set label 1 '(%c)' at graph 0, graph 1 offset character -2, character 1 front\n",
                     panel == 0 ? 'a' : 'b');
-        fprintf(g, "set xlabel '%s'\nplot", panel == 0 ? "μ_s" : "μ_r");
+        rcdPlotText_Add(g, "set xlabel '%s'\nplot", panel == 0 ? "μ_s" : "μ_r");
         for (int c = 0; c < curves; c++) {
             const double fixed = panel == 0 ? grid->mu_r[along_s[c]] : grid->mu_s[along_r[c]];
-            fprintf(g, "%s datafile index %d using 1:2:3 with yerrorlines lt %d title '%s = %.4g'",
+            rcdPlotText_Add(g, "%s datafile index %d using 1:2:3 with yerrorlines lt %d title '%s = %.4g'",
                     c ? ", \\\n    " : "", block++, c + 1, panel == 0 ? "μ_r" : "μ_s", fixed);
         }
-        fprintf(g, "\n");
+        rcdPlotText_Add(g, "\n");
     }
-    if (panels == 2) fprintf(g, "unset multiplot\n");
-    outputs_close(g);
+    if (panels == 2) rcdPlotText_Add(g, "unset multiplot\n");
+    rcdPlot_OutputsClose(g);
     free(along_s);
     free(along_r);
-    return finish(def, name, &dat, &gp, message, message_size);
+    return rcdPlot_Finish(def, name, &dat, &gp, &report);
 }
 
 /* ------------------------------------------------------ partial coefficients */
@@ -480,43 +353,41 @@ static void partial_panels(const rcdStudyGrid *grid, const rcdStudyQuantity *par
 rcdStatus rcdStudyFigure_Partial(const rcdFigureDef *def, const char *name, const rcdStudyGrid *grid,
                                  const rcdStudyQuantity *parts, int part_count, const rcdStudyQuantity *total,
                                  double at_mu_s, double at_mu_r, char *message, size_t message_size) {
-    if (message && message_size) message[0] = '\0';
+    rcdPlotReport report = {message, message_size};
+    rcdPlotReport_Clear(&report);
     if (!name) name = "partial_coefficients";
     if (!parts || part_count < 1 || part_count > 8)
-        return fail(message, message_size, RCD_ERR_INVALID_ARGUMENT, "figure '%s': 1 to 8 parts needed", name);
-    rcdStatus status = check_common(def, name, grid, &parts[0], message, message_size);
+        return rcdPlot_Fail(&report, RCD_ERR_INVALID_ARGUMENT, "figure '%s': 1 to 8 parts needed", name);
+    rcdStatus status = check_common(def, name, grid, &parts[0], &report);
     if (status != RCD_OK) return status;
     for (int p = 0; p < part_count; p++)
         if (!parts[p].value || !parts[p].key)
-            return fail(message, message_size, RCD_ERR_INVALID_ARGUMENT, "figure '%s': part %d has no values", name,
+            return rcdPlot_Fail(&report, RCD_ERR_INVALID_ARGUMENT, "figure '%s': part %d has no values", name,
                         p);
     if (grid->mu_r_count < 2 && grid->mu_s_count < 2)
-        return fail(message, message_size, RCD_ERR_INVALID_ARGUMENT,
+        return rcdPlot_Fail(&report, RCD_ERR_INVALID_ARGUMENT,
                     "figure '%s': needs two values of mu_s or of mu_r at least", name);
     const int fixed_s = nearest(grid->mu_s, grid->mu_s_count, at_mu_s);
     const int fixed_r = nearest(grid->mu_r, grid->mu_r_count, at_mu_r);
     bool panel_a, panel_b;
     partial_panels(grid, parts, part_count, total, fixed_s, fixed_r, &panel_a, &panel_b);
     if (!panel_a && !panel_b)
-        return fail(message, message_size, RCD_ERR_INVALID_ARGUMENT,
+        return rcdPlot_Fail(&report, RCD_ERR_INVALID_ARGUMENT,
                     "figure '%s': no value on the cuts at mu_s = %.4g and at mu_r = %.4g", name,
                     grid->mu_s[fixed_s], grid->mu_r[fixed_r]);
-    Buffer dat, gp;
-    if (!buffer_open(&dat) || !buffer_open(&gp)) {
-        buffer_free(&dat);
-        buffer_free(&gp);
-        return fail(message, message_size, RCD_ERR_OUT_OF_MEMORY, "figure '%s': out of memory", name);
-    }
-    FILE *f = dat.file;
-    fprintf(f, "# %s.dat: partial friction coefficients (Estrada et al. 2008, Fig. 9)\n", name);
-    fprintf(f, "# block 0: against mu_r at mu_s = %.10g; block 1: against mu_s at mu_r = %.10g\n",
+    rcdPlotText dat, gp;
+    rcdPlotText_Init(&dat);
+    rcdPlotText_Init(&gp);
+    rcdPlotText *f = &dat;
+    rcdPlotText_Add(f, "# %s.dat: partial friction coefficients (Estrada et al. 2008, Fig. 9)\n", name);
+    rcdPlotText_Add(f, "# block 0: against mu_r at mu_s = %.10g; block 1: against mu_s at mu_r = %.10g\n",
             grid->mu_s[fixed_s], grid->mu_r[fixed_r]);
-    fprintf(f, "# (cases without a value left out) columns: abscissa");
-    for (int p = 0; p < part_count; p++) fprintf(f, " %s %s_error", parts[p].key, parts[p].key);
-    fprintf(f, " %s %s_error\n", total && total->key ? total->key : "total", total && total->key ? total->key : "total");
+    rcdPlotText_Add(f, "# (cases without a value left out) columns: abscissa");
+    for (int p = 0; p < part_count; p++) rcdPlotText_Add(f, " %s %s_error", parts[p].key, parts[p].key);
+    rcdPlotText_Add(f, " %s %s_error\n", total && total->key ? total->key : "total", total && total->key ? total->key : "total");
     for (int panel = 0; panel < 2; panel++) {
-        if (panel) fprintf(f, "\n\n");
-        fprintf(f, "# block %d\n", panel);
+        if (panel) rcdPlotText_Add(f, "\n\n");
+        rcdPlotText_Add(f, "# block %d\n", panel);
         const int count = panel == 0 ? grid->mu_r_count : grid->mu_s_count;
         for (int k = 0; k < count; k++) {
             const int i = panel == 0 ? fixed_s : k, j = panel == 0 ? k : fixed_r;
@@ -524,49 +395,49 @@ rcdStatus rcdStudyFigure_Partial(const rcdFigureDef *def, const char *name, cons
             bool any = isfinite(at(total, grid, i, j));
             for (int p = 0; p < part_count && !any; p++) any = isfinite(at(&parts[p], grid, i, j));
             if (!any) continue;
-            fprintf(f, "%.10g", panel == 0 ? grid->mu_r[j] : grid->mu_s[i]);
+            rcdPlotText_Add(f, "%.10g", panel == 0 ? grid->mu_r[j] : grid->mu_s[i]);
             for (int p = 0; p < part_count; p++) {
-                fputc(' ', f);
-                number(f, at(&parts[p], grid, i, j));
-                fputc(' ', f);
-                number(f, error_at(&parts[p], grid, i, j));
+                rcdPlotText_Add(f, " ");
+                rcdPlotText_Number(f, at(&parts[p], grid, i, j));
+                rcdPlotText_Add(f, " ");
+                rcdPlotText_Number(f, error_at(&parts[p], grid, i, j));
             }
-            fputc(' ', f);
-            number(f, at(total, grid, i, j));
-            fputc(' ', f);
-            number(f, error_at(total, grid, i, j));
-            fputc('\n', f);
+            rcdPlotText_Add(f, " ");
+            rcdPlotText_Number(f, at(total, grid, i, j));
+            rcdPlotText_Add(f, " ");
+            rcdPlotText_Number(f, error_at(total, grid, i, j));
+            rcdPlotText_Add(f, "\n");
         }
     }
-    FILE *g = gp.file;
+    rcdPlotText *g = &gp;
     const int panels = (panel_a ? 1 : 0) + (panel_b ? 1 : 0);
-    script_begin(g, name, "partial friction coefficients of the contact classes (Estrada et al. 2008, Fig. 9)",
-                 pick(def->width, panels == 2 ? 1200 : 640), pick(def->height, 520));
-    outputs_open(g, name);
-    if (panels == 2) fprintf(g, "set multiplot layout 1,2\n");
-    fprintf(g, "set grid\nset key top left\nset offsets graph 0.04, graph 0.04, 0, 0\nset ylabel 'μ^* and its parts'\n");
+    rcdPlot_ScriptBegin(g, "rollcd sweep", 0.7, name, "partial friction coefficients of the contact classes (Estrada et al. 2008, Fig. 9)",
+                 rcdPlot_Size(def->width, panels == 2 ? 1200 : 640), rcdPlot_Size(def->height, 520));
+    rcdPlot_OutputsOpen(g, name);
+    if (panels == 2) rcdPlotText_Add(g, "set multiplot layout 1,2\n");
+    rcdPlotText_Add(g, "set grid\nset key top left\nset offsets graph 0.04, graph 0.04, 0, 0\nset ylabel 'μ^* and its parts'\n");
     for (int panel = 0; panel < 2; panel++) {
         if (panel == 0 ? !panel_a : !panel_b) continue;
         if (panels == 2)
-            fprintf(g, "set label 1 '(%c)' at graph 0, graph 1 offset character -2, character 1 front\n",
+            rcdPlotText_Add(g, "set label 1 '(%c)' at graph 0, graph 1 offset character -2, character 1 front\n",
                     panel == 0 ? 'a' : 'b');
-        fprintf(g, "set xlabel '%s'\nset title '%s = %.4g'\nplot", panel == 0 ? "μ_r" : "μ_s",
+        rcdPlotText_Add(g, "set xlabel '%s'\nset title '%s = %.4g'\nplot", panel == 0 ? "μ_r" : "μ_s",
                 panel == 0 ? "μ_s" : "μ_r", panel == 0 ? grid->mu_s[fixed_s] : grid->mu_r[fixed_r]);
         for (int p = 0; p < part_count; p++) {
-            fprintf(g, "%s datafile index %d using 1:%d:%d with yerrorlines lt %d title ", p ? ", \\\n    " : "",
+            rcdPlotText_Add(g, "%s datafile index %d using 1:%d:%d with yerrorlines lt %d title ", p ? ", \\\n    " : "",
                     panel, 2 + 2 * p, 3 + 2 * p, p + 2);
-            quoted(g, parts[p].label ? parts[p].label : parts[p].key);
+            rcdPlotText_Quoted(g, parts[p].label ? parts[p].label : parts[p].key);
         }
         if (total && total->value) {
-            fprintf(g, ", \\\n     datafile index %d using 1:%d:%d with yerrorlines lt 1 lw 2.5 title ", panel,
+            rcdPlotText_Add(g, ", \\\n     datafile index %d using 1:%d:%d with yerrorlines lt 1 lw 2.5 title ", panel,
                     2 + 2 * part_count, 3 + 2 * part_count);
-            quoted(g, total->label ? total->label : total->key);
+            rcdPlotText_Quoted(g, total->label ? total->label : total->key);
         }
-        fprintf(g, "\n");
+        rcdPlotText_Add(g, "\n");
     }
-    if (panels == 2) fprintf(g, "unset multiplot\n");
-    outputs_close(g);
-    return finish(def, name, &dat, &gp, message, message_size);
+    if (panels == 2) rcdPlotText_Add(g, "unset multiplot\n");
+    rcdPlot_OutputsClose(g);
+    return rcdPlot_Finish(def, name, &dat, &gp, &report);
 }
 
 /* ------------------------------------------------------------ all of them */
@@ -580,12 +451,13 @@ static bool has_value(const rcdStudyGrid *grid, const rcdStudyQuantity *q) {
 
 rcdStatus rcdStudyFigure_RenderAll(const rcdFigureDef *def, const rcdStudyFigureSet *set, int *figure_count,
                                    char *message, size_t message_size) {
-    if (message && message_size) message[0] = '\0';
+    rcdPlotReport report = {message, message_size};
+    rcdPlotReport_Clear(&report);
     if (figure_count) *figure_count = 0;
     if (!def || !def->directory || !set)
-        return fail(message, message_size, RCD_ERR_INVALID_ARGUMENT, "study figures: no folder or set");
+        return rcdPlot_Fail(&report, RCD_ERR_INVALID_ARGUMENT, "study figures: no folder or set");
     if (mkdir(def->directory, 0777) != 0 && errno != EEXIST)
-        return fail(message, message_size, RCD_ERR_STATE, "study figures: cannot create '%s': %s", def->directory,
+        return rcdPlot_Fail(&report, RCD_ERR_STATE, "study figures: cannot create '%s': %s", def->directory,
                     strerror(errno));
     const rcdStudyGrid *grid = &set->grid;
     const bool maps = grid->mu_s_count >= 2 && grid->mu_r_count >= 2;
