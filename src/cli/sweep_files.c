@@ -9,6 +9,7 @@
 
 #include "cli/study.h"
 #include "io/atomic_file.h"
+#include "io/message.h"
 
 double rcdSweep_Now(void) {
     struct timespec ts;
@@ -17,13 +18,10 @@ double rcdSweep_Now(void) {
 }
 
 void rcdSweep_Say(char *message, size_t capacity, const char *format, ...) {
-    if (!message || capacity == 0) return;
     va_list args;
     va_start(args, format);
-    vsnprintf(message, capacity, format, args);
+    rcdMessage_Format(message, capacity, NULL, NULL, format, args);
     va_end(args);
-    for (char *p = message; *p; p++)
-        if ((unsigned char)*p < 0x20) *p = ' ';
 }
 
 int rcdCli_MakeDirectories(const char *path) {

@@ -12,6 +12,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "io/message.h"
 #include "rollcd/config.h"
 #include "util/nearest.h"
 
@@ -183,17 +184,6 @@ rcdConfig rcdDefaultConfig(void) {
     return c;
 }
 
-static void say(char *message, size_t capacity, const char *format, ...) {
-    if (!message || capacity == 0) return;
-    va_list args;
-    va_start(args, format);
-    vsnprintf(message, capacity, format, args);
-    va_end(args);
-    /* One line whatever the file held: control characters from values,
-     * names or paths would break it (or reach a terminal). */
-    for (char *p = message; *p; p++)
-        if ((unsigned char)*p < 0x20 || *p == 0x7f) *p = '?';
-}
 
 /* Values are echoed in messages cut to this many characters, so that a line
  * stays readable whatever was written. */
@@ -296,7 +286,7 @@ static rcdStatus set_choice(rcdConfig *c, const KeySpec *key, const char *text, 
     size_t length = strlen(text);
     while (length > 0 && (text[length - 1] == ' ' || text[length - 1] == '\t')) length--;
     if (length == 0) {
-        say(message, capacity, "%s: key '%s.%s': empty value (expected one of: %s)", where, key->section,
+        rcdMessage_Say(message, capacity, "%s: key '%s.%s': empty value (expected one of: %s)", where, key->section,
             key->name, choices);
         return RCD_ERR_INVALID_ARGUMENT;
     }
@@ -310,7 +300,7 @@ static rcdStatus set_choice(rcdConfig *c, const KeySpec *key, const char *text, 
     }
     char quoted[SHOWN_CHARACTERS + 8];
     shown(quoted, sizeof quoted, text);
-    say(message, capacity, "%s: key '%s.%s': '%s' is not one of: %s", where, key->section, key->name, quoted,
+    rcdMessage_Say(message, capacity, "%s: key '%s.%s': '%s' is not one of: %s", where, key->section, key->name, quoted,
         choices);
     return RCD_ERR_INVALID_ARGUMENT;
 }
@@ -327,7 +317,7 @@ static rcdStatus set_value(rcdConfig *c, const KeySpec *key, const char *text, c
                        : key->type == KEY_DOUBLE    ? "a finite number"
                                                     : "an integer";
     if (text[0] == '\0') {
-        say(message, capacity, "%s: key '%s.%s': empty value (expected %s)", where, key->section, key->name,
+        rcdMessage_Say(message, capacity, "%s: key '%s.%s': empty value (expected %s)", where, key->section, key->name,
             kind);
         return RCD_ERR_INVALID_ARGUMENT;
     }
@@ -340,16 +330,16 @@ static rcdStatus set_value(rcdConfig *c, const KeySpec *key, const char *text, c
      * configuration on purpose. */
     if (end == text || *end != '\0' || strpbrk(text, "xX") || isnan(value) ||
         (isinf(value) && !overflow && key->type != KEY_COEFFICIENT)) {
-        say(message, capacity, "%s: key '%s.%s': '%s' is not %s", where, key->section, key->name, quoted, kind);
+        rcdMessage_Say(message, capacity, "%s: key '%s.%s': '%s' is not %s", where, key->section, key->name, quoted, kind);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     if (overflow) {
-        say(message, capacity, "%s: key '%s.%s': %s is out of range (not representable as a double)", where, key->section,
+        rcdMessage_Say(message, capacity, "%s: key '%s.%s': %s is out of range (not representable as a double)", where, key->section,
             key->name, quoted);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     if ((key->type == KEY_INT || key->type == KEY_SEED) && value != floor(value)) {
-        say(message, capacity, "%s: key '%s.%s': '%s' is not an integer", where, key->section, key->name, quoted);
+        rcdMessage_Say(message, capacity, "%s: key '%s.%s': '%s' is not an integer", where, key->section, key->name, quoted);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     char *field = (char *)c + key->offset;
@@ -360,12 +350,12 @@ static rcdStatus set_value(rcdConfig *c, const KeySpec *key, const char *text, c
             errno = 0;
             seed = strtoull(text, NULL, 10);
             if (errno == ERANGE) {
-                say(message, capacity, "%s: key '%s.%s': %s is out of range (at most %llu)", where, key->section,
+                rcdMessage_Say(message, capacity, "%s: key '%s.%s': %s is out of range (at most %llu)", where, key->section,
                     key->name, quoted, (unsigned long long)UINT64_MAX);
                 return RCD_ERR_INVALID_ARGUMENT;
             }
         } else if (value > 9007199254740992.0) {
-            say(message, capacity, "%s: key '%s.%s': '%s' is not exact: write a seed above 2^53 in digits", where,
+            rcdMessage_Say(message, capacity, "%s: key '%s.%s': '%s' is not exact: write a seed above 2^53 in digits", where,
                 key->section, key->name, quoted);
             return RCD_ERR_INVALID_ARGUMENT;
         } else {
@@ -377,7 +367,7 @@ static rcdStatus set_value(rcdConfig *c, const KeySpec *key, const char *text, c
     }
     const bool below = key->min_exclusive ? !(value > key->min) : !(value >= key->min);
     if (below || value > key->max) {
-        say(message, capacity, "%s: key '%s.%s': %s is out of range (%s %g, at most %g)", where, key->section,
+        rcdMessage_Say(message, capacity, "%s: key '%s.%s': %s is out of range (%s %g, at most %g)", where, key->section,
             key->name, quoted, key->min_exclusive ? "must be >" : "must be >=", key->min, key->max);
         return RCD_ERR_INVALID_ARGUMENT;
     }
@@ -415,7 +405,7 @@ rcdStatus rcdConfig_ApplyPreset(rcdConfig *c, const char *name, char *message, s
         *c = rcdDefaultConfig();
         return RCD_OK;
     }
-    say(message, capacity, "unknown preset '%s' (known: default, estrada2008)", name);
+    rcdMessage_Say(message, capacity, "unknown preset '%s' (known: default, estrada2008)", name);
     return RCD_ERR_INVALID_ARGUMENT;
 }
 
@@ -443,7 +433,7 @@ static void refuse(LoadState *s, const char *format, ...) {
     va_start(args, format);
     vsnprintf(text, sizeof text, format, args);
     va_end(args);
-    say(s->message, s->capacity, "%s:%d: %s", s->path, s->line, text);
+    rcdMessage_Say(s->message, s->capacity, "%s:%d: %s", s->path, s->line, text);
     s->status = RCD_ERR_INVALID_ARGUMENT;
     s->error_line = s->line;
 }
@@ -573,7 +563,7 @@ static int on_entry(void *user, const char *section, const char *name, const cha
 rcdStatus rcdConfig_LoadString(rcdConfig *c, const char *text, size_t length, const char *name,
                                const char *skipped_section, char *message, size_t capacity) {
     if (!c || !name || (!text && length > 0)) {
-        say(message, capacity, "rcdConfig_LoadString: no configuration or text");
+        rcdMessage_Say(message, capacity, "rcdConfig_LoadString: no configuration or text");
         return RCD_ERR_INVALID_ARGUMENT;
     }
     /* Lines of an earlier file would now be read as lines of this one. */
@@ -596,7 +586,7 @@ rcdStatus rcdConfig_LoadString(rcdConfig *c, const char *text, size_t length, co
     if (state.status != RCD_OK && (result <= 0 || state.error_line <= result)) return state.status;
     if (result != 0) {
         /* A syntax error (no '=' or an unclosed section) at that line. */
-        say(message, capacity, "%s:%d: malformed line (expected 'key = value' or '[section]')", name, result);
+        rcdMessage_Say(message, capacity, "%s:%d: malformed line (expected 'key = value' or '[section]')", name, result);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     return RCD_OK;
@@ -610,7 +600,7 @@ rcdStatus rcdConfig_LoadFileExcept(rcdConfig *c, const char *path, const char *s
                                    size_t capacity) {
     FILE *file = fopen(path, "r");
     if (!file) {
-        say(message, capacity, "%s: cannot open: %s", path, strerror(errno));
+        rcdMessage_Say(message, capacity, "%s: cannot open: %s", path, strerror(errno));
         return RCD_ERR_INVALID_ARGUMENT;
     }
     /* fopen accepts a directory; reading it would give an empty
@@ -618,13 +608,13 @@ rcdStatus rcdConfig_LoadFileExcept(rcdConfig *c, const char *path, const char *s
     struct stat info;
     if (fstat(fileno(file), &info) == 0 && S_ISDIR(info.st_mode)) {
         fclose(file);
-        say(message, capacity, "%s: is a directory, not a configuration file", path);
+        rcdMessage_Say(message, capacity, "%s: is a directory, not a configuration file", path);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     char *text = malloc(MAX_FILE_BYTES + 1);
     if (!text) {
         fclose(file);
-        say(message, capacity, "%s: out of memory reading it", path);
+        rcdMessage_Say(message, capacity, "%s: out of memory reading it", path);
         return RCD_ERR_OUT_OF_MEMORY;
     }
     const size_t length = fread(text, 1, MAX_FILE_BYTES + 1, file);
@@ -632,9 +622,9 @@ rcdStatus rcdConfig_LoadFileExcept(rcdConfig *c, const char *path, const char *s
     fclose(file);
     rcdStatus status = RCD_ERR_INVALID_ARGUMENT;
     if (read_error != 0)
-        say(message, capacity, "%s: cannot read: %s", path, strerror(read_error));
+        rcdMessage_Say(message, capacity, "%s: cannot read: %s", path, strerror(read_error));
     else if (length > MAX_FILE_BYTES)
-        say(message, capacity, "%s: larger than %d bytes: not a configuration file", path, MAX_FILE_BYTES);
+        rcdMessage_Say(message, capacity, "%s: larger than %d bytes: not a configuration file", path, MAX_FILE_BYTES);
     else
         status = rcdConfig_LoadString(c, text, length, path, skipped_section, message, capacity);
     free(text);
@@ -647,13 +637,13 @@ rcdStatus rcdConfig_Set(rcdConfig *c, const char *assignment, char *message, siz
     const char *eq = strchr(assignment, '=');
     const char *dot = strchr(assignment, '.');
     if (!eq || !dot || dot > eq || dot == assignment || eq == dot + 1) {
-        say(message, capacity, "--set '%s': expected section.key=value", quoted);
+        rcdMessage_Say(message, capacity, "--set '%s': expected section.key=value", quoted);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     char section[64], name[64];
     const size_t section_length = (size_t)(dot - assignment), name_length = (size_t)(eq - dot - 1);
     if (section_length >= sizeof section || name_length >= sizeof name) {
-        say(message, capacity, "--set '%s': unknown key", quoted);
+        rcdMessage_Say(message, capacity, "--set '%s': unknown key", quoted);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     memcpy(section, assignment, section_length);
@@ -663,17 +653,17 @@ rcdStatus rcdConfig_Set(rcdConfig *c, const char *assignment, char *message, siz
     const KeySpec *key = find_key(section, name);
     const RetiredKey *retired = key ? NULL : find_retired(section, name);
     if (retired) {
-        say(message, capacity, "--set: key '%s.%s' was retired: use %s", section, name, retired->replacement);
+        rcdMessage_Say(message, capacity, "--set: key '%s.%s' was retired: use %s", section, name, retired->replacement);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     if (!key) {
         const KeySpec *other = find_name(name);
         if (!other) other = find_near(section, name);
         if (other)
-            say(message, capacity, "--set: unknown key '%s.%s' (did you mean %s.%s?)", section, name,
+            rcdMessage_Say(message, capacity, "--set: unknown key '%s.%s' (did you mean %s.%s?)", section, name,
                 other->section, other->name);
         else
-            say(message, capacity, "--set: unknown key '%s.%s'", section, name);
+            rcdMessage_Say(message, capacity, "--set: unknown key '%s.%s'", section, name);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     /* The n-th --set is origin -n, so that a later one counts as later. */
@@ -711,11 +701,11 @@ static void say_key(const rcdConfig *c, char *message, size_t capacity, const Ke
     va_end(args);
     const int origin = origin_of(c, key);
     if (origin > 0)
-        say(message, capacity, "%s:%d: key '%s.%s': %s", c->origin_file, origin, key->section, key->name, text);
+        rcdMessage_Say(message, capacity, "%s:%d: key '%s.%s': %s", c->origin_file, origin, key->section, key->name, text);
     else if (origin < 0)
-        say(message, capacity, "--set: key '%s.%s': %s", key->section, key->name, text);
+        rcdMessage_Say(message, capacity, "--set: key '%s.%s': %s", key->section, key->name, text);
     else
-        say(message, capacity, "key '%s.%s': %s", key->section, key->name, text);
+        rcdMessage_Say(message, capacity, "key '%s.%s': %s", key->section, key->name, text);
 }
 
 /* shear.c stores the steps between measurements in an int. */
@@ -777,7 +767,7 @@ rcdStatus rcdConfig_Validate(const rcdConfig *c, char *message, size_t capacity)
         return RCD_ERR_INVALID_ARGUMENT;
     }
     if (c->packing.pressure != c->shear.pressure) {
-        say(message, capacity, "internal: settling and shear pressures differ");
+        rcdMessage_Say(message, capacity, "internal: settling and shear pressures differ");
         return RCD_ERR_INVALID_ARGUMENT;
     }
     return RCD_OK;

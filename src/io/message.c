@@ -14,6 +14,15 @@ void rcdMessage_Format(char *message, size_t capacity, const char *path, const c
         used += n < 0 ? 0 : (size_t)n;
     }
     if (used < capacity) vsnprintf(message + used, capacity - used, format, args);
-    for (char *p = message; *p; p++)
+    for (char *p = message; *p; p++) {
         if (*p == '\n' || *p == '\r' || *p == '\t') *p = ' ';
+        else if ((unsigned char)*p < 0x20 || *p == 0x7f) *p = '?';
+    }
+}
+
+void rcdMessage_Say(char *message, size_t capacity, const char *format, ...) {
+    va_list args;
+    va_start(args, format);
+    rcdMessage_Format(message, capacity, NULL, NULL, format, args);
+    va_end(args);
 }

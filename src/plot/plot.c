@@ -15,16 +15,15 @@
 #include <unistd.h>
 
 #include "io/atomic_file.h"
+#include "io/message.h"
 
 /* ------------------------------------------------------------ messages */
 
 rcdStatus rcdPlot_Fail(rcdPlotReport *report, rcdStatus status, const char *format, ...) {
-    if (report->text && report->size > 0) {
-        va_list args;
-        va_start(args, format);
-        vsnprintf(report->text, report->size, format, args);
-        va_end(args);
-    }
+    va_list args;
+    va_start(args, format);
+    rcdMessage_Format(report->text, report->size, NULL, NULL, format, args);
+    va_end(args);
     return status;
 }
 
