@@ -230,7 +230,7 @@ static void test_refusals(void) {
     rcdFrictionProblem small;
     CHECK_OK(rcdFrictionProblem_ReadMemory("s.dat", small_dense, strlen(small_dense), &small, NULL, 0));
     CHECK(rcdFrictionProblem_Write("/nonexistent/dir/x.dat", &small, RCD_STORAGE_SPARSE_BLOCK, message,
-                                   sizeof message) == RCD_ERR_INVALID_ARGUMENT);
+                                   sizeof message) == RCD_ERR_IO);
     CHECK(strstr(message, "/nonexistent/dir/x.dat: cannot write problem") == message);
     rcdFrictionProblem_Free(&small);
 }

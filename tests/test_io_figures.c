@@ -461,11 +461,11 @@ int main(void) {
     nowhere.directory = missing;
     message[0] = '\0';
     status = rcdFigure_StrainSeries(&nowhere, NULL, series, 2, message, sizeof message);
-    CHECK(status == RCD_ERR_STATE);
+    CHECK(status == RCD_ERR_IO);
     CHECK(strstr(message, "no/such/folder") != NULL && strstr(message, "strain_series") != NULL);
-    CHECK(rcdFigure_StrainSeries(&nowhere, NULL, series, 2, NULL, 0) == RCD_ERR_STATE); /* no buffer */
+    CHECK(rcdFigure_StrainSeries(&nowhere, NULL, series, 2, NULL, 0) == RCD_ERR_IO); /* no buffer */
     status = rcdFigure_RenderAll(&nowhere, &set, &figure_count, message, sizeof message);
-    CHECK(status == RCD_ERR_STATE && message[0] != '\0');
+    CHECK(status == RCD_ERR_IO && message[0] != '\0');
 
     rcdFigureDef no_gnuplot = def;
     no_gnuplot.gnuplot = "rollcd-no-such-gnuplot-program";

@@ -664,7 +664,7 @@ static void test_failed_writes(const char *dir) {
 
     /* A folder that does not exist. */
     join(path, sizeof path, dir, "nowhere/snap.h5");
-    CHECK(rcdSnapshot_Write(path, &s, message, sizeof message) == RCD_ERR_INVALID_ARGUMENT);
+    CHECK(rcdSnapshot_Write(path, &s, message, sizeof message) == RCD_ERR_IO);
     CHECK(good_message(message, path));
     CHECK(!file_exists(path));
     printf("missing folder: %s\n", message);
@@ -674,7 +674,7 @@ static void test_failed_writes(const char *dir) {
     FILE *f = fopen(sub, "w");
     if (f) fclose(f);
     join(path, sizeof path, sub, "snap.h5");
-    CHECK(rcdSnapshot_Write(path, &s, message, sizeof message) == RCD_ERR_INVALID_ARGUMENT);
+    CHECK(rcdSnapshot_Write(path, &s, message, sizeof message) == RCD_ERR_IO);
     CHECK(good_message(message, path));
 
     /* A read-only folder; root ignores the mode bits, so probe first. */
@@ -690,7 +690,7 @@ static void test_failed_writes(const char *dir) {
         printf("notice: running with privileges that ignore folder permissions, skipping the read-only case\n");
     } else {
         join(path, sizeof path, sub, "snap.h5");
-        CHECK(rcdSnapshot_Write(path, &s, message, sizeof message) == RCD_ERR_INVALID_ARGUMENT);
+        CHECK(rcdSnapshot_Write(path, &s, message, sizeof message) == RCD_ERR_IO);
         CHECK(good_message(message, path));
         CHECK(!file_exists(path));
         CHECK(no_temporaries(sub));
@@ -702,7 +702,7 @@ static void test_failed_writes(const char *dir) {
      * and the temporary must go. */
     join(path, sizeof path, dir, "target_folder");
     CHECK(mkdir(path, 0755) == 0);
-    CHECK(rcdSnapshot_Write(path, &s, message, sizeof message) == RCD_ERR_INVALID_ARGUMENT);
+    CHECK(rcdSnapshot_Write(path, &s, message, sizeof message) == RCD_ERR_IO);
     CHECK(good_message(message, path));
     struct stat st;
     CHECK(stat(path, &st) == 0 && S_ISDIR(st.st_mode));

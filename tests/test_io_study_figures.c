@@ -180,7 +180,7 @@ int main(void) {
           RCD_ERR_INVALID_ARGUMENT);
     CHECK(strstr(message, "no value") != NULL);
     def.directory = "/nonexistent/folder";
-    CHECK(rcdStudyFigure_Cuts(&def, "cuts", &grid, &q, 0, message, sizeof message) == RCD_ERR_STATE);
+    CHECK(rcdStudyFigure_Cuts(&def, "cuts", &grid, &q, 0, message, sizeof message) == RCD_ERR_IO);
 
     char command[256];
     snprintf(command, sizeof command, "rm -rf '%s'", folder);

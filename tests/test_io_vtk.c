@@ -339,25 +339,25 @@ static void test_failures(const char *dir, const Lattice *lat) {
     char path[512], message[MESSAGE_SIZE];
     join(path, sizeof path, dir, "nowhere/particles.vtp");
     CHECK(rcdVtk_WriteParticles(path, lat->disks, lat->disk_count, NULL, NULL, message, sizeof message) ==
-          RCD_ERR_INVALID_ARGUMENT);
+          RCD_ERR_IO);
     CHECK(good_message(message, path) && strstr(message, "No such file") != NULL);
     CHECK(!file_exists(path));
     printf("missing folder: %s\n", message);
 
     join(path, sizeof path, dir, "nowhere/contacts.vtp");
     CHECK(rcdVtk_WriteContacts(path, lat->disks, lat->disk_count, lat->contacts, lat->contact_count, lat->box_width,
-                               NULL, message, sizeof message) == RCD_ERR_INVALID_ARGUMENT);
+                               NULL, message, sizeof message) == RCD_ERR_IO);
     CHECK(good_message(message, path));
     join(path, sizeof path, dir, "nowhere/index.pvd");
     const rcdPvdEntry entry = {0.0, "a.vtp"};
-    CHECK(rcdPvd_Write(path, &entry, 1, message, sizeof message) == RCD_ERR_INVALID_ARGUMENT);
+    CHECK(rcdPvd_Write(path, &entry, 1, message, sizeof message) == RCD_ERR_IO);
     CHECK(good_message(message, path));
 
     /* The target is a folder: the rename fails and the temporary goes. */
     join(path, sizeof path, dir, "folder.vtp");
     CHECK(mkdir(path, 0755) == 0);
     CHECK(rcdVtk_WriteParticles(path, lat->disks, lat->disk_count, NULL, NULL, message, sizeof message) ==
-          RCD_ERR_INVALID_ARGUMENT);
+          RCD_ERR_IO);
     CHECK(good_message(message, path));
     CHECK(no_temporaries(dir));
 

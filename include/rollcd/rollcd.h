@@ -24,12 +24,24 @@
 extern "C" {
 #endif
 
+/* What every function of rollcd returns:
+ *   INVALID_ARGUMENT  the input is not acceptable: an argument, or the
+ *                     content of a file read (missing, malformed, corrupt)
+ *   OUT_OF_MEMORY     an allocation failed
+ *   NUMERICAL         the computation left the finite numbers, or a
+ *                     quantity is undefined for these data
+ *   STATE             not possible now: called out of order, stopped by
+ *                     its caller (an observer), or a helper program
+ *                     (gnuplot) missing or failing
+ *   IO                the file system refused to create, write, sync or
+ *                     rename a file (a full disk, no permission, no folder) */
 typedef enum rcdStatus {
     RCD_OK = 0,
     RCD_ERR_INVALID_ARGUMENT = 1,
     RCD_ERR_OUT_OF_MEMORY = 2,
     RCD_ERR_NUMERICAL = 3,
-    RCD_ERR_STATE = 4
+    RCD_ERR_STATE = 4,
+    RCD_ERR_IO = 5
 } rcdStatus;
 
 /* A static string naming the status. */

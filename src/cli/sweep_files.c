@@ -44,7 +44,7 @@ rcdStatus rcdSweep_WriteAtomic(const char *path, const char *data, size_t length
     const int error = rcdFile_WriteAtomic(path, data, length);
     if (error == 0) return RCD_OK;
     rcdSweep_Say(message, capacity, "cannot write '%s': %s", path, strerror(error));
-    return RCD_ERR_STATE;
+    return error == ENOMEM ? RCD_ERR_OUT_OF_MEMORY : RCD_ERR_IO;
 }
 
 char *rcdSweep_ReadFile(const char *path, size_t *length) {

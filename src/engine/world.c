@@ -11,6 +11,7 @@ const char *rcdStatus_String(rcdStatus status) {
     case RCD_ERR_OUT_OF_MEMORY: return "out of memory";
     case RCD_ERR_NUMERICAL: return "numerical failure";
     case RCD_ERR_STATE: return "invalid state";
+    case RCD_ERR_IO: return "input/output error";
     }
     return "unknown status";
 }

@@ -65,15 +65,15 @@ static rcdStatus write_checkpoint(const rcdIoReport *r, const char *path, const 
                                   double strain, int64_t step) {
     rcdAtomicFile atomic;
     const hid_t file = rcdIo_CreateFile(r, path, H5P_DEFAULT, &atomic);
-    if (file < 0) return RCD_ERR_INVALID_ARGUMENT;
+    if (file < 0) return RCD_ERR_IO;
     bool ok = write_format(r, file) && write_scalar(r, file, "strain", H5T_NATIVE_DOUBLE, &strain) &&
               write_scalar(r, file, "step", H5T_NATIVE_INT64, &step);
     for (int k = 0; k < count && ok; k++) ok = write_part(r, file, &parts[k]);
     if (!ok) {
         rcdIo_AbandonFile(file, &atomic);
-        return RCD_ERR_INVALID_ARGUMENT;
+        return RCD_ERR_IO;
     }
-    return rcdIo_PublishFile(r, file, &atomic) ? RCD_OK : RCD_ERR_INVALID_ARGUMENT;
+    return rcdIo_PublishFile(r, file, &atomic) ? RCD_OK : RCD_ERR_IO;
 }
 
 rcdStatus rcdCheckpoint_Write(const char *path, const rcdCheckpointPart *parts, int count, double strain,

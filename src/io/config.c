@@ -816,7 +816,7 @@ rcdStatus rcdConfig_Print(const rcdConfig *c, FILE *out) {
         print_value(c, &keys[k], out);
         fprintf(out, "\n");
     }
-    return ferror(out) ? RCD_ERR_STATE : RCD_OK;
+    return ferror(out) ? RCD_ERR_IO : RCD_OK;
 }
 
 void rcdConfig_PrintReference(FILE *out) {

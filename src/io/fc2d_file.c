@@ -635,7 +635,7 @@ rcdStatus rcdFrictionProblem_Write(const char *path, const rcdFrictionProblem *p
     if (opened != 0) {
         set_message(message, capacity, "%s: cannot write problem: %s", path, strerror(opened));
         free(dense);
-        return opened == ENOMEM ? RCD_ERR_OUT_OF_MEMORY : RCD_ERR_INVALID_ARGUMENT;
+        return opened == ENOMEM ? RCD_ERR_OUT_OF_MEMORY : RCD_ERR_IO;
     }
     FILE *f = atomic.stream;
     rcdStatus s = RCD_OK;
@@ -652,7 +652,7 @@ rcdStatus rcdFrictionProblem_Write(const char *path, const rcdFrictionProblem *p
     } else {
         const int error = rcdAtomicFile_Commit(&atomic);
         if (error != 0) {
-            s = RCD_ERR_INVALID_ARGUMENT;
+            s = RCD_ERR_IO;
             set_message(message, capacity, "%s: cannot write problem: %s", path, strerror(error));
         }
     }

@@ -585,12 +585,12 @@ static rcdStatus write_snapshot(const char *path, const rcdSnapshot *s, const rc
     rcdAtomicFile atomic;
     const hid_t file = rcdIo_CreateFile(r, path, fcpl, &atomic);
     H5Pclose(fcpl);
-    if (file < 0) return RCD_ERR_INVALID_ARGUMENT;
+    if (file < 0) return RCD_ERR_IO;
     if (!write_content(r, file, s)) {
         rcdIo_AbandonFile(file, &atomic);
-        return RCD_ERR_INVALID_ARGUMENT;
+        return RCD_ERR_IO;
     }
-    return rcdIo_PublishFile(r, file, &atomic) ? RCD_OK : RCD_ERR_INVALID_ARGUMENT;
+    return rcdIo_PublishFile(r, file, &atomic) ? RCD_OK : RCD_ERR_IO;
 }
 
 rcdStatus rcdSnapshot_Write(const char *path, const rcdSnapshot *s, char *message, size_t capacity) {

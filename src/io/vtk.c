@@ -54,7 +54,7 @@ static rcdStatus text_open(TextFile *t, const char *path, const Report *r) {
     const int error = rcdAtomicFile_Open(&t->atomic, path);
     if (error != 0) {
         report(r, "cannot write: cannot create a temporary file beside it: %s", strerror(error));
-        return error == ENOMEM ? RCD_ERR_OUT_OF_MEMORY : RCD_ERR_INVALID_ARGUMENT;
+        return error == ENOMEM ? RCD_ERR_OUT_OF_MEMORY : RCD_ERR_IO;
     }
     t->file = t->atomic.stream;
     /* uselocale is per thread: other threads keep their locale. */
@@ -76,7 +76,7 @@ static rcdStatus text_commit(TextFile *t, const Report *r) {
     t->file = NULL;
     const int error = rcdAtomicFile_Commit(&t->atomic);
     if (error != 0) report(r, "cannot write: %s", strerror(error));
-    return error == 0 ? RCD_OK : RCD_ERR_INVALID_ARGUMENT;
+    return error == 0 ? RCD_OK : RCD_ERR_IO;
 }
 
 /* -------------------------------------------------------------- DataArray */

@@ -1059,7 +1059,7 @@ rcdStatus rcdFigure_RenderAll(const rcdFigureDef *def, const rcdFigureSet *set, 
     if (!def || !def->directory || !def->directory[0] || !set)
         return rcdPlot_Fail(&report, RCD_ERR_INVALID_ARGUMENT, "figures: no folder or no inputs given");
     if (mkdir(def->directory, 0777) != 0 && errno != EEXIST)
-        return rcdPlot_Fail(&report, RCD_ERR_STATE, "figures: cannot create folder '%s': %s", def->directory,
+        return rcdPlot_Fail(&report, RCD_ERR_IO, "figures: cannot create folder '%s': %s", def->directory,
                     strerror(errno));
 
     /* Each figure reports into its own buffer; the caller gets the first

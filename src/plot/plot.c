@@ -153,10 +153,10 @@ char *rcdPlot_PathJoin(const char *directory, const char *prefix, const char *na
 rcdStatus rcdPlot_CheckDirectory(const char *figure, const char *directory, rcdPlotReport *report) {
     struct stat info;
     if (stat(directory, &info) != 0)
-        return rcdPlot_Fail(report, RCD_ERR_STATE, "figure '%s': folder '%s': %s", figure, directory,
+        return rcdPlot_Fail(report, RCD_ERR_IO, "figure '%s': folder '%s': %s", figure, directory,
                     strerror(errno));
     if (!S_ISDIR(info.st_mode))
-        return rcdPlot_Fail(report, RCD_ERR_STATE, "figure '%s': '%s' is not a folder", figure, directory);
+        return rcdPlot_Fail(report, RCD_ERR_IO, "figure '%s': '%s' is not a folder", figure, directory);
     return RCD_OK;
 }
 
@@ -169,7 +169,7 @@ static rcdStatus write_atomic(const char *figure, const char *directory, const c
     const int error = rcdFile_WriteAtomic(final_path, text->data, text->length);
     const rcdStatus status =
         error == 0 ? RCD_OK
-                   : rcdPlot_Fail(report, error == ENOMEM ? RCD_ERR_OUT_OF_MEMORY : RCD_ERR_STATE,
+                   : rcdPlot_Fail(report, error == ENOMEM ? RCD_ERR_OUT_OF_MEMORY : RCD_ERR_IO,
                           "figure '%s': cannot write '%s': %s", figure, final_path, strerror(error));
     free(final_path);
     return status;

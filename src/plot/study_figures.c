@@ -457,7 +457,7 @@ rcdStatus rcdStudyFigure_RenderAll(const rcdFigureDef *def, const rcdStudyFigure
     if (!def || !def->directory || !set)
         return rcdPlot_Fail(&report, RCD_ERR_INVALID_ARGUMENT, "study figures: no folder or set");
     if (mkdir(def->directory, 0777) != 0 && errno != EEXIST)
-        return rcdPlot_Fail(&report, RCD_ERR_STATE, "study figures: cannot create '%s': %s", def->directory,
+        return rcdPlot_Fail(&report, RCD_ERR_IO, "study figures: cannot create '%s': %s", def->directory,
                     strerror(errno));
     const rcdStudyGrid *grid = &set->grid;
     const bool maps = grid->mu_s_count >= 2 && grid->mu_r_count >= 2;
