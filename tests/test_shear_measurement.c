@@ -6,6 +6,8 @@
  * - saved half-way and loaded into a fresh measurement, it ends with the
  *   uninterrupted one's averages, curves and PDF fits, bit for bit;
  * - a corrupted image is refused;
+ * - the whole test (packing report, protocol state, measurements) comes
+ *   back from its image as it was (rcdShearTest);
  * - Finish gives force levels with increasing xi, P(theta) normalised, and
  *   PDFs from the pooled forces. */
 #include <string.h>
@@ -63,7 +65,11 @@ static bool same_results(const rcdShearMeasurement *a, const rcdShearMeasurement
     for (int k = 0; same && k < RCD_MEASURE_COUNT; k++) {
         const rcdMeanEstimate ea = rcdMeasureAverages_Get(&a->averages, (rcdMeasureId)k);
         const rcdMeanEstimate eb = rcdMeasureAverages_Get(&b->averages, (rcdMeasureId)k);
-        same = memcmp(&ea, &eb, sizeof ea) == 0;
+        /* Field by field: the struct's padding is not part of the value. */
+        same = ea.count == eb.count && memcmp(&ea.mean, &eb.mean, sizeof ea.mean) == 0 &&
+               memcmp(&ea.standard_error, &eb.standard_error, sizeof ea.standard_error) == 0 &&
+               ea.error_defined == eb.error_defined && ea.batch_count == eb.batch_count &&
+               ea.batch_size == eb.batch_size;
     }
     same = same && a->series_count == b->series_count && a->pooled_frames == b->pooled_frames &&
            memcmp(a->series_mu_star, b->series_mu_star, (size_t)a->series_count * sizeof(double)) == 0 &&
@@ -144,6 +150,30 @@ int main(void) {
         CHECK(!rcdShearMeasurement_Load(&corrupt, recorder.image, recorder.image_size));
         rcdShearMeasurement_Destroy(&corrupt);
     }
+
+    /* The whole test through its image. */
+    rcdShearTest test = {rep, state, whole}, back;
+    uint8_t *image = NULL;
+    size_t image_size = 0;
+    CHECK_OK(rcdShearTest_Save(&test, &image, &image_size));
+    memset(&back, 0, sizeof back);
+    CHECK(image && rcdShearTest_Load(&back, &whole_def, image, image_size));
+    CHECK(back.packing.disk_count == rep.disk_count && back.packing.mean_diameter == rep.mean_diameter &&
+          back.packing.box_width == rep.box_width && back.packing.settle_steps == rep.settle_steps &&
+          back.packing.settled == rep.settled);
+    CHECK(back.state.strain == state.strain && back.state.steps == state.steps &&
+          back.state.wall_velocity == state.wall_velocity && back.state.ratio_sum == state.ratio_sum &&
+          back.state.max_overlap == state.max_overlap && back.state.closing_rounds == state.closing_rounds &&
+          back.state.max_disk_speed == state.max_disk_speed);
+    CHECK(same_results(&back.measurement, &whole));
+    rcdShearMeasurement_Destroy(&back.measurement);
+    if (image) {
+        image[image_size / 3] ^= 0x01;
+        memset(&back, 0, sizeof back);
+        CHECK(!rcdShearTest_Load(&back, &whole_def, image, image_size));
+        rcdShearMeasurement_Destroy(&back.measurement);
+    }
+    free(image);
 
     rcdShearResults results;
     CHECK_OK(rcdShearMeasurement_Finish(&whole, &results));

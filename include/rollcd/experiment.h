@@ -20,6 +20,7 @@
 #include <stdint.h>
 
 #include "rollcd/analysis.h"
+#include "rollcd/lab.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -92,6 +93,23 @@ void rcdShearResults_Free(rcdShearResults *results);
  * image is corrupt (the measurement is then to be destroyed). */
 rcdStatus rcdShearMeasurement_Save(const rcdShearMeasurement *m, uint8_t **image, size_t *size);
 bool rcdShearMeasurement_Load(rcdShearMeasurement *m, const uint8_t *image, size_t size);
+
+/* A shear test's own state between two steps, besides the world: the
+ * packing it was built on, the protocol's state and the measurements. With
+ * the world's image (rcdWorld_SaveState) it is all a resumed test needs to
+ * go on with the same bits; a command adds only its files' state. */
+typedef struct rcdShearTest {
+    rcdPackingReport packing;
+    rcdShearState state;
+    rcdShearMeasurement measurement;
+} rcdShearTest;
+
+/* The test as a byte image (malloc'd, the caller frees it). */
+rcdStatus rcdShearTest_Save(const rcdShearTest *test, uint8_t **image, size_t *size);
+/* Back from an image: the measurement is initialised with def, its mean
+ * diameter the packing's. false when the image is corrupt (destroy the
+ * measurement all the same). */
+bool rcdShearTest_Load(rcdShearTest *test, const rcdShearMeasurementDef *def, const uint8_t *image, size_t size);
 
 #ifdef __cplusplus
 }

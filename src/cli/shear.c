@@ -129,7 +129,7 @@ static rcdStatus write_snapshot(ShearRun *run, const rcdWorld *world, const rcdF
         free(analysed);
         return RCD_ERR_OUT_OF_MEMORY;
     }
-    status = rcdAnalysis_ClassifyContacts(frame, &run->measurement.def.analysis, analysed);
+    status = rcdAnalysis_ClassifyContacts(frame, &run->test.measurement.def.analysis, analysed);
     for (int c = 0; c < frame->contact_count; c++) classes[c] = (int)analysed[c];
     free(analysed);
     snprintf(run->particle_files[k], sizeof run->particle_files[k], "vtk/particles_%05d.vtp", k);
@@ -197,7 +197,7 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
         return 1;
     }
     rcdSnapshotMeasures m;
-    const rcdStatus status = rcdShearMeasurement_Observe(&run->measurement, &frame, p->strain, p->wall_ratio, &m);
+    const rcdStatus status = rcdShearMeasurement_Observe(&run->test.measurement, &frame, p->strain, p->wall_ratio, &m);
     if (status != RCD_OK) {
         snprintf(run->message, sizeof run->message, "measurement failed at strain %.4f: %s", p->strain,
                  status == RCD_ERR_NUMERICAL ? "a measure is not finite" : rcdStatus_String(status));
@@ -374,8 +374,6 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
     run.stop_signal = &stop_signal;
     run.started_clock = now_seconds();
     run.last_checkpoint_clock = run.started_clock;
-    rcdShearState shear_state;
-    run.shear_state = &shear_state;
     char series_path[4200];
     snprintf(series_path, sizeof series_path, "%s/timeseries.csv.partial", dir);
     rcdWorld *world = NULL;
@@ -394,7 +392,7 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
 
     rcdShearDef sdef = config.shear;
     if (resume) {
-        if (rcdShearRun_ReadCheckpoint(&run, &world, &shear_state) != 0) {
+        if (rcdShearRun_ReadCheckpoint(&run, &world) != 0) {
             fprintf(stderr, "%s: %s\n", command, run.message);
             exit_code = 2;
             goto done;
@@ -405,19 +403,19 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
                     strerror(mkdir_error));
             goto done;
         }
-        sdef.mean_diameter = run.packing.mean_diameter;
-        run.mean_diameter = run.packing.mean_diameter;
-        run.resumed_strain = shear_state.strain;
-        printf("resuming %s at strain %.4f (step %lld of the shear)\n", dir, shear_state.strain,
-               (long long)shear_state.steps);
+        sdef.mean_diameter = run.test.packing.mean_diameter;
+        run.mean_diameter = run.test.packing.mean_diameter;
+        run.resumed_strain = run.test.state.strain;
+        printf("resuming %s at strain %.4f (step %lld of the shear)\n", dir, run.test.state.strain,
+               (long long)run.test.state.steps);
     } else {
-        status = rcdPacking_Create(&config.packing, config.world, &world, &run.packing);
+        status = rcdPacking_Create(&config.packing, config.world, &world, &run.test.packing);
         if (status != RCD_OK) {
             fprintf(stderr, "%s: building the packing failed: %s\n", command, rcdStatus_String(status));
             goto done;
         }
         run.settle_seconds = now_seconds() - run.started_clock;
-        const rcdPackingReport *rep = &run.packing;
+        const rcdPackingReport *rep = &run.test.packing;
         printf("sample: N = %d, <d> = %.4f, L = %.3f (%.1f <d>), deposited solid fraction %.4f, settled in %d steps (%.3f s)%s\n",
                rep->disk_count, rep->mean_diameter, rep->box_width, rep->box_width / rep->mean_diameter,
                rep->initial_solid_fraction, rep->settle_steps, run.settle_seconds,
@@ -425,7 +423,7 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
         sdef.mean_diameter = rep->mean_diameter;
         run.mean_diameter = rep->mean_diameter;
         const rcdShearMeasurementDef mdef = rcdShearRun_MeasurementDef(&config, rep->mean_diameter);
-        if (rcdShearMeasurement_Init(&run.measurement, &mdef) != RCD_OK) {
+        if (rcdShearMeasurement_Init(&run.test.measurement, &mdef) != RCD_OK) {
             fprintf(stderr, "%s: cannot start the measurements\n", command);
             goto done;
         }
@@ -444,7 +442,7 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
         rcdWorld_GetDisks(world, 0, n, run.disks);
         for (int k = 0; k < n; k++) run.previous_x[k] = run.disks[k].x;
         fputs(SERIES_HEADER, run.series);
-        status = rcdShear_Start(world, &sdef, &shear_state);
+        status = rcdShear_Start(world, &sdef, &run.test.state);
         if (status != RCD_OK) {
             fprintf(stderr, "%s: cannot start the shear: %s\n", command, rcdStatus_String(status));
             goto done;
@@ -466,28 +464,28 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
             goto done;
         }
     }
-    const rcdPackingReport rep = run.packing;
+    const rcdPackingReport rep = run.test.packing;
     const int n = rep.disk_count;
     const double strain_per_step = sdef.inertial_number * sqrt(sdef.pressure) / rep.mean_diameter *
                                    config.world.time_step;
     sdef.observe_interval = (int)fmax(1.0, nearbyint(config.sample_strain / strain_per_step));
     rcdShearSummary sum;
     run.shear_clock = now_seconds();
-    status = rcdShear_Continue(world, &sdef, &shear_state, observe, &run, &sum);
+    status = rcdShear_Continue(world, &sdef, &run.test.state, observe, &run, &sum);
     if (run.tty && !run.quiet) fprintf(stderr, "\n");
     if (status != RCD_OK) {
         if (stop_signal) {
             fprintf(stderr, "%s: %s; continue with: rollcd resume %s\n", command, run.message, dir);
             exit_code = 128 + (int)stop_signal;
-        } else if (shear_state.fault != RCD_SHEAR_FAULT_NONE) {
+        } else if (run.test.state.fault != RCD_SHEAR_FAULT_NONE) {
             char detail[160] = "";
-            if (shear_state.fault != RCD_SHEAR_FAULT_NOT_FINITE)
+            if (run.test.state.fault != RCD_SHEAR_FAULT_NOT_FINITE)
                 snprintf(detail, sizeof detail, ": %s %.6g (limit %.6g)",
-                         shear_state.fault == RCD_SHEAR_FAULT_RUNAWAY ? "largest disk speed" : "steps in a row",
-                         shear_state.fault_value, shear_state.fault_limit);
+                         run.test.state.fault == RCD_SHEAR_FAULT_RUNAWAY ? "largest disk speed" : "steps in a row",
+                         run.test.state.fault_value, run.test.state.fault_limit);
             fprintf(stderr, "%s: stopped at step %lld (strain %.4f): %s%s; the last good checkpoint is kept in %s\n",
-                    command, (long long)shear_state.steps, shear_state.strain,
-                    rcdShearFault_String(shear_state.fault), detail, dir);
+                    command, (long long)run.test.state.steps, run.test.state.strain,
+                    rcdShearFault_String(run.test.state.fault), detail, dir);
         } else {
             fprintf(stderr, "%s: the run failed: %s%s%s\n", command, rcdStatus_String(status),
                     run.message[0] ? ": " : "", run.message);
@@ -503,11 +501,11 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
             goto done;
         }
     }
-    if (rcdShearMeasurement_Finish(&run.measurement, &results) != RCD_OK) {
+    if (rcdShearMeasurement_Finish(&run.test.measurement, &results) != RCD_OK) {
         fprintf(stderr, "%s: out of memory finishing the measurements\n", command);
         goto done;
     }
-    const rcdMeasureAverages *averages = &run.measurement.averages;
+    const rcdMeasureAverages *averages = &run.test.measurement.averages;
     const double xi0 = results.xi0;
     const double mu_star = rcdMeasure_Mean(averages, RCD_MEASURE_MU_STAR);
     const double wall_time = run.elapsed_before + (now_seconds() - run.started_clock);
@@ -557,7 +555,7 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
                                              mean_fn};
         char label[96];
         snprintf(label, sizeof label, "μ_s = %g, μ_r = %g", config.world.mu_s, config.world.mu_r);
-        const rcdShearMeasurement *mm = &run.measurement;
+        const rcdShearMeasurement *mm = &run.test.measurement;
         const rcdStrainSeries series = {label, mm->series_count, mm->series_strain, mm->series_wall_ratio,
                                         mm->series_mu_star, mm->series_volume};
         const rcdProfileCurve profile_curve = {label, profile, NULL, NULL, 20};
@@ -647,13 +645,13 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
     rcdJson_Number(&js, "n_particles", rep.disk_count);
     rcdJson_Number(&js, "strain", sum.strain);
     rcdJson_Number(&js, "steady_snapshots", (double)averages->snapshot_count);
-    rcdJson_Number(&js, "pdf_frames", (double)run.measurement.pooled_frames);
+    rcdJson_Number(&js, "pdf_frames", (double)run.test.measurement.pooled_frames);
     rcdJson_Number(&js, "max_overlap", sum.max_overlap / rep.mean_diameter);
     rcdJson_Bool(&js, "max_overlap_above_bound", overlap_above);
     /* The runaway check's quantity and the wall's speed, in sqrt(sigma/rho):
      * how far a run stayed from faults.max_speed. */
     rcdJson_Number(&js, "max_disk_speed", sum.max_disk_speed / sqrt(config.shear.pressure));
-    rcdJson_Number(&js, "wall_velocity", shear_state.wall_velocity / sqrt(config.shear.pressure));
+    rcdJson_Number(&js, "wall_velocity", run.test.state.wall_velocity / sqrt(config.shear.pressure));
     rcdJson_Number(&js, "sweeps_mean", sum.sweeps_mean);
     rcdJson_Number(&js, "closing_rounds_mean", sum.closing_rounds_mean);
     rcdJson_Number(&js, "steps", (double)sum.steps);
@@ -696,7 +694,7 @@ done:
     free(run.snapshot_times);
     /* A run that stops early keeps its partial series for rollcd resume. */
     if (run.series) fclose(run.series);
-    rcdShearMeasurement_Destroy(&run.measurement);
+    rcdShearMeasurement_Destroy(&run.test.measurement);
     free(run.disks);
     free(run.previous_x);
     free(run.displacement_x);

@@ -21,9 +21,11 @@ static const char RUN_MAGIC[8] = {'R', 'C', 'D', 'S', 'H', 'E', 'A', 'R'};
  * would leave out its first part. Version 4 added the wall time of the
  * packing's settling, so that a resumed run still reports the shear's own
  * time apart from it. Version 5 added the largest disk speed, which
- * summary.json reports. Version 6 holds the measurements as their own image
- * (rcdShearMeasurement_Save). */
-enum { RUN_VERSION = 6 };
+ * summary.json reports. Version 6 held the measurements as their own image
+ * (rcdShearMeasurement_Save); version 7 holds the whole shear test so
+ * (rcdShearTest_Save: packing, protocol state, measurements), and after it
+ * only the command's state. */
+enum { RUN_VERSION = 7 };
 
 static double clock_seconds(void) {
     struct timespec ts;
@@ -47,65 +49,17 @@ static void series_path(const ShearRun *run, char *path, size_t capacity) {
     snprintf(path, capacity, "%s/timeseries.csv.partial", run->dir);
 }
 
-static void put_state(rcdByteWriter *w, const rcdShearState *s) {
-    const double values[] = {s->wall_velocity, s->initial_height, s->strain, s->ratio_sum,
-                             s->rate_sum,      s->height_sum,     s->max_overlap, s->max_residual,
-                             s->max_disk_speed};
-    rcdBytes_PutDoubles(w, values, 9);
-    const int64_t counts[] = {s->steps,           s->steady_steps,        s->sweeps_at_start,
-                              s->nonconverged_at_start, s->nonconverged_streak, s->detached_streak,
-                              s->closing_rounds};
-    for (int k = 0; k < 7; k++) rcdBytes_PutInt(w, counts[k]);
-}
-
-static bool get_state(rcdByteReader *r, rcdShearState *s) {
-    double v[9];
-    rcdBytes_GetDoubles(r, v, 9);
-    int64_t c[7];
-    for (int k = 0; k < 7; k++) c[k] = rcdBytes_GetInt(r);
-    *s = (rcdShearState){.wall_velocity = v[0], .initial_height = v[1], .strain = v[2], .ratio_sum = v[3],
-                         .rate_sum = v[4], .height_sum = v[5], .max_overlap = v[6], .max_residual = v[7], .max_disk_speed = v[8],
-                         .steps = c[0], .steady_steps = c[1], .sweeps_at_start = c[2], .nonconverged_at_start = c[3],
-                         .nonconverged_streak = c[4], .detached_streak = c[5], .closing_rounds = c[6]};
-    bool ok = true;
-    for (int k = 0; k < 9; k++) ok = ok && isfinite(v[k]);
-    for (int k = 0; k < 7; k++) ok = ok && c[k] >= 0;
-    return ok && v[1] > 0.0;
-}
-
-static void put_packing(rcdByteWriter *w, const rcdPackingReport *p) {
-    const double values[] = {p->mean_diameter, p->box_width, p->deposited_height, p->initial_solid_fraction,
-                             p->solid_fraction};
-    rcdBytes_PutDoubles(w, values, 5);
-    rcdBytes_PutInt(w, p->disk_count);
-    rcdBytes_PutInt(w, p->settle_steps);
-    rcdBytes_PutInt(w, p->settle_nonconverged_steps);
-    rcdBytes_PutInt(w, p->settled);
-}
-
-static bool get_packing(rcdByteReader *r, rcdPackingReport *p) {
-    double v[5];
-    rcdBytes_GetDoubles(r, v, 5);
-    const int64_t disks = rcdBytes_GetInt(r), steps = rcdBytes_GetInt(r), nonconverged = rcdBytes_GetInt(r),
-                  settled = rcdBytes_GetInt(r);
-    *p = (rcdPackingReport){.disk_count = (int)(disks >= 0 && disks <= INT32_MAX ? disks : 0),
-                            .mean_diameter = v[0], .box_width = v[1], .deposited_height = v[2],
-                            .initial_solid_fraction = v[3], .solid_fraction = v[4],
-                            .settle_steps = (int)(steps >= 0 && steps <= INT32_MAX ? steps : 0),
-                            .settle_nonconverged_steps = nonconverged, .settled = settled == 1};
-    bool ok = disks >= 1 && disks <= INT32_MAX && steps >= 0 && steps <= INT32_MAX && nonconverged >= 0 &&
-              (settled == 0 || settled == 1);
-    for (int k = 0; k < 5; k++) ok = ok && isfinite(v[k]);
-    return ok && v[0] > 0.0 && v[1] > 0.0;
-}
-
 static rcdStatus save_run(const ShearRun *run, int64_t series_bytes, uint8_t **image, size_t *size) {
     rcdByteWriter w = {0};
     rcdBytes_Put(&w, RUN_MAGIC, sizeof RUN_MAGIC);
     rcdBytes_PutInt(&w, RUN_VERSION);
     rcdBytes_Put(&w, &run->config_checksum, sizeof run->config_checksum);
-    put_packing(&w, &run->packing);
-    put_state(&w, run->shear_state);
+    uint8_t *test = NULL;
+    size_t test_size = 0;
+    if (rcdShearTest_Save(&run->test, &test, &test_size) != RCD_OK) w.failed = true;
+    rcdBytes_PutInt(&w, (int64_t)test_size);
+    rcdBytes_Put(&w, test, test_size);
+    free(test);
     const double elapsed = run->elapsed_before + (clock_seconds() - run->started_clock);
     const double scalars[] = {run->next_snapshot_strain, run->next_checkpoint_strain, elapsed, run->settle_seconds};
     rcdBytes_PutDoubles(&w, scalars, 4);
@@ -115,12 +69,6 @@ static rcdStatus save_run(const ShearRun *run, int64_t series_bytes, uint8_t **i
     rcdBytes_PutInt(&w, run->disk_count);
     rcdBytes_PutDoubles(&w, run->previous_x, (size_t)run->disk_count);
     rcdBytes_PutDoubles(&w, run->displacement_x, (size_t)run->disk_count);
-    uint8_t *measurement = NULL;
-    size_t measurement_size = 0;
-    if (rcdShearMeasurement_Save(&run->measurement, &measurement, &measurement_size) != RCD_OK) w.failed = true;
-    rcdBytes_PutInt(&w, (int64_t)measurement_size);
-    rcdBytes_Put(&w, measurement, measurement_size);
-    free(measurement);
     rcdBytes_PutInt(&w, run->snapshot_count);
     rcdBytes_PutDoubles(&w, run->snapshot_times, (size_t)run->snapshot_count);
     rcdBytes_Seal(&w);
@@ -150,7 +98,7 @@ int rcdShearRun_WriteCheckpoint(ShearRun *run, const rcdWorld *world) {
     } else {
         char path[4300];
         snprintf(path, sizeof path, "%s/checkpoint.h5", run->dir);
-        status = rcdCheckpoint_Write(path, parts, 2, run->shear_state->strain, run->shear_state->steps,
+        status = rcdCheckpoint_Write(path, parts, 2, run->test.state.strain, run->test.state.steps,
                                      run->message, sizeof run->message);
     }
     free(parts[0].data);
@@ -182,7 +130,7 @@ static bool all_finite(const double *values, int64_t count) {
     return true;
 }
 
-static bool load_run(ShearRun *run, rcdShearState *state, const uint8_t *image, size_t size, int disk_count,
+static bool load_run(ShearRun *run, const uint8_t *image, size_t size, int disk_count,
                      int64_t *series_bytes) {
     rcdByteReader r;
     if (!rcdBytes_Open(&r, image, size)) return false;
@@ -196,7 +144,13 @@ static bool load_run(ShearRun *run, rcdShearState *state, const uint8_t *image, 
                  "%s/checkpoint.h5 was written with another config.ini than the one in the folder", run->dir);
         return false;
     }
-    bool ok = get_packing(&r, &run->packing) && get_state(&r, state);
+    /* The shear test, in a run of this configuration. */
+    const rcdShearMeasurementDef mdef = rcdShearRun_MeasurementDef(run->config, 1.0);
+    const int64_t test_size = rcdBytes_GetInt(&r);
+    bool ok = !r.failed && test_size > 0 && (uint64_t)test_size <= rcdBytes_Remaining(&r) &&
+              rcdShearTest_Load(&run->test, &mdef, r.data + r.offset, (size_t)test_size);
+    if (!ok) return false;
+    r.offset += (size_t)test_size;
     double scalars[4];
     rcdBytes_GetDoubles(&r, scalars, 4);
     run->next_snapshot_strain = scalars[0]; /* +inf when snapshots are off */
@@ -209,19 +163,11 @@ static bool load_run(ShearRun *run, rcdShearState *state, const uint8_t *image, 
     run->sweeps_at_last = rcdBytes_GetInt(&r);
     run->steps_at_last = rcdBytes_GetInt(&r);
     ok = ok && *series_bytes > 0 && run->sweeps_at_last >= 0 && run->steps_at_last >= 0;
-    ok = ok && rcdBytes_GetInt(&r) == disk_count && run->packing.disk_count == disk_count;
+    ok = ok && rcdBytes_GetInt(&r) == disk_count && run->test.packing.disk_count == disk_count;
     if (!ok) return false;
     rcdBytes_GetDoubles(&r, run->previous_x, (size_t)disk_count);
     rcdBytes_GetDoubles(&r, run->displacement_x, (size_t)disk_count);
     ok = all_finite(run->previous_x, disk_count) && all_finite(run->displacement_x, disk_count);
-    /* The measurements, in a run of this configuration on this packing. */
-    const rcdShearMeasurementDef mdef = rcdShearRun_MeasurementDef(run->config, run->packing.mean_diameter);
-    const int64_t measurement_size = rcdBytes_GetInt(&r);
-    ok = ok && !r.failed && measurement_size > 0 && (uint64_t)measurement_size <= rcdBytes_Remaining(&r) &&
-         rcdShearMeasurement_Init(&run->measurement, &mdef) == RCD_OK &&
-         rcdShearMeasurement_Load(&run->measurement, r.data + r.offset, (size_t)measurement_size);
-    if (!ok) return false;
-    r.offset += (size_t)measurement_size;
     const int64_t snapshots = get_count(&r, 1, 1 << 24);
     if (r.failed) return false;
     run->snapshot_capacity = (int)(snapshots > 0 ? snapshots : 1);
@@ -237,7 +183,7 @@ static bool load_run(ShearRun *run, rcdShearState *state, const uint8_t *image, 
     return rcdBytes_Done(&r) && all_finite(run->snapshot_times, snapshots);
 }
 
-int rcdShearRun_ReadCheckpoint(ShearRun *run, rcdWorld **world, rcdShearState *state) {
+int rcdShearRun_ReadCheckpoint(ShearRun *run, rcdWorld **world) {
     *world = NULL;
     char path[4300];
     snprintf(path, sizeof path, "%s/checkpoint.h5", run->dir);
@@ -272,7 +218,7 @@ int rcdShearRun_ReadCheckpoint(ShearRun *run, rcdWorld **world, rcdShearState *s
     }
     int64_t series_bytes = 0;
     run->message[0] = '\0';
-    if (!load_run(run, state, parts[1].data, parts[1].size, n, &series_bytes)) {
+    if (!load_run(run, parts[1].data, parts[1].size, n, &series_bytes)) {
         if (!run->message[0])
             snprintf(run->message, sizeof run->message, "%s: the run state is corrupt or inconsistent", path);
         goto done;

@@ -17,9 +17,10 @@ typedef struct ShearRun {
     const rcdConfig *config;
     double mean_diameter;
     FILE *series; /* DIR/timeseries.csv.partial until the run ends */
-    /* The article's measurements (lab/measurement.c); the rest of this
+    /* The shear test itself: packing report, protocol state and the
+     * article's measurements (rcdShearTest, src/lab); the rest of this
      * state is the command's: files, snapshots, checkpoints, progress. */
-    rcdShearMeasurement measurement;
+    rcdShearTest test;
     int disk_count;
     rcdDiskState *disks;
     double *previous_x, *displacement_x;
@@ -34,8 +35,6 @@ typedef struct ShearRun {
     double *snapshot_times;
     int snapshot_capacity;
     /* Checkpoints (DIR/checkpoint.h5). */
-    rcdShearState *shear_state;
-    rcdPackingReport packing;
     uint64_t config_checksum;   /* of DIR/config.ini: a resume must use the same */
     double next_checkpoint_strain;
     double last_checkpoint_clock;
@@ -70,7 +69,7 @@ int rcdShearRun_WriteCheckpoint(ShearRun *run, const rcdWorld *world);
  * reopens the series file at the checkpoint's length. Non-zero (with
  * run->message set) when the checkpoint is missing, corrupt or belongs to
  * another configuration. */
-int rcdShearRun_ReadCheckpoint(ShearRun *run, rcdWorld **world, rcdShearState *state);
+int rcdShearRun_ReadCheckpoint(ShearRun *run, rcdWorld **world);
 /* The checksum rcdShearRun_* compare: of a file's bytes, 0 when unreadable. */
 uint64_t rcdShearRun_FileChecksum(const char *path);
 
