@@ -107,29 +107,6 @@ int rcdShearRun_WriteCheckpoint(ShearRun *run, const rcdWorld *world) {
     return status == RCD_OK ? 0 : 1;
 }
 
-static double *take_doubles(rcdByteReader *r, int64_t count) {
-    double *values = malloc((size_t)(count > 0 ? count : 1) * sizeof *values);
-    if (values) rcdBytes_GetDoubles(r, values, (size_t)count);
-    return values;
-}
-
-/* A count read from the image, refused when the rest of the image could not
- * hold that many doubles: a corrupted count allocates nothing. */
-static int64_t get_count(rcdByteReader *r, int per_item_doubles, int64_t limit) {
-    const int64_t count = rcdBytes_GetInt(r);
-    if (count < 0 || count > limit || (uint64_t)count * (uint64_t)per_item_doubles * 8u > rcdBytes_Remaining(r)) {
-        r->failed = true;
-        return 0;
-    }
-    return count;
-}
-
-static bool all_finite(const double *values, int64_t count) {
-    for (int64_t k = 0; k < count; k++)
-        if (!isfinite(values[k])) return false;
-    return true;
-}
-
 static bool load_run(ShearRun *run, const uint8_t *image, size_t size, int disk_count,
                      int64_t *series_bytes) {
     rcdByteReader r;
@@ -167,12 +144,12 @@ static bool load_run(ShearRun *run, const uint8_t *image, size_t size, int disk_
     if (!ok) return false;
     rcdBytes_GetDoubles(&r, run->previous_x, (size_t)disk_count);
     rcdBytes_GetDoubles(&r, run->displacement_x, (size_t)disk_count);
-    ok = all_finite(run->previous_x, disk_count) && all_finite(run->displacement_x, disk_count);
-    const int64_t snapshots = get_count(&r, 1, 1 << 24);
+    ok = rcdBytes_AllFinite(run->previous_x, disk_count) && rcdBytes_AllFinite(run->displacement_x, disk_count);
+    const int64_t snapshots = rcdBytes_GetCount(&r, 1, 1 << 24);
     if (r.failed) return false;
     run->snapshot_capacity = (int)(snapshots > 0 ? snapshots : 1);
     run->snapshot_count = (int)snapshots;
-    run->snapshot_times = take_doubles(&r, snapshots);
+    run->snapshot_times = rcdBytes_TakeDoubles(&r, snapshots);
     run->particle_files = malloc((size_t)run->snapshot_capacity * sizeof *run->particle_files);
     run->contact_files = malloc((size_t)run->snapshot_capacity * sizeof *run->contact_files);
     if (!run->snapshot_times || !run->particle_files || !run->contact_files) return false;
@@ -180,7 +157,7 @@ static bool load_run(ShearRun *run, const uint8_t *image, size_t size, int disk_
         snprintf(run->particle_files[k], sizeof run->particle_files[k], "vtk/particles_%05d.vtp", k);
         snprintf(run->contact_files[k], sizeof run->contact_files[k], "vtk/contacts_%05d.vtp", k);
     }
-    return rcdBytes_Done(&r) && all_finite(run->snapshot_times, snapshots);
+    return rcdBytes_Done(&r) && rcdBytes_AllFinite(run->snapshot_times, snapshots);
 }
 
 int rcdShearRun_ReadCheckpoint(ShearRun *run, rcdWorld **world) {

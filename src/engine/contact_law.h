@@ -71,12 +71,6 @@ typedef struct rcdLocalSolution {
 #define LAW_ABS(x) fabs(x)
 #define LAW_CONSTANT(x) (x)
 #include "engine/contact_law_formulas.h"
-#undef LAW_REAL
-#undef LAW_MASK
-#undef LAW_FN
-#undef LAW_SELECT
-#undef LAW_ABS
-#undef LAW_CONSTANT
 
 /* The rolling law's lever, the article's l = R_i + R_j (Eq. 5); a wall has
  * radius 0, so at a wall it is the disk's R. */

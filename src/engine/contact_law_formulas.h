@@ -20,7 +20,8 @@
  *   LAW_CONSTANT(x)       the number x as a LAW_REAL
  *   LAW_MASK              the type of a comparison of two LAW_REALs
  * Comparisons and their & are written as C operators, which mean the same,
- * lane by lane, for gcc's vector types. */
+ * lane by lane, for gcc's vector types. The parameters are undefined again
+ * at the end of this file. */
 
 /* value clamped to [-bound, bound], tested in this order (a NaN stays a
  * NaN; an infinite bound leaves any number as it is). */
@@ -102,3 +103,10 @@ static inline RCD_ALWAYS_INLINE LAW_REAL LAW_FN(impulse_norm2)(LAW_REAL normal, 
                                                                LAW_REAL inv_lever) {
     return normal * normal + tangential * tangential + rolling * rolling * inv_lever * inv_lever;
 }
+
+#undef LAW_REAL
+#undef LAW_MASK
+#undef LAW_FN
+#undef LAW_SELECT
+#undef LAW_ABS
+#undef LAW_CONSTANT

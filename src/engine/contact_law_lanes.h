@@ -37,11 +37,5 @@ static inline RCD_ALWAYS_INLINE d4 splat4(double x) { return (d4){x, x, x, x}; }
 #define LAW_CONSTANT(x) splat4(x)
 #include "engine/contact_law_formulas.h"
 
-#undef LAW_REAL
-#undef LAW_MASK
-#undef LAW_FN
-#undef LAW_SELECT
-#undef LAW_ABS
-#undef LAW_CONSTANT
 
 #endif

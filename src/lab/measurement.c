@@ -203,29 +203,6 @@ rcdStatus rcdShearMeasurement_Save(const rcdShearMeasurement *m, uint8_t **image
     return RCD_OK;
 }
 
-/* A count read from the image, refused when the rest of the image could not
- * hold that many doubles: a corrupted count allocates nothing. */
-static int64_t get_count(rcdByteReader *r, int per_item_doubles, int64_t limit) {
-    const int64_t count = rcdBytes_GetInt(r);
-    if (count < 0 || count > limit || (uint64_t)count * (uint64_t)per_item_doubles * 8u > rcdBytes_Remaining(r)) {
-        r->failed = true;
-        return 0;
-    }
-    return count;
-}
-
-static bool all_finite(const double *values, int64_t count) {
-    for (int64_t k = 0; k < count; k++)
-        if (!isfinite(values[k])) return false;
-    return true;
-}
-
-static double *take_doubles(rcdByteReader *r, int64_t count) {
-    double *values = malloc((size_t)(count > 0 ? count : 1) * sizeof *values);
-    if (values) rcdBytes_GetDoubles(r, values, (size_t)count);
-    return values;
-}
-
 bool rcdShearMeasurement_Load(rcdShearMeasurement *m, const uint8_t *image, size_t size) {
     rcdByteReader r;
     if (!m || !rcdBytes_Open(&r, image, size)) return false;
@@ -255,21 +232,21 @@ bool rcdShearMeasurement_Load(rcdShearMeasurement *m, const uint8_t *image, size
     for (int k = 0; k < RCD_MEASURE_COUNT; k++) ok = get_mean(&r, &m->averages.series[k]) && ok;
     if (!ok || r.failed) return false;
 
-    const int64_t pooled = get_count(&r, RCD_QUANTITY_COUNT, INT64_MAX / 16);
+    const int64_t pooled = rcdBytes_GetCount(&r, RCD_QUANTITY_COUNT, INT64_MAX / 16);
     if (r.failed) return false;
     for (int q = 0; q < RCD_QUANTITY_COUNT; q++) {
         free(m->pool.values[q]);
-        m->pool.values[q] = take_doubles(&r, pooled);
-        if (!m->pool.values[q] || !all_finite(m->pool.values[q], pooled)) return false;
+        m->pool.values[q] = rcdBytes_TakeDoubles(&r, pooled);
+        if (!m->pool.values[q] || !rcdBytes_AllFinite(m->pool.values[q], pooled)) return false;
     }
     m->pool.count = pooled;
     m->pool.capacity = pooled;
-    const int64_t series = get_count(&r, 4, INT32_MAX);
+    const int64_t series = rcdBytes_GetCount(&r, 4, INT32_MAX);
     if (r.failed) return false;
     double **arrays[4] = {&m->series_strain, &m->series_wall_ratio, &m->series_mu_star, &m->series_volume};
     for (int a = 0; a < 4; a++) {
         free(*arrays[a]);
-        *arrays[a] = take_doubles(&r, series);
+        *arrays[a] = rcdBytes_TakeDoubles(&r, series);
         if (!*arrays[a]) return false;
     }
     m->series_capacity = (int)(series > 0 ? series : 1);

@@ -6,6 +6,7 @@
 #ifndef ROLLCD_UTIL_BYTE_IMAGE_H
 #define ROLLCD_UTIL_BYTE_IMAGE_H
 
+#include <math.h>
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -138,5 +139,31 @@ static inline size_t rcdBytes_Remaining(const rcdByteReader *r) { return r->fail
 
 /* The image was read completely and without running past its end. */
 static inline bool rcdBytes_Done(const rcdByteReader *r) { return !r->failed && r->offset == r->size; }
+
+/* A count read from the image, refused (the reader failed) when the rest of
+ * the image could not hold that many items of per_item_doubles doubles: a
+ * corrupted count allocates nothing. */
+static inline int64_t rcdBytes_GetCount(rcdByteReader *r, int per_item_doubles, int64_t limit) {
+    const int64_t count = rcdBytes_GetInt(r);
+    if (count < 0 || count > limit || (uint64_t)count * (uint64_t)per_item_doubles * 8u > rcdBytes_Remaining(r)) {
+        r->failed = true;
+        return 0;
+    }
+    return count;
+}
+
+/* count doubles read into a new array (malloc'd; NULL without memory). */
+static inline double *rcdBytes_TakeDoubles(rcdByteReader *r, int64_t count) {
+    double *values = malloc((size_t)(count > 0 ? count : 1) * sizeof *values);
+    if (values) rcdBytes_GetDoubles(r, values, (size_t)count);
+    return values;
+}
+
+/* Whether every value read is finite: a state with a NaN is no state. */
+static inline bool rcdBytes_AllFinite(const double *values, int64_t count) {
+    for (int64_t k = 0; k < count; k++)
+        if (!isfinite(values[k])) return false;
+    return true;
+}
 
 #endif
