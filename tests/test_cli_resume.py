@@ -36,9 +36,17 @@ def run(args, log_path):
 
 
 def summary(folder):
-    """summary.json without the wall times (wall_time_s and its parts)."""
+    """summary.json without the wall times (wall_time_s and its parts) and
+    the manifest of files (a carried folder lacks the snapshots written
+    before its checkpoint; manifest() compares the lists)."""
     with open(os.path.join(folder, "summary.json")) as f:
-        return {k: v for k, v in json.load(f).items() if not k.endswith("wall_time_s")}
+        return {k: v for k, v in json.load(f).items() if not k.endswith("wall_time_s") and k != "files"}
+
+
+def manifest(folder):
+    """summary.json's list of the run's files."""
+    with open(os.path.join(folder, "summary.json")) as f:
+        return json.load(f).get("files")
 
 
 def settle_seconds_printed(log_path):
@@ -165,6 +173,8 @@ def main():
         check(run(["resume", folder], folder + ".resume.log") == 0, "SIGTERM: resume exits 0")
         check(settle_seconds_printed(folder + ".log") is not None, "SIGTERM: the first process printed its settling")
         compare(reference, folder, "SIGTERM", folder + ".log")
+        check(manifest(folder) == manifest(reference) and "summary.json" in manifest(folder),
+              "SIGTERM: the resumed run lists the uninterrupted run's files")
         check(run(["resume", folder], folder + ".again.log") == 0, "resume of a finished run exits 0")
 
         # A folder carried elsewhere with only the resume files (as git

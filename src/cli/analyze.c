@@ -10,6 +10,7 @@
 
 #include "cli/commands.h"
 #include "cli/json.h"
+#include "cli/run_folder.h"
 #include "rollcd/analysis.h"
 #include "rollcd/config.h"
 #include "rollcd/experiment.h"
@@ -77,7 +78,24 @@ int rcdCommand_Analyze(int argc, char **argv) {
         return 2;
     }
     char **names = NULL;
-    const int count = list_snapshots(dir, &names);
+    int count = list_snapshots(dir, &names);
+    /* A finished run's snapshots are those its manifest lists: a file left
+     * by another run is no part of it. */
+    char **manifest = NULL;
+    const int listed = rcdRunFolder_ReadManifest(dir, &manifest);
+    if (listed >= 0 && count > 0) {
+        int kept = 0;
+        for (int k = 0; k < count; k++) {
+            char entry[600];
+            snprintf(entry, sizeof entry, "snapshots/%s", names[k]);
+            bool in_manifest = false;
+            for (int m = 0; m < listed && !in_manifest; m++) in_manifest = strcmp(manifest[m], entry) == 0;
+            if (in_manifest) names[kept++] = names[k];
+            else free(names[k]);
+        }
+        count = kept;
+    }
+    rcdRunFolder_FreeList(manifest, listed > 0 ? listed : 0);
     if (count <= 0) {
         fprintf(stderr, "rollcd analyze: %s/snapshots: no snapshot to analyse\n", dir);
         free(names);

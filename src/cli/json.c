@@ -41,6 +41,8 @@ rcdJson rcdJson_Element(rcdJson *array) {
     return (rcdJson){*array->failed ? NULL : child, array->failed, false};
 }
 
+void rcdJson_ArrayString(rcdJson *array, const char *value) { add(array, NULL, cJSON_CreateString(value)); }
+
 void rcdJson_Number(rcdJson *j, const char *key, double value) {
     add(j, key, isfinite(value) ? cJSON_CreateNumber(value) : cJSON_CreateNull());
 }

@@ -28,6 +28,8 @@ void rcdJson_String(rcdJson *j, const char *key, const char *value);
 /* An array of objects under key; rcdJson_Element adds one to it. */
 rcdJson rcdJson_Array(rcdJson *parent, const char *key);
 rcdJson rcdJson_Element(rcdJson *array);
+/* A string added to an array. */
+void rcdJson_ArrayString(rcdJson *array, const char *value);
 /* "key" (mean) and "key_error" (standard error) of a running average. */
 void rcdJson_Measure(rcdJson *j, const rcdMeasureAverages *a, rcdMeasureId id, const char *key);
 /* The steady-state averages both summary.json and analysis.json carry:

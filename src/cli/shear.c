@@ -19,6 +19,7 @@
 #include "rollcd/vtk.h"
 
 #include "cli/json.h"
+#include "cli/run_folder.h"
 #include "cli/shear_run.h"
 #include "io/atomic_file.h"
 #include "cli/study.h"
@@ -240,16 +241,19 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
     return 0;
 }
 
-static int run_shear(const rcdConfig *config, const char *dir, bool resume, bool quiet);
+static int run_shear(const rcdConfig *config, const char *dir, bool resume, bool quiet, bool overwrite);
 
 static void usage(FILE *out) {
     fprintf(out,
-            "usage: rollcd shear [CONFIG.ini] [--preset NAME] [--set section.key=value]... [-o DIR] [--quiet]\n"
+            "usage: rollcd shear [CONFIG.ini] [--preset NAME] [--set section.key=value]... [-o DIR] [--overwrite]\n"
+            "                    [--quiet]\n"
             "  One simple-shear test under constant pressure. Writes DIR/config.ini (the resolved\n"
             "  configuration), DIR/timeseries.csv and DIR/summary.json (steady-state averages).\n"
             "  Keys: docs/CONFIG.md or 'rollcd config-reference'. Default DIR: rollcd-shear.\n"
             "  Progress goes to stderr: a live line on a terminal, else a line every\n"
-            "  output.progress_seconds (60 s); --quiet: none.\n");
+            "  output.progress_seconds (60 s); --quiet: none.\n"
+            "  A DIR that holds a run is refused; --overwrite removes that run's files first\n"
+            "  (those its summary.json lists), and refuses a DIR that holds any other file.\n");
 }
 
 int rcdCommand_Shear(int argc, char **argv) {
@@ -259,7 +263,7 @@ int rcdCommand_Shear(int argc, char **argv) {
     const char *config_path = NULL;
     /* Order of precedence: preset, then the file, then each --set in turn. */
     const char *preset = NULL;
-    bool quiet = false;
+    bool quiet = false, overwrite = false;
     for (int a = 0; a < argc; a++) {
         if (strcmp(argv[a], "--preset") == 0) {
             if (a + 1 >= argc || argv[a + 1][0] == '-') {
@@ -282,6 +286,8 @@ int rcdCommand_Shear(int argc, char **argv) {
             a++;
         } else if (strcmp(arg, "--quiet") == 0) {
             quiet = true;
+        } else if (strcmp(arg, "--overwrite") == 0) {
+            overwrite = true;
         } else if (strcmp(arg, "--set") == 0 || strcmp(arg, "-o") == 0) {
             if (a + 1 >= argc || argv[a + 1][0] == '-') {
                 fprintf(stderr, "rollcd shear: %s needs a value\n", arg);
@@ -316,7 +322,7 @@ int rcdCommand_Shear(int argc, char **argv) {
         return 2;
     }
 
-    return run_shear(&config, dir, false, quiet);
+    return run_shear(&config, dir, false, quiet, overwrite);
 }
 
 static volatile sig_atomic_t stop_signal = 0;
@@ -354,10 +360,16 @@ static int make_run_folder(const rcdConfig *config, const char *dir) {
 /* A shear test from the start (resume false: builds the folder and the
  * packing) or from DIR/checkpoint.h5 (resume true), to the end: summary,
  * time series, snapshots and figures. */
-static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, bool quiet) {
+static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, bool quiet, bool overwrite) {
     rcdConfig config = *config_in;
     const char *command = resume ? "rollcd resume" : "rollcd shear";
     if (!resume) {
+        char refusal[9000];
+        const int prepared = rcdRunFolder_Prepare(dir, overwrite, NULL, refusal, sizeof refusal);
+        if (prepared != 0) {
+            fprintf(stderr, "%s: %s\n", command, refusal);
+            return prepared;
+        }
         const int folder_status = make_run_folder(&config, dir);
         if (folder_status != 0) return folder_status;
     }
@@ -673,6 +685,9 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
     };
     rcdJson unit_object = rcdJson_Nested(&js, "units");
     for (size_t k = 0; k < sizeof units / sizeof units[0]; k++) rcdJson_String(&unit_object, units[k][0], units[k][1]);
+    /* Every file of the run, last: the figures and the final series are
+     * written by now (docs/LAB.md, "The run folder"). */
+    rcdRunFolder_AddManifest(&js, dir);
     {
         char summary_path[4300];
         snprintf(summary_path, sizeof summary_path, "%s/summary.json", dir);
@@ -741,7 +756,16 @@ int rcdCommand_Resume(int argc, char **argv) {
     snprintf(path, sizeof path, "%s/checkpoint.h5", dir);
     if (access(path, F_OK) != 0) {
         printf("rollcd resume: %s has no checkpoint yet; starting the run again\n", dir);
-        return run_shear(&config, dir, false, false);
+        /* The unfinished run's own files go; a study case's input and log
+         * stay beside it. */
+        static const char *const keep[] = {"case.ini", "log.txt", NULL};
+        char refusal[9000];
+        const int prepared = rcdRunFolder_Prepare(dir, true, keep, refusal, sizeof refusal);
+        if (prepared != 0) {
+            fprintf(stderr, "rollcd resume: %s\n", refusal);
+            return prepared;
+        }
+        return run_shear(&config, dir, false, false, false);
     }
-    return run_shear(&config, dir, true, false);
+    return run_shear(&config, dir, true, false, false);
 }

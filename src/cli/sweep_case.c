@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "cli/commands.h"
+#include "cli/run_folder.h"
 #include "cli/study.h"
 
 extern char **environ;
@@ -71,6 +72,13 @@ static rcdCaseOutcome spawn(const rcdStudy *study, const char *self, rcdCaseRun 
     rcdStudy_CasePath(study, c, NULL, dir, sizeof dir);
     rcdStudy_CasePath(study, c, "case.ini", config, sizeof config);
     rcdStudy_CasePath(study, c, "log.txt", log_path, sizeof log_path);
+    if (!resume) {
+        /* A case stopped before its first checkpoint starts again: its old
+         * run's files go first; the sweep's own (the case's input, log,
+         * last error and lock) stay. */
+        static const char *const keep[] = {"case.ini", "log.txt", "error.txt", ".lock", NULL};
+        if (rcdRunFolder_Prepare(dir, true, keep, message, capacity) != 0) return RCD_CASE_OUTCOME_FAILED;
+    }
     const int log_fd = open(log_path, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0666);
     if (log_fd < 0) {
         rcdSweep_Say(message, capacity, "cannot open %s: %s", log_path, strerror(errno));
