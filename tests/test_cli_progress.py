@@ -2,8 +2,9 @@
 """Progress off a terminal: `rollcd shear` into a pipe prints a line on
 stderr at the first measurement and then every output.progress_seconds
 (strain, mu*, steps, sweeps a step, time used and left, never negative),
-none with output.progress_seconds = 0 or with --quiet, and its stdout report
-is the same in all three.
+and while settling a line every output.progress_seconds (step, the top
+wall's move against the criterion); none with output.progress_seconds = 0
+or with --quiet, and its stdout report is the same in all three.
 
 Run by ctest (ROLLCD_BIN set); Python standard library only.
 """
@@ -19,6 +20,8 @@ BASE = ["--set", "sample.n_particles=60", "--set", "shear.inertial_number=1e-2",
         "--set", "output.sample_strain=0.005"]
 LINE = re.compile(r"^progress: strain (\S+) / 0\.3000, mu\* \S+, (\d+) steps, \S+ sweeps a step, "
                   r"(\d+) s used, (-?\d+) s left$")
+SETTLING = re.compile(r"^settling: step (\d+) \(at most 30000\), the top wall moved (\S+) d over the last "
+                      r"interval \(at rest below 1e-04\), (\d+) s used$")
 
 
 def shear(folder, extra):
@@ -29,6 +32,13 @@ def shear(folder, extra):
 with tempfile.TemporaryDirectory() as work:
     code, out_every, lines = shear(os.path.join(work, "every"), ["--set", "output.progress_seconds=1e-6"])
     check(code == 0, f"status {code}")
+    settling = [SETTLING.match(line) for line in lines if line.startswith("settling:")]
+    check(len(settling) >= 2 and all(settling), f"settling lines: {lines[:2]}")
+    steps = [int(m.group(1)) for m in settling if m]
+    check(steps == sorted(steps) and all(step % 300 == 0 for step in steps), f"settling steps: {steps}")
+    check(all(not line.startswith("settling:") for line in lines[len(settling):]),
+          "settling lines come before the shear's")
+    lines = lines[len(settling):]
     matched = [LINE.match(line) for line in lines]
     check(len(lines) >= 10 and all(matched), f"a progress line at every measurement here: {lines[:3]}")
     strains = [float(m.group(1)) for m in matched if m]

@@ -32,6 +32,13 @@ rcdStatus rcdDeposit_Disks(double box_width, int count, const double *radii, dou
                            double *y);
 
 
+/* Where settling stands, after a quench. */
+typedef struct rcdSettleProgress {
+    int step, max_steps;
+    double wall_move;     /* the top wall's move over the last interval, units of d */
+    double settled_below; /* settle_displacement: settled once wall_move is below it */
+} rcdSettleProgress;
+
 /* A dense polydisperse packing settled under a confining pressure: the
  * starting point of shear tests and benchmarks. */
 typedef struct rcdPackingDef {
@@ -61,7 +68,12 @@ typedef struct rcdPackingDef {
                                   * with another time step can start from the same packing */
     int settle_variant;          /* NLGS variant while settling (default -1: the world's), so that runs
                                   * with other variants can start from the same packing */
+    /* Called after every quench while settling (NULL, the default: not
+     * at all), so that a long settling can report how it goes. */
+    void (*settle_progress)(const rcdSettleProgress *progress, void *user);
+    void *settle_progress_user;
 } rcdPackingDef;
+
 
 rcdPackingDef rcdDefaultPackingDef(void);
 

@@ -190,6 +190,21 @@ static void report_progress(ShearRun *run, const rcdShearProgress *p, double mu_
     fflush(stderr);
 }
 
+/* Settling can take half an hour at 7,500 disks: off a terminal, a line
+ * every output.progress_seconds says how far it is. */
+static void report_settling(const rcdSettleProgress *p, void *user) {
+    ShearRun *run = user;
+    if (run->quiet || run->config->progress_seconds <= 0.0) return;
+    const double now = now_seconds();
+    if (now - run->last_settle_clock < run->config->progress_seconds) return;
+    run->last_settle_clock = now;
+    run->settle_lines++;
+    fprintf(stderr, "%ssettling: step %d (at most %d), the top wall moved %.2e d over the last interval (at rest "
+            "below %.0e), %.0f s used%s", run->tty ? "\r" : "", p->step, p->max_steps, p->wall_move,
+            p->settled_below, now - run->started_clock, run->tty ? "   " : "\n");
+    fflush(stderr);
+}
+
 static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user) {
     ShearRun *run = user;
     rcdFrame frame;
@@ -421,7 +436,11 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
         printf("resuming %s at strain %.4f (step %lld of the shear)\n", dir, run.test.state.strain,
                (long long)run.test.state.steps);
     } else {
+        run.last_settle_clock = run.started_clock;
+        config.packing.settle_progress = report_settling;
+        config.packing.settle_progress_user = &run;
         status = rcdPacking_Create(&config.packing, config.world, &world, &run.test.packing);
+        if (run.tty && run.settle_lines > 0) fputs("\n", stderr);
         if (status != RCD_OK) {
             fprintf(stderr, "%s: building the packing failed: %s\n", command, rcdStatus_String(status));
             goto done;

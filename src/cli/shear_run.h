@@ -43,6 +43,8 @@ typedef struct ShearRun {
     double started_clock;       /* when this process started */
     double shear_clock;         /* when this process began to shear (after settling, or resumed) */
     double last_progress_clock; /* of the last progress line; 0 before the first */
+    double last_settle_clock;   /* of the last settling line, or the start */
+    int settle_lines;           /* settling lines printed */
     bool quiet;                 /* no progress at all (rollcd shear --quiet) */
     double resumed_strain;      /* strain when this process started */
     const volatile sig_atomic_t *stop_signal; /* set by SIGINT / SIGTERM */

@@ -132,6 +132,11 @@ rcdStatus rcdPacking_Create(const rcdPackingDef *def, rcdWorldDef wdef, rcdWorld
             const double wall = rcdWorld_GetWallState(world).top_y;
             status = rcdWorld_ScaleVelocities(world, 0.0);
             if (status != RCD_OK) goto fail;
+            if (def->settle_progress) {
+                const rcdSettleProgress progress = {step, def->settle_max_steps, fabs(wall - wall_at_quench),
+                                                    def->settle_displacement};
+                def->settle_progress(&progress, def->settle_progress_user);
+            }
             if (fabs(wall - wall_at_quench) < def->settle_displacement) {
                 rep.settled = true;
                 break;
