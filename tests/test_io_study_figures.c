@@ -91,6 +91,11 @@ int main(void) {
     if (message[0]) fprintf(stderr, "%s\n", message);
     CHECK(exists(folder, "map", ".dat") && exists(folder, "map", ".gp"));
     CHECK(exists(folder, "map", ".png") && exists(folder, "map", ".svg"));
+    /* Readable: the title names the quantity, the study's name sits in a
+     * corner, and the margin leaves room for the colour bar's label. */
+    CHECK(file_has(folder, "map.gp", "set title 'μ^* over (μ_s, μ_r)'"));
+    CHECK(file_has(folder, "map.gp", "set label 2 'test grid' at screen 0.99, screen 0.02 right noenhanced"));
+    CHECK(file_has(folder, "map.gp", "set rmargin 12") && file_has(folder, "map.gp", "set cblabel 'μ^*'"));
     double residual = 0.0;
     CHECK(block_rows(folder, "map", 1, &residual, plane) > 10);
     CHECK(residual < 1e-9);
@@ -107,6 +112,9 @@ int main(void) {
     CHECK(block_rows(folder, "holed", 1, &residual, plane) > 0 && residual < 1e-9);
 
     CHECK_OK(rcdStudyFigure_Cuts(&def, "cuts", &grid, &q, 3, message, sizeof message));
+    /* Two panels: room above each frame for "(a)" and "(b)". */
+    CHECK(file_has(folder, "cuts.gp", "set multiplot layout 1,2\nset tmargin 3"));
+    CHECK(file_has(folder, "cuts.gp", "set label 1 '(a)'") && file_has(folder, "cuts.gp", "set label 1 '(b)'"));
     CHECK(exists(folder, "cuts", ".png") && exists(folder, "cuts", ".svg"));
     rcdStudyQuantity pq[4];
     for (int p = 0; p < 4; p++) pq[p] = (rcdStudyQuantity){"part", "part", parts[p], NULL};

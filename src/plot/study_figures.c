@@ -195,11 +195,20 @@ rcdStatus rcdStudyFigure_Map(const rcdFigureDef *def, const char *name, const rc
     rcdPlot_OutputsOpen(g, name);
     /* Viridis: ordered in lightness, readable in grey. */
     rcdPlotText_Add(g, "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n");
+    /* The title names the quantity; the study's name goes small in a
+     * corner, and the right margin leaves room for the colour bar's label
+     * (it was clipped at the image's edge). */
+    char title[256];
+    snprintf(title, sizeof title, "%s over (μ_s, μ_r)", label);
+    rcdPlotText_Add(g, "set title ");
+    rcdPlotText_Quoted(g, title);
+    rcdPlotText_Add(g, "\n");
     if (grid->title) {
-        rcdPlotText_Add(g, "set title ");
+        rcdPlotText_Add(g, "set label 2 ");
         rcdPlotText_Quoted(g, grid->title);
-        rcdPlotText_Add(g, " noenhanced\n");
+        rcdPlotText_Add(g, " at screen 0.99, screen 0.02 right noenhanced font ',9'\n");
     }
+    rcdPlotText_Add(g, "set rmargin 12\n");
     rcdPlotText_Add(g, "set xlabel 'μ_s'\nset ylabel 'μ_r'\nset cblabel ");
     rcdPlotText_Quoted(g, label);
     rcdPlotText_Add(g, "\nset xrange [%.10g:%.10g]\nset yrange [%.10g:%.10g]\n", xl, xh, yl, yh);
@@ -302,7 +311,8 @@ rcdStatus rcdStudyFigure_Cuts(const rcdFigureDef *def, const char *name, const r
              quantity->key);
     rcdPlot_ScriptBegin(g, "rollcd sweep", 0.7, name, what, rcdPlot_Size(def->width, panels == 2 ? 1200 : 640), rcdPlot_Size(def->height, 520));
     rcdPlot_OutputsOpen(g, name);
-    if (panels == 2) rcdPlotText_Add(g, "set multiplot layout 1,2\n");
+    /* Room above each frame for its panel label, "(a)", "(b)". */
+    if (panels == 2) rcdPlotText_Add(g, "set multiplot layout 1,2\nset tmargin 3\n");
     rcdPlotText_Add(g, "set grid\nset key top left\nset offsets graph 0.04, graph 0.04, 0, 0\nset ylabel ");
     rcdPlotText_Quoted(g, label);
     rcdPlotText_Add(g, "\n");

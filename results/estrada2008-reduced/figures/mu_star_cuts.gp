@@ -23,6 +23,7 @@ if (format eq 'png') {
 set output 'mu_star_cuts.'.format
 reset
 set multiplot layout 1,2
+set tmargin 3
 set grid
 set key top left
 set offsets graph 0.04, graph 0.04, 0, 0

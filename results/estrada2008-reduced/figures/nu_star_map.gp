@@ -25,7 +25,9 @@ if (format eq 'png') {
 set output 'nu_star_map.'.format
 reset
 set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')
-set title 'estrada2008-reduced' noenhanced
+set title 'ν^* over (μ_s, μ_r)'
+set label 2 'estrada2008-reduced' at screen 0.99, screen 0.02 right noenhanced font ',9'
+set rmargin 12
 set xlabel 'μ_s'
 set ylabel 'μ_r'
 set cblabel 'ν^*'
