@@ -85,6 +85,29 @@ with tempfile.TemporaryDirectory() as work:
     check(p.returncode == 2 and "notes.txt" in p.stderr, f"--overwrite with a user's notes: {p.stderr!r}")
     check(open(os.path.join(run, "notes.txt")).read() == "mine\n", "the user's notes kept")
 
+    os.remove(os.path.join(run, "notes.txt"))
+
+    # A writer's leftover temporary (a process killed while writing) goes
+    # with the run; a folder inside a run's folder is refused, nothing removed.
+    leftover = os.path.join(run, ".particles.pvd.tmp.host.12345")
+    open(leftover, "w").close()
+    os.makedirs(os.path.join(run, "snapshots", "old"))
+    p = shear(run, "--set", "shear.strain=0.02", "--overwrite")
+    check(p.returncode == 2 and "snapshots/old/" in p.stderr and os.path.exists(leftover),
+          f"a folder inside: refused, nothing removed: {p.returncode}, {p.stderr!r}")
+    os.rmdir(os.path.join(run, "snapshots", "old"))
+    p = shear(run, "--set", "shear.strain=0.02", "--overwrite")
+    check(p.returncode == 0 and not os.path.exists(leftover), f"a leftover temporary goes: {p.stderr!r}")
+
+    # A folder of the user's figures is no run: a run goes beside them.
+    paper = os.path.join(work, "paper")
+    os.makedirs(os.path.join(paper, "figures"))
+    open(os.path.join(paper, "figures", "fig1.png"), "w").close()
+    p = shear(paper, "--set", "shear.strain=0.02", "--overwrite")
+    check(p.returncode == 0 and os.path.exists(os.path.join(paper, "figures", "fig1.png")),
+          f"a user's figure kept: {p.returncode}, {p.stderr!r}")
+    check("figures/fig1.png" not in manifest(paper), "a user's figure is not the run's")
+
     # An unfinished run: refused, with the way to go on.
     unfinished = os.path.join(work, "unfinished")
     p = shear(run.replace("run", "unfinished"), "--set", "shear.strain=0.02")

@@ -17,6 +17,8 @@ static const char *const RUN_FILES[] = {"config.ini",    "timeseries.csv", "time
                                         "analysis.json", NULL};
 static const char *const RUN_FOLDERS[] = {"snapshots", "vtk", "figures", NULL};
 
+const char *const rcdRunFolder_StudyCaseFiles[] = {"case.ini", "log.txt", "error.txt", ".lock", NULL};
+
 static bool listed(const char *const *names, const char *name) {
     for (int k = 0; names && names[k]; k++)
         if (strcmp(names[k], name) == 0) return true;
@@ -58,7 +60,10 @@ static int compare_names(const void *a, const void *b) { return strcmp(*(char *c
 static List walk(const char *dir) {
     List all = {0};
     DIR *top = opendir(dir);
-    if (!top) return all;
+    if (!top) {
+        all.failed = errno != ENOENT; /* a folder that cannot be read is not an empty one */
+        return all;
+    }
     for (struct dirent *e; (e = readdir(top)) != NULL;) {
         if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
         char path[4400];
@@ -76,10 +81,15 @@ static List walk(const char *dir) {
             continue;
         }
         DIR *sub = opendir(path);
+        if (!sub) all.failed = true; /* unreadable: nothing is judged, nothing removed */
         for (struct dirent *f; sub && (f = readdir(sub)) != NULL;) {
             if (strcmp(f->d_name, ".") == 0 || strcmp(f->d_name, "..") == 0) continue;
-            char name[600];
-            snprintf(name, sizeof name, "%s/%s", e->d_name, f->d_name);
+            char name[600], inner[5100];
+            snprintf(inner, sizeof inner, "%s/%s", path, f->d_name);
+            struct stat sub_info;
+            /* A folder inside is no run's file: listed as "snapshots/NAME/". */
+            const bool folder = lstat(inner, &sub_info) == 0 && S_ISDIR(sub_info.st_mode);
+            snprintf(name, sizeof name, "%s/%s%s", e->d_name, f->d_name, folder ? "/" : "");
             add(&all, name);
         }
         if (sub) closedir(sub);
@@ -89,14 +99,65 @@ static List walk(const char *dir) {
     return all;
 }
 
-/* Whether a name (from walk) is one a run writes. */
-static bool run_file(const char *name) {
+/* rollcd's figures of a run (rcdFigure_RenderAll), each as NAME.dat, .gp,
+ * .png and .svg. */
+static const char *const FIGURES[] = {"displacement_profile", "force_levels", "force_network", "load_network",
+                                      "orientation", "packing", "pdf_normal", "pdf_tangential", "pdf_torque",
+                                      "strain_series", NULL};
+
+static bool numbered(const char *name, const char *prefix, const char *suffix) {
+    const size_t p = strlen(prefix), n = strlen(name), q = strlen(suffix);
+    if (n != p + 5 + q || strncmp(name, prefix, p) != 0 || strcmp(name + p + 5, suffix) != 0) return false;
+    for (size_t k = p; k < p + 5; k++)
+        if (name[k] < '0' || name[k] > '9') return false;
+    return true;
+}
+
+/* Whether a name (from walk) is one that rollcd writes in a run folder. */
+static bool run_name(const char *name) {
     if (listed(RUN_FILES, name)) return true;
-    const char *slash = strchr(name, '/');
-    if (!slash || !slash[1]) return false;
-    char folder[64];
-    snprintf(folder, sizeof folder, "%.*s", (int)(slash - name), name);
-    return listed(RUN_FOLDERS, folder);
+    if (numbered(name, "snapshots/snapshot_", ".h5") || numbered(name, "vtk/particles_", ".vtp") ||
+        numbered(name, "vtk/contacts_", ".vtp"))
+        return true;
+    if (strncmp(name, "figures/", 8) != 0) return false;
+    const char *base = name + 8, *dot = strrchr(base, '.');
+    if (!dot || !(strcmp(dot, ".dat") == 0 || strcmp(dot, ".gp") == 0 || strcmp(dot, ".png") == 0 ||
+                  strcmp(dot, ".svg") == 0))
+        return false;
+    for (int k = 0; FIGURES[k]; k++)
+        if (strlen(FIGURES[k]) == (size_t)(dot - base) && strncmp(base, FIGURES[k], (size_t)(dot - base)) == 0)
+            return true;
+    return false;
+}
+
+/* A writer's leftover temporary (io/atomic_file.h: .NAME.tmp.HOST.PID,
+ * left by a process killed while writing) of a file of the run or of one
+ * in keep: junk that may go with the run. */
+static bool leftover(const char *name, const char *const *keep) {
+    const char *slash = strrchr(name, '/'), *base = slash ? slash + 1 : name;
+    const char *tmp = strstr(base, ".tmp.");
+    if (base[0] != '.' || !tmp || tmp == base + 1) return false;
+    char file[600];
+    snprintf(file, sizeof file, "%.*s%.*s", slash ? (int)(slash - name + 1) : 0, name, (int)(tmp - base - 1), base + 1);
+    return run_name(file) || listed(keep, file);
+}
+
+/* A run's config.ini is rollcd's resolved configuration; a hand-written
+ * one in a folder is not a run. */
+static bool run_config(const char *dir) {
+    char path[4400], line[64] = "";
+    snprintf(path, sizeof path, "%s/config.ini", dir);
+    FILE *f = fopen(path, "r");
+    if (!f) return false;
+    const bool read = fgets(line, sizeof line, f) != NULL;
+    fclose(f);
+    return read && strncmp(line, "# rollcd resolved configuration", 31) == 0;
+}
+
+/* Whether a name in dir is a sign of a run there: any name rollcd writes,
+ * but config.ini only as rollcd writes it. */
+static bool run_sign(const char *dir, const char *name) {
+    return strcmp(name, "config.ini") == 0 ? run_config(dir) : run_name(name);
 }
 
 void rcdRunFolder_AddManifest(rcdJson *summary, const char *dir) {
@@ -104,7 +165,7 @@ void rcdRunFolder_AddManifest(rcdJson *summary, const char *dir) {
     rcdJson files = rcdJson_Array(summary, "files");
     bool summary_listed = false;
     for (int k = 0; k < all.count; k++) {
-        if (!run_file(all.names[k])) continue;
+        if (!run_name(all.names[k])) continue;
         summary_listed = summary_listed || strcmp(all.names[k], "summary.json") == 0;
         rcdJson_ArrayString(&files, all.names[k]);
     }
@@ -151,7 +212,7 @@ int rcdRunFolder_Prepare(const char *dir, bool overwrite, const char *const *kee
         return 1;
     }
     bool holds_run = false;
-    for (int k = 0; k < all.count && !holds_run; k++) holds_run = run_file(all.names[k]);
+    for (int k = 0; k < all.count && !holds_run; k++) holds_run = run_sign(dir, all.names[k]);
     if (!holds_run) {
         rcdRunFolder_FreeList(all.names, all.count);
         return 0;
@@ -179,7 +240,8 @@ int rcdRunFolder_Prepare(const char *dir, bool overwrite, const char *const *kee
     for (int k = 0; k < all.count && status == 0; k++) {
         const char *name = all.names[k];
         /* analysis.json is rollcd analyze's, written after the manifest. */
-        bool in_manifest = (!by_manifest && run_file(name)) || strcmp(name, "analysis.json") == 0;
+        bool in_manifest = (!by_manifest && run_name(name)) || strcmp(name, "analysis.json") == 0 ||
+                           leftover(name, keep);
         for (int m = 0; by_manifest && m < manifest_count && !in_manifest; m++)
             in_manifest = strcmp(manifest[m], name) == 0;
         if (!in_manifest && !listed(keep, name)) {

@@ -21,6 +21,11 @@
  * could not be removed. */
 int rcdRunFolder_Prepare(const char *dir, bool overwrite, const char *const *keep, char *message, size_t capacity);
 
+/* The files a study case's folder holds beside its run (the sweep's: the
+ * case's input, log, last error and lock), which stay when it starts
+ * again. */
+extern const char *const rcdRunFolder_StudyCaseFiles[];
+
 /* The manifest of the run in dir, as summary.json's "files": every file
  * the run wrote, summary.json included, relative to dir. */
 void rcdRunFolder_AddManifest(rcdJson *summary, const char *dir);

@@ -777,9 +777,8 @@ int rcdCommand_Resume(int argc, char **argv) {
         printf("rollcd resume: %s has no checkpoint yet; starting the run again\n", dir);
         /* The unfinished run's own files go; a study case's input and log
          * stay beside it. */
-        static const char *const keep[] = {"case.ini", "log.txt", NULL};
         char refusal[9000];
-        const int prepared = rcdRunFolder_Prepare(dir, true, keep, refusal, sizeof refusal);
+        const int prepared = rcdRunFolder_Prepare(dir, true, rcdRunFolder_StudyCaseFiles, refusal, sizeof refusal);
         if (prepared != 0) {
             fprintf(stderr, "rollcd resume: %s\n", refusal);
             return prepared;

@@ -76,8 +76,7 @@ static rcdCaseOutcome spawn(const rcdStudy *study, const char *self, rcdCaseRun 
         /* A case stopped before its first checkpoint starts again: its old
          * run's files go first; the sweep's own (the case's input, log,
          * last error and lock) stay. */
-        static const char *const keep[] = {"case.ini", "log.txt", "error.txt", ".lock", NULL};
-        if (rcdRunFolder_Prepare(dir, true, keep, message, capacity) != 0) return RCD_CASE_OUTCOME_FAILED;
+        if (rcdRunFolder_Prepare(dir, true, rcdRunFolder_StudyCaseFiles, message, capacity) != 0) return RCD_CASE_OUTCOME_FAILED;
     }
     const int log_fd = open(log_path, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0666);
     if (log_fd < 0) {

@@ -166,7 +166,7 @@ static bool get_mean(rcdByteReader *r, rcdRunningMean *m) {
     m->open_sum = rcdBytes_GetDouble(r);
     m->open_count = rcdBytes_GetInt(r);
     m->batch_count = batches >= 0 && batches <= RCD_BATCH_CAPACITY ? (int)batches : 0;
-    return batches >= 0 && batches <= RCD_BATCH_CAPACITY && m->count >= 0 && m->batch_size >= 0 &&
+    return batches >= 0 && batches <= RCD_BATCH_CAPACITY && m->count >= 0 && m->batch_size >= 1 &&
            m->open_count >= 0 && isfinite(m->sum) && isfinite(m->open_sum);
 }
 
