@@ -73,6 +73,22 @@ int main(void) {
     CHECK(strcmp(read_all(path), "fourth") == 0);
     CHECK(entries(folder) == 1);
 
+    /* A temporary name already taken (another container with the same host
+     * name and PID) is passed over, and left alone. */
+    char taken[512];
+    snprintf(taken, sizeof taken, "%s/.result.txt.tmp.%s.%ld.0", folder, host, (long)getpid());
+    FILE *squatter = fopen(taken, "w");
+    CHECK(squatter != NULL);
+    if (squatter) {
+        fputs("theirs", squatter);
+        fclose(squatter);
+    }
+    CHECK(rcdAtomicFile_Open(&f, path) == 0 && f.temporary && strcmp(f.temporary, taken) != 0);
+    fputs("fifth", f.stream);
+    CHECK(rcdAtomicFile_Commit(&f) == 0);
+    CHECK(strcmp(read_all(path), "fifth") == 0 && strcmp(read_all(taken), "theirs") == 0);
+    unlink(taken);
+
     /* A missing folder. */
     char missing[300];
     snprintf(missing, sizeof missing, "%s/no/such/file", folder);

@@ -6,40 +6,47 @@
 #include <string.h>
 #include <unistd.h>
 
-static char *temporary_name(const char *path) {
+/* DIR/.NAME.tmp.HOST.PID.K: K counts this process's attempts, so that a
+ * name already taken (two containers with one host name and PID writing a
+ * shared folder) is passed over rather than shared. */
+static char *temporary_name(const char *path, unsigned attempt) {
     char host[64] = "host";
     gethostname(host, sizeof host);
     host[sizeof host - 1] = '\0';
     const char *slash = strrchr(path, '/');
     const int folder_length = slash ? (int)(slash - path + 1) : 0;
     const char *name = slash ? slash + 1 : path;
-    const size_t size = strlen(path) + strlen(host) + 48;
+    const size_t size = strlen(path) + strlen(host) + 64;
     char *temporary = malloc(size);
-    if (temporary) snprintf(temporary, size, "%.*s.%s.tmp.%s.%ld", folder_length, path, name, host, (long)getpid());
+    if (temporary)
+        snprintf(temporary, size, "%.*s.%s.tmp.%s.%ld.%u", folder_length, path, name, host, (long)getpid(), attempt);
     return temporary;
 }
 
 static int begin(rcdAtomicFile *f, const char *path, int *fd) {
     memset(f, 0, sizeof *f);
     f->path = strdup(path);
-    f->temporary = f->path ? temporary_name(path) : NULL;
-    if (!f->temporary) {
-        free(f->path);
-        memset(f, 0, sizeof *f);
-        return ENOMEM;
-    }
-    /* Created here, with the usual 0666 & ~umask permissions, so that a
-     * failure is a plain errno ("No such file or directory", "Permission
-     * denied") whoever writes the file. */
-    *fd = open(f->temporary, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-    if (*fd < 0) {
-        const int error = errno;
-        free(f->path);
+    if (!f->path) return ENOMEM;
+    int error = 0;
+    for (unsigned attempt = 0; attempt < 100; attempt++) {
+        f->temporary = temporary_name(path, attempt);
+        if (!f->temporary) {
+            error = ENOMEM;
+            break;
+        }
+        /* Created here, exclusively, with the usual 0666 & ~umask
+         * permissions, so that a failure is a plain errno ("No such file
+         * or directory", "Permission denied") whoever writes the file. */
+        *fd = open(f->temporary, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        if (*fd >= 0) return 0;
+        error = errno;
         free(f->temporary);
-        memset(f, 0, sizeof *f);
-        return error;
+        f->temporary = NULL;
+        if (error != EEXIST) break;
     }
-    return 0;
+    free(f->path);
+    memset(f, 0, sizeof *f);
+    return error;
 }
 
 int rcdAtomicFile_Begin(rcdAtomicFile *f, const char *path) {

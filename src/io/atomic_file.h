@@ -4,8 +4,9 @@
  * reader, or a crash, sees the old file or the new one, never a part.
  *
  * The file is written under a temporary name beside its final path,
- * DIR/.NAME.tmp.HOST.PID (named after the host and the process, since Slurm
- * tasks or MPI ranks on several nodes may write into one shared folder),
+ * DIR/.NAME.tmp.HOST.PID.K (named after the host and the process, since
+ * Slurm tasks or MPI ranks on several nodes may write into one shared
+ * folder, and created exclusively, K counting past a name already taken),
  * then flushed, synced and renamed onto the path, and the folder synced
  * (best effort) so that the rename itself persists. */
 #ifndef ROLLCD_IO_ATOMIC_FILE_H
