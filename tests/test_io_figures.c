@@ -13,32 +13,21 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "io_helpers.h"
 #include "rollcd/analysis.h"
 #include "rollcd/figures.h"
 
 /* ------------------------------------------------------------ helpers */
 
-static char *join(const char *folder, const char *name, const char *suffix) {
+static char *figure_path(const char *folder, const char *name, const char *suffix) {
     size_t length = strlen(folder) + strlen(name) + strlen(suffix) + 2;
     char *path = malloc(length);
     snprintf(path, length, "%s/%s%s", folder, name, suffix);
     return path;
 }
 
-/* Whether a writer's temporary (io/atomic_file.h: .NAME.tmp.HOST.PID) is
- * left in folder. */
-static bool temporaries_left(const char *folder) {
-    DIR *dir = opendir(folder);
-    if (!dir) return true;
-    bool found = false;
-    for (struct dirent *entry; (entry = readdir(dir)) != NULL;)
-        if (strstr(entry->d_name, ".tmp.")) found = true;
-    closedir(dir);
-    return found;
-}
-
 static bool exists(const char *folder, const char *name, const char *suffix) {
-    char *path = join(folder, name, suffix);
+    char *path = figure_path(folder, name, suffix);
     struct stat info;
     bool ok = stat(path, &info) == 0;
     free(path);
@@ -64,7 +53,7 @@ static char *slurp(const char *path, long *size) {
  * list of numbers (NaN allowed); -1 when a row does not parse. columns > 0
  * counts only rows of that many numbers. */
 static int data_rows(const char *folder, const char *name, int columns_wanted) {
-    char *path = join(folder, name, ".dat");
+    char *path = figure_path(folder, name, ".dat");
     char *data = slurp(path, NULL);
     free(path);
     if (!data) return -1;
@@ -96,7 +85,7 @@ static int data_rows(const char *folder, const char *name, int columns_wanted) {
 /* NAME.png is a real PNG of some size, NAME.svg an SVG document, and the
  * data file has the expected rows. */
 static void check_figure(const char *folder, const char *name, int columns, int rows) {
-    char *png = join(folder, name, ".png");
+    char *png = figure_path(folder, name, ".png");
     long size = 0;
     char *data = slurp(png, &size);
     static const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
@@ -108,7 +97,7 @@ static void check_figure(const char *folder, const char *name, int columns, int 
     if (!data || size <= 3000) fprintf(stderr, "  figure %s: bad PNG (%ld bytes)\n", name, size);
     free(data);
     free(png);
-    char *svg = join(folder, name, ".svg");
+    char *svg = figure_path(folder, name, ".svg");
     data = slurp(svg, &size);
     CHECK(data != NULL && strstr(data, "<svg") != NULL);
     free(data);
@@ -131,7 +120,7 @@ static void remove_tree(const char *folder) {
     struct dirent *entry;
     while ((entry = readdir(dir))) {
         if (!strcmp(entry->d_name, ".") || !strcmp(entry->d_name, "..")) continue;
-        char *path = join(folder, entry->d_name, "");
+        char *path = figure_path(folder, entry->d_name, "");
         struct stat info;
         if (stat(path, &info) == 0 && S_ISDIR(info.st_mode))
             remove_tree(path);
@@ -413,7 +402,7 @@ int main(void) {
 
     /* The scripts carry the fitted guides and the article's labels. */
     {
-        char *path = join(figures, "pdf_normal", ".gp");
+        char *path = figure_path(figures, "pdf_normal", ".gp");
         char *script = slurp(path, NULL);
         free(path);
         CHECK(script && strstr(script, "alpha_1 = 0.37") && strstr(script, "beta_1 = 0.81"));
@@ -421,13 +410,13 @@ int main(void) {
         CHECK(script && strstr(script, "set logscale xy"));
         free(script);
         /* The model curve's prefactor is exact: P = 0.6 x^-0.37 below 1. */
-        path = join(figures, "pdf_normal", ".dat");
+        path = figure_path(figures, "pdf_normal", ".dat");
         script = slurp(path, NULL);
         free(path);
         char *fit = script ? strstr(script, "# fit below the mean: P = 0.6 x^-0.37") : NULL;
         CHECK(fit != NULL);
         free(script);
-        path = join(figures, "force_levels", ".gp");
+        path = figure_path(figures, "force_levels", ".gp");
         script = slurp(path, NULL);
         free(path);
         CHECK(script && strstr(script, "xi0_0 = ") && strstr(script, "ξ_0"));
@@ -439,7 +428,7 @@ int main(void) {
     status = rcdFigure_Orientation(&def, "s2_orientation", &orientation, message, sizeof message);
     CHECK(status == RCD_OK);
     check_figure(folder, "s2_orientation", 3, 2 * ANGLE_BINS + 1);
-    CHECK(!temporaries_left(folder));
+    CHECK(no_temporaries(folder));
     CHECK_OK(rcdFigure_Render(&def, "s2_orientation", message, sizeof message));
 
     /* ---- absent inputs are skipped */
@@ -475,7 +464,7 @@ int main(void) {
     CHECK(exists(folder, "lost", ".dat") && exists(folder, "lost", ".gp") && !exists(folder, "lost", ".png"));
 
     {
-        char *path = join(folder, "broken", ".gp");
+        char *path = figure_path(folder, "broken", ".gp");
         FILE *file = fopen(path, "w");
         free(path);
         if (file) {

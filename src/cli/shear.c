@@ -224,7 +224,7 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
     const double sweeps = steps > 0 ? (double)(counters.sweeps - run->sweeps_at_last) / (double)steps : 0.0;
     run->steps_at_last = counters.steps;
     run->sweeps_at_last = counters.sweeps;
-    const double d2 = run->mean_diameter * run->mean_diameter;
+    const double d2 = run->test.packing.mean_diameter * run->test.packing.mean_diameter;
     fprintf(run->series, "%.6f,%.6f,%.6f,%.4f,%.6f,%.4f,%.4f,%.4f,%.2f,%.3e,%.3e", p->strain, p->wall_ratio,
             m.mu_star, m.volume / d2, p->height, m.network.coordination, m.sliding_fraction, m.rolling_fraction,
             sweeps, p->stats.residual, p->stats.max_overlap);
@@ -431,7 +431,6 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
             goto done;
         }
         sdef.mean_diameter = run.test.packing.mean_diameter;
-        run.mean_diameter = run.test.packing.mean_diameter;
         run.resumed_strain = run.test.state.strain;
         printf("resuming %s at strain %.4f (step %lld of the shear)\n", dir, run.test.state.strain,
                (long long)run.test.state.steps);
@@ -452,7 +451,6 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
                rep->initial_solid_fraction, rep->settle_steps, run.settle_seconds,
                rep->settled ? "" : " (step limit: NOT at rest)");
         sdef.mean_diameter = rep->mean_diameter;
-        run.mean_diameter = rep->mean_diameter;
         const rcdShearMeasurementDef mdef = rcdShearRun_MeasurementDef(&config, rep->mean_diameter);
         if (rcdShearMeasurement_Init(&run.test.measurement, &mdef) != RCD_OK) {
             fprintf(stderr, "%s: cannot start the measurements\n", command);

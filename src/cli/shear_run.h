@@ -15,7 +15,6 @@
 
 typedef struct ShearRun {
     const rcdConfig *config;
-    double mean_diameter;
     FILE *series; /* DIR/timeseries.csv.partial until the run ends */
     /* The shear test itself: packing report, protocol state and the
      * article's measurements (rcdShearTest, src/lab); the rest of this
