@@ -1,5 +1,10 @@
 cmake_minimum_required(VERSION 3.20)
-project(rollcd VERSION 0.1.0 LANGUAGES C)
+# The release is written once, in include/rollcd/version.h.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/rollcd/version.h rollcd_version_line
+     REGEX "^#define ROLLCD_VERSION_STRING \"[0-9]+\\.[0-9]+\\.[0-9]+\"$")
+string(REGEX MATCH "[0-9]+\\.[0-9]+\\.[0-9]+" rollcd_version "${rollcd_version_line}")
+project(rollcd VERSION ${rollcd_version} LANGUAGES C)
+include(GNUInstallDirs)
 
 set(CMAKE_C_STANDARD 17)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -50,6 +55,7 @@ pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 # shear run and its measurements) reads its packings with it. `rollcd` is all of them. tests/test_layers.py checks, from
 # the object files' symbols, that no layer calls a layer above it or beside
 # it and that no two files call each other in a loop.
+file(GLOB ROLLCD_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/rollcd/*.h)
 add_library(rollcd_util INTERFACE)
 target_include_directories(rollcd_util INTERFACE ${PROJECT_SOURCE_DIR}/include)
 function(rollcd_layer layer)
@@ -61,6 +67,15 @@ function(rollcd_layer layer)
   target_link_libraries(rollcd_${layer} PUBLIC ${ARGN})
 endfunction()
 rollcd_layer(engine rollcd_util m)
+# The source revision (git commit, "-modified" with local changes) that
+# rcdVersion_SourceRevision, `rollcd --version`, summary.json and a study
+# case's log name.
+add_custom_target(rollcd_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DOUTPUT=${PROJECT_BINARY_DIR}/generated/rollcd_revision.h -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/rollcd_revision.h)
+add_dependencies(rollcd_engine rollcd_revision)
+target_include_directories(rollcd_engine PRIVATE ${PROJECT_BINARY_DIR}/generated)
 rollcd_layer(analysis rollcd_engine)
 rollcd_layer(lab rollcd_analysis rollcd_engine)
 rollcd_layer(io rollcd_lab rollcd_analysis rollcd_engine PkgConfig::HDF5 PkgConfig::INIH)
@@ -83,19 +98,83 @@ else()
   message(STATUS "OpenMP off or not found: the coloured solver runs on one thread")
 endif()
 
+# The installed library: librollcd.a and librollcd.so.MAJOR (soname), both
+# from one position-independent compile of every layer's sources. The layer
+# libraries above stay the build's own: the command, tests and benchmarks
+# link them, without position-independent code. Not in the sanitizer and
+# fuzz builds, whose objects need their runtimes in every program linking
+# them.
+option(ROLLCD_LIBRARY "Build librollcd (static and shared) with its pkg-config file and CMake package" ON)
+if(ROLLCD_LIBRARY AND NOT ROLLCD_SANITIZE AND NOT ROLLCD_FUZZ)
+  set(ROLLCD_BUILDS_LIBRARY ON)
+  set(library_sources "")
+  foreach(layer engine analysis lab io plot)
+    file(GLOB layer_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${layer}/*.c)
+    list(APPEND library_sources ${layer_sources})
+  endforeach()
+  add_library(rollcd_library_objects OBJECT ${library_sources})
+  set_target_properties(rollcd_library_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(rollcd_library_objects PRIVATE
+    ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/generated)
+  target_link_libraries(rollcd_library_objects PRIVATE PkgConfig::HDF5 PkgConfig::INIH)
+  add_dependencies(rollcd_library_objects rollcd_revision)
+  add_library(rollcd_shared SHARED $<TARGET_OBJECTS:rollcd_library_objects>)
+  add_library(rollcd_static STATIC $<TARGET_OBJECTS:rollcd_library_objects>)
+  set_target_properties(rollcd_shared PROPERTIES OUTPUT_NAME rollcd EXPORT_NAME rollcd
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  set_target_properties(rollcd_static PROPERTIES OUTPUT_NAME rollcd EXPORT_NAME rollcd_static)
+  foreach(library rollcd_shared rollcd_static)
+    target_include_directories(${library} INTERFACE
+      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  endforeach()
+  # The shared library carries its dependencies (DT_NEEDED); the static one
+  # hands them on to whatever links it.
+  target_link_libraries(rollcd_shared PRIVATE PkgConfig::HDF5 PkgConfig::INIH PUBLIC m)
+  target_link_libraries(rollcd_static INTERFACE PkgConfig::HDF5 PkgConfig::INIH m)
+  set(ROLLCD_PC_OPENMP "")
+  set(ROLLCD_PACKAGE_OPENMP OFF)
+  if(ROLLCD_OPENMP AND OpenMP_C_FOUND)
+    target_link_libraries(rollcd_library_objects PRIVATE OpenMP::OpenMP_C)
+    target_link_libraries(rollcd_shared PRIVATE OpenMP::OpenMP_C)
+    target_link_libraries(rollcd_static INTERFACE OpenMP::OpenMP_C)
+    set(ROLLCD_PC_OPENMP "${OpenMP_C_FLAGS}")
+    set(ROLLCD_PACKAGE_OPENMP ON)
+  endif()
+  install(TARGETS rollcd_shared rollcd_static EXPORT rollcdTargets
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(FILES ${ROLLCD_PUBLIC_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rollcd)
+  # pkg-config: relocatable (the prefix is found from the file's own
+  # place), with the run path, so that a program built with
+  # `pkg-config --cflags --libs rollcd` runs from any prefix as it is.
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+    set(ROLLCD_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+  else()
+    string(REGEX REPLACE "[^/]+" ".." pc_up "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+    set(ROLLCD_PC_PREFIX "\${pcfiledir}/${pc_up}")
+  endif()
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/rollcd.pc.in ${PROJECT_BINARY_DIR}/rollcd.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/rollcd.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+  # CMake: find_package(rollcd) gives rollcd::rollcd (shared) and
+  # rollcd::rollcd_static.
+  include(CMakePackageConfigHelpers)
+  set(ROLLCD_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/rollcd)
+  install(EXPORT rollcdTargets NAMESPACE rollcd:: DESTINATION ${ROLLCD_CMAKE_DIR})
+  configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/rollcdConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/rollcdConfig.cmake INSTALL_DESTINATION ${ROLLCD_CMAKE_DIR})
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/rollcdConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/rollcdConfig.cmake ${PROJECT_BINARY_DIR}/rollcdConfigVersion.cmake
+    DESTINATION ${ROLLCD_CMAKE_DIR})
+else()
+  set(ROLLCD_BUILDS_LIBRARY OFF)
+endif()
+
 file(GLOB ROLLCD_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.c)
-# The source revision (git commit, "-modified" with local changes) that
-# `rollcd --version`, summary.json and a study case's log name.
-add_custom_target(rollcd_revision
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-          -DOUTPUT=${PROJECT_BINARY_DIR}/generated/rollcd_revision.h -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
-  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/rollcd_revision.h)
 add_executable(rollcd_cli ${ROLLCD_CLI_SOURCES})
-add_dependencies(rollcd_cli rollcd_revision)
 set_target_properties(rollcd_cli PROPERTIES OUTPUT_NAME rollcd)
-target_include_directories(rollcd_cli PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/generated)
-target_compile_definitions(rollcd_cli PRIVATE ROLLCD_VERSION="${PROJECT_VERSION}")
+target_include_directories(rollcd_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rollcd_cli PRIVATE rollcd PkgConfig::CJSON)
+install(TARGETS rollcd_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # MPI is optional: without it `rollcd sweep` runs its local pool and Slurm
 # arrays, and only `mpirun ... rollcd sweep` is refused (src/cli/sweep_mpi.c).
 find_package(MPI COMPONENTS C)

@@ -58,6 +58,21 @@ typedef struct rcdFrame {
  * or not (0, 1) at a wall, a non-finite position, gap, force or torque. */
 rcdStatus rcdFrame_Validate(const rcdFrame *frame);
 
+/* Buffers that a world's frames are read into, grown as needed: start from
+ * a zeroed one, release it with rcdFrameBuffer_Free. */
+typedef struct rcdFrameBuffer {
+    rcdDiskState *disks;
+    int disk_capacity;
+    rcdContactData *contacts;
+    int contact_capacity;
+} rcdFrameBuffer;
+
+/* The world's disks, the enforced contacts of its last step and its walls
+ * as a frame whose arrays are the buffer's (valid until the buffer next
+ * grows or is freed). RCD_ERR_OUT_OF_MEMORY when the buffer cannot grow. */
+rcdStatus rcdFrame_FromWorld(const rcdWorld *world, rcdFrameBuffer *buffer, rcdFrame *frame);
+void rcdFrameBuffer_Free(rcdFrameBuffer *buffer);
+
 /* How contacts are classified. The coefficients are the ones the run used:
  * walls inhibit sliding and rolling with INFINITY, so such a contact is
  * never sliding nor rolling. */

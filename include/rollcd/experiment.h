@@ -111,6 +111,99 @@ rcdStatus rcdShearTest_Save(const rcdShearTest *test, uint8_t **image, size_t *s
  * measurement all the same). */
 bool rcdShearTest_Load(rcdShearTest *test, const rcdShearMeasurementDef *def, const uint8_t *image, size_t size);
 
+/* The time series of a shear test (timeseries.csv): one row of these
+ * columns per measurement. */
+enum { RCD_SERIES_COLUMN_COUNT = 23 };
+typedef struct rcdSeriesColumn {
+    const char *name;   /* timeseries.csv's header */
+    const char *unit;   /* timeseries_units.csv's: "1", "d", "<d>^2", "sigma" */
+    const char *format; /* the printf conversion timeseries.csv writes it with */
+} rcdSeriesColumn;
+
+/* Column k in [0, RCD_SERIES_COLUMN_COUNT); NULL otherwise. */
+const rcdSeriesColumn *rcdShearSeries_Column(int column);
+/* One measurement's row: the protocol's progress, the frame's measures
+ * (rcdShearMeasurement_Observe), the mean sweeps per step since the last
+ * row, and <d>. */
+void rcdShearSeries_Row(const rcdShearProgress *progress, const rcdSnapshotMeasures *measures, double sweeps,
+                        double mean_diameter, double row[RCD_SERIES_COLUMN_COUNT]);
+
+/* The largest overlap a rigid-contact run should keep, in <d> (the design's
+ * bound for quasi-static shear): a run past it is flagged, not stopped. */
+#define RCD_OVERLAP_BOUND 1e-3
+
+/* The steady-state measures a summary reports, in its order, with their
+ * keys ("mu_star", "mu_star_wall", "mu_s_nr", ..., "sigma_yy", ...) and
+ * their standard errors' ("mu_star_error", ...). */
+typedef struct rcdMeasureKey {
+    rcdMeasureId id;
+    const char *key, *error_key;
+} rcdMeasureKey;
+const rcdMeasureKey *rcdShearSummary_MeasureKeys(int *count);
+
+/* One value of a finished test's summary (summary.json's numbers and
+ * flags): flag values are 0 or 1, undefined ones NAN. */
+typedef struct rcdSummaryValue {
+    const char *name;
+    double value;
+    bool flag;
+} rcdSummaryValue;
+enum { RCD_SUMMARY_VALUE_CAPACITY = 96 };
+
+/* A finished test's summary from its state, its protocol's summary and
+ * results, the shear definition it ran with: mu_s, mu_r, each steady
+ * measure as KEY and KEY_error, the PDF fits, xi0, the sample and the
+ * solver's statistics. Writes up to capacity values and returns how many
+ * there are (at most RCD_SUMMARY_VALUE_CAPACITY). */
+int rcdShearTest_Summarize(const rcdShearTest *test, const rcdShearDef *def, const rcdShearSummary *summary,
+                           const rcdShearResults *results, rcdSummaryValue *out, int capacity);
+/* Which of the three cases xi0 is (docs/ANALYSIS.md): "crossed", "never
+ * negative" (xi0 = 0) or "negative throughout". */
+const char *rcdShearResults_Xi0Status(const rcdShearResults *results);
+
+/* A whole shear test in memory, no files: the packing built and settled,
+ * sheared to def.shear.strain with a measurement every sample_strain, and
+ * its summary; what `rollcd shear` runs, less its files, snapshots and
+ * checkpoints. The library's way to script a test (the Python package). */
+typedef struct rcdShearLabDef {
+    rcdPackingDef packing;
+    rcdWorldDef world;   /* solver settings and coefficients */
+    rcdShearDef shear;   /* mean_diameter and observe_interval are set from the packing and sample_strain */
+    double sample_strain; /* strain between measurements, > 0 */
+    double pdf_strain;    /* strain between frames pooled into the force PDFs; 0: every steady one */
+} rcdShearLabDef;
+
+/* The defaults of rcdDefaultPackingDef, rcdDefaultWorldDef and
+ * rcdDefaultShearDef; sample_strain 0.01, pdf_strain 0.05. */
+rcdShearLabDef rcdDefaultShearLabDef(void);
+
+/* Called at every measurement with the world and the row of the series
+ * (RCD_SERIES_COLUMN_COUNT values); a non-zero return stops the run
+ * (RCD_ERR_STATE). */
+typedef int (*rcdShearSampleCallback)(const rcdWorld *world, const double *row, void *user);
+
+typedef struct rcdShearLab rcdShearLab;
+
+/* Builds and settles the packing (rcdPacking_Create); *out is NULL on failure. */
+rcdStatus rcdShearLab_Create(const rcdShearLabDef *def, rcdShearLab **out);
+/* Shears to the target strain, calling callback (may be NULL) at each
+ * measurement, then finishes the measurements. Once per lab: a second call
+ * is RCD_ERR_STATE. A fault stops it with RCD_ERR_NUMERICAL, the test's
+ * state saying which. */
+rcdStatus rcdShearLab_Run(rcdShearLab *lab, rcdShearSampleCallback callback, void *user);
+/* The world: the settled packing before the run, the sheared one after. */
+rcdWorld *rcdShearLab_GetWorld(rcdShearLab *lab);
+/* The test's packing report, protocol state and measurements. */
+const rcdShearTest *rcdShearLab_GetTest(const rcdShearLab *lab);
+/* After a finished run: its results, and its summary as rcdShearTest_Summarize;
+ * NULL and 0 before. */
+const rcdShearResults *rcdShearLab_GetResults(const rcdShearLab *lab);
+int rcdShearLab_GetSummary(const rcdShearLab *lab, rcdSummaryValue *out, int capacity);
+/* Why the last run stopped early, one line ("" when it did not): the
+ * fault and its value, a measurement that failed, or the callback. */
+const char *rcdShearLab_GetMessage(const rcdShearLab *lab);
+void rcdShearLab_Destroy(rcdShearLab *lab);
+
 #ifdef __cplusplus
 }
 #endif

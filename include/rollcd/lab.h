@@ -3,6 +3,7 @@
 #ifndef ROLLCD_LAB_H
 #define ROLLCD_LAB_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "rollcd/rollcd.h"
@@ -197,6 +198,9 @@ rcdStatus rcdShear_Start(rcdWorld *world, const rcdShearDef *def, rcdShearState 
  * state belongs to (or its restored copy). */
 rcdStatus rcdShear_Continue(rcdWorld *world, const rcdShearDef *def, rcdShearState *state,
                             rcdShearObserver observer, void *user, rcdShearSummary *summary);
+/* One line saying where and why the run stopped on its fault: "stopped at
+ * step S (strain G): runaway velocity: largest disk speed V (limit W)". */
+void rcdShearState_DescribeFault(const rcdShearState *state, char *message, size_t capacity);
 
 #ifdef __cplusplus
 }

@@ -64,28 +64,19 @@ void rcdJson_Measure(rcdJson *j, const rcdMeasureAverages *a, rcdMeasureId id, c
     rcdJson_Number(j, error_key, e.error_defined ? e.standard_error : NAN);
 }
 
-void rcdJson_Averages(rcdJson *j, const rcdMeasureAverages *a) {
-    rcdJson_Measure(j, a, RCD_MEASURE_MU_STAR, "mu_star");
-    rcdJson_Measure(j, a, RCD_MEASURE_WALL_RATIO, "mu_star_wall");
+void rcdJson_Partials(rcdJson *j, const rcdMeasureAverages *a) {
     rcdJson partial = rcdJson_Nested(j, "mu_partial");
     rcdJson_Number(&partial, "s_nr", rcdMeasure_Mean(a, RCD_MEASURE_MU_S_NR));
     rcdJson_Number(&partial, "ns_r", rcdMeasure_Mean(a, RCD_MEASURE_MU_NS_R));
     rcdJson_Number(&partial, "s_r", rcdMeasure_Mean(a, RCD_MEASURE_MU_S_R));
     rcdJson_Number(&partial, "ns_nr", rcdMeasure_Mean(a, RCD_MEASURE_MU_NS_NR));
-    static const struct {
-        rcdMeasureId id;
-        const char *key;
-    } fields[] = {
-        {RCD_MEASURE_MU_S_NR, "mu_s_nr"}, {RCD_MEASURE_MU_NS_R, "mu_ns_r"}, {RCD_MEASURE_MU_S_R, "mu_s_r"},
-        {RCD_MEASURE_MU_NS_NR, "mu_ns_nr"}, {RCD_MEASURE_PRESSURE, "sigma_yy"}, {RCD_MEASURE_SHEAR_STRESS, "tau"},
-        {RCD_MEASURE_K, "k"}, {RCD_MEASURE_SOLID_FRACTION, "nu"}, {RCD_MEASURE_LOAD_SOLID_FRACTION, "nu_star"},
-        {RCD_MEASURE_COORDINATION, "z"}, {RCD_MEASURE_LOAD_COORDINATION, "z_load"},
-        {RCD_MEASURE_SLIDING_FRACTION, "sliding_fraction"}, {RCD_MEASURE_ROLLING_FRACTION, "rolling_fraction"},
-        {RCD_MEASURE_ANISOTROPY, "anisotropy"}, {RCD_MEASURE_SIGNED_ANISOTROPY, "signed_anisotropy"},
-        {RCD_MEASURE_WALL_SLIDING_FRACTION, "wall_sliding_fraction"},
-        {RCD_MEASURE_WALL_ROLLING_FRACTION, "wall_rolling_fraction"},
-    };
-    for (size_t k = 0; k < sizeof fields / sizeof fields[0]; k++) rcdJson_Measure(j, a, fields[k].id, fields[k].key);
+}
+
+void rcdJson_Averages(rcdJson *j, const rcdMeasureAverages *a) {
+    int count = 0;
+    const rcdMeasureKey *keys = rcdShearSummary_MeasureKeys(&count);
+    for (int k = 0; k < count; k++) rcdJson_Measure(j, a, keys[k].id, keys[k].key);
+    rcdJson_Partials(j, a);
 }
 
 /* The root's text with a final newline, freed with free(); NULL when any

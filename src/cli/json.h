@@ -12,6 +12,7 @@
 #include <cJSON.h>
 
 #include "rollcd/analysis.h"
+#include "rollcd/experiment.h"
 
 typedef struct rcdJson {
     cJSON *object;
@@ -36,6 +37,8 @@ void rcdJson_Measure(rcdJson *j, const rcdMeasureAverages *a, rcdMeasureId id, c
  * mu*, the wall ratio, partial coefficients, stresses, k, nu, nu*, z, z*,
  * fractions and anisotropies, each with its error. */
 void rcdJson_Averages(rcdJson *j, const rcdMeasureAverages *a);
+/* The partial coefficients' means as one object, "mu_partial". */
+void rcdJson_Partials(rcdJson *j, const rcdMeasureAverages *a);
 
 /* Writes the root, indented, to path atomically (io/atomic_file.h) or to a
  * stream, and frees it. Returns 0, or an errno (ENOMEM for a failed

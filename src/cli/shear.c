@@ -24,16 +24,15 @@
 #include "io/atomic_file.h"
 #include "cli/study.h"
 
-/* The largest overlap a rigid-contact run should keep, in <d> (the design's
- * bound for quasi-static shear): a run past it is flagged, not stopped. */
-#define RCD_OVERLAP_BOUND 1e-3
-
-/* timeseries.csv's header, and the units of its columns (timeseries_units.csv). */
-#define SERIES_HEADER                                                                                            \
-    "strain,wall_ratio,mu_star,volume_over_d2,y_wall,z,sliding_fraction,rolling_fraction,sweeps,residual,"        \
-    "max_overlap,sigma_yy,mu_s_nr,mu_ns_r,mu_s_r,mu_ns_nr,k,nu,nu_star,z_load,anisotropy,signed_anisotropy,"      \
-    "load_carrying_fraction\n"
-#define SERIES_UNITS "1,1,1,<d>^2,d,1,1,1,1,1,d,sigma,1,1,1,1,1,1,1,1,1,1,1\n"
+/* timeseries.csv's header (names) or the units of its columns
+ * (timeseries_units.csv's second line), from the lab's list. */
+static void write_series_line(FILE *out, bool units) {
+    for (int k = 0; k < RCD_SERIES_COLUMN_COUNT; k++) {
+        const rcdSeriesColumn *column = rcdShearSeries_Column(k);
+        fprintf(out, "%s%s", k ? "," : "", units ? column->unit : column->name);
+    }
+    fputc('\n', out);
+}
 
 static double now_seconds(void) {
     struct timespec ts;
@@ -66,27 +65,17 @@ static int commit_atomic(rcdAtomicFile *file, bool ok) {
 }
 
 static rcdStatus read_frame(ShearRun *run, const rcdWorld *world, rcdFrame *frame) {
-    const int n = rcdWorld_GetDiskCount(world);
-    rcdWorld_GetDisks(world, 0, n, run->disks);
-    const int count = rcdWorld_GetContactCount(world);
-    if (count > run->contact_capacity) {
-        rcdContactData *c = realloc(run->contacts, (size_t)count * 2 * sizeof *c);
-        if (!c) return RCD_ERR_OUT_OF_MEMORY;
-        run->contacts = c;
-        run->contact_capacity = count * 2;
-    }
-    rcdWorld_GetContacts(world, 0, run->contact_capacity, run->contacts);
-    const rcdWallState walls = rcdWorld_GetWallState(world);
-    *frame = (rcdFrame){run->disks, n, run->contacts, count, rcdWorld_GetDef(world)->box_width, walls.bottom_y,
-                        walls.top_y};
+    const rcdStatus status = rcdFrame_FromWorld(world, &run->frames, frame);
+    if (status != RCD_OK) return status;
+    const int n = frame->disk_count;
     /* Unwrapped horizontal displacements: between two observations a disk
      * moves far less than L / 2, so the minimum image is the true step. */
     const double L = frame->box_width;
     for (int k = 0; k < n; k++) {
-        double dx = run->disks[k].x - run->previous_x[k];
+        double dx = frame->disks[k].x - run->previous_x[k];
         dx -= L * nearbyint(dx / L);
         run->displacement_x[k] += dx;
-        run->previous_x[k] = run->disks[k].x;
+        run->previous_x[k] = frame->disks[k].x;
     }
     return RCD_OK;
 }
@@ -224,16 +213,13 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
     const double sweeps = steps > 0 ? (double)(counters.sweeps - run->sweeps_at_last) / (double)steps : 0.0;
     run->steps_at_last = counters.steps;
     run->sweeps_at_last = counters.sweeps;
-    const double d2 = run->test.packing.mean_diameter * run->test.packing.mean_diameter;
-    fprintf(run->series, "%.6f,%.6f,%.6f,%.4f,%.6f,%.4f,%.4f,%.4f,%.2f,%.3e,%.3e", p->strain, p->wall_ratio,
-            m.mu_star, m.volume / d2, p->height, m.network.coordination, m.sliding_fraction, m.rolling_fraction,
-            sweeps, p->stats.residual, p->stats.max_overlap);
-    /* Every other scalar of the snapshot, for plots against strain. */
-    fprintf(run->series, ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", m.pressure,
-            m.partial_mu[RCD_CLASS_S_NR], m.partial_mu[RCD_CLASS_NS_R], m.partial_mu[RCD_CLASS_S_R],
-            m.partial_mu[RCD_CLASS_NS_NR], m.k, m.network.solid_fraction, m.network.load_solid_fraction,
-            m.network.load_coordination, m.fabric.anisotropy, m.signed_anisotropy,
-            (double)m.network.load_carrying_count / (double)(m.network.disk_count > 0 ? m.network.disk_count : 1));
+    double row[RCD_SERIES_COLUMN_COUNT];
+    rcdShearSeries_Row(p, &m, sweeps, run->test.packing.mean_diameter, row);
+    for (int k = 0; k < RCD_SERIES_COLUMN_COUNT; k++) {
+        if (k) fputc(',', run->series);
+        fprintf(run->series, rcdShearSeries_Column(k)->format, row[k]);
+    }
+    fputc('\n', run->series);
     if (p->strain >= run->next_snapshot_strain) {
         if (write_snapshot(run, world, &frame, p->strain) != RCD_OK) return 1;
         run->next_snapshot_strain += run->config->snapshot_strain;
@@ -460,17 +446,17 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
         run.next_checkpoint_strain = config.checkpoint_strain > 0.0 ? config.checkpoint_strain : INFINITY;
         const int n = rep->disk_count;
         run.disk_count = n;
-        run.disks = malloc((size_t)n * sizeof *run.disks);
         run.previous_x = malloc((size_t)n * sizeof(double));
         run.displacement_x = calloc((size_t)n, sizeof(double));
         run.series = fopen(series_path, "w");
-        if (!run.disks || !run.previous_x || !run.displacement_x || !run.series) {
+        rcdFrame settled;
+        if (rcdFrame_FromWorld(world, &run.frames, &settled) != RCD_OK || !run.previous_x || !run.displacement_x ||
+            !run.series) {
             fprintf(stderr, "%s: cannot start the run (memory or %s not writable)\n", command, dir);
             goto done;
         }
-        rcdWorld_GetDisks(world, 0, n, run.disks);
-        for (int k = 0; k < n; k++) run.previous_x[k] = run.disks[k].x;
-        fputs(SERIES_HEADER, run.series);
+        for (int k = 0; k < n; k++) run.previous_x[k] = settled.disks[k].x;
+        write_series_line(run.series, false);
         status = rcdShear_Start(world, &sdef, &run.test.state);
         if (status != RCD_OK) {
             fprintf(stderr, "%s: cannot start the shear: %s\n", command, rcdStatus_String(status));
@@ -507,14 +493,9 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
             fprintf(stderr, "%s: %s; continue with: rollcd resume %s\n", command, run.message, dir);
             exit_code = 128 + (int)stop_signal;
         } else if (run.test.state.fault != RCD_SHEAR_FAULT_NONE) {
-            char detail[160] = "";
-            if (run.test.state.fault != RCD_SHEAR_FAULT_NOT_FINITE)
-                snprintf(detail, sizeof detail, ": %s %.6g (limit %.6g)",
-                         run.test.state.fault == RCD_SHEAR_FAULT_RUNAWAY ? "largest disk speed" : "steps in a row",
-                         run.test.state.fault_value, run.test.state.fault_limit);
-            fprintf(stderr, "%s: stopped at step %lld (strain %.4f): %s%s; the last good checkpoint is kept in %s\n",
-                    command, (long long)run.test.state.steps, run.test.state.strain,
-                    rcdShearFault_String(run.test.state.fault), detail, dir);
+            char fault[256];
+            rcdShearState_DescribeFault(&run.test.state, fault, sizeof fault);
+            fprintf(stderr, "%s: %s; the last good checkpoint is kept in %s\n", command, fault, dir);
         } else {
             fprintf(stderr, "%s: the run failed: %s%s%s\n", command, rcdStatus_String(status),
                     run.message[0] ? ": " : "", run.message);
@@ -578,7 +559,7 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
         const bool profile_ok =
             rcdAnalysis_DisplacementProfile(&frame, run.displacement_x, walls.top_x_displacement, 20, profile) ==
             RCD_OK;
-        const rcdPackingFigure packing = {n, run.disks, NULL, NULL, NULL, frame.box_width, frame.bottom_wall_y,
+        const rcdPackingFigure packing = {n, frame.disks, NULL, NULL, NULL, frame.box_width, frame.bottom_wall_y,
                                           frame.top_wall_y, rep.mean_diameter};
         const rcdNetworkFigure net_figure = {packing, load_carrying, {segment_count, sx1, sy1, sx2, sy2, sfn},
                                              mean_fn};
@@ -642,7 +623,10 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
          * readers that take every row for data. */
         rcdAtomicFile units_file;
         FILE *units = open_atomic(&units_file, dir, "timeseries_units.csv");
-        if (units) fprintf(units, "%s%s", SERIES_HEADER, SERIES_UNITS);
+        if (units) {
+            write_series_line(units, false);
+            write_series_line(units, true);
+        }
         if (!units || commit_atomic(&units_file, true) != 0) {
             fprintf(stderr, "%s: cannot write %s/timeseries_units.csv\n", command, dir);
             goto done;
@@ -650,42 +634,21 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
     }
     rcdJson js;
     rcdJson_Start(&js);
-    rcdJson_Number(&js, "mu_s", config.world.mu_s);
-    rcdJson_Number(&js, "mu_r", config.world.mu_r);
-    rcdJson_Averages(&js, averages);
-    rcdJson_Number(&js, "pressure", config.shear.pressure);
-    rcdJson_Number(&js, "alpha_n", results.alpha[RCD_QUANTITY_NORMAL]);
-    rcdJson_Number(&js, "beta_n", results.beta[RCD_QUANTITY_NORMAL]);
-    rcdJson_Number(&js, "alpha_t", results.alpha[RCD_QUANTITY_TANGENTIAL]);
-    rcdJson_Number(&js, "beta_t", results.beta[RCD_QUANTITY_TANGENTIAL]);
-    rcdJson_Number(&js, "alpha_m", results.alpha[RCD_QUANTITY_TORQUE]);
-    rcdJson_Number(&js, "beta_m", results.beta[RCD_QUANTITY_TORQUE]);
-    rcdJson_Number(&js, "xi0", xi0);
-    /* Which of the three cases xi0 is (docs/ANALYSIS.md): a boolean
-     * "crossed" read as a contradiction beside xi0 = 0. */
-    rcdJson_String(&js, "xi0_status",
-                   !results.crossed ? "negative throughout" : xi0 == 0.0 ? "never negative" : "crossed");
-    rcdJson_Number(&js, "inertial_number", sum.inertial_number_mean);
-    rcdJson_Number(&js, "dissipation_rate", mu_star * sum.inertial_number_mean / rep.mean_diameter *
-                                                 sqrt(config.shear.pressure) *
-                                                 rcdMeasure_Mean(averages, RCD_MEASURE_PRESSURE));
-    rcdJson_Number(&js, "mean_diameter", rep.mean_diameter);
-    rcdJson_Number(&js, "box_width", rep.box_width);
-    rcdJson_Number(&js, "n_particles", rep.disk_count);
-    rcdJson_Number(&js, "strain", sum.strain);
-    rcdJson_Number(&js, "steady_snapshots", (double)averages->snapshot_count);
-    rcdJson_Number(&js, "pdf_frames", (double)run.test.measurement.pooled_frames);
-    rcdJson_Number(&js, "max_overlap", sum.max_overlap / rep.mean_diameter);
-    rcdJson_Bool(&js, "max_overlap_above_bound", overlap_above);
-    /* The runaway check's quantity and the wall's speed, in sqrt(sigma/rho):
-     * how far a run stayed from faults.max_speed. */
-    rcdJson_Number(&js, "max_disk_speed", sum.max_disk_speed / sqrt(config.shear.pressure));
-    rcdJson_Number(&js, "wall_velocity", run.test.state.wall_velocity / sqrt(config.shear.pressure));
-    rcdJson_Number(&js, "sweeps_mean", sum.sweeps_mean);
-    rcdJson_Number(&js, "closing_rounds_mean", sum.closing_rounds_mean);
-    rcdJson_Number(&js, "steps", (double)sum.steps);
-    rcdJson_Number(&js, "nonconverged_steps", (double)sum.nonconverged_steps);
-    rcdJson_Bool(&js, "settled", rep.settled);
+    /* The test's own summary (the lab's list), then what the command adds:
+     * the partial coefficients again as one object, xi0's case, times,
+     * version, units and the files. */
+    {
+        rcdSummaryValue values[RCD_SUMMARY_VALUE_CAPACITY];
+        const int count = rcdShearTest_Summarize(&run.test, &sdef, &sum, &results, values, RCD_SUMMARY_VALUE_CAPACITY);
+        for (int k = 0; k < count && k < RCD_SUMMARY_VALUE_CAPACITY; k++) {
+            if (values[k].flag)
+                rcdJson_Bool(&js, values[k].name, values[k].value != 0.0);
+            else
+                rcdJson_Number(&js, values[k].name, values[k].value);
+        }
+    }
+    rcdJson_Partials(&js, averages);
+    rcdJson_String(&js, "xi0_status", rcdShearResults_Xi0Status(&results));
     rcdJson_Number(&js, "wall_time_s", wall_time);
     /* The settling apart: a comparison with another code started from
      * rollcd's settled packing (bench/lammps) times the shear alone. */
@@ -727,10 +690,9 @@ done:
     /* A run that stops early keeps its partial series for rollcd resume. */
     if (run.series) fclose(run.series);
     rcdShearMeasurement_Destroy(&run.test.measurement);
-    free(run.disks);
+    rcdFrameBuffer_Free(&run.frames);
     free(run.previous_x);
     free(run.displacement_x);
-    free(run.contacts);
     rcdWorld_Destroy(world);
     return exit_code;
 }

@@ -186,10 +186,9 @@ int rcdShearRun_ReadCheckpoint(ShearRun *run, rcdWorld **world) {
     }
     const int n = rcdWorld_GetDiskCount(*world);
     run->disk_count = n;
-    run->disks = malloc((size_t)(n > 0 ? n : 1) * sizeof *run->disks);
     run->previous_x = malloc((size_t)(n > 0 ? n : 1) * sizeof(double));
     run->displacement_x = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
-    if (!run->disks || !run->previous_x || !run->displacement_x) {
+    if (!run->previous_x || !run->displacement_x) {
         snprintf(run->message, sizeof run->message, "out of memory restoring %s", path);
         goto done;
     }

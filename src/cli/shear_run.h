@@ -21,10 +21,8 @@ typedef struct ShearRun {
      * state is the command's: files, snapshots, checkpoints, progress. */
     rcdShearTest test;
     int disk_count;
-    rcdDiskState *disks;
+    rcdFrameBuffer frames; /* the world's frame at each measurement */
     double *previous_x, *displacement_x;
-    rcdContactData *contacts;
-    int contact_capacity;
     int64_t sweeps_at_last, steps_at_last;
     /* Stored snapshots: HDF5 and VTK, with the ParaView time index. */
     const char *dir;

@@ -1,5 +1,11 @@
 /* Which rollcd produced a result: the release and the source revision. */
-#include "cli/commands.h"
-#include "rollcd_revision.h"
+#include <stdio.h>
 
-const char *rcdCli_Version(void) { return ROLLCD_VERSION " (" ROLLCD_SOURCE_REVISION ")"; }
+#include "cli/commands.h"
+#include "rollcd/version.h"
+
+const char *rcdCli_Version(void) {
+    static char text[64];
+    if (!text[0]) snprintf(text, sizeof text, "%s (%s)", rcdVersion_String(), rcdVersion_SourceRevision());
+    return text;
+}

@@ -3,6 +3,7 @@
  * micromechanical measurements are the analysis layer's, fed through the
  * observer. */
 #include <math.h>
+#include <stdio.h>
 
 #include "rollcd/lab.h"
 
@@ -42,6 +43,17 @@ const char *rcdShearFault_String(rcdShearFault fault) {
     case RCD_SHEAR_FAULT_DETACHED: return "sample detached from the top wall";
     }
     return "unknown fault";
+}
+
+void rcdShearState_DescribeFault(const rcdShearState *state, char *message, size_t capacity) {
+    if (state->fault == RCD_SHEAR_FAULT_NONE || state->fault == RCD_SHEAR_FAULT_NOT_FINITE)
+        snprintf(message, capacity, "stopped at step %lld (strain %.4f): %s", (long long)state->steps, state->strain,
+                 rcdShearFault_String(state->fault));
+    else
+        snprintf(message, capacity, "stopped at step %lld (strain %.4f): %s: %s %.6g (limit %.6g)",
+                 (long long)state->steps, state->strain, rcdShearFault_String(state->fault),
+                 state->fault == RCD_SHEAR_FAULT_RUNAWAY ? "largest disk speed" : "steps in a row", state->fault_value,
+                 state->fault_limit);
 }
 
 static rcdStatus fault(rcdShearState *state, rcdShearFault kind, double value, double limit) {
