@@ -45,6 +45,23 @@ if(ROLLCD_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The one Python interpreter (scripts/python.sh names it; -DROLLCD_PYTHON=
+# another) of the tests and the Python package. The tests need numpy and
+# h5py: without them the configuration stops here with the remedy, not an
+# ImportError deep in a test (-DROLLCD_PYTHON_TESTS=OFF: no Python tests).
+file(STRINGS ${PROJECT_SOURCE_DIR}/scripts/python.sh python_line REGEX "^ROLLCD_PYTHON=")
+string(REGEX REPLACE "^ROLLCD_PYTHON=\\$\\{ROLLCD_PYTHON:-(.*)\\}$" "\\1" python_default "${python_line}")
+set(ROLLCD_PYTHON "${python_default}" CACHE FILEPATH "The Python interpreter of the tests and the Python package")
+option(ROLLCD_PYTHON_TESTS "Run the Python tests (tests/test_*.py), which need numpy and h5py" ON)
+if(ROLLCD_PYTHON_TESTS)
+  execute_process(COMMAND ${ROLLCD_PYTHON} -c "import numpy, h5py" RESULT_VARIABLE python_status
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(NOT python_status EQUAL 0)
+    message(FATAL_ERROR "ROLLCD_PYTHON (${ROLLCD_PYTHON}) cannot import numpy and h5py, which the tests and "
+            "the Python package need: apt-get install python3-numpy python3-h5py (scripts/setup.sh does), "
+            "or configure with -DROLLCD_PYTHON=an interpreter that has them, or -DROLLCD_PYTHON_TESTS=OFF")
+  endif()
+endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
@@ -165,6 +182,20 @@ if(ROLLCD_LIBRARY AND NOT ROLLCD_SANITIZE AND NOT ROLLCD_FUZZ)
     COMPATIBILITY SameMinorVersion)
   install(FILES ${PROJECT_BINARY_DIR}/rollcdConfig.cmake ${PROJECT_BINARY_DIR}/rollcdConfigVersion.cmake
     DESTINATION ${ROLLCD_CMAKE_DIR})
+  # The Python package, where the interpreter looks under the prefix
+  # (Debian's python3: PREFIX/lib/python3.X/dist-packages, on its path for
+  # /usr/local), with the installed library's path recorded beside it.
+  execute_process(COMMAND ${ROLLCD_PYTHON} -c
+    "import sys; print('lib/python%d.%d/%s' % (sys.version_info[0], sys.version_info[1], 'dist-packages' if any(p.endswith('dist-packages') for p in sys.path) else 'site-packages'))"
+    OUTPUT_VARIABLE python_site OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE python_site_status ERROR_QUIET)
+  if(NOT python_site_status EQUAL 0 OR python_site STREQUAL "")
+    set(python_site "lib/python3/dist-packages")
+  endif()
+  set(ROLLCD_PYTHON_INSTALL_DIR "${python_site}" CACHE STRING "Where the Python package goes, under the prefix")
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/rollcd DESTINATION ${ROLLCD_PYTHON_INSTALL_DIR}
+    PATTERN "__pycache__" EXCLUDE PATTERN "_installed.py" EXCLUDE)
+  install(CODE "file(WRITE \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${ROLLCD_PYTHON_INSTALL_DIR}/rollcd/_installed.py\"
+    \"# Written by cmake --install: the library this package was installed with.\\nLIBRARY = \\\"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/librollcd.so.${PROJECT_VERSION_MAJOR}\\\"\\n\")")
 else()
   set(ROLLCD_BUILDS_LIBRARY OFF)
 endif()
@@ -237,7 +268,7 @@ foreach(test_source ${ROLLCD_TEST_SOURCES})
   add_test(NAME ${test_name} COMMAND ${test_name})
   # Tests that exercise the command or external readers find them here.
   set_tests_properties(${test_name} PROPERTIES ENVIRONMENT
-    "ROLLCD_BIN=$<TARGET_FILE:rollcd_cli>;ROLLCD_SOURCE_DIR=${PROJECT_SOURCE_DIR};ROLLCD_BUILD_DIR=${CMAKE_BINARY_DIR}")
+    "ROLLCD_BIN=$<TARGET_FILE:rollcd_cli>;ROLLCD_SOURCE_DIR=${PROJECT_SOURCE_DIR};ROLLCD_BUILD_DIR=${CMAKE_BINARY_DIR};ROLLCD_PYTHON=${ROLLCD_PYTHON}")
   # Exit status 77: skipped (data or a tool the test needs is missing).
   set_tests_properties(${test_name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 endforeach()
@@ -246,16 +277,25 @@ if(ROLLCD_OPENMP AND OpenMP_C_FOUND)
   target_link_libraries(test_solver_coloured PRIVATE OpenMP::OpenMP_C)
 endif()
 
-# Every tests/test_*.py is a Python test (stdlib and h5py) of the command;
-# exit status 77 means skipped (a tool it needs is missing).
+# Every tests/test_*.py is a Python test (stdlib, numpy, h5py) of the
+# command, the installed library or the Python package, run by the one
+# interpreter (scripts/python.sh); exit status 77 means skipped (a tool it
+# needs is missing). With the shared library built, ROLLCD_LIBRARY and
+# PYTHONPATH point the package (python/rollcd) at it.
+set(python_environment "")
+if(ROLLCD_BUILDS_LIBRARY)
+  set(python_environment ";ROLLCD_LIBRARY=$<TARGET_FILE:rollcd_shared>;PYTHONPATH=${PROJECT_SOURCE_DIR}/python")
+endif()
+if(ROLLCD_PYTHON_TESTS)
 file(GLOB ROLLCD_PYTHON_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/test_*.py)
 foreach(test_script ${ROLLCD_PYTHON_TESTS})
   get_filename_component(test_name ${test_script} NAME_WE)
-  add_test(NAME ${test_name} COMMAND /usr/bin/python3 ${test_script})
+  add_test(NAME ${test_name} COMMAND ${ROLLCD_PYTHON} ${test_script})
   set_tests_properties(${test_name} PROPERTIES ENVIRONMENT
-    "ROLLCD_BIN=$<TARGET_FILE:rollcd_cli>;ROLLCD_FROZEN_STEP_BIN=$<TARGET_FILE:rollcd_frozen_step>;ROLLCD_QUASISTATIC_BIN=$<TARGET_FILE:rollcd_bench_quasistatic>;ROLLCD_SOURCE_DIR=${PROJECT_SOURCE_DIR};ROLLCD_BUILD_DIR=${CMAKE_BINARY_DIR}"
+    "ROLLCD_BIN=$<TARGET_FILE:rollcd_cli>;ROLLCD_FROZEN_STEP_BIN=$<TARGET_FILE:rollcd_frozen_step>;ROLLCD_QUASISTATIC_BIN=$<TARGET_FILE:rollcd_bench_quasistatic>;ROLLCD_SOURCE_DIR=${PROJECT_SOURCE_DIR};ROLLCD_BUILD_DIR=${CMAKE_BINARY_DIR};ROLLCD_PYTHON=${ROLLCD_PYTHON}${python_environment}"
     TIMEOUT 600 SKIP_RETURN_CODE 77)
 endforeach()
+endif()
 # Valgrind cannot run a binary built with AddressSanitizer.
 if(TEST test_valgrind_shear AND (ROLLCD_SANITIZE OR ROLLCD_FUZZ))
   set_tests_properties(test_valgrind_shear PROPERTIES DISABLED TRUE)

@@ -3,10 +3,11 @@
 set -euo pipefail
 # Build: compiler, CMake, pkg-config; libraries: HDF5 (snapshots), libinih
 # (config files), cJSON (summary.json and the study table); tools the program and its tests call: gnuplot (figures),
-# h5dump, and Python readers (h5py, VTK) that check the files written; Open MPI
+# h5dump, Debian's Python with numpy and h5py (the Python package, and the
+# readers that check the files written) and VTK's bindings; Open MPI
 # (the sweep over MPI ranks) and valgrind (a memory-check test).
 packages=(build-essential cmake pkg-config libhdf5-dev hdf5-tools libinih-dev libcjson-dev gnuplot-nox
-          python3 python3-h5py python3-vtk9 libopenmpi-dev openmpi-bin valgrind)
+          python3 python3-numpy python3-h5py python3-vtk9 libopenmpi-dev openmpi-bin valgrind)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -32,6 +32,7 @@
 #   the same table (drawing fixes after the pinned commit).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. scripts/python.sh
 hours=""
 jobs=$(nproc)
 save_only=false
@@ -97,7 +98,7 @@ save() {
   fi
   mkdir -p "$results/figures"
   cp "$out"/figures/*.png "$out"/figures/*.dat "$out"/figures/*.gp "$results/figures/" 2> /dev/null || true
-  /usr/bin/python3 scripts/reproduction.py "$results/study.csv" > "$results/claims.md"
+  "$ROLLCD_PYTHON" scripts/reproduction.py "$results/study.csv" > "$results/claims.md"
   echo "study-article.sh: $(ls "$results"/cases/*/summary.json 2> /dev/null | wc -l) of" \
     "$(($(wc -l < "$results/study.csv") - 1)) cases finished," \
     "$(ls "$results"/cases/*/checkpoint.h5 2> /dev/null | wc -l) interrupted; $results/study.csv, claims.md" \

@@ -7,6 +7,7 @@
 # JOBS=N runs N pairs at a time (default 1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. scripts/python.sh
 out=${1:-out/validate-quick}
 [ $# -gt 0 ] && shift
 overrides=("$@")
@@ -24,7 +25,7 @@ for pair in "${pairs[@]}"; do
   run_pair $pair &
 done
 wait || true
-/usr/bin/python3 - "$out" <<'PY'
+"$ROLLCD_PYTHON" - "$out" <<'PY'
 import glob, json, sys
 print("| mu_s | mu_r | mu* | mu*_wall | nu | nu* | k | z | largest overlap/<d> | steps at sweep limit | wall contacts sliding / rolling |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")

@@ -8,6 +8,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+/* The one Python interpreter (scripts/python.sh), which CMake hands the
+ * tests as ROLLCD_PYTHON; "python3" on PATH when a test runs outside ctest. */
+static inline const char *check_python(void) {
+    const char *python = getenv("ROLLCD_PYTHON");
+    return python && *python ? python : "python3";
+}
+
 static int check_failures = 0;
 static int check_count = 0;
 

@@ -109,8 +109,8 @@ int main(void) {
              "--set output.sample_strain=0.005 --set output.snapshot_strain=0.05 -o %s/run > %s/run.log 2>&1",
              bin, work, work);
     CHECK(system(command) == 0);
-    snprintf(command, sizeof command, "/usr/bin/python3 %s/tests/cli/check_summary.py %s/run 120 0.1 2>&1", source,
-             work);
+    snprintf(command, sizeof command, "'%s' %s/tests/cli/check_summary.py %s/run 120 0.1 2>&1", check_python(),
+             source, work);
     const int status = run_command(command, output, sizeof output);
     printf("%s", output);
     CHECK(status == 0);
@@ -119,8 +119,8 @@ int main(void) {
     snprintf(command, sizeof command,
              "%s shear --set sample.n_particles=100 --set shear.strain=0.05 --set shear.inertial_number=1e-2 "
              "--set output.sample_strain=0.005 --set output.snapshot_strain=1e-9 -o %s/every > /dev/null 2>&1 && "
-             "%s analyze %s/every > /dev/null 2>&1 && /usr/bin/python3 %s/tests/cli/compare_analysis.py %s/every 2>&1",
-             bin, work, bin, work, source, work);
+             "%s analyze %s/every > /dev/null 2>&1 && '%s' %s/tests/cli/compare_analysis.py %s/every 2>&1",
+             bin, work, bin, work, check_python(), source, work);
     const int analyze_status = run_command(command, output, sizeof output);
     printf("%s", output);
     CHECK(analyze_status == 0);

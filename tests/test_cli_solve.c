@@ -83,13 +83,13 @@ int main(void) {
     CHECK(json_value_is(out, "converged", "true") && json_value_is(out, "dimension", "3") &&
           strstr(out, "\"siconos_error\":"));
     {
-        /* The JSON parses (python3 is one of scripts/setup.sh's packages). */
+        /* The JSON parses (by the project's Python, check.h). */
         char check[8192];
         snprintf(check, sizeof check,
-                 "%s solve %s/tests/data/fc2d/rolling_fc2d_dense_3contacts.dat --json --tolerance 1e-10 | python3 -c "
+                 "%s solve %s/tests/data/fc2d/rolling_fc2d_dense_3contacts.dat --json --tolerance 1e-10 | '%s' -c "
                  "\"import json,sys; d=json.load(sys.stdin); sys.exit(0 if d['siconos_error'] <= 1e-10 and "
                  "d['contacts'] == 3 else 1)\"",
-                 bin, source);
+                 bin, source, check_python());
         CHECK(system(check) == 0);
     }
     {
@@ -101,13 +101,13 @@ int main(void) {
         for (int k = 0; k < 2; k++) {
             char check[8192];
             snprintf(check, sizeof check,
-                     "%s solve %s/tests/data/fc2d/%s --json --max-sweeps 2 --breakdown | python3 -c "
+                     "%s solve %s/tests/data/fc2d/%s --json --max-sweeps 2 --breakdown | '%s' -c "
                      "\"import json,sys; d=json.load(sys.stdin); b=d['breakdown']; s=b['states']; "
                      "total=sum(v for x in s for key,v in x.items() if key.endswith('_share')); "
                      "ok=len(s)==%s and sum(x['contacts'] for x in s)==d['contacts'] and abs(total-1)<1e-12 and "
                      "d['siconos_error']>1e-4 and abs(b['error_from_terms']/d['siconos_error']-1)<1e-9; "
                      "sys.exit(0 if ok else 1)\"",
-                     bin, source, cases[k][0], cases[k][1]);
+                     bin, source, cases[k][0], check_python(), cases[k][1]);
             CHECK(system(check) == 0);
         }
         snprintf(args, sizeof args,

@@ -4,7 +4,9 @@ a settled packing, twenty steps, its force balance) built against that
 prefix alone, through pkg-config (shared library, run path included) and
 through find_package(rollcd) (rollcd::rollcd and rollcd::rollcd_static),
 and run; the installed command and Python package are there too, and
-nothing of the build folder is needed to run them."""
+nothing of the build folder is needed to run them: the example finds
+librollcd.so by its run path, the Python package by the path recorded at
+installation."""
 import os
 import shutil
 import subprocess
@@ -80,6 +82,20 @@ if configured.returncode == 0:
         if built.returncode == 0:
             ran = run([os.path.join(user_build, name)], env=environment)
             check(ran.returncode == 0 and "force balance: ok" in ran.stdout, f"{name} runs and balances")
+
+# The Python package, installed beside the library it records.
+import glob  # noqa: E402
+packages = glob.glob(os.path.join(prefix, "lib", "python3*", "*-packages", "rollcd", "__init__.py"))
+check(len(packages) == 1, "the Python package is installed under the prefix")
+if packages:
+    python_environment = dict(environment, PYTHONPATH=os.path.dirname(os.path.dirname(packages[0])))
+    python_environment.pop("ROLLCD_LIBRARY", None)
+    imported = run([sys.executable, "-c", "import rollcd; print(rollcd.__version__, rollcd.library_path)"],
+                   env=python_environment, cwd=work)
+    fields = imported.stdout.split()
+    check(imported.returncode == 0 and len(fields) == 2 and
+          os.path.realpath(fields[1]).startswith(os.path.realpath(prefix) + os.sep),
+          f"the installed package imports and loads the installed library ({imported.stdout.strip()})")
 
 shutil.rmtree(work, ignore_errors=True)
 if failures:

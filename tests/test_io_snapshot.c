@@ -206,12 +206,12 @@ static void test_round_trip(const char *dir) {
             if (s.body_i[c] == RCD_BOTTOM_WALL) wall_contact = c;
         char command[4096];
         snprintf(command, sizeof command,
-                 "/usr/bin/python3 '%s/tests/io/check_snapshot.py' '%s' 300 450 "
+                 "'%s' '%s/tests/io/check_snapshot.py' '%s' 300 450 "
                  "disks/x:0=%.17g disks/radius:17=%.17g disks/displacement_x:299=%.17g "
                  "disks/velocity_x:1=%.17g contacts/normal_force:5=%.17g contacts/body_i:%d=-1 "
                  "contacts/body_j:7=%d contacts/sliding:9=%d @time=%.17g @step=%lld @wall_mu_s=inf "
                  "@top_wall_x_displacement=%.17g",
-                 source, path, s.x[0], s.radius[17], s.displacement_x[299], s.velocity_x[1], s.normal_force[5],
+                 check_python(), source, path, s.x[0], s.radius[17], s.displacement_x[299], s.velocity_x[1], s.normal_force[5],
                  wall_contact, s.body_j[7], s.sliding[9], s.meta.time, (long long)s.meta.step,
                  s.wall.top_x_displacement);
         const int rc = run_command(command);

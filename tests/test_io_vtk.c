@@ -118,9 +118,9 @@ static void run_python_checks(const Batch *batch) {
         printf("notice: ROLLCD_SOURCE_DIR not set, skipping the VTK reader checks\n");
         return;
     }
-    const size_t size = strlen(batch->text) + strlen(source) + 128;
+    const size_t size = strlen(batch->text) + strlen(source) + strlen(check_python()) + 128;
     char *command = malloc(size);
-    snprintf(command, size, "/usr/bin/python3 '%s/tests/io/check_vtk.py' %s", source, batch->text);
+    snprintf(command, size, "'%s' '%s/tests/io/check_vtk.py' %s", check_python(), source, batch->text);
     const int rc = run_command(command);
     if (rc == 77) printf("notice: VTK's Python bindings not available, skipping the VTK reader checks\n");
     else CHECK(rc == 0);

@@ -11,6 +11,7 @@ standard library only.
 """
 import csv
 import os
+import sys
 import subprocess
 import tempfile
 
@@ -50,7 +51,7 @@ with tempfile.TemporaryDirectory() as work:
         check(abs(hours - float(row["article_case_h"])) <= 0.006, f"the projection: {hours} {row['article_case_h']}")
         check(row["disks"] == "60" and row["variant"] == "coloured-accelerated", f"the run: {row}")
 
-    r = subprocess.run(["/usr/bin/python3", os.path.join(SOURCE, "bench", "quasistatic", "summarize.py"), out],
+    r = subprocess.run([sys.executable, os.path.join(SOURCE, "bench", "quasistatic", "summarize.py"), out],
                        capture_output=True, text=True, timeout=60)
     lines = r.stdout.splitlines()
     check(r.returncode == 0 and len(lines) == 3 and lines[2].startswith("| t | 60 | 1 | 2 × 200 |"),

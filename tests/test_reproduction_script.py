@@ -41,7 +41,7 @@ def main():
     work = tempfile.mkdtemp(prefix="rollcd-reproduction-")
     table = os.path.join(work, "study.csv")
     write_table(table)
-    result = subprocess.run(["/usr/bin/python3", SCRIPT, table], capture_output=True, text=True)
+    result = subprocess.run([sys.executable, SCRIPT, table], capture_output=True, text=True)
     check(result.returncode == 0, f"exit 0, got {result.returncode}: {result.stderr}")
     text = result.stdout
     expected = [
@@ -96,7 +96,7 @@ def main():
     # Map rows start with mu_r (at most 0.6), so only case rows start with mu_s = 0.8: 12, (0.8, 0.6) pending.
     check(sum(1 for line in text.splitlines() if line.startswith("| 0.8 | ")) == 12,
           "one case row per finished point at mu_s = 0.8")
-    bad = subprocess.run(["/usr/bin/python3", SCRIPT, os.path.join(work, "missing.csv")], capture_output=True,
+    bad = subprocess.run([sys.executable, SCRIPT, os.path.join(work, "missing.csv")], capture_output=True,
                          text=True)
     check(bad.returncode == 2 and "missing.csv" in bad.stderr and bad.stderr.count("\n") == 1,
           f"a missing table: one line, exit 2, got {bad.returncode}: {bad.stderr!r}")

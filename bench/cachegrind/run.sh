@@ -24,6 +24,7 @@ shift $(( $# >= 2 ? 2 : 1 ))
 scenes=("$@")
 [ ${#scenes[@]} -gt 0 ] || scenes=(packing_1k packing_10k)
 here=$(dirname "$0")
+. "$(dirname "$0")/../../scripts/python.sh"
 mkdir -p "$out"
 for scene in "${scenes[@]}"; do
   valgrind --tool=cachegrind --cache-sim=yes --branch-sim=yes --LL=524288,8,64 \
@@ -31,5 +32,5 @@ for scene in "${scenes[@]}"; do
     "$build/rollcd_bench" --scene "$scene" --solver accelerated --settle-steps 3 --startup-steps 0 \
     --repeat 1 --steps 2 --csv "$out/$scene.csv" > "$out/$scene.log" 2>&1
   # shellcheck disable=SC2086  # FUNCTIONS is a list of names
-  /usr/bin/python3 "$here/per_update.py" "$out/$scene.cachegrind" "$out/$scene.csv" ${FUNCTIONS:-}
+  "$ROLLCD_PYTHON" "$here/per_update.py" "$out/$scene.cachegrind" "$out/$scene.csv" ${FUNCTIONS:-}
 done

@@ -4,6 +4,7 @@
 #   bash bench/convergence/run_all.sh [prep|curves|traj|long|check|all]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+. scripts/python.sh
 what=${1:-all}
 bash bench/convergence/build.sh
 H="nice -n 10 ./build-conv/conv_harness"
@@ -62,6 +63,6 @@ if [ "$what" = check ] || [ "$what" = all ]; then
   rm -f /tmp/conv_check.csv
   $H traj $D/i5e-3.state /tmp/conv_check.csv 50 engine,gs_list,nesterov_up,proposed_nocheck --tol 1e-4 --label check \
     | tee $R/check_equivalence.txt
-  /usr/bin/python3 bench/convergence/check_equivalence.py /tmp/conv_check.csv | tee -a $R/check_equivalence.txt
+  "$ROLLCD_PYTHON" bench/convergence/check_equivalence.py /tmp/conv_check.csv | tee -a $R/check_equivalence.txt
 fi
 bash bench/convergence/tables.sh

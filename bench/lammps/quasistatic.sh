@@ -15,11 +15,12 @@
 # OUT_DIR/comparison.json. Both programs run one at a time on one core.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
+. "$here/../../scripts/python.sh"
 root=$(cd "$here/../.." && pwd)
 n=${1:?usage: quasistatic.sh N [OUT_DIR]}
 out=${2:-${TMPDIR:-/tmp}/rollcd-lammps-qs-$n}
 ROLLCD=${ROLLCD:-$root/build/rollcd}
-PYTHON=${PYTHON:-/usr/bin/python3}
+PYTHON=${PYTHON:-$ROLLCD_PYTHON}
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
 case_args=(--set sample.n_particles="$n" --set material.mu_s=0.4 --set material.mu_r=0.3

@@ -12,16 +12,17 @@
 #
 # Environment: ROLLCD (rollcd binary; default build-lmp/rollcd, built with
 # scripts/build.sh when missing), LMP (default lmp), PYTHON (default
-# /usr/bin/python3, needs numpy and h5py), NICE (default 5), ROLLCD_SNAPSHOT.
+# scripts/python.sh's ROLLCD_PYTHON, needs numpy and h5py), NICE (default 5), ROLLCD_SNAPSHOT.
 # Extra arguments go to LAMMPS, e.g. "-var gmax 0.1" for a shorter run.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
+. "$here/../../scripts/python.sh"
 root=$(cd "$here/../.." && pwd)
 out=${1:-${TMPDIR:-/tmp}/rollcd-lammps}
 [[ $# -gt 0 ]] && shift
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
-PYTHON=${PYTHON:-/usr/bin/python3}
+PYTHON=${PYTHON:-$ROLLCD_PYTHON}
 LMP=${LMP:-lmp}
 NICE=${NICE:-5}
 command -v "$LMP" >/dev/null || { echo "run.sh: $LMP not found (apt-get install -y lammps)" >&2; exit 2; }

@@ -11,6 +11,7 @@
 #
 #   SEEDS="1 2 3 4 5" STEPS="0.01 0.05" bash bench/lammps/time_step.sh OUT [ROLLCD]
 set -euo pipefail
+. "$(dirname "$0")/../../scripts/python.sh"
 out=$(realpath -m "${1:?usage: time_step.sh OUT [ROLLCD]}")
 rollcd=$(realpath "${2:-./build/rollcd}")
 read -ra seeds <<< "${SEEDS:-1 2 3 4 5}"
@@ -38,7 +39,7 @@ core_jobs 1 & second=$!
 wait "$first"; wait "$second"
 for step in "${steps[@]}"; do
   for seed in "${seeds[@]}"; do
-    /usr/bin/python3 - "$out/$(name "$seed" "$step")/summary.json" "$seed" "$step" <<'PY'
+    "$ROLLCD_PYTHON" - "$out/$(name "$seed" "$step")/summary.json" "$seed" "$step" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
 print(f"seed {sys.argv[2]} dt {sys.argv[3]}: mu* {s['mu_star']:.4f} +- {s['mu_star_error']:.4f}, "

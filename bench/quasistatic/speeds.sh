@@ -6,6 +6,7 @@
 #   bash bench/quasistatic/speeds.sh [BUILD] > RESULT.txt
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+. scripts/python.sh
 bin=${1:-build}/rollcd
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -15,7 +16,7 @@ for run in 1e-1:1.0 1e-2:1.0 1e-3:0.5 1e-4:0.3 1e-5:0.03; do
   inum=${run%%:*} gamma=${run##*:}
   "$bin" shear examples/quick.ini --set shear.inertial_number="$inum" --set shear.strain="$gamma" \
     --set output.snapshot_strain=0 -o "$work/$inum" > /dev/null
-  /usr/bin/python3 - "$work/$inum/summary.json" "$inum" "$gamma" <<'PY'
+  "$ROLLCD_PYTHON" - "$work/$inum/summary.json" "$inum" "$gamma" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
 print(f"{sys.argv[2]},{sys.argv[3]},{s['steps']},{s['sweeps_mean']:.1f},{s['wall_velocity']:.4g},"

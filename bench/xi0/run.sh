@@ -10,6 +10,7 @@
 #   bash bench/xi0/run.sh OUT [-j N]      then   python3 bench/xi0/table.py OUT
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+. scripts/python.sh
 out=${1:?usage: bench/xi0/run.sh OUT [-j N]}
 jobs=${3:-1}
 [ "${2:-}" = "-j" ] || jobs=1
@@ -25,4 +26,4 @@ done | xargs -P "$jobs" -n 2 sh -c '
   ./build/rollcd shear examples/quick.ini --set solver.variant=accelerated --set material.mu_r=0 --set material.wall_mu_s=10 \
     --set material.wall_mu_r=10 --set shear.inertial_number=$1 --set shear.strain=0.5 --set sample.seed=$2 \
     -o "$dir" > "$dir.log" 2>&1 || { echo "run I=$1 seed $2 failed: $dir.log" >&2; exit 1; }' "$out"
-/usr/bin/python3 bench/xi0/table.py "$out"
+"$ROLLCD_PYTHON" bench/xi0/table.py "$out"

@@ -6,6 +6,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "rollcd/experiment.h"
 #include "rollcd/lab.h"
 #include "rollcd/rollcd.h"
 
@@ -59,6 +60,9 @@ rcdStatus rcdConfig_Set(rcdConfig *config, const char *assignment, char *message
 rcdStatus rcdConfig_Validate(const rcdConfig *config, char *message, size_t capacity);
 /* The fully resolved configuration as INI, every key with its value. */
 rcdStatus rcdConfig_Print(const rcdConfig *config, FILE *out);
+/* The in-memory shear test (rcdShearLab) this configuration describes:
+ * its packing, solver, shear, sample strain and PDF strain. */
+rcdShearLabDef rcdConfig_ShearLabDef(const rcdConfig *config);
 /* Markdown table of every key: section, key, default, unit, meaning. */
 void rcdConfig_PrintReference(FILE *out);
 

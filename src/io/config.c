@@ -828,3 +828,13 @@ void rcdConfig_PrintReference(FILE *out) {
         fprintf(out, " | %s | %s |\n", keys[k].unit, keys[k].doc);
     }
 }
+
+rcdShearLabDef rcdConfig_ShearLabDef(const rcdConfig *config) {
+    return (rcdShearLabDef){
+        .packing = config->packing,
+        .world = config->world,
+        .shear = config->shear,
+        .sample_strain = config->sample_strain,
+        .pdf_strain = config->pdf_strain,
+    };
+}
