@@ -20,7 +20,7 @@ root=$(cd "$here/../.." && pwd)
 n=${1:?usage: quasistatic.sh N [OUT_DIR]}
 out=${2:-${TMPDIR:-/tmp}/rollcd-lammps-qs-$n}
 ROLLCD=${ROLLCD:-$root/build/rollcd}
-PYTHON=${PYTHON:-$ROLLCD_PYTHON}
+rollcd_python_check
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
 case_args=(--set sample.n_particles="$n" --set material.mu_s=0.4 --set material.mu_r=0.3
@@ -38,7 +38,7 @@ nice -n 5 "$ROLLCD" shear "${case_args[@]}" --set shear.strain=0.01 --set output
 echo "quasistatic.sh: LAMMPS shears to gamma = 0.01"
 ROLLCD_SNAPSHOT=$out/rollcd_packing/snapshots/snapshot_00000.h5 \
     bash "$here/run.sh" "$out/lammps" -var inum 1e-4 -var gmax 0.01 > "$out/lammps.log"
-"$PYTHON" - "$out" "$("$ROLLCD" --version)" <<'PY'
+"$ROLLCD_PYTHON" - "$out" "$("$ROLLCD" --version)" <<'PY'
 import json, sys
 out, version = sys.argv[1], sys.argv[2]
 r = json.load(open(f"{out}/rollcd/summary.json"))

@@ -11,8 +11,8 @@
 # 4. analyze.py writes OUT_DIR/results.json, results.csv and frames.csv.
 #
 # Environment: ROLLCD (rollcd binary; default build-lmp/rollcd, built with
-# scripts/build.sh when missing), LMP (default lmp), PYTHON (default
-# scripts/python.sh's ROLLCD_PYTHON, needs numpy and h5py), NICE (default 5), ROLLCD_SNAPSHOT.
+# scripts/build.sh when missing), LMP (default lmp), ROLLCD_PYTHON
+# (scripts/python.sh; needs numpy and h5py), NICE (default 5), ROLLCD_SNAPSHOT.
 # Extra arguments go to LAMMPS, e.g. "-var gmax 0.1" for a shorter run.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -22,7 +22,7 @@ out=${1:-${TMPDIR:-/tmp}/rollcd-lammps}
 [[ $# -gt 0 ]] && shift
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
-PYTHON=${PYTHON:-$ROLLCD_PYTHON}
+rollcd_python_check
 LMP=${LMP:-lmp}
 NICE=${NICE:-5}
 command -v "$LMP" >/dev/null || { echo "run.sh: $LMP not found (apt-get install -y lammps)" >&2; exit 2; }
@@ -47,9 +47,9 @@ if [[ -z $snapshot ]]; then
     snapshot=$out/rollcd_packing/snapshots/snapshot_00000.h5
 fi
 
-"$PYTHON" "$here/make_data.py" --from-h5 "$snapshot" --mu-r 0.3 --out "$out"
+"$ROLLCD_PYTHON" "$here/make_data.py" --from-h5 "$snapshot" --mu-r 0.3 --out "$out"
 
-vars=$("$PYTHON" - "$out/sample.json" <<'EOF'
+vars=$("$ROLLCD_PYTHON" - "$out/sample.json" <<'EOF'
 import json, sys
 s = json.load(open(sys.argv[1]))
 r = []
@@ -70,10 +70,10 @@ start=$(date +%s.%N)
 OMP_NUM_THREADS=1 nice -n "$NICE" "$LMP" -in "$out/shear.in" -log "$out/log.lammps" -screen none \
     -var dir "$out" $vars "$@"
 end=$(date +%s.%N)
-"$PYTHON" - "$out/run.json" "$start" "$end" "$LMP" <<'EOF'
+"$ROLLCD_PYTHON" - "$out/run.json" "$start" "$end" "$LMP" <<'EOF'
 import json, os, platform, socket, sys, time
 json.dump({"lmp_wall_s": float(sys.argv[3]) - float(sys.argv[2]), "lmp": sys.argv[4],
            "date": time.strftime("%Y-%m-%d %H:%M:%S %Z"), "host": platform.platform(),
            "cpus": os.cpu_count(), "loadavg_at_end": os.getloadavg()}, open(sys.argv[1], "w"), indent=2)
 EOF
-"$PYTHON" "$here/analyze.py" "$out"
+"$ROLLCD_PYTHON" "$here/analyze.py" "$out"
