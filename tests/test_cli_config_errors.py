@@ -117,6 +117,13 @@ CASES = [
     (None, ["--set", "material.mu_s=0.4x"], "--set: key 'material.mu_s': '0.4x' is not a finite number"),
     (None, ["--set", "material.mu_s=1e999"], "--set: key 'material.mu_s': 1e999 is out of range"),
     (None, ["--set", "sample.n_particles=2.5"], "--set: key 'sample.n_particles': '2.5' is not an integer"),
+    (None, ["--set", "sample.n_particles=1"],
+     "--set: key 'sample.n_particles': 1 disks cannot make a sheared sample: at least 20, for a few layers between the walls"),
+    ("[sample]\nn_particles = 19\n", [], "t.ini:2: key 'sample.n_particles': 19 disks cannot make a sheared sample"),
+    ("[sample]\nbox_width = 9\n", [],
+     "t.ini:2: key 'sample.box_width': 9 holds fewer than 4 of the largest disks side by side (needs at least 4 d_max = 9.6)"),
+    ("[sample]\nbox_width = 10\n", ["--set", "sample.d_max=2.6"],
+     "t.ini:2: key 'sample.box_width': 10 holds fewer than 4 of the largest disks side by side (needs at least 4 d_max = 10.4)"),
     (None, ["--set", "solver.variant=colored"], "--set: key 'solver.variant': 'colored' is not one of: serial, coloured"),
     (None, ["--set", "solver.contacts=Plain"], "--set: key 'solver.contacts': 'Plain' is not one of: speculative, plain"),
     (None, ["--set", "solver.variant="], "--set: key 'solver.variant': empty value (expected one of: serial, coloured, accelerated, coloured-accelerated)"),
@@ -141,7 +148,7 @@ CASES = [
 
 # Valid but awkward files, run for a few steps: (contents, key = value lines
 # config.ini must hold).
-TINY_RUN = ["--set", "sample.n_particles=12", "--set", "sample.settle_max_steps=50", "--set", "shear.strain=0.002",
+TINY_RUN = ["--set", "sample.n_particles=20", "--set", "sample.settle_max_steps=50", "--set", "shear.strain=0.002",
             "--set", "output.sample_strain=0.001", "--set", "shear.inertial_number=0.01"]
 ACCEPTED = [
     ("[material]\n  mu_s = 0.3\n  mu_r = 0.05\n\t wall_mu_r = 2\n", ["mu_s = 0.3", "mu_r = 0.05", "wall_mu_r = 2"]),

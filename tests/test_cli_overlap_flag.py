@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """A run whose largest overlap passes the bound of 1e-3 <d> is flagged, not
 stopped: summary.json's max_overlap_above_bound and the closing solver line
-say so. Two disks under the wall (an overlap of a few 1e-3 <d>) pass it, a
-60-disk sample does not.
+say so. A 20-disk sample whose solver stops after two sweeps a step (an
+overlap of a few 1e-3 <d>) passes it, a 60-disk sample solved to the
+tolerance does not.
 
 Run by ctest (ROLLCD_BIN set); Python standard library only.
 """
@@ -16,10 +17,11 @@ from checks import check, failures
 BIN = os.environ["ROLLCD_BIN"]
 
 with tempfile.TemporaryDirectory() as work:
-    for disks, above in [(2, True), (60, False)]:
+    for disks, sweeps, above in [(20, 2, True), (60, 1000, False)]:
         folder = os.path.join(work, str(disks))
         p = subprocess.run([BIN, "shear", "--set", f"sample.n_particles={disks}", "--set", "shear.strain=0.05",
-                            "--set", "shear.inertial_number=1e-2", "--quiet", "-o", folder],
+                            "--set", "shear.inertial_number=1e-2", "--set", f"solver.max_sweeps={sweeps}", "--quiet",
+                            "-o", folder],
                            capture_output=True, text=True, timeout=300)
         check(p.returncode == 0, f"{disks} disks: status {p.returncode}, {p.stderr}")
         summary = json.load(open(os.path.join(folder, "summary.json")))

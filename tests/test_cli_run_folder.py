@@ -23,7 +23,7 @@ import tempfile
 from checks import check, failures
 
 BIN = os.environ["ROLLCD_BIN"]
-BASE = ["--set", "sample.n_particles=12", "--set", "shear.inertial_number=1e-2", "--quiet"]
+BASE = ["--set", "sample.n_particles=20", "--set", "shear.inertial_number=1e-2", "--quiet"]
 
 
 def shear(folder, *extra):

@@ -33,6 +33,15 @@ rcdStatus rcdDeposit_Disks(double box_width, int count, const double *radii, dou
                            double *y);
 
 
+/* The smallest sample a run configuration accepts (rcdConfig_Validate):
+ * fewer disks cannot stack the few layers between the walls that a shear
+ * test measures (one disk gave mu* = 6421, two an overlap of 3e-2 <d>). */
+enum { RCD_SAMPLE_MIN_DISKS = 20 };
+/* The narrowest box a run configuration accepts, in largest diameters: a
+ * row holds a few of the largest disks side by side. rcdPacking_Create's
+ * automatic width is never below it either. */
+#define RCD_SAMPLE_MIN_WIDTH_IN_D_MAX 4.0
+
 /* Where settling stands, after a quench. */
 typedef struct rcdSettleProgress {
     int step, max_steps;
@@ -47,7 +56,8 @@ typedef struct rcdPackingDef {
     uint64_t seed;           /* diameters and deposition order */
     double d_min, d_max;     /* diameter range, default [0.6, 2.4] */
     double box_width;        /* L; 0 picks 100 <d> sqrt(N / 7500), the article's aspect, or
-                              * the narrowest box the engine allows if wider */
+                              * RCD_SAMPLE_MIN_WIDTH_IN_D_MAX d_max or the narrowest box the
+                              * engine allows, whichever is wider */
     double pressure;         /* sigma: top wall force -sigma L, default 1 */
     double top_wall_mass_per_width; /* wall mass = this * L, default 1 */
     /* Settling runs the real dynamics with two interventions, since only its

@@ -58,12 +58,12 @@ static int first_choice_value(KeyType type) { return type == KEY_SETTLE_VARIANT 
 
 #define AT(field) offsetof(rcdConfig, field)
 static const KeySpec keys[] = {
-    {"sample", "n_particles", KEY_INT, AT(packing.disk_count), 1, 1e8, false, "-", "number of disks N"},
+    {"sample", "n_particles", KEY_INT, AT(packing.disk_count), 1, 1e8, false, "-", "number of disks N (at least 20)"},
     {"sample", "seed", KEY_SEED, AT(packing.seed), 0, 1.8e19, false, "-", "random seed of sizes and deposition"},
     {"sample", "d_min", KEY_DOUBLE, AT(packing.d_min), 0, 1e6, true, "d", "smallest diameter"},
     {"sample", "d_max", KEY_DOUBLE, AT(packing.d_max), 0, 1e6, true, "d", "largest diameter"},
     {"sample", "box_width", KEY_DOUBLE, AT(packing.box_width), 0, 1e9, false, "d",
-     "box width L; 0: 100 <d> sqrt(N / 7500), the article's aspect"},
+     "box width L, at least 4 d_max; 0: 100 <d> sqrt(N / 7500), the article's aspect, or 4 d_max if wider"},
     {"sample", "top_wall_mass_per_width", KEY_DOUBLE, AT(packing.top_wall_mass_per_width), 0, 1e9, true,
      "rho d", "top wall mass divided by L"},
     {"sample", "settle_max_steps", KEY_INT, AT(packing.settle_max_steps), 0, 1e9, false, "steps",
@@ -135,7 +135,8 @@ static const KeySpec keys[] = {
      "strain between checkpoints (rollcd resume); 0: none by strain"},
     {"output", "progress_seconds", KEY_DOUBLE, AT(progress_seconds), 0, 1e9, false, "s",
      "off a terminal (pipe, nohup, batch job): a progress line on stderr this often, and at the first "
-     "measurement; 0: none (rollcd shear --quiet: none anywhere)"},
+     "measurement; while settling, a line this often (step, the top wall's move against the criterion), on a "
+     "terminal too; 0: none (rollcd shear --quiet: none anywhere)"},
     {"output", "checkpoint_seconds", KEY_DOUBLE, AT(checkpoint_seconds), 0, 1e9, false, "s",
      "wall-clock time between checkpoints; 0: none by time"},
 };
@@ -742,6 +743,26 @@ rcdStatus rcdConfig_Validate(const rcdConfig *c, char *message, size_t capacity)
                     "%g is too large for sample.box_width = %g (needs box_width >= 2 (d_max + alert_distance) = "
                     "%g)",
                     key_value(c, key), c->packing.box_width, narrowest);
+        return RCD_ERR_INVALID_ARGUMENT;
+    }
+    if (c->packing.disk_count < RCD_SAMPLE_MIN_DISKS) {
+        say_key(c, message, capacity, find_key("sample", "n_particles"),
+                "%d disks cannot make a sheared sample: at least %d, for a few layers between the walls",
+                c->packing.disk_count, RCD_SAMPLE_MIN_DISKS);
+        return RCD_ERR_INVALID_ARGUMENT;
+    }
+    const double fewest_across = RCD_SAMPLE_MIN_WIDTH_IN_D_MAX * c->packing.d_max;
+    if (c->packing.box_width != 0.0 && c->packing.box_width < fewest_across) {
+        const KeySpec *involved[] = {box_width, d_max};
+        const KeySpec *key = blame(c, involved, 2);
+        if (key == box_width)
+            say_key(c, message, capacity, key,
+                    "%g holds fewer than %g of the largest disks side by side (needs at least %g d_max = %g)",
+                    c->packing.box_width, RCD_SAMPLE_MIN_WIDTH_IN_D_MAX, RCD_SAMPLE_MIN_WIDTH_IN_D_MAX, fewest_across);
+        else
+            say_key(c, message, capacity, key,
+                    "%g is too large for sample.box_width = %g, which must hold %g of the largest disks side by side",
+                    c->packing.d_max, c->packing.box_width, RCD_SAMPLE_MIN_WIDTH_IN_D_MAX);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     if (c->sample_strain > c->shear.strain) {

@@ -74,7 +74,9 @@ rcdStatus rcdPacking_Create(const rcdPackingDef *def, rcdWorldDef wdef, rcdWorld
     for (int k = 0; k < n; k++) d_largest = fmax(d_largest, diameters[k]);
     const double narrowest = 2.0 * (d_largest + wdef.alert_distance);
     double L = def->box_width;
-    if (L == 0.0) L = fmax(100.0 * rep.mean_diameter * sqrt(n / 7500.0), narrowest);
+    if (L == 0.0)
+        L = fmax(fmax(100.0 * rep.mean_diameter * sqrt(n / 7500.0), RCD_SAMPLE_MIN_WIDTH_IN_D_MAX * def->d_max),
+                 narrowest);
     if (L < narrowest) {
         status = RCD_ERR_INVALID_ARGUMENT;
         goto fail;
