@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Builds one target of COMMIT with PATCH applied, into OUT/build, for the
-# experiments kept as patches outside the engine (bench/warm_start,
-# bench/subspace). The sources go into a detached worktree under OUT that
+# Builds one target of COMMIT with PATCH applied, into OUT/build, for
+# experiments kept as patches outside the engine (those of docs/PERFORMANCE.md's
+# "Tried and not kept" live in git history: git show COMMIT:PATH > x.patch).
+# The sources go into a detached worktree under OUT that
 # is removed after the build (the binary needs none of them); nothing is
 # done if OUT/build already has the target built from the same commit and
 # the same patch (OUT/build/patched.stamp). The commit is the one the

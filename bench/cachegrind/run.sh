@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
 # Cachegrind's cache and branch simulation of the NLGS sweeps, per contact
-# update, for bench scenes (docs/PERFORMANCE.md, "what a 10k update pays
-# for"). The counts are simulated, so they do not depend on the load of the
+# update, for bench scenes (docs/PERFORMANCE.md, "What cachegrind says"). The counts are simulated, so they do not depend on the load of the
 # machine, unlike the bench's rates; a run takes a few minutes.
 #
 #   bash bench/cachegrind/run.sh OUT [BUILD] [SCENE ...]
@@ -14,8 +13,7 @@
 # caches. Writes OUT/SCENE.cachegrind, OUT/SCENE.csv and prints
 # per_update.py's table for each scene, for the functions named in
 # FUNCTIONS (default: per_update.py's, the accelerated variant's sweep and
-# the rest of its solve; a build that inlines its sweep, as
-# bench/layout/rows-112-fused.patch does, needs
+# the rest of its solve; a build that inlines its sweep needs
 # FUNCTIONS=rcdContacts_SolveAccelerated).
 set -euo pipefail
 out=${1:?usage: run.sh OUT [BUILD] [SCENE ...]}

@@ -2,12 +2,12 @@
 # Would a semismooth Newton method beat the NLGS on rollcd's own problems?
 # Exports the last step's contact problem of two settled packings (200 and
 # 1,000 disks, mu_s = 0.4, no rolling resistance, walls at 10, as in
-# docs/PERFORMANCE.md's Siconos sections) and runs newton_compare
+# docs/PERFORMANCE.md's Siconos section) and runs newton_compare
 # (bench/newton/newton_compare.c) on both with three of Siconos's settings
 # for its Alart-Curnier Newton: its defaults, the extragradient first, and
 # rho from the split spectral norm. (Its adaptive rho and the Armijo line
 # search abort inside Siconos 4.4 on the 200-disk problem.)
-# Results: docs/PERFORMANCE.md, 2026-12-24, "A semismooth Newton method".
+# Results: docs/PERFORMANCE.md, "Tried and not kept" (a semismooth Newton method).
 #
 #   apt-get install libsiconos-numerics-dev      # also brings CHOLMOD
 #   bash scripts/build.sh build -DCMAKE_BUILD_TYPE=Release

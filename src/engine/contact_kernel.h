@@ -227,7 +227,7 @@ static inline void extrapolate_body(rcdVelocity *restrict v, rcdVelocity *restri
  * bodies; fused, the projection costs no pass of its own over the contacts
  * and no scatter of its corrections. What differs from the one-pass step is
  * only what the contacts updated before this one in the sweep see of it: y,
- * not z (docs/PERFORMANCE.md, 2026-12-23, "the projection fused"). */
+ * not z (commit b757ce4). */
 static inline RCD_ALWAYS_INLINE rcdContactUpdate update_contact_extrapolated(rcdVelocity *restrict v,
                                                                              rcdContactRow *restrict row,
                                                                              rcdImpulse *restrict previous,

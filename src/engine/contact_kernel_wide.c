@@ -5,7 +5,7 @@
  *
  * Why: in the serial-order sweep an update is about 240 instructions with
  * 1.5 mispredicted branches, most in the local solver's state tests, whose
- * outcomes follow the contacts' states (docs/PERFORMANCE.md, cachegrind).
+ * outcomes follow the contacts' states (docs/PERFORMANCE.md, "What cachegrind says").
  * Here the local problem is solved four lanes at a time and the answers are
  * selected lane by lane, so the local solve has no branch that follows one
  * contact's state, and the arithmetic runs four wide. The rows come in
@@ -14,7 +14,7 @@
  * (rcdVelocity), so the four contacts' bodies are read with a load each and
  * a transpose, and a body is updated with one load, add and store:
  * gathering and scattering them component by component made a step up to
- * 1.12 times as long (docs/PERFORMANCE.md, 2026-12-24). Only the box
+ * 1.12 times as long (commit b6ec69d). Only the box
  * problem's candidates are skipped for the contacts that do not need them:
  * those lanes are packed together first (rcdWide_SweepGroups).
  *

@@ -56,8 +56,7 @@ typedef struct rcdLocalSolution {
  * an out-of-line call per contact in the serial-order sweeps (39 % of the
  * accelerated variant's samples on its return, the result coming back
  * through memory); forced inline, the sums stay in registers: about 10 %
- * more contact updates a second, the same bits (docs/PERFORMANCE.md,
- * 2026-12-17). */
+ * more contact updates a second, the same bits (commit c9347f8). */
 #if defined(__GNUC__)
 #define RCD_ALWAYS_INLINE __attribute__((always_inline))
 #else

@@ -46,8 +46,7 @@
  * there, its bodies receiving the projection's correction with the update's
  * change. Fused so, the projection costs no pass over the contacts of its
  * own and no scatter of its corrections to the bodies, which together took
- * about 27 % of the solve at 10^4 disks (docs/PERFORMANCE.md, 2026-12-23,
- * "the projection fused"). The contacts updated before a clipped one in the
+ * about 27 % of the solve at 10^4 disks (measured in commit b757ce4). The contacts updated before a clipped one in the
  * same sweep see its y instead of its projection: so the iterates are not
  * the accelerated variant's one-pass step's, only its bodies' net change
  * is. The order differs from the accelerated variant anyway (colours, not
@@ -195,7 +194,7 @@ void rcdContacts_Colour(rcdWorld *w) {
      * a run of neighbouring rows, and of both kinds. Gathered over the
      * whole colour, two threads shared every region of the packing, and
      * the shear workload at 10^4 disks ran at half the speed
-     * (docs/PERFORMANCE.md, 2026-12-24). */
+     * (commit 0b7deda). */
     for (int b = 0; b < block; b++) {
         /* A stable partition in place: the unloaded rows move down as they
          * come (never past the slot being read), the others wait in loaded.
@@ -257,8 +256,7 @@ typedef struct SolveState {
  * calling thread alone outside any parallel region: there the worksharing
  * constructs below are orphaned, and libgomp's barriers return at once,
  * where a team of one thread still makes a futex system call at each of
- * them: one a colour and one or two more a sweep (docs/PERFORMANCE.md,
- * 2026-12-23, "one thread without a team"). */
+ * them: one a colour and one or two more a sweep (commit b9627f8). */
 static void run_sweeps(rcdWorld *w, SolveState *shared, bool momentum) {
     rcdColouredSweep *cs = w->solver_workspace;
     rcdVelocity *v = w->velocity;
