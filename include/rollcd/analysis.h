@@ -1,5 +1,5 @@
 /* rollcd analysis: the micromechanical measurements of Estrada, Taboada &
- * Radjai, PRE 78, 021301 (2008) (DESIGN.md §3), computed from a state given
+ * Radjai, PRE 78, 021301 (2008), computed from a state given
  * as plain arrays. Nothing here steps or even reads a world: the caller fills
  * an rcdFrame from rcdWorld_GetDisks / rcdWorld_GetContacts or from a
  * snapshot file, so live runs and post-processing share one code path.

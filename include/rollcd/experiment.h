@@ -128,8 +128,9 @@ const rcdSeriesColumn *rcdShearSeries_Column(int column);
 void rcdShearSeries_Row(const rcdShearProgress *progress, const rcdSnapshotMeasures *measures, double sweeps,
                         double mean_diameter, double row[RCD_SERIES_COLUMN_COUNT]);
 
-/* The largest overlap a rigid-contact run should keep, in <d> (the design's
- * bound for quasi-static shear): a run past it is flagged, not stopped. */
+/* The largest overlap a rigid-contact run should keep in quasi-static
+ * shear, in <d> (docs/MODEL.md, "Time stepping"): a run past it is flagged,
+ * not stopped. */
 #define RCD_OVERLAP_BOUND 1e-3
 
 /* The steady-state measures a summary reports, in its order, with their

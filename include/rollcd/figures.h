@@ -1,5 +1,6 @@
 /* rollcd figures: the figure types of Estrada, Taboada & Radjai, PRE 78,
- * 021301 (2008) (DESIGN.md §5), drawn by gnuplot.
+ * 021301 (2008), drawn by gnuplot (a run's figures/, docs/LAB.md, "The run
+ * folder").
  *
  * Every figure NAME is three steps, so that a user can restyle and redraw it
  * without the program:

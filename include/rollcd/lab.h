@@ -1,5 +1,7 @@
 /* rollcd laboratory: sample preparation (size distribution, geometric
- * deposition). Builds the initial state that the engine then steps. */
+ * deposition, settling under the confining pressure) and the simple-shear
+ * protocol with its fault checks (docs/LAB.md). Builds the initial state
+ * that the engine then steps, and drives the top wall. */
 #ifndef ROLLCD_LAB_H
 #define ROLLCD_LAB_H
 

@@ -56,7 +56,7 @@ typedef enum rcdContactRule {
     /* Also the open contacts the step is predicted to close, with
      * u_n >= -g'/dt: they close to contact instead of overlapping. */
     RCD_CONTACT_RULE_SPECULATIVE,
-    /* DESIGN's rule: enforced when g' <= 0, with u_n >= 0. */
+    /* The plain rule: enforced when g' <= 0, with u_n >= 0. */
     RCD_CONTACT_RULE_PLAIN,
 } rcdContactRule;
 
@@ -75,15 +75,16 @@ typedef enum rcdSolverVariant {
     /* One thread, contacts by height (bottom to top), Nesterov momentum on
      * the impulses between sweeps with adaptive restart, stopped when both
      * the change per sweep and the natural-map residual are below the
-     * tolerance: 3-4 times fewer sweeps in shear (bench/convergence/). The
-     * default until 2026-12-24; the only variant whose sweep order does not
-     * depend on where the cells cut the box (tests/test_periodic.c). */
+     * tolerance; past half the sweep limit, under-relaxed sweeps. Fewer
+     * sweeps than serial in shear (docs/MODEL.md, "Variants"). The only
+     * variant whose sweep order does not depend on where the cells cut the
+     * box (tests/test_periodic.c). */
     RCD_SOLVER_ACCELERATED = 2,
     /* The coloured sweeps with the accelerated variant's momentum, restart,
      * residual stop and fallback: threads and fewer sweeps together; the
-     * same bits for every thread count. The default: on one thread it
-     * shears a 1,000-disk test 0.86-1.65 times as fast as the accelerated
-     * variant, with the same readings within what the seeds resolve
+     * same bits for every thread count. The default (on one thread): the
+     * fastest on the shear benchmarks (docs/PERFORMANCE.md), with the
+     * accelerated variant's readings within what the seeds resolve
      * (docs/VALIDATION.md, "The colour order at the corners of the map"). */
     RCD_SOLVER_COLOURED_ACCELERATED = 3,
     RCD_SOLVER_VARIANT_COUNT

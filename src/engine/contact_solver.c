@@ -1,7 +1,7 @@
 /* Contacts: detection of the enforced set, the local frames and Delassus
  * blocks, and the non-linear Gauss-Seidel sweeps.
  *
- * With DESIGN's plain rule a contact is enforced in a step when its
+ * With the plain rule a contact is enforced in a step when its
  * anticipated gap g' = g + (1 - theta) dt u_n is not positive (u_n from the
  * velocities at the start of the step), with u_n >= 0. A contact that is
  * still open at g' > 0 then closes during the step at its full speed and
@@ -194,8 +194,8 @@ static double end_gap(const rcdWorld *w, double gap, double u_start, double u_en
  * the step is solved again. With a threshold of 0 instead, each round's
  * new contacts push their neighbours into the next closings and a quench
  * step took up to 8 rounds on that packing; with dt v_max almost always
- * one. Returns how many were added. The plain rule is DESIGN's and is left
- * as it is. */
+ * one. Returns how many were added. The plain rule (docs/MODEL.md, "Time
+ * stepping") is left as it is. */
 int rcdContacts_EnforceClosing(rcdWorld *w) {
     if (w->def.contact_rule != RCD_CONTACT_RULE_SPECULATIVE) return 0;
     const rcdVelocity *v0 = w->velocity_start, *v1 = w->velocity;

@@ -113,18 +113,17 @@ static const KeySpec keys[] = {
      "NLGS variant: serial (contacts in order, the reference), coloured (contacts sharing no disk solved "
      "in parallel; another Gauss-Seidel order), accelerated (contacts by height, Nesterov momentum between "
      "sweeps, also stopped on the natural-map residual) or coloured-accelerated (the coloured sweeps with the "
-     "accelerated variant's momentum and stop; the default since 2026-12-24, before it accelerated; "
+     "accelerated variant's momentum and stop; the default, the fastest on the shear benchmarks: "
      "docs/PERFORMANCE.md)"},
     {"solver", "contacts", KEY_CONTACT_RULE, AT(world.contact_rule), 0, 0, false, "-",
      "contact rule: speculative (predicted closings enforced with u_n >= -g'/dt: no impact overlaps) or plain "
-     "(DESIGN's: enforced once the anticipated gap g' <= 0, with u_n >= 0); docs/MODEL.md"},
+     "(enforced once the anticipated gap g' <= 0, with u_n >= 0); docs/MODEL.md"},
     {"solver", "closing_rounds", KEY_INT, AT(world.closing_rounds), 0, 1000, false, "-",
      "speculative rule: times a step is solved again with the contacts it closed without enforcing them "
      "(0: never, the step as first solved); docs/MODEL.md"},
     {"solver", "threads", KEY_INT, AT(world.solver_threads), 0, RCD_SOLVER_MAX_THREADS, false, "-",
-     "threads of the coloured variants (same results for any count; 1 by default: at 10^3 disks two threads "
-     "halve the speed, at 10^4 they give 1.4 times, coloured-accelerated, docs/PERFORMANCE.md 2026-12-23); 0: "
-     "OpenMP's default (OMP_NUM_THREADS, else every core)"},
+     "threads of the coloured variants (same results for any count; 1 by default: two threads pay off only "
+     "from about 10^4 disks, docs/PERFORMANCE.md); 0: OpenMP's default (OMP_NUM_THREADS, else every core)"},
     {"output", "sample_strain", KEY_DOUBLE, AT(sample_strain), 0, 1e6, true, "-",
      "strain between measurements (time series and averages)"},
     {"output", "snapshot_strain", KEY_DOUBLE, AT(snapshot_strain), 0, 1e6, false, "-",
