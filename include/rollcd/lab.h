@@ -5,6 +5,7 @@
 #ifndef ROLLCD_LAB_H
 #define ROLLCD_LAB_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -109,6 +110,44 @@ typedef struct rcdPackingReport {
  * world is the caller's to destroy. report may be NULL. */
 rcdStatus rcdPacking_Create(const rcdPackingDef *def, rcdWorldDef world_def, rcdWorld **out,
                             rcdPackingReport *report);
+
+/* Disks of the caller's own, to settle instead of drawn and deposited ones:
+ * centres and radii (units of d) in a box of width box_width, periodic in
+ * x, above the bottom wall at y = 0. */
+typedef struct rcdPackingDisks {
+    int count;
+    double box_width;
+    const double *x, *y, *radius;
+} rcdPackingDisks;
+
+/* What is wrong with a rcdPackingDisks, so that a reader can name it. */
+typedef enum rcdPackingProblemKind {
+    RCD_PACKING_OK,
+    RCD_PACKING_BAD_DISK, /* first: a radius that is not positive, or a position that is not finite */
+    RCD_PACKING_OUTSIDE,  /* first: a centre outside [0, box_width) in x, or a disk below the bottom wall */
+    RCD_PACKING_NARROW,   /* the box is narrower than the engine allows: 2 (d_max + alert distance) */
+    RCD_PACKING_OVERLAP,  /* first and second overlap by more than RCD_PACKING_OVERLAP_TOLERANCE */
+} rcdPackingProblemKind;
+typedef struct rcdPackingProblem {
+    rcdPackingProblemKind kind;
+    int first, second; /* disk indices, -1 where none */
+} rcdPackingProblem;
+/* Rigid disks must not interpenetrate: an overlap of a packing read back
+ * from a snapshot (at most 1e-3 <d> in a run) passes, a larger one does not. */
+#define RCD_PACKING_OVERLAP_TOLERANCE 1e-2
+
+/* What, if anything, keeps the disks from making a packing for a world of
+ * that alert distance: the first problem found. */
+rcdPackingProblem rcdPackingDisks_Check(const rcdPackingDisks *disks, double alert_distance);
+
+/* As rcdPacking_Create, from those disks: def's disk_count, seed, d_min,
+ * d_max and box_width are not used, its pressure, wall mass and settling
+ * parameters are. The top wall starts on the highest disk; a disk at most
+ * the tolerance below the bottom wall is lifted onto it. Disks that cannot
+ * make a packing give RCD_ERR_INVALID_ARGUMENT, and *problem (may be NULL)
+ * says which (rcdPackingDisks_Check). */
+rcdStatus rcdPacking_CreateFromDisks(const rcdPackingDef *def, rcdWorldDef world_def, const rcdPackingDisks *disks,
+                                     rcdWorld **out, rcdPackingReport *report, rcdPackingProblem *problem);
 
 
 /* Simple shear under constant confining pressure: the top wall moves at a

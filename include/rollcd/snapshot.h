@@ -139,6 +139,28 @@ rcdStatus rcdSnapshot_Write(const char *path, const rcdSnapshot *snapshot, char 
  * extra attributes and datasets are ignored. */
 rcdStatus rcdSnapshot_Read(const char *path, rcdSnapshot *out, char *message, size_t capacity);
 
+/* A packing of the user's own to shear (`rollcd shear --packing FILE`):
+ * disks with centres above the bottom wall at y = 0 (x, y, radius: count
+ * entries, malloc'd; release with rcdPackingFile_Free). */
+typedef struct rcdPackingFile {
+    int count;
+    double box_width;
+    double *x, *y, *radius;
+} rcdPackingFile;
+
+/* Reads a packing from a snapshot (HDF5, recognised by its signature: its
+ * disks and box, heights from its bottom wall) or from a text file:
+ *
+ *     # comments and blank lines anywhere
+ *     box_width 20
+ *     x y radius          one disk a line, units of d
+ *
+ * *out must be zeroed and is left zeroed on failure; the message names the
+ * file and line. Only the form is checked here: whether the disks make a
+ * packing is rcdPacking_CreateFromDisks's to say. */
+rcdStatus rcdPackingFile_Read(const char *path, rcdPackingFile *out, char *message, size_t capacity);
+void rcdPackingFile_Free(rcdPackingFile *file);
+
 #ifdef __cplusplus
 }
 #endif

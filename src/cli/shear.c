@@ -242,19 +242,72 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
     return 0;
 }
 
-static int run_shear(const rcdConfig *config, const char *dir, bool resume, bool quiet, bool overwrite);
+static int run_shear(const rcdConfig *config, const char *dir, bool resume, bool quiet, bool overwrite,
+                     const rcdPackingFile *packing, const char *packing_path);
+
+/* The user's packing as a sample: at least RCD_SAMPLE_MIN_DISKS disks, a box
+ * that holds RCD_SAMPLE_MIN_WIDTH_IN_D_MAX of the largest side by side, and
+ * disks that can be settled; the configuration's sample keys then describe
+ * it (config.ini). Non-zero, with a message naming the file, otherwise. */
+static int adopt_packing(rcdConfig *config, const char *path, const rcdPackingFile *file, char *message,
+                         size_t capacity) {
+    double d_min = INFINITY, d_max = 0.0;
+    for (int k = 0; k < file->count; k++) {
+        d_min = fmin(d_min, 2.0 * file->radius[k]);
+        d_max = fmax(d_max, 2.0 * file->radius[k]);
+    }
+    if (file->count < RCD_SAMPLE_MIN_DISKS) {
+        snprintf(message, capacity, "%s: %d disks cannot make a sheared sample: at least %d", path, file->count,
+                 RCD_SAMPLE_MIN_DISKS);
+        return 2;
+    }
+    const rcdPackingDisks disks = {file->count, file->box_width, file->x, file->y, file->radius};
+    const rcdPackingProblem problem = rcdPackingDisks_Check(&disks, config->world.alert_distance);
+    switch (problem.kind) {
+    case RCD_PACKING_OK: break;
+    case RCD_PACKING_BAD_DISK:
+        snprintf(message, capacity, "%s: disk %d: a radius that is not positive or a position that is not finite",
+                 path, problem.first);
+        return 2;
+    case RCD_PACKING_OUTSIDE:
+        snprintf(message, capacity, "%s: disk %d at (%g, %g): outside the box [0, %g) in x or below the bottom wall",
+                 path, problem.first, file->x[problem.first], file->y[problem.first], file->box_width);
+        return 2;
+    case RCD_PACKING_NARROW:
+        snprintf(message, capacity, "%s: box_width %g is too narrow for disks of diameter %g", path, file->box_width,
+                 d_max);
+        return 2;
+    case RCD_PACKING_OVERLAP:
+        snprintf(message, capacity, "%s: disks %d and %d overlap by more than %g d", path, problem.first,
+                 problem.second, RCD_PACKING_OVERLAP_TOLERANCE);
+        return 2;
+    }
+    if (file->box_width < RCD_SAMPLE_MIN_WIDTH_IN_D_MAX * d_max) {
+        snprintf(message, capacity, "%s: box_width %g holds fewer than %g of its largest disks (d = %g) side by side",
+                 path, file->box_width, RCD_SAMPLE_MIN_WIDTH_IN_D_MAX, d_max);
+        return 2;
+    }
+    config->packing.disk_count = file->count;
+    config->packing.box_width = file->box_width;
+    config->packing.d_min = d_min;
+    config->packing.d_max = d_max;
+    return 0;
+}
 
 static void usage(FILE *out) {
     fprintf(out,
             "usage: rollcd shear [CONFIG.ini] [--preset NAME] [--set section.key=value]... [-o DIR] [--overwrite]\n"
-            "                    [--quiet]\n"
+            "                    [--packing FILE] [--quiet]\n"
             "  One simple-shear test under constant pressure. Writes DIR/config.ini (the resolved\n"
             "  configuration), DIR/timeseries.csv and DIR/summary.json (steady-state averages).\n"
             "  Keys: docs/CONFIG.md or 'rollcd config-reference'. Default DIR: rollcd-shear.\n"
             "  Progress goes to stderr: a live line on a terminal, else a line every\n"
             "  output.progress_seconds (60 s); --quiet: none.\n"
             "  A DIR that holds a run is refused; --overwrite removes that run's files first\n"
-            "  (those its summary.json lists), and refuses a DIR that holds any other file.\n");
+            "  (those its summary.json lists), and refuses a DIR that holds any other file.\n"
+            "  --packing FILE: settle and shear these disks instead of a deposited packing: a snapshot\n"
+            "  (.h5, e.g. another run's) or text, a line 'box_width L' and a line 'x y radius' per disk\n"
+            "  (docs/LAB.md, \"A packing of one's own\").\n");
 }
 
 int rcdCommand_Shear(int argc, char **argv) {
@@ -265,6 +318,7 @@ int rcdCommand_Shear(int argc, char **argv) {
     /* Order of precedence: preset, then the file, then each --set in turn. */
     const char *preset = NULL;
     bool quiet = false, overwrite = false;
+    const char *packing_path = NULL;
     for (int a = 0; a < argc; a++) {
         if (strcmp(argv[a], "--preset") == 0) {
             if (a + 1 >= argc || argv[a + 1][0] == '-') {
@@ -289,13 +343,14 @@ int rcdCommand_Shear(int argc, char **argv) {
             quiet = true;
         } else if (strcmp(arg, "--overwrite") == 0) {
             overwrite = true;
-        } else if (strcmp(arg, "--set") == 0 || strcmp(arg, "-o") == 0) {
+        } else if (strcmp(arg, "--set") == 0 || strcmp(arg, "-o") == 0 || strcmp(arg, "--packing") == 0) {
             if (a + 1 >= argc || argv[a + 1][0] == '-') {
                 fprintf(stderr, "rollcd shear: %s needs a value\n", arg);
                 return 2;
             }
             a++;
             if (strcmp(arg, "-o") == 0) dir = argv[a];
+            if (strcmp(arg, "--packing") == 0) packing_path = argv[a];
         } else if (arg[0] == '-') {
             fprintf(stderr, "rollcd shear: unknown option '%s'\n", arg);
             return 2;
@@ -322,8 +377,18 @@ int rcdCommand_Shear(int argc, char **argv) {
         fprintf(stderr, "rollcd shear: %s\n", message);
         return 2;
     }
-
-    return run_shear(&config, dir, false, quiet, overwrite);
+    if (!packing_path) return run_shear(&config, dir, false, quiet, overwrite, NULL, NULL);
+    /* Read and checked before the run folder exists: bad input leaves nothing. */
+    rcdPackingFile packing = {0};
+    if (rcdPackingFile_Read(packing_path, &packing, message, sizeof message) != RCD_OK) {
+        fprintf(stderr, "rollcd shear: --packing: %s\n", message);
+        return 2;
+    }
+    int code = adopt_packing(&config, packing_path, &packing, message, sizeof message);
+    if (code != 0) fprintf(stderr, "rollcd shear: --packing: %s\n", message);
+    else code = run_shear(&config, dir, false, quiet, overwrite, &packing, packing_path);
+    rcdPackingFile_Free(&packing);
+    return code;
 }
 
 static volatile sig_atomic_t stop_signal = 0;
@@ -361,7 +426,8 @@ static int make_run_folder(const rcdConfig *config, const char *dir) {
 /* A shear test from the start (resume false: builds the folder and the
  * packing) or from DIR/checkpoint.h5 (resume true), to the end: summary,
  * time series, snapshots and figures. */
-static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, bool quiet, bool overwrite) {
+static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, bool quiet, bool overwrite,
+                     const rcdPackingFile *packing, const char *packing_path) {
     rcdConfig config = *config_in;
     const char *command = resume ? "rollcd resume" : "rollcd shear";
     if (!resume) {
@@ -424,7 +490,13 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
         run.last_settle_clock = run.started_clock;
         config.packing.settle_progress = report_settling;
         config.packing.settle_progress_user = &run;
-        status = rcdPacking_Create(&config.packing, config.world, &world, &run.test.packing);
+        if (packing) {
+            const rcdPackingDisks disks = {packing->count, packing->box_width, packing->x, packing->y,
+                                           packing->radius};
+            status = rcdPacking_CreateFromDisks(&config.packing, config.world, &disks, &world, &run.test.packing, NULL);
+        } else {
+            status = rcdPacking_Create(&config.packing, config.world, &world, &run.test.packing);
+        }
         if (run.tty && run.settle_lines > 0) fputs("\n", stderr);
         if (status != RCD_OK) {
             fprintf(stderr, "%s: building the packing failed: %s\n", command, rcdStatus_String(status));
@@ -432,10 +504,11 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
         }
         run.settle_seconds = now_seconds() - run.started_clock;
         const rcdPackingReport *rep = &run.test.packing;
-        printf("sample: N = %d, <d> = %.4f, L = %.3f (%.1f <d>), deposited solid fraction %.4f, settled in %d steps (%.3f s)%s\n",
+        printf("sample: N = %d, <d> = %.4f, L = %.3f (%.1f <d>), %s solid fraction %.4f, settled in %d steps (%.3f s)%s\n",
                rep->disk_count, rep->mean_diameter, rep->box_width, rep->box_width / rep->mean_diameter,
-               rep->initial_solid_fraction, rep->settle_steps, run.settle_seconds,
+               packing ? "given" : "deposited", rep->initial_solid_fraction, rep->settle_steps, run.settle_seconds,
                rep->settled ? "" : " (step limit: NOT at rest)");
+        if (packing) printf("sample: the disks of %s\n", packing_path);
         sdef.mean_diameter = rep->mean_diameter;
         const rcdShearMeasurementDef mdef = rcdShearRun_MeasurementDef(&config, rep->mean_diameter);
         if (rcdShearMeasurement_Init(&run.test.measurement, &mdef) != RCD_OK) {
@@ -649,6 +722,8 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
     }
     rcdJson_Partials(&js, averages);
     rcdJson_String(&js, "xi0_status", rcdShearResults_Xi0Status(&results));
+    /* Where the disks came from, when not deposited (--packing). */
+    if (packing_path) rcdJson_String(&js, "packing_file", packing_path);
     rcdJson_Number(&js, "wall_time_s", wall_time);
     /* The settling apart: a comparison with another code started from
      * rollcd's settled packing (bench/lammps) times the shear alone. */
@@ -743,7 +818,7 @@ int rcdCommand_Resume(int argc, char **argv) {
             fprintf(stderr, "rollcd resume: %s\n", refusal);
             return prepared;
         }
-        return run_shear(&config, dir, false, false, false);
+        return run_shear(&config, dir, false, false, false, NULL, NULL);
     }
-    return run_shear(&config, dir, true, false, false);
+    return run_shear(&config, dir, true, false, false, NULL, NULL);
 }
