@@ -12,6 +12,7 @@
 #include "rollcd/lab.h"
 #include "rollcd/analysis.h"
 #include "rollcd/experiment.h"
+#include "rollcd/study.h"
 #include "rollcd/config.h"
 #include "rollcd/snapshot.h"
 #include "rollcd/checkpoint.h"

@@ -17,7 +17,6 @@
 /* The config's own range of the coefficients (config.c). */
 static const double COEFFICIENT_MAX = 1e6;
 static const double SEED_MAX = 1.8e19;
-enum { CASE_LIMIT = 100000, VALUE_LIMIT = 100000 };
 
 typedef enum StudyKey {
     KEY_NAME,
@@ -148,32 +147,6 @@ static rcdStatus read_integer(const Checker *ck, StudyKey key, double min, doubl
     return RCD_OK;
 }
 
-/* Grid values are decimal numbers: from + k step lands a few ulps off them
- * (0.15000000000000002), which would show in case names and configs. */
-static double snap_decimal(double value) {
-    if (fabs(value) >= 1e4) return value;
-    return nearbyint(value * 1e12) / 1e12;
-}
-
-static int compare_doubles(const void *a, const void *b) {
-    const double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-/* The fewest decimals (at least 2) that write every value exactly. */
-static int axis_decimals(const rcdStudyAxis *axis) {
-    for (int d = 2; d <= 9; d++) {
-        const double scale = pow(10.0, d);
-        bool exact = true;
-        for (int k = 0; k < axis->count && exact; k++) {
-            const double scaled = axis->values[k] * scale;
-            exact = fabs(scaled - nearbyint(scaled)) < 1e-6 * fmax(1.0, fabs(scaled) * 1e-9);
-        }
-        if (exact) return d;
-    }
-    return 9;
-}
-
 /* One axis from its from/to/step or list keys; with none of them, the base
  * configuration's single value. */
 static rcdStatus read_axis(const Checker *ck, StudyKey from_key, double base_value, rcdStudyAxis *axis) {
@@ -183,8 +156,6 @@ static rcdStatus read_axis(const Checker *ck, StudyKey from_key, double base_val
     if (ranged && v[list_key])
         return refuse(ck, list_key, "give either %s or %s, %s and %s", key_names[list_key], key_names[from_key],
                       key_names[to_key], key_names[step_key]);
-    double *values = NULL;
-    int count = 0;
     if (ranged) {
         for (StudyKey k = from_key; k <= step_key; k++) {
             if (v[k]) continue;
@@ -201,23 +172,20 @@ static rcdStatus read_axis(const Checker *ck, StudyKey from_key, double base_val
         if (to < from)
             return refuse(ck, to_key, "%s is below %s = %s: the grid is empty", v[to_key], key_names[from_key],
                           v[from_key]);
-        /* The guard keeps 'to' itself when (to - from) / step is a whole
-         * number up to rounding. */
         const double span = (to - from) / step;
-        if (span > VALUE_LIMIT) return refuse(ck, step_key, "%s makes more than %d values", v[step_key], VALUE_LIMIT);
-        count = (int)floor(span + 1e-9) + 1;
-        values = malloc((size_t)count * sizeof *values);
-        if (!values) return RCD_ERR_OUT_OF_MEMORY;
-        for (int k = 0; k < count; k++) values[k] = fmin(snap_decimal(from + k * step), fmax(to, from));
+        if (span > RCD_STUDY_VALUE_LIMIT)
+            return refuse(ck, step_key, "%s makes more than %d values", v[step_key], RCD_STUDY_VALUE_LIMIT);
+        return rcdStudyAxis_FromRange(from, to, step, axis);
     } else if (v[list_key]) {
         const char *text = v[list_key];
-        values = malloc((strlen(text) / 2 + 2) * sizeof *values);
-        if (!values) return RCD_ERR_OUT_OF_MEMORY;
+        double *values = malloc((strlen(text) / 2 + 2) * sizeof *values);
         char *copy = strdup(text);
-        if (!copy) {
+        if (!values || !copy) {
             free(values);
+            free(copy);
             return RCD_ERR_OUT_OF_MEMORY;
         }
+        int count = 0;
         char *save = NULL;
         rcdStatus status = RCD_OK;
         for (char *item = strtok_r(copy, ", \t", &save); item && status == RCD_OK; item = strtok_r(NULL, ", \t", &save)) {
@@ -225,31 +193,19 @@ static rcdStatus read_axis(const Checker *ck, StudyKey from_key, double base_val
             if (!parse_double(item, &value)) status = refuse(ck, list_key, "'%s' is not a finite number", item);
             else if (value < 0.0 || value > COEFFICIENT_MAX)
                 status = refuse(ck, list_key, "%s is out of range (must be >= 0, at most %g)", item, COEFFICIENT_MAX);
-            else values[count++] = snap_decimal(value);
+            else values[count++] = value;
         }
         free(copy);
         if (status == RCD_OK && count == 0) status = refuse(ck, list_key, "the list is empty: the grid is empty");
-        if (status != RCD_OK) {
-            free(values);
-            return status;
-        }
-        qsort(values, (size_t)count, sizeof *values, compare_doubles);
-        for (int k = 1; k < count; k++) {
-            if (values[k] != values[k - 1]) continue;
-            const double repeated = values[k];
-            free(values);
-            return refuse(ck, list_key, "%.15g is given twice", repeated);
-        }
-    } else {
-        values = malloc(sizeof *values);
-        if (!values) return RCD_ERR_OUT_OF_MEMORY;
-        values[0] = base_value;
-        count = 1;
+        if (status == RCD_OK && count > RCD_STUDY_VALUE_LIMIT)
+            status = refuse(ck, list_key, "more than %d values", RCD_STUDY_VALUE_LIMIT);
+        double repeated = 0.0;
+        if (status == RCD_OK && rcdStudyAxis_FromList(values, count, axis, &repeated) != RCD_OK)
+            status = refuse(ck, list_key, "%.15g is given twice", repeated);
+        free(values);
+        return status;
     }
-    axis->values = values;
-    axis->count = count;
-    axis->decimals = axis_decimals(axis);
-    return RCD_OK;
+    return rcdStudyAxis_FromList(&base_value, 1, axis, NULL);
 }
 
 static char *base_name(const char *path) {
@@ -257,7 +213,8 @@ static char *base_name(const char *path) {
     return strdup(slash ? slash + 1 : path);
 }
 
-static rcdStatus read_study_section(rcdStudy *study, StudyText *text, char *message, size_t capacity) {
+static rcdStatus read_study_section(rcdStudy *study, StudyText *text, rcdStudyAxis *mu_s, rcdStudyAxis *mu_r,
+                                    int *replicas, uint64_t *seed_stride, char *message, size_t capacity) {
     Checker ck = {text, message, capacity};
     if (text->out_of_memory) return RCD_ERR_OUT_OF_MEMORY;
     if (!text->has_section) {
@@ -272,19 +229,19 @@ static rcdStatus read_study_section(rcdStudy *study, StudyText *text, char *mess
             text->repeated ? "repeated" : "unknown", text->bad_key);
         return RCD_ERR_INVALID_ARGUMENT;
     }
-    rcdStatus status = read_axis(&ck, KEY_MU_S_FROM, study->base.world.mu_s, &study->mu_s);
-    if (status == RCD_OK) status = read_axis(&ck, KEY_MU_R_FROM, study->base.world.mu_r, &study->mu_r);
+    rcdStatus status = read_axis(&ck, KEY_MU_S_FROM, study->base.world.mu_s, mu_s);
+    if (status == RCD_OK) status = read_axis(&ck, KEY_MU_R_FROM, study->base.world.mu_r, mu_r);
     if (status != RCD_OK) return status;
     double number = 1;
     if (text->value[KEY_REPLICAS] && (status = read_integer(&ck, KEY_REPLICAS, 1, 10000, &number)) != RCD_OK)
         return status;
-    study->replicas = (int)number;
+    *replicas = (int)number;
     number = 1;
     if (text->value[KEY_SEED_STRIDE] &&
         (status = read_integer(&ck, KEY_SEED_STRIDE, 1, 1e12, &number)) != RCD_OK)
         return status;
-    study->seed_stride = (uint64_t)number;
-    if ((double)study->base.packing.seed + (double)(study->replicas - 1) * number > SEED_MAX)
+    *seed_stride = (uint64_t)number;
+    if ((double)study->base.packing.seed + (double)(*replicas - 1) * number > SEED_MAX)
         return refuse(&ck, text->value[KEY_SEED_STRIDE] ? KEY_SEED_STRIDE : KEY_REPLICAS,
                       "the replicas' seeds would pass %g", SEED_MAX);
     study->figure_mu_s = 0.4;
@@ -308,83 +265,14 @@ static rcdStatus read_study_section(rcdStudy *study, StudyText *text, char *mess
         }
     }
     if (!study->title) return RCD_ERR_OUT_OF_MEMORY;
-    const double cases = (double)study->mu_s.count * study->mu_r.count * study->replicas;
-    if (cases > CASE_LIMIT) {
+    const double cases = (double)mu_s->count * mu_r->count * *replicas;
+    if (cases > RCD_STUDY_CASE_LIMIT) {
         const StudyKey key = text->value[KEY_REPLICAS] ? KEY_REPLICAS
                              : text->value[KEY_MU_R_STEP] ? KEY_MU_R_STEP
                              : text->value[KEY_MU_R_LIST] ? KEY_MU_R_LIST
                                                           : KEY_MU_S_STEP;
-        return refuse(&ck, key, "the study would have %.0f cases (at most %d)", cases, CASE_LIMIT);
+        return refuse(&ck, key, "the study would have %.0f cases (at most %d)", cases, RCD_STUDY_CASE_LIMIT);
     }
-    return RCD_OK;
-}
-
-static bool axis_names_apart(const rcdStudy *study, const rcdStudyAxis *axis, const char *key, char *message,
-                             size_t capacity) {
-    for (int k = 1; k < axis->count; k++) {
-        char a[48], b[48];
-        snprintf(a, sizeof a, "%.*f", axis->decimals, axis->values[k - 1]);
-        snprintf(b, sizeof b, "%.*f", axis->decimals, axis->values[k]);
-        if (strcmp(a, b) != 0) continue;
-        rcdSweep_Say(message, capacity, "%s: %s values %.15g and %.15g are too close to name apart", study->path,
-                     key, axis->values[k - 1], axis->values[k]);
-        return false;
-    }
-    return true;
-}
-
-/* How coarse a grid index is: the number of times 2 divides it. 0 is
- * divisible any number of times; 31 is more than any int index reaches. A
- * case's level is the lower of its two axes', so level L holds the grid of
- * every 2^L-th value on both axes. */
-#define GRID_LEVEL_TOP 31
-static int grid_level(int index) {
-    if (index == 0) return GRID_LEVEL_TOP;
-    int level = 0;
-    for (; index % 2 == 0; index /= 2) level++;
-    return level;
-}
-
-/* Coarsest level first, then replica 0 of every (mu_s, mu_r) before
- * replica 1, then grid order: on the article's grid (17 x 13 values) the
- * first 20 cases are the corners and the 0.2 steps, the first 63 the 0.1
- * steps. The results do not depend on it: each case is its own run. */
-static void build_run_order(rcdStudy *study) {
-    int placed = 0;
-    for (int level = GRID_LEVEL_TOP; level >= 0; level--)
-        for (int rep = 0; rep < study->replicas; rep++)
-            for (int k = 0; k < study->case_count; k++) {
-                const rcdStudyCase *c = &study->cases[k];
-                const int s = grid_level(c->mu_s_index), r = grid_level(c->mu_r_index);
-                if ((s < r ? s : r) == level && c->replica == rep) study->run_order[placed++] = k;
-            }
-}
-
-static rcdStatus build_cases(rcdStudy *study, char *message, size_t capacity) {
-    study->case_count = study->mu_s.count * study->mu_r.count * study->replicas;
-    study->cases = calloc((size_t)study->case_count, sizeof *study->cases);
-    study->run_order = calloc((size_t)study->case_count, sizeof *study->run_order);
-    if (!study->cases || !study->run_order) return RCD_ERR_OUT_OF_MEMORY;
-    int index = 0;
-    for (int s = 0; s < study->mu_s.count; s++)
-        for (int r = 0; r < study->mu_r.count; r++)
-            for (int rep = 0; rep < study->replicas; rep++) {
-                rcdStudyCase *c = &study->cases[index];
-                c->index = index++;
-                c->mu_s_index = s;
-                c->mu_r_index = r;
-                c->replica = rep;
-                c->mu_s = study->mu_s.values[s];
-                c->mu_r = study->mu_r.values[r];
-                c->seed = study->base.packing.seed + (uint64_t)rep * study->seed_stride;
-                snprintf(c->name, sizeof c->name, "mus%.*f_mur%.*f_r%d", study->mu_s.decimals, c->mu_s,
-                         study->mu_r.decimals, c->mu_r, rep);
-            }
-    build_run_order(study);
-    /* Names are folder names: two cases in one folder would share results. */
-    if (!axis_names_apart(study, &study->mu_s, "mu_s", message, capacity) ||
-        !axis_names_apart(study, &study->mu_r, "mu_r", message, capacity))
-        return RCD_ERR_INVALID_ARGUMENT;
     return RCD_OK;
 }
 
@@ -423,7 +311,10 @@ rcdStatus rcdStudy_Load(rcdStudy *study, const char *path, const char *out_dir, 
     fclose(text.file);
     study->path = strdup(path);
     if (!study->path) status = RCD_ERR_OUT_OF_MEMORY;
-    if (status == RCD_OK) status = read_study_section(study, &text, message, capacity);
+    rcdStudyAxis mu_s = {0}, mu_r = {0};
+    int replicas = 1;
+    uint64_t seed_stride = 1;
+    if (status == RCD_OK) status = read_study_section(study, &text, &mu_s, &mu_r, &replicas, &seed_stride, message, capacity);
     for (int k = 0; k < KEY_COUNT; k++) free(text.value[k]);
     if (status == RCD_OK) {
         char detail[RCD_STUDY_MESSAGE_CAPACITY];
@@ -433,15 +324,24 @@ rcdStatus rcdStudy_Load(rcdStudy *study, const char *path, const char *out_dir, 
             status = RCD_ERR_INVALID_ARGUMENT;
         }
     }
-    if (status == RCD_OK) status = build_cases(study, message, capacity);
+    if (status == RCD_OK) {
+        rcdStudyClash clash;
+        status = rcdStudyPlan_Build(&study->plan, mu_s, mu_r, replicas, study->base.packing.seed, seed_stride, &clash);
+        if (status == RCD_ERR_INVALID_ARGUMENT && clash.axis)
+            rcdSweep_Say(message, capacity, "%s: %s values %.15g and %.15g are too close to name apart", path,
+                         clash.axis, clash.first, clash.second);
+    } else {
+        rcdStudyAxis_Free(&mu_s);
+        rcdStudyAxis_Free(&mu_r);
+    }
     /* Each case is a complete configuration of its own: check them all now
      * rather than have cases fail one by one later. */
-    for (int k = 0; k < study->case_count && status == RCD_OK; k++) {
-        const rcdConfig config = case_config(study, &study->cases[k]);
+    for (int k = 0; k < study->plan.case_count && status == RCD_OK; k++) {
+        const rcdConfig config = case_config(study, &study->plan.cases[k]);
         char detail[RCD_STUDY_MESSAGE_CAPACITY];
         if (rcdConfig_Validate(&config, detail, sizeof detail) != RCD_OK) {
             rcdSweep_Say(message, capacity, "%s%scase %s: %s", named_here(detail, path) ? "" : path,
-                         named_here(detail, path) ? "" : ": ", study->cases[k].name, detail);
+                         named_here(detail, path) ? "" : ": ", study->plan.cases[k].name, detail);
             status = RCD_ERR_INVALID_ARGUMENT;
         }
     }
@@ -478,10 +378,7 @@ void rcdStudy_Destroy(rcdStudy *study) {
     free(study->title);
     free(study->out_dir);
     free(study->cases_dir);
-    free(study->mu_s.values);
-    free(study->mu_r.values);
-    free(study->cases);
-    free(study->run_order);
+    rcdStudyPlan_Free(&study->plan);
     memset(study, 0, sizeof *study);
 }
 
@@ -490,7 +387,7 @@ const rcdStudyCase *rcdStudy_FindCase(const rcdStudy *study, const char *name_or
     errno = 0;
     const long index = strtol(name_or_index, &end, 10);
     if (end != name_or_index && *end == '\0' && errno == 0)
-        return index >= 0 && index < study->case_count ? &study->cases[index] : NULL;
+        return index >= 0 && index < study->plan.case_count ? &study->plan.cases[index] : NULL;
     /* A folder path (cases/NAME/) names its case too. */
     const char *name = name_or_index;
     size_t length = strlen(name);
@@ -499,9 +396,9 @@ const rcdStudyCase *rcdStudy_FindCase(const rcdStudy *study, const char *name_or
     while (start > 0 && name[start - 1] != '/') start--;
     name += start;
     length -= start;
-    for (int k = 0; k < study->case_count; k++)
-        if (strlen(study->cases[k].name) == length && strncmp(study->cases[k].name, name, length) == 0)
-            return &study->cases[k];
+    for (int k = 0; k < study->plan.case_count; k++)
+        if (strlen(study->plan.cases[k].name) == length && strncmp(study->plan.cases[k].name, name, length) == 0)
+            return &study->plan.cases[k];
     return NULL;
 }
 
@@ -601,9 +498,9 @@ rcdStatus rcdStudy_Prepare(const rcdStudy *study, int case_index, char *message,
         rcdSweep_Say(message, capacity, "cannot create the study folder '%s': %s", study->cases_dir, strerror(error));
         return RCD_ERR_STATE;
     }
-    for (int k = 0; k < study->case_count; k++) {
+    for (int k = 0; k < study->plan.case_count; k++) {
         if (case_index >= 0 && k != case_index) continue;
-        const rcdStatus status = prepare_case(study, &study->cases[k], message, capacity);
+        const rcdStatus status = prepare_case(study, &study->plan.cases[k], message, capacity);
         if (status != RCD_OK) return status;
     }
     return RCD_OK;

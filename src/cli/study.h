@@ -15,22 +15,9 @@
 #include <sys/types.h>
 
 #include "rollcd/config.h"
+#include "rollcd/study.h"
 
-enum { RCD_STUDY_NAME_CAPACITY = 64, RCD_STUDY_MESSAGE_CAPACITY = 512 };
-
-typedef struct rcdStudyCase {
-    int index;
-    int mu_s_index, mu_r_index, replica;
-    double mu_s, mu_r;
-    uint64_t seed;
-    char name[RCD_STUDY_NAME_CAPACITY]; /* mus0.40_mur0.10_r0 */
-} rcdStudyCase;
-
-typedef struct rcdStudyAxis {
-    double *values; /* ascending, distinct */
-    int count;
-    int decimals;   /* in case names: enough to tell every value apart exactly */
-} rcdStudyAxis;
+enum { RCD_STUDY_MESSAGE_CAPACITY = 512 };
 
 typedef struct rcdStudy {
     char *path;        /* the study file as given */
@@ -38,17 +25,11 @@ typedef struct rcdStudy {
     char *out_dir;     /* -o, or the file's base name without .ini */
     char *cases_dir;   /* out_dir/cases */
     rcdConfig base;    /* every section but [study], resolved */
-    rcdStudyAxis mu_s, mu_r;
-    int replicas;
-    uint64_t seed_stride;
     double figure_mu_s, figure_mu_r; /* the cuts of the partial-coefficient figure */
-    rcdStudyCase *cases;
-    int case_count;
-    /* The order in which the local pool and the MPI coordinator start the
-     * cases: coarse grids first (rcdStudy_Load), so that a study stopped
-     * part-way has covered the whole (mu_s, mu_r) range at a coarser step.
-     * Case indices, a permutation of 0..case_count-1. */
-    int *run_order;
+    /* The axes, replicas, cases and the order the local pool and the MPI
+     * coordinator start them (coarse grids first: a study stopped part-way
+     * has covered the whole (mu_s, mu_r) range at a coarser step). */
+    rcdStudyPlan plan;
 } rcdStudy;
 
 /* Reads and checks the whole study: the [study] section, the base shear

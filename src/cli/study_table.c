@@ -120,10 +120,10 @@ typedef struct CaseResult {
 } CaseResult;
 
 static CaseResult *read_results(const rcdStudy *study) {
-    CaseResult *results = calloc((size_t)study->case_count, sizeof *results);
+    CaseResult *results = calloc((size_t)study->plan.case_count, sizeof *results);
     if (!results) return NULL;
-    for (int k = 0; k < study->case_count; k++) {
-        const rcdStudyCase *c = &study->cases[k];
+    for (int k = 0; k < study->plan.case_count; k++) {
+        const rcdStudyCase *c = &study->plan.cases[k];
         CaseResult *r = &results[k];
         r->state = rcdStudy_CaseState(study, c, r->error, sizeof r->error);
         if (r->state != RCD_CASE_DONE) continue;
@@ -165,7 +165,7 @@ rcdStatus rcdStudy_WriteTable(const rcdStudy *study, int counts[3], char *messag
      * case that has it; mu_s and mu_r are the case's own columns. */
     Summary columns = {0};
     bool ok = true;
-    for (int k = 0; k < study->case_count && ok; k++)
+    for (int k = 0; k < study->plan.case_count && ok; k++)
         for (int v = 0; v < results[k].summary.count && ok; v++) {
             const char *key = results[k].summary.values[v].key;
             if (strcmp(key, "mu_s") == 0 || strcmp(key, "mu_r") == 0) continue;
@@ -179,8 +179,8 @@ rcdStatus rcdStudy_WriteTable(const rcdStudy *study, int counts[3], char *messag
         fprintf(f, "case,mu_s,mu_r,replica,seed,status");
         for (int c = 0; c < columns.count; c++) fprintf(f, ",%s", columns.values[c].key);
         fprintf(f, ",error\n");
-        for (int k = 0; k < study->case_count; k++) {
-            const rcdStudyCase *c = &study->cases[k];
+        for (int k = 0; k < study->plan.case_count; k++) {
+            const rcdStudyCase *c = &study->plan.cases[k];
             const CaseResult *r = &results[k];
             static const char *const names[3] = {"pending", "done", "failed"};
             tally[r->state == RCD_CASE_DONE ? 0 : r->state == RCD_CASE_FAILED ? 1 : 2]++;
@@ -197,7 +197,7 @@ rcdStatus rcdStudy_WriteTable(const rcdStudy *study, int counts[3], char *messag
         ok = fclose(f) == 0;
     }
     free(columns.values);
-    free_results(results, study->case_count);
+    free_results(results, study->plan.case_count);
     if (!f || !ok) {
         free(text);
         rcdSweep_Say(message, capacity, "out of memory writing the table");
@@ -221,14 +221,14 @@ typedef struct FigureField {
 /* Replicas averaged at each point: with two or more, the error is the
  * standard error across them; with one, the case's own error. */
 static void average(const rcdStudy *study, const CaseResult *results, FigureField *field) {
-    const int points = study->mu_s.count * study->mu_r.count;
+    const int points = study->plan.mu_s.count * study->plan.mu_r.count;
     char error_key[96];
     snprintf(error_key, sizeof error_key, "%s_error", field->key);
     for (int p = 0; p < points; p++) {
         double sum = 0.0, squares = 0.0, own_error = NAN;
         int n = 0;
-        for (int rep = 0; rep < study->replicas; rep++) {
-            const CaseResult *r = &results[p * study->replicas + rep];
+        for (int rep = 0; rep < study->plan.replicas; rep++) {
+            const CaseResult *r = &results[p * study->plan.replicas + rep];
             if (r->state != RCD_CASE_DONE) continue;
             const SummaryValue *v = summary_find(&r->summary, field->key);
             if (!v || !isfinite(v->value)) continue;
@@ -262,7 +262,7 @@ rcdStatus rcdStudy_WriteFigures(const rcdStudy *study, int *figure_count, char *
         {"mu_ns_nr", "neither", NULL, NULL},
     };
     enum { FIELD_COUNT = sizeof fields / sizeof fields[0], PARTS = 5 };
-    const int points = study->mu_s.count * study->mu_r.count;
+    const int points = study->plan.mu_s.count * study->plan.mu_r.count;
     CaseResult *results = read_results(study);
     bool ok = results != NULL;
     for (int k = 0; k < FIELD_COUNT && ok; k++) {
@@ -280,8 +280,8 @@ rcdStatus rcdStudy_WriteFigures(const rcdStudy *study, int *figure_count, char *
             q[k] = (rcdStudyQuantity){fields[k].key, fields[k].label, fields[k].value, fields[k].error};
         rcdStudyFigureSet set;
         memset(&set, 0, sizeof set);
-        set.grid = (rcdStudyGrid){study->title, study->mu_s.count, study->mu_r.count, study->mu_s.values,
-                                  study->mu_r.values};
+        set.grid = (rcdStudyGrid){study->title, study->plan.mu_s.count, study->plan.mu_r.count, study->plan.mu_s.values,
+                                  study->plan.mu_r.values};
         set.mu_star = &q[0];
         set.k = &q[1];
         set.nu = &q[2];
@@ -301,6 +301,6 @@ rcdStatus rcdStudy_WriteFigures(const rcdStudy *study, int *figure_count, char *
         free(fields[k].value);
         free(fields[k].error);
     }
-    free_results(results, study->case_count);
+    free_results(results, study->plan.case_count);
     return status;
 }

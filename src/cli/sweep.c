@@ -91,7 +91,7 @@ static int emit_slurm(const rcdStudy *study, const char *self) {
     }
     fprintf(f, "#!/bin/bash\n");
     fprintf(f, "# rollcd sweep: the study '%s' as a Slurm job array, one case per task (%d cases).\n",
-            study->title, study->case_count);
+            study->title, study->plan.case_count);
     fprintf(f, "# Written by 'rollcd sweep --emit-slurm'. Submit it, then gather the table and the figures\n"
                "# once every task has ended:\n");
     fprintf(f, "#   jobid=$(sbatch --parsable %s/sweep.slurm)\n", out_path);
@@ -100,7 +100,7 @@ static int emit_slurm(const rcdStudy *study, const char *self) {
     fprintf(f, "# A task whose case is finished returns at once: resubmitting reruns only the rest, and an\n"
                "# interrupted case resumes from its checkpoint. Add --time, --partition, ... as the cluster needs.\n");
     fprintf(f, "#SBATCH --job-name=%s\n", job_name);
-    fprintf(f, "#SBATCH --array=0-%d\n", study->case_count - 1);
+    fprintf(f, "#SBATCH --array=0-%d\n", study->plan.case_count - 1);
     fprintf(f, "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n");
     if (plain_path(out_path)) fprintf(f, "#SBATCH --output=%s/slurm-%%A_%%a.out\n", out_path);
     fprintf(f, "set -euo pipefail\n");
@@ -111,7 +111,7 @@ static int emit_slurm(const rcdStudy *study, const char *self) {
     fprintf(f, "\nout=");
     shell_word(f, out_path);
     fprintf(f, "\n# Case folders under $out/cases, by array index.\ncases=(\n");
-    for (int k = 0; k < study->case_count; k++) fprintf(f, "  %s\n", study->cases[k].name);
+    for (int k = 0; k < study->plan.case_count; k++) fprintf(f, "  %s\n", study->plan.cases[k].name);
     fprintf(f, ")\n");
     fprintf(f, ": \"${SLURM_ARRAY_TASK_ID:?submit this script with sbatch: it is a job array}\"\n");
     fprintf(f, "exec \"$rollcd\" sweep \"$study\" -o \"$out\" --case \"${cases[$SLURM_ARRAY_TASK_ID]}\"\n");
@@ -132,7 +132,7 @@ static int emit_slurm(const rcdStudy *study, const char *self) {
     printf("wrote %s: a job array of %d cases. Submit with\n  jobid=$(sbatch --parsable %s/sweep.slurm)\n"
            "and gather the results when it has ended with\n  sbatch --dependency=afterany:$jobid --wrap \"%s "
            "sweep %s -o %s --collect\"\n",
-           path, study->case_count, out_path, self, study_path, out_path);
+           path, study->plan.case_count, out_path, self, study_path, out_path);
     return 0;
 }
 
@@ -217,7 +217,7 @@ int rcdCommand_Sweep(int argc, char **argv) {
     const rcdStudyCase *one = NULL;
     if (case_name && !(one = rcdStudy_FindCase(&study, case_name))) {
         fprintf(stderr, "rollcd sweep: --case: no case '%s' in %s (%d cases: an index 0..%d or a folder name)\n",
-                case_name, study_path, study.case_count, study.case_count - 1);
+                case_name, study_path, study.plan.case_count, study.plan.case_count - 1);
         exit_status = 2;
     } else if (over_mpi) {
         exit_status = rcdSweepMpi_Run(&study, self);

@@ -91,17 +91,17 @@ static int coordinate(const rcdStudy *study, int size) {
         WorkerReport report;
         MPI_Recv(&report, (int)sizeof report, MPI_BYTE, status.MPI_SOURCE, TAG_REPORT, MPI_COMM_WORLD, &status);
         const int worker = status.MPI_SOURCE;
-        if (report.index >= 0 && report.index < study->case_count) {
+        if (report.index >= 0 && report.index < study->plan.case_count) {
             report.message[sizeof report.message - 1] = '\0';
-            rcdSweepProgress_Report(&progress, &study->cases[report.index], (rcdCaseOutcome)report.outcome, true,
+            rcdSweepProgress_Report(&progress, &study->plan.cases[report.index], (rcdCaseOutcome)report.outcome, true,
                                     report.seconds, report.message);
             if (rcdStudy_WriteTable(study, NULL, message, sizeof message) != RCD_OK)
                 fprintf(stderr, "rollcd sweep: %s\n", message);
         }
         assigned[worker] = -1;
         int give = -1;
-        while (!stopping && next < study->case_count) {
-            const rcdStudyCase *c = &study->cases[study->run_order[next++]];
+        while (!stopping && next < study->plan.case_count) {
+            const rcdStudyCase *c = &study->plan.cases[study->plan.run_order[next++]];
             if (rcdStudy_CaseState(study, c, NULL, 0) == RCD_CASE_DONE) continue;
             give = c->index;
             break;
@@ -111,7 +111,7 @@ static int coordinate(const rcdStudy *study, int size) {
             alive--;
         } else {
             assigned[worker] = give;
-            rcdSweepProgress_Report(&progress, &study->cases[give], RCD_CASE_OUTCOME_RUNNING, false, 0.0, "");
+            rcdSweepProgress_Report(&progress, &study->plan.cases[give], RCD_CASE_OUTCOME_RUNNING, false, 0.0, "");
         }
     }
     free(assigned);
@@ -128,8 +128,8 @@ static void work(const rcdStudy *study, const char *self) {
         MPI_Send(&report, (int)sizeof report, MPI_BYTE, 0, TAG_REPORT, MPI_COMM_WORLD);
         int index = -1;
         MPI_Recv(&index, 1, MPI_INT, 0, TAG_WORK, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-        if (index < 0 || index >= study->case_count) break;
-        const rcdStudyCase *c = &study->cases[index];
+        if (index < 0 || index >= study->plan.case_count) break;
+        const rcdStudyCase *c = &study->plan.cases[index];
         rcdCaseRun run;
         memset(&report, 0, sizeof report);
         report.index = index;
@@ -188,7 +188,7 @@ int rcdSweepMpi_Run(const rcdStudy *study, const char *self) {
             exit_status = rcdSweep_RunPool(study, self, 1);
         }
     } else if (rank == 0) {
-        printf("sweep %s: %d cases over %d MPI workers\n", study->title, study->case_count, size - 1);
+        printf("sweep %s: %d cases over %d MPI workers\n", study->title, study->plan.case_count, size - 1);
         fflush(stdout);
         exit_status = coordinate(study, size);
     } else {

@@ -37,8 +37,8 @@ int rcdSweep_RunPool(const rcdStudy *study, const char *self, int jobs) {
             forwarded_count++;
         }
         bool changed = false;
-        while (!signal_number && active < jobs && next < study->case_count) {
-            const rcdStudyCase *c = &study->cases[study->run_order[next++]];
+        while (!signal_number && active < jobs && next < study->plan.case_count) {
+            const rcdStudyCase *c = &study->plan.cases[study->plan.run_order[next++]];
             if (rcdStudy_CaseState(study, c, NULL, 0) == RCD_CASE_DONE) continue;
             int slot = 0;
             while (busy[slot]) slot++;
@@ -51,7 +51,7 @@ int rcdSweep_RunPool(const rcdStudy *study, const char *self, int jobs) {
                 changed = true;
             }
         }
-        if (active == 0 && (signal_number || next >= study->case_count)) break;
+        if (active == 0 && (signal_number || next >= study->plan.case_count)) break;
         for (int j = 0; j < jobs; j++) {
             if (!busy[j]) continue;
             const rcdCaseOutcome outcome = rcdCase_Poll(study, self, &runs[j], message, sizeof message);

@@ -47,9 +47,9 @@ static void format_duration(double seconds, char *text, size_t capacity) {
 void rcdSweepProgress_Init(rcdSweepProgress *progress, const rcdStudy *study) {
     memset(progress, 0, sizeof *progress);
     progress->study = study;
-    for (int k = 0; k < study->case_count; k++)
-        if (rcdStudy_CaseState(study, &study->cases[k], NULL, 0) == RCD_CASE_DONE) progress->done++;
-    progress->pending = study->case_count - progress->done;
+    for (int k = 0; k < study->plan.case_count; k++)
+        if (rcdStudy_CaseState(study, &study->plan.cases[k], NULL, 0) == RCD_CASE_DONE) progress->done++;
+    progress->pending = study->plan.case_count - progress->done;
     progress->started = rcdSweep_Now();
     progress->tty = isatty(fileno(stderr));
 }
@@ -72,7 +72,7 @@ static void progress_text(const rcdSweepProgress *progress, double now, char *te
         snprintf(left_text, sizeof left_text, "about %s left", t);
     }
     snprintf(text, capacity, "sweep: %d/%d done, %d running, %d failed, %s elapsed, %s", progress->done,
-             progress->study->case_count, progress->running, progress->failed, elapsed_text, left_text);
+             progress->study->plan.case_count, progress->running, progress->failed, elapsed_text, left_text);
 }
 
 void rcdSweepProgress_Draw(rcdSweepProgress *progress, bool force) {
@@ -98,7 +98,7 @@ void rcdSweepProgress_Report(rcdSweepProgress *progress, const rcdStudyCase *c, 
     if (was_running) progress->running--;
     else progress->pending--;
     clear_line(progress);
-    const int total = progress->study->case_count;
+    const int total = progress->study->plan.case_count;
     switch (outcome) {
     case RCD_CASE_OUTCOME_DONE:
         progress->done++;
@@ -145,11 +145,11 @@ int rcdSweep_Finish(const rcdStudy *study, rcdSweepProgress *progress, int signa
         status = 1;
     }
     int listed = 0;
-    for (int k = 0; k < study->case_count && listed < 20; k++) {
+    for (int k = 0; k < study->plan.case_count && listed < 20; k++) {
         char error[RCD_STUDY_MESSAGE_CAPACITY];
-        if (rcdStudy_CaseState(study, &study->cases[k], error, sizeof error) != RCD_CASE_FAILED) continue;
-        printf("failed: %s: %s (log: %s/%s/log.txt)\n", study->cases[k].name, error, study->cases_dir,
-               study->cases[k].name);
+        if (rcdStudy_CaseState(study, &study->plan.cases[k], error, sizeof error) != RCD_CASE_FAILED) continue;
+        printf("failed: %s: %s (log: %s/%s/log.txt)\n", study->plan.cases[k].name, error, study->cases_dir,
+               study->plan.cases[k].name);
         listed++;
     }
     int figures = 0;
@@ -162,7 +162,7 @@ int rcdSweep_Finish(const rcdStudy *study, rcdSweepProgress *progress, int signa
         snprintf(figure_note, sizeof figure_note, ", %d figures in %s/figures/", figures, study->out_dir);
     }
     printf("sweep %s: %d cases: %d done, %d failed, %d not run; table %s/study.csv%s\n", study->title,
-           study->case_count, counts[0], counts[1], counts[2], study->out_dir, figure_note);
+           study->plan.case_count, counts[0], counts[1], counts[2], study->out_dir, figure_note);
     fflush(stdout);
     if (signal_number != 0) {
         fprintf(stderr, "rollcd sweep: interrupted by signal %d; run the same command again to go on\n",
