@@ -15,8 +15,9 @@ import math
 import sys
 
 # A saturated cut stays within this of its plateau (the mean of its values
-# at the largest third of the axis): about twice the typical standard error
-# of mu* in a 1,000-disk case at gamma = 2 (docs/STUDY.md).
+# at the largest third of the axis): about three times the median standard
+# error of mu* (0.009) of the reduced study's 1,000-disk cases at gamma = 2,
+# half the largest (0.064) (docs/STUDY.md).
 SATURATION_BAND = 0.03
 # The transition stripe: the band where neither mode dominates, |k| < 0.5.
 STRIPE_K = 0.5

@@ -6,7 +6,7 @@
 # variant and the colour order, the colour order on one thread), two runs
 # at a time, one per core (by default the two variants of a seed
 # together), and prints each run's mu* and solver line. About 7 minutes on
-# 2 cores. Results: docs/VALIDATION.md, 2026-12-21 and 2026-12-23. CONFIG
+# 2 cores. Results: docs/VALIDATION.md, "Solver variants". CONFIG
 # (default examples/quick.ini) runs another configuration, EXTRA adds --set
 # options to every run (split at spaces); each run's variant is set after
 # them.
