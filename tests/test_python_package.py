@@ -44,7 +44,8 @@ work = tempfile.mkdtemp(prefix="rollcd_python_")
 # Layouts: the C compiler's sizes and offsets against ctypes'.
 structures = {"rcdWorldDef": _library.WorldDef, "rcdPackingDef": _library.PackingDef,
               "rcdShearDef": _library.ShearDef, "rcdShearLabDef": _library.ShearLabDef,
-              "rcdConfig": _library.Config, "rcdPackingReport": _library.PackingReport,
+              "rcdConfig": _library.Config, "rcdStudyConfig": _library.StudyConfig,
+              "rcdStudyList": _library.StudyList, "rcdPackingReport": _library.PackingReport,
               "rcdStepStats": _library.StepStats, "rcdCounters": _library.Counters,
               "rcdWallState": _library.WallState, "rcdDiskDef": _library.DiskDef,
               "rcdDiskState": _library.DiskState, "rcdContactData": _library.ContactData,
@@ -57,7 +58,8 @@ for c_name, structure in structures.items():
         lines.append(f'    printf("{c_name}.{field} %zu\\n", offsetof({c_name}, {field}));')
 lines += [f'    printf("RCD_SERIES_COLUMN_COUNT %d\\n", RCD_SERIES_COLUMN_COUNT);',
           f'    printf("RCD_SUMMARY_VALUE_CAPACITY %d\\n", RCD_SUMMARY_VALUE_CAPACITY);',
-          f'    printf("RCD_CONFIG_KEY_CAPACITY %d\\n", RCD_CONFIG_KEY_CAPACITY);', "    return 0;", "}"]
+          f'    printf("RCD_CONFIG_KEY_CAPACITY %d\\n", RCD_CONFIG_KEY_CAPACITY);',
+          f'    printf("RCD_STUDY_LIST_CAPACITY %d\\n", RCD_STUDY_LIST_CAPACITY);', "    return 0;", "}"]
 with open(os.path.join(work, "layout.c"), "w") as file:
     file.write("\n".join(lines) + "\n")
 compiled = subprocess.run(["cc", "-std=c17", "-I", os.path.join(source, "include"), os.path.join(work, "layout.c"),
@@ -73,6 +75,7 @@ if compiled.returncode == 0:
     check(int(layout["RCD_SERIES_COLUMN_COUNT"]) == _library.SERIES_COLUMN_COUNT, "RCD_SERIES_COLUMN_COUNT")
     check(int(layout["RCD_SUMMARY_VALUE_CAPACITY"]) == _library.SUMMARY_VALUE_CAPACITY, "RCD_SUMMARY_VALUE_CAPACITY")
     check(int(layout["RCD_CONFIG_KEY_CAPACITY"]) == _library.CONFIG_KEY_CAPACITY, "RCD_CONFIG_KEY_CAPACITY")
+    check(int(layout["RCD_STUDY_LIST_CAPACITY"]) == _library.STUDY_LIST_CAPACITY, "RCD_STUDY_LIST_CAPACITY")
 check(rollcd.DISK_DTYPE.itemsize == 72 and rollcd.DISK_DTYPE.names[0] == "x", "DISK_DTYPE")
 
 # Version: the command's.

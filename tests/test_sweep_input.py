@@ -39,7 +39,7 @@ BAD = [
     ("[study]\nreplicas = 0\n", "bad.ini:2: key 'study.replicas': 0 is out of range"),
     ("[study]\nreplicas = 1.5\n", "bad.ini:2: key 'study.replicas': '1.5' is not an integer"),
     ("[study]\nmu_s_from = 0\nmu_s_to = 1000\nmu_s_step = 0.001\n", "key 'study.mu_s_step'"),
-    ("[study]\nmu_s_list = 0.1\nmu_s_list = 0.2\n", "bad.ini:3: repeated key 'study.mu_s_list'"),
+    ("[study]\nmu_s_list = 0.1\nmu_s_list = 0.2\n", "bad.ini:3: key 'study.mu_s_list': set again (first at line 2)"),
     ("[sample]\nn_particles = 10\n", "bad.ini: no [study] section"),
     ("[study\nmu_s_list = 0.1\n", "bad.ini:1: malformed line"),
     ("[study]\nmu_s_list = 0.1\n[sample]\nbox_width = 3\n", "key 'sample.box_width': 3 is too narrow"),

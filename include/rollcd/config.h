@@ -3,10 +3,13 @@
 #ifndef ROLLCD_CONFIG_H
 #define ROLLCD_CONFIG_H
 
+#include <stdbool.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 
 #include "rollcd/experiment.h"
+#include "rollcd/study.h"
 #include "rollcd/lab.h"
 #include "rollcd/rollcd.h"
 
@@ -16,6 +19,27 @@ extern "C" {
 
 /* More than the keys there are (a static assertion in config.c says so). */
 enum { RCD_CONFIG_KEY_CAPACITY = 64 };
+
+/* A list of values as a study file gives it ("0, 0.1, 0.3"). */
+enum { RCD_STUDY_LIST_CAPACITY = 1000 };
+typedef struct rcdStudyList {
+    int count;
+    double values[RCD_STUDY_LIST_CAPACITY];
+} rcdStudyList;
+
+/* A study file's [study] section (docs/STUDY.md), read with the other keys
+ * by rcdConfig_LoadStudyFile; a key's origin_line says whether it was
+ * given. Each axis is a range (from, to, step), a list, or neither (the
+ * base configuration's coefficient alone). */
+typedef struct rcdStudyConfig {
+    bool present;  /* the file has a [study] section, empty or not */
+    char name[64]; /* the study's title; "" for the file's base name */
+    double mu_s_from, mu_s_to, mu_s_step, mu_r_from, mu_r_to, mu_r_step;
+    rcdStudyList mu_s_list, mu_r_list;
+    int replicas;         /* runs of each (mu_s, mu_r), seeds seed + k seed_stride (default 1) */
+    uint64_t seed_stride; /* default 1 */
+    double figure_mu_s, figure_mu_r; /* the partial-coefficient figure's cuts (default 0.4, 0.1) */
+} rcdStudyConfig;
 
 typedef struct rcdConfig {
     rcdPackingDef packing;
@@ -28,6 +52,7 @@ typedef struct rcdConfig {
     double checkpoint_seconds; /* wall-clock seconds between checkpoints; 0: none by time */
     double progress_seconds;   /* wall-clock seconds between progress lines off a terminal; 0: none */
     char preset[32];          /* the preset applied first, "" for none */
+    rcdStudyConfig study;     /* [study]: only from rcdConfig_LoadStudyFile; not printed by rcdConfig_Print */
     /* Where each key got its value, so that a cross-key check (Validate)
      * names the line a user has to edit: indexed like the key table, a line
      * of origin_file (> 0), the n-th --set (-n), or 0 (default or preset). */
@@ -51,13 +76,24 @@ rcdStatus rcdConfig_LoadFileExcept(rcdConfig *config, const char *path, const ch
  * in LoadFileExcept, or NULL. */
 rcdStatus rcdConfig_LoadString(rcdConfig *config, const char *text, size_t length, const char *name,
                                const char *skipped_section, char *message, size_t capacity);
-/* "section.key=value", as given to --set. */
+/* A study file: every section of a shear configuration and [study]
+ * (which LoadFile refuses as an unknown section). */
+rcdStatus rcdConfig_LoadStudyFile(rcdConfig *config, const char *path, char *message, size_t capacity);
+/* "section.key=value", as given to --set (not a [study] key). */
 rcdStatus rcdConfig_Set(rcdConfig *config, const char *assignment, char *message, size_t capacity);
 /* Cross-key checks (d_min <= d_max, the box fits the disks, a measurement
  * fits in the step counter, ...). The message names the key a user would
  * change, after its origin: "FILE:LINE: key ...", "--set: key ..." or, for a
  * default or preset value, "key ..." alone. */
 rcdStatus rcdConfig_Validate(const rcdConfig *config, char *message, size_t capacity);
+/* The [study] keys' cross-checks (an axis as a range or a list, the range's
+ * three keys together and not empty, no value twice, at most
+ * RCD_STUDY_CASE_LIMIT cases, the replicas' seeds in range), with messages
+ * that name the file, line and key; then the study's axes (the base
+ * configuration's coefficient for an axis not given), which the caller
+ * frees. */
+rcdStatus rcdConfig_StudyAxes(const rcdConfig *config, rcdStudyAxis *mu_s, rcdStudyAxis *mu_r, char *message,
+                              size_t capacity);
 /* The fully resolved configuration as INI, every key with its value. */
 rcdStatus rcdConfig_Print(const rcdConfig *config, FILE *out);
 /* The in-memory shear test (rcdShearLab) this configuration describes:

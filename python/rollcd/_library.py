@@ -129,13 +129,26 @@ class ShearLabDef(ctypes.Structure):
 
 
 CONFIG_KEY_CAPACITY = 64
+STUDY_LIST_CAPACITY = 1000
+
+
+class StudyList(ctypes.Structure):
+    _fields_ = [("count", c_int), ("values", c_double * STUDY_LIST_CAPACITY)]
+
+
+class StudyConfig(ctypes.Structure):
+    _fields_ = [("present", c_bool), ("name", ctypes.c_char * 64)] + [
+        (name, c_double) for name in ("mu_s_from", "mu_s_to", "mu_s_step", "mu_r_from", "mu_r_to", "mu_r_step")] + [
+        ("mu_s_list", StudyList), ("mu_r_list", StudyList), ("replicas", c_int), ("seed_stride", c_uint64),
+        ("figure_mu_s", c_double), ("figure_mu_r", c_double)]
 
 
 class Config(ctypes.Structure):
     _fields_ = [("packing", PackingDef), ("world", WorldDef), ("shear", ShearDef), ("sample_strain", c_double),
                 ("snapshot_strain", c_double), ("pdf_strain", c_double), ("checkpoint_strain", c_double),
                 ("checkpoint_seconds", c_double), ("progress_seconds", c_double), ("preset", ctypes.c_char * 32),
-                ("origin_line", c_int * CONFIG_KEY_CAPACITY), ("origin_file", ctypes.c_char * 256)]
+                ("study", StudyConfig), ("origin_line", c_int * CONFIG_KEY_CAPACITY),
+                ("origin_file", ctypes.c_char * 256)]
 
 
 class PackingReport(ctypes.Structure):

@@ -1,11 +1,10 @@
-/* The study file and its cases: [study] is read here, every other section
- * is the base shear configuration (rcdConfig), and each case is the base
- * with its own mu_s, mu_r and seed. Everything is checked before anything
- * is written, so that bad input never leaves a half-made study folder. */
+/* The study file and its cases: the configuration's key table reads the
+ * file, [study] included (src/io/config.c), the lab makes the plan of cases
+ * (src/lab/study_plan.c), and each case is the base configuration with its
+ * own mu_s, mu_r and seed. Everything is checked before anything is
+ * written, so that bad input never leaves a half-made study folder. */
 #include <errno.h>
-#include <ini.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,266 +13,9 @@
 
 #include "cli/study.h"
 
-/* The config's own range of the coefficients (config.c). */
-static const double COEFFICIENT_MAX = 1e6;
-static const double SEED_MAX = 1.8e19;
-
-typedef enum StudyKey {
-    KEY_NAME,
-    KEY_MU_S_FROM,
-    KEY_MU_S_TO,
-    KEY_MU_S_STEP,
-    KEY_MU_S_LIST,
-    KEY_MU_R_FROM,
-    KEY_MU_R_TO,
-    KEY_MU_R_STEP,
-    KEY_MU_R_LIST,
-    KEY_REPLICAS,
-    KEY_SEED_STRIDE,
-    KEY_FIGURE_MU_S,
-    KEY_FIGURE_MU_R,
-    KEY_COUNT
-} StudyKey;
-
-static const char *const key_names[KEY_COUNT] = {
-    "name",        "mu_s_from",   "mu_s_to",     "mu_s_step",   "mu_s_list",   "mu_r_from", "mu_r_to",
-    "mu_r_step",   "mu_r_list",   "replicas",    "seed_stride", "figure_mu_s", "figure_mu_r",
-};
-
-typedef struct StudyText {
-    const char *path;
-    FILE *file;
-    int line;
-    bool has_section;
-    char *value[KEY_COUNT];
-    int value_line[KEY_COUNT];
-    /* The first unknown or repeated key. */
-    char bad_key[128];
-    int bad_line;
-    bool repeated;
-    bool out_of_memory;
-} StudyText;
-
-/* Debian's libinih calls handlers without line numbers (config.c): count
- * them in the reader. */
-static char *read_line(char *buffer, int size, void *stream) {
-    StudyText *t = stream;
-    char *line = fgets(buffer, size, t->file);
-    if (line) t->line++;
-    return line;
-}
-
-static int on_entry(void *user, const char *section, const char *name, const char *value) {
-    StudyText *t = user;
-    if (strcmp(section, "study") != 0) return 1;
-    t->has_section = true;
-    for (int k = 0; k < KEY_COUNT; k++) {
-        if (strcmp(name, key_names[k]) != 0) continue;
-        if (t->value[k]) {
-            if (!t->bad_line) {
-                snprintf(t->bad_key, sizeof t->bad_key, "%s", name);
-                t->bad_line = t->line;
-                t->repeated = true;
-            }
-            return 1;
-        }
-        t->value[k] = strdup(value);
-        t->value_line[k] = t->line;
-        if (!t->value[k]) t->out_of_memory = true;
-        return 1;
-    }
-    if (!t->bad_line) {
-        snprintf(t->bad_key, sizeof t->bad_key, "%s", name);
-        t->bad_line = t->line;
-    }
-    return 1;
-}
-
-/* inih reports entries only: an empty [study] section is found by hand. */
-static bool has_empty_study_section(StudyText *t) {
-    rewind(t->file);
-    char buffer[1024];
-    while (fgets(buffer, sizeof buffer, t->file)) {
-        const char *p = buffer;
-        while (*p == ' ' || *p == '\t') p++;
-        if (strncmp(p, "[study]", 7) == 0) return true;
-    }
-    return false;
-}
-
-typedef struct Checker {
-    const StudyText *text;
-    char *message;
-    size_t capacity;
-} Checker;
-
-static rcdStatus refuse(const Checker *ck, StudyKey key, const char *format, ...)
-    __attribute__((format(printf, 3, 4)));
-
-/* "FILE:LINE: key 'study.KEY': ..." */
-static rcdStatus refuse(const Checker *ck, StudyKey key, const char *format, ...) {
-    char detail[384];
-    va_list args;
-    va_start(args, format);
-    vsnprintf(detail, sizeof detail, format, args);
-    va_end(args);
-    rcdSweep_Say(ck->message, ck->capacity, "%s:%d: key 'study.%s': %s", ck->text->path, ck->text->value_line[key],
-        key_names[key], detail);
-    return RCD_ERR_INVALID_ARGUMENT;
-}
-
-static bool parse_double(const char *text, double *value) {
-    char *end = NULL;
-    errno = 0;
-    *value = strtod(text, &end);
-    if (end == text || errno == ERANGE || !isfinite(*value)) return false;
-    while (*end == ' ' || *end == '\t') end++;
-    return *end == '\0';
-}
-
-static rcdStatus read_coefficient(const Checker *ck, StudyKey key, const char *text, double *value) {
-    if (!parse_double(text, value)) return refuse(ck, key, "'%s' is not a finite number", text);
-    if (*value < 0.0 || *value > COEFFICIENT_MAX)
-        return refuse(ck, key, "%s is out of range (must be >= 0, at most %g)", text, COEFFICIENT_MAX);
-    return RCD_OK;
-}
-
-static rcdStatus read_integer(const Checker *ck, StudyKey key, double min, double max, double *value) {
-    const char *text = ck->text->value[key];
-    if (!parse_double(text, value) || *value != floor(*value))
-        return refuse(ck, key, "'%s' is not an integer", text);
-    if (*value < min || *value > max)
-        return refuse(ck, key, "%s is out of range (must be >= %g, at most %g)", text, min, max);
-    return RCD_OK;
-}
-
-/* One axis from its from/to/step or list keys; with none of them, the base
- * configuration's single value. */
-static rcdStatus read_axis(const Checker *ck, StudyKey from_key, double base_value, rcdStudyAxis *axis) {
-    const StudyKey to_key = from_key + 1, step_key = from_key + 2, list_key = from_key + 3;
-    char *const *v = ck->text->value;
-    const bool ranged = v[from_key] || v[to_key] || v[step_key];
-    if (ranged && v[list_key])
-        return refuse(ck, list_key, "give either %s or %s, %s and %s", key_names[list_key], key_names[from_key],
-                      key_names[to_key], key_names[step_key]);
-    if (ranged) {
-        for (StudyKey k = from_key; k <= step_key; k++) {
-            if (v[k]) continue;
-            const StudyKey given = v[from_key] ? from_key : v[to_key] ? to_key : step_key;
-            return refuse(ck, given, "needs %s, %s and %s together (%s is missing)", key_names[from_key],
-                          key_names[to_key], key_names[step_key], key_names[k]);
-        }
-        double from, to, step;
-        rcdStatus status = read_coefficient(ck, from_key, v[from_key], &from);
-        if (status == RCD_OK) status = read_coefficient(ck, to_key, v[to_key], &to);
-        if (status != RCD_OK) return status;
-        if (!parse_double(v[step_key], &step)) return refuse(ck, step_key, "'%s' is not a finite number", v[step_key]);
-        if (!(step > 0.0)) return refuse(ck, step_key, "%s is out of range (must be > 0)", v[step_key]);
-        if (to < from)
-            return refuse(ck, to_key, "%s is below %s = %s: the grid is empty", v[to_key], key_names[from_key],
-                          v[from_key]);
-        const double span = (to - from) / step;
-        if (span > RCD_STUDY_VALUE_LIMIT)
-            return refuse(ck, step_key, "%s makes more than %d values", v[step_key], RCD_STUDY_VALUE_LIMIT);
-        return rcdStudyAxis_FromRange(from, to, step, axis);
-    } else if (v[list_key]) {
-        const char *text = v[list_key];
-        double *values = malloc((strlen(text) / 2 + 2) * sizeof *values);
-        char *copy = strdup(text);
-        if (!values || !copy) {
-            free(values);
-            free(copy);
-            return RCD_ERR_OUT_OF_MEMORY;
-        }
-        int count = 0;
-        char *save = NULL;
-        rcdStatus status = RCD_OK;
-        for (char *item = strtok_r(copy, ", \t", &save); item && status == RCD_OK; item = strtok_r(NULL, ", \t", &save)) {
-            double value;
-            if (!parse_double(item, &value)) status = refuse(ck, list_key, "'%s' is not a finite number", item);
-            else if (value < 0.0 || value > COEFFICIENT_MAX)
-                status = refuse(ck, list_key, "%s is out of range (must be >= 0, at most %g)", item, COEFFICIENT_MAX);
-            else values[count++] = value;
-        }
-        free(copy);
-        if (status == RCD_OK && count == 0) status = refuse(ck, list_key, "the list is empty: the grid is empty");
-        if (status == RCD_OK && count > RCD_STUDY_VALUE_LIMIT)
-            status = refuse(ck, list_key, "more than %d values", RCD_STUDY_VALUE_LIMIT);
-        double repeated = 0.0;
-        if (status == RCD_OK && rcdStudyAxis_FromList(values, count, axis, &repeated) != RCD_OK)
-            status = refuse(ck, list_key, "%.15g is given twice", repeated);
-        free(values);
-        return status;
-    }
-    return rcdStudyAxis_FromList(&base_value, 1, axis, NULL);
-}
-
 static char *base_name(const char *path) {
     const char *slash = strrchr(path, '/');
     return strdup(slash ? slash + 1 : path);
-}
-
-static rcdStatus read_study_section(rcdStudy *study, StudyText *text, rcdStudyAxis *mu_s, rcdStudyAxis *mu_r,
-                                    int *replicas, uint64_t *seed_stride, char *message, size_t capacity) {
-    Checker ck = {text, message, capacity};
-    if (text->out_of_memory) return RCD_ERR_OUT_OF_MEMORY;
-    if (!text->has_section) {
-        rcdSweep_Say(message, capacity,
-            "%s: no [study] section (a study file is a shear configuration plus a [study] section: "
-            "docs/STUDY.md)",
-            text->path);
-        return RCD_ERR_INVALID_ARGUMENT;
-    }
-    if (text->bad_line) {
-        rcdSweep_Say(message, capacity, "%s:%d: %s key 'study.%s'", text->path, text->bad_line,
-            text->repeated ? "repeated" : "unknown", text->bad_key);
-        return RCD_ERR_INVALID_ARGUMENT;
-    }
-    rcdStatus status = read_axis(&ck, KEY_MU_S_FROM, study->base.world.mu_s, mu_s);
-    if (status == RCD_OK) status = read_axis(&ck, KEY_MU_R_FROM, study->base.world.mu_r, mu_r);
-    if (status != RCD_OK) return status;
-    double number = 1;
-    if (text->value[KEY_REPLICAS] && (status = read_integer(&ck, KEY_REPLICAS, 1, 10000, &number)) != RCD_OK)
-        return status;
-    *replicas = (int)number;
-    number = 1;
-    if (text->value[KEY_SEED_STRIDE] &&
-        (status = read_integer(&ck, KEY_SEED_STRIDE, 1, 1e12, &number)) != RCD_OK)
-        return status;
-    *seed_stride = (uint64_t)number;
-    if ((double)study->base.packing.seed + (double)(*replicas - 1) * number > SEED_MAX)
-        return refuse(&ck, text->value[KEY_SEED_STRIDE] ? KEY_SEED_STRIDE : KEY_REPLICAS,
-                      "the replicas' seeds would pass %g", SEED_MAX);
-    study->figure_mu_s = 0.4;
-    study->figure_mu_r = 0.1;
-    if (text->value[KEY_FIGURE_MU_S] &&
-        (status = read_coefficient(&ck, KEY_FIGURE_MU_S, text->value[KEY_FIGURE_MU_S], &study->figure_mu_s)) != RCD_OK)
-        return status;
-    if (text->value[KEY_FIGURE_MU_R] &&
-        (status = read_coefficient(&ck, KEY_FIGURE_MU_R, text->value[KEY_FIGURE_MU_R], &study->figure_mu_r)) != RCD_OK)
-        return status;
-    if (text->value[KEY_NAME] && text->value[KEY_NAME][0]) {
-        for (const char *p = text->value[KEY_NAME]; *p; p++)
-            if ((unsigned char)*p < 0x20 || *p == '\'' || *p == '"' || *p == '\\')
-                return refuse(&ck, KEY_NAME, "quotes, backslashes and control characters are not allowed");
-        study->title = strdup(text->value[KEY_NAME]);
-    } else {
-        study->title = base_name(text->path);
-        if (study->title) {
-            char *dot = strrchr(study->title, '.');
-            if (dot && strcmp(dot, ".ini") == 0) *dot = '\0';
-        }
-    }
-    if (!study->title) return RCD_ERR_OUT_OF_MEMORY;
-    const double cases = (double)mu_s->count * mu_r->count * *replicas;
-    if (cases > RCD_STUDY_CASE_LIMIT) {
-        const StudyKey key = text->value[KEY_REPLICAS] ? KEY_REPLICAS
-                             : text->value[KEY_MU_R_STEP] ? KEY_MU_R_STEP
-                             : text->value[KEY_MU_R_LIST] ? KEY_MU_R_LIST
-                                                          : KEY_MU_S_STEP;
-        return refuse(&ck, key, "the study would have %.0f cases (at most %d)", cases, RCD_STUDY_CASE_LIMIT);
-    }
-    return RCD_OK;
 }
 
 static rcdConfig case_config(const rcdStudy *study, const rcdStudyCase *c) {
@@ -296,26 +38,32 @@ static bool named_here(const char *detail, const char *path) {
 rcdStatus rcdStudy_Load(rcdStudy *study, const char *path, const char *out_dir, char *message, size_t capacity) {
     memset(study, 0, sizeof *study);
     study->base = rcdDefaultConfig();
-    rcdStatus status = rcdConfig_LoadFileExcept(&study->base, path, "study", message, capacity);
+    /* The [study] keys are read, typed and ranged by the configuration's
+     * one key table (src/io/config.c), with the other sections. */
+    rcdStatus status = rcdConfig_LoadStudyFile(&study->base, path, message, capacity);
     if (status != RCD_OK) return status;
-    StudyText text;
-    memset(&text, 0, sizeof text);
-    text.path = path;
-    text.file = fopen(path, "r");
-    if (!text.file) {
-        rcdSweep_Say(message, capacity, "%s: cannot open: %s", path, strerror(errno));
+    if (!study->base.study.present) {
+        rcdSweep_Say(message, capacity,
+                     "%s: no [study] section (a study file is a shear configuration plus a [study] section: "
+                     "docs/STUDY.md)",
+                     path);
         return RCD_ERR_INVALID_ARGUMENT;
     }
-    ini_parse_stream(read_line, &text, on_entry, &text);
-    if (!text.has_section) text.has_section = has_empty_study_section(&text);
-    fclose(text.file);
     study->path = strdup(path);
-    if (!study->path) status = RCD_ERR_OUT_OF_MEMORY;
+    if (study->base.study.name[0]) {
+        study->title = strdup(study->base.study.name);
+    } else {
+        study->title = base_name(path);
+        if (study->title) {
+            char *dot = strrchr(study->title, '.');
+            if (dot && strcmp(dot, ".ini") == 0) *dot = '\0';
+        }
+    }
+    study->figure_mu_s = study->base.study.figure_mu_s;
+    study->figure_mu_r = study->base.study.figure_mu_r;
+    if (!study->path || !study->title) status = RCD_ERR_OUT_OF_MEMORY;
     rcdStudyAxis mu_s = {0}, mu_r = {0};
-    int replicas = 1;
-    uint64_t seed_stride = 1;
-    if (status == RCD_OK) status = read_study_section(study, &text, &mu_s, &mu_r, &replicas, &seed_stride, message, capacity);
-    for (int k = 0; k < KEY_COUNT; k++) free(text.value[k]);
+    if (status == RCD_OK) status = rcdConfig_StudyAxes(&study->base, &mu_s, &mu_r, message, capacity);
     if (status == RCD_OK) {
         char detail[RCD_STUDY_MESSAGE_CAPACITY];
         if (rcdConfig_Validate(&study->base, detail, sizeof detail) != RCD_OK) {
@@ -326,7 +74,8 @@ rcdStatus rcdStudy_Load(rcdStudy *study, const char *path, const char *out_dir, 
     }
     if (status == RCD_OK) {
         rcdStudyClash clash;
-        status = rcdStudyPlan_Build(&study->plan, mu_s, mu_r, replicas, study->base.packing.seed, seed_stride, &clash);
+        status = rcdStudyPlan_Build(&study->plan, mu_s, mu_r, study->base.study.replicas, study->base.packing.seed,
+                                    study->base.study.seed_stride, &clash);
         if (status == RCD_ERR_INVALID_ARGUMENT && clash.axis)
             rcdSweep_Say(message, capacity, "%s: %s values %.15g and %.15g are too close to name apart", path,
                          clash.axis, clash.first, clash.second);

@@ -26,7 +26,9 @@ typedef enum KeyType {
     KEY_SEED,
     KEY_SOLVER_VARIANT,
     KEY_CONTACT_RULE,
-    KEY_SETTLE_VARIANT
+    KEY_SETTLE_VARIANT,
+    KEY_NAME, /* text of up to 63 characters, no quotes, backslashes or control characters */
+    KEY_LIST  /* rcdStudyList: numbers in [min, max], separated by commas or blanks */
 } KeyType;
 
 typedef struct KeySpec {
@@ -138,6 +140,29 @@ static const KeySpec keys[] = {
      "terminal too; 0: none (rollcd shear --quiet: none anywhere)"},
     {"output", "checkpoint_seconds", KEY_DOUBLE, AT(checkpoint_seconds), 0, 1e9, false, "s",
      "wall-clock time between checkpoints; 0: none by time"},
+    /* A study file's own keys (rollcd sweep, docs/STUDY.md). */
+    {"study", "name", KEY_NAME, AT(study.name), 0, 0, false, "-",
+     "rollcd sweep: the study's title in its figures; empty: the file's base name"},
+    {"study", "mu_s_from", KEY_DOUBLE, AT(study.mu_s_from), 0, 1e6, false, "-",
+     "rollcd sweep: the first mu_s of a range (with mu_s_to and mu_s_step; or mu_s_list; neither: material.mu_s)"},
+    {"study", "mu_s_to", KEY_DOUBLE, AT(study.mu_s_to), 0, 1e6, false, "-", "rollcd sweep: the last mu_s of the range"},
+    {"study", "mu_s_step", KEY_DOUBLE, AT(study.mu_s_step), 0, 1e6, true, "-", "rollcd sweep: the range's step"},
+    {"study", "mu_s_list", KEY_LIST, AT(study.mu_s_list), 0, 1e6, false, "-",
+     "rollcd sweep: the values of mu_s, separated by commas or blanks (instead of a range)"},
+    {"study", "mu_r_from", KEY_DOUBLE, AT(study.mu_r_from), 0, 1e6, false, "-",
+     "rollcd sweep: the first mu_r of a range (with mu_r_to and mu_r_step; or mu_r_list; neither: material.mu_r)"},
+    {"study", "mu_r_to", KEY_DOUBLE, AT(study.mu_r_to), 0, 1e6, false, "-", "rollcd sweep: the last mu_r of the range"},
+    {"study", "mu_r_step", KEY_DOUBLE, AT(study.mu_r_step), 0, 1e6, true, "-", "rollcd sweep: the range's step"},
+    {"study", "mu_r_list", KEY_LIST, AT(study.mu_r_list), 0, 1e6, false, "-",
+     "rollcd sweep: the values of mu_r (instead of a range)"},
+    {"study", "replicas", KEY_INT, AT(study.replicas), 1, 10000, false, "-",
+     "rollcd sweep: runs of each (mu_s, mu_r), with seeds sample.seed + k seed_stride"},
+    {"study", "seed_stride", KEY_SEED, AT(study.seed_stride), 1, 1e12, false, "-",
+     "rollcd sweep: the step between the replicas' seeds"},
+    {"study", "figure_mu_s", KEY_DOUBLE, AT(study.figure_mu_s), 0, 1e6, false, "-",
+     "rollcd sweep: the mu_s of the partial coefficients' cut against mu_r"},
+    {"study", "figure_mu_r", KEY_DOUBLE, AT(study.figure_mu_r), 0, 1e6, false, "-",
+     "rollcd sweep: the mu_r of the partial coefficients' cut against mu_s"},
 };
 #undef AT
 
@@ -181,6 +206,10 @@ rcdConfig rcdDefaultConfig(void) {
     c.checkpoint_strain = 0.1;
     c.checkpoint_seconds = 600.0;
     c.progress_seconds = 60.0;
+    c.study.replicas = 1;
+    c.study.seed_stride = 1;
+    c.study.figure_mu_s = 0.4;
+    c.study.figure_mu_r = 0.1;
     return c;
 }
 
@@ -200,21 +229,25 @@ static const KeySpec *find_key(const char *section, const char *name) {
     return NULL;
 }
 
+/* The [study] keys exist only in a study file (rcdConfig_LoadStudyFile). */
+static bool visible(const KeySpec *key, bool study) { return study || strcmp(key->section, "study") != 0; }
+
 /* A key of that name in another section, for "did you mean" hints. */
-static const KeySpec *find_name(const char *name) {
+static const KeySpec *find_name(const char *name, bool study) {
     for (int k = 0; k < KEY_COUNT; k++)
-        if (strcmp(keys[k].name, name) == 0) return &keys[k];
+        if (visible(&keys[k], study) && strcmp(keys[k].name, name) == 0) return &keys[k];
     return NULL;
 }
 
 /* The key nearest to section.name by edit distance, within reach; NULL
  * when none is near enough (a typo, not another key). */
-static const KeySpec *find_near(const char *section, const char *name) {
+static const KeySpec *find_near(const char *section, const char *name, bool study) {
     char wanted[160], candidate[160];
     snprintf(wanted, sizeof wanted, "%s.%s", section, name);
     const KeySpec *best = NULL;
     int best_distance = rcdNearest_Reach(wanted) + 1;
     for (int k = 0; k < KEY_COUNT; k++) {
+        if (!visible(&keys[k], study)) continue;
         snprintf(candidate, sizeof candidate, "%s.%s", keys[k].section, keys[k].name);
         const int d = rcdNearest_Distance(wanted, candidate);
         if (d < best_distance) {
@@ -225,9 +258,9 @@ static const KeySpec *find_near(const char *section, const char *name) {
     return best;
 }
 
-static bool is_section(const char *name) {
+static bool is_section(const char *name, bool study) {
     for (int k = 0; k < KEY_COUNT; k++)
-        if (strcmp(keys[k].section, name) == 0) return true;
+        if (visible(&keys[k], study) && strcmp(keys[k].section, name) == 0) return true;
     return false;
 }
 
@@ -240,6 +273,8 @@ static size_t value_size(KeyType type) {
     case KEY_CONTACT_RULE:
     case KEY_SETTLE_VARIANT: return sizeof(int);
     case KEY_SEED: return sizeof(uint64_t);
+    case KEY_NAME: return sizeof ((rcdStudyConfig *)0)->name;
+    case KEY_LIST: return sizeof(rcdStudyList);
     }
     return 0;
 }
@@ -254,6 +289,8 @@ static double key_value(const rcdConfig *c, const KeySpec *key) {
     case KEY_CONTACT_RULE:
     case KEY_SETTLE_VARIANT: return *(const int *)field;
     case KEY_SEED: return (double)*(const uint64_t *)field;
+    case KEY_NAME:
+    case KEY_LIST: return NAN; /* not numbers: no cross-key check reads them */
     }
     return 0.0;
 }
@@ -307,10 +344,74 @@ static rcdStatus set_choice(rcdConfig *c, const KeySpec *key, const char *text, 
 
 /* Parses and range-checks one value; where names the origin ("FILE:LINE"
  * or "--set"), recorded as origin (rcdConfig.origin_line) when accepted. */
+static rcdStatus set_name(rcdConfig *c, const KeySpec *key, const char *text, const char *where, int origin,
+                          char *message, size_t capacity) {
+    char *field = (char *)c + key->offset;
+    const size_t room = value_size(key->type);
+    for (const char *p = text; *p; p++)
+        if ((unsigned char)*p < 0x20 || *p == '\'' || *p == '"' || *p == '\\') {
+            rcdMessage_Say(message, capacity, "%s: key '%s.%s': quotes, backslashes and control characters are not "
+                           "allowed", where, key->section, key->name);
+            return RCD_ERR_INVALID_ARGUMENT;
+        }
+    if (strlen(text) >= room) {
+        rcdMessage_Say(message, capacity, "%s: key '%s.%s': longer than %zu characters", where, key->section, key->name,
+                       room - 1);
+        return RCD_ERR_INVALID_ARGUMENT;
+    }
+    snprintf(field, room, "%s", text);
+    c->origin_line[key - keys] = origin;
+    return RCD_OK;
+}
+
+static rcdStatus set_list(rcdConfig *c, const KeySpec *key, const char *text, const char *where, int origin,
+                          char *message, size_t capacity) {
+    rcdStudyList list = {0};
+    const char *p = text;
+    for (;;) {
+        while (*p == ',' || *p == ' ' || *p == '\t') p++;
+        if (!*p) break;
+        size_t length = strcspn(p, ", \t");
+        char item[64], quoted[SHOWN_CHARACTERS + 8];
+        snprintf(item, sizeof item, "%.*s", (int)(length < sizeof item ? length : sizeof item - 1), p);
+        shown(quoted, sizeof quoted, item);
+        char *end = NULL;
+        errno = 0;
+        const double value = strtod(item, &end);
+        if (end == item || *end != '\0' || errno == ERANGE || !isfinite(value) || strpbrk(item, "xX")) {
+            rcdMessage_Say(message, capacity, "%s: key '%s.%s': '%s' is not a finite number", where, key->section,
+                           key->name, quoted);
+            return RCD_ERR_INVALID_ARGUMENT;
+        }
+        if (value < key->min || value > key->max) {
+            rcdMessage_Say(message, capacity, "%s: key '%s.%s': %s is out of range (must be >= %g, at most %g)", where,
+                           key->section, key->name, quoted, key->min, key->max);
+            return RCD_ERR_INVALID_ARGUMENT;
+        }
+        if (list.count == RCD_STUDY_LIST_CAPACITY) {
+            rcdMessage_Say(message, capacity, "%s: key '%s.%s': more than %d values", where, key->section, key->name,
+                           RCD_STUDY_LIST_CAPACITY);
+            return RCD_ERR_INVALID_ARGUMENT;
+        }
+        list.values[list.count++] = value;
+        p += length;
+    }
+    if (list.count == 0) {
+        rcdMessage_Say(message, capacity, "%s: key '%s.%s': the list is empty: the grid is empty", where, key->section,
+                       key->name);
+        return RCD_ERR_INVALID_ARGUMENT;
+    }
+    memcpy((char *)c + key->offset, &list, sizeof list);
+    c->origin_line[key - keys] = origin;
+    return RCD_OK;
+}
+
 static rcdStatus set_value(rcdConfig *c, const KeySpec *key, const char *text, const char *where, int origin,
                            char *message, size_t capacity) {
     if (key->type == KEY_SOLVER_VARIANT || key->type == KEY_CONTACT_RULE || key->type == KEY_SETTLE_VARIANT)
         return set_choice(c, key, text, where, origin, message, capacity);
+    if (key->type == KEY_NAME) return set_name(c, key, text, where, origin, message, capacity);
+    if (key->type == KEY_LIST) return set_list(c, key, text, where, origin, message, capacity);
     char quoted[SHOWN_CHARACTERS + 8];
     shown(quoted, sizeof quoted, text);
     const char *kind = key->type == KEY_COEFFICIENT ? "a number or inf"
@@ -383,7 +484,9 @@ static rcdStatus set_value(rcdConfig *c, const KeySpec *key, const char *text, c
     case KEY_SEED: *(uint64_t *)field = (uint64_t)value; break;
     case KEY_SOLVER_VARIANT:
     case KEY_CONTACT_RULE:
-    case KEY_SETTLE_VARIANT: break; /* set_choice */
+    case KEY_SETTLE_VARIANT: /* set_choice */
+    case KEY_NAME:           /* set_name */
+    case KEY_LIST: break;    /* set_list */
     }
     c->origin_line[key - keys] = origin;
     return RCD_OK;
@@ -423,6 +526,7 @@ typedef struct LoadState {
     int line;       /* of the line read last */
     int error_line; /* of the first entry refused by the handler or the reader */
     const char *skipped_section; /* entries of this section are left to the caller; NULL: none */
+    bool study;          /* a study file: [study] and its keys exist */
     int seen[KEY_COUNT]; /* line of each key's entry, 0 before it */
     int preset_line;
 } LoadState;
@@ -451,7 +555,8 @@ static void check_section(LoadState *s, char *line) {
     }
     *close = '\0';
     const char *name = line + 1;
-    const bool known = is_section(name) || (s->skipped_section && strcmp(name, s->skipped_section) == 0);
+    const bool known = is_section(name, s->study) || (s->skipped_section && strcmp(name, s->skipped_section) == 0);
+    if (s->study && strcmp(name, "study") == 0) s->config->study.present = true;
     char quoted[SHOWN_CHARACTERS + 8];
     shown(quoted, sizeof quoted, name);
     *close = ']';
@@ -523,6 +628,7 @@ static int on_entry(void *user, const char *section, const char *name, const cha
         return s->status == RCD_OK;
     }
     const KeySpec *key = find_key(section, name);
+    if (key && !visible(key, s->study)) key = NULL;
     const RetiredKey *retired = key ? NULL : find_retired(section, name);
     if (retired) {
         char *end = NULL;
@@ -532,7 +638,7 @@ static int on_entry(void *user, const char *section, const char *name, const cha
         return 0;
     }
     if (!key) {
-        const KeySpec *other = find_name(name);
+        const KeySpec *other = find_name(name, s->study);
         if (section[0] == '\0' && other)
             refuse(s, "key '%s' is outside any section (it belongs under [%s])", quoted, other->section);
         else if (section[0] == '\0')
@@ -541,7 +647,7 @@ static int on_entry(void *user, const char *section, const char *name, const cha
             refuse(s, "unknown key '%s.%s' (did you mean %s.%s?)", section, quoted, other->section, other->name);
         else if (strcmp(name, "preset") == 0)
             refuse(s, "unknown key '%s.preset' (preset goes before any section)", section);
-        else if ((other = find_near(section, name)) != NULL)
+        else if ((other = find_near(section, name, s->study)) != NULL)
             refuse(s, "unknown key '%s.%s' (did you mean %s.%s?)", section, quoted, other->section, other->name);
         else
             refuse(s, "unknown key '%s.%s'", section, quoted);
@@ -560,8 +666,8 @@ static int on_entry(void *user, const char *section, const char *name, const cha
     return s->status == RCD_OK;
 }
 
-rcdStatus rcdConfig_LoadString(rcdConfig *c, const char *text, size_t length, const char *name,
-                               const char *skipped_section, char *message, size_t capacity) {
+static rcdStatus load_string(rcdConfig *c, const char *text, size_t length, const char *name,
+                             const char *skipped_section, bool study, char *message, size_t capacity) {
     if (!c || !name || (!text && length > 0)) {
         rcdMessage_Say(message, capacity, "rcdConfig_LoadString: no configuration or text");
         return RCD_ERR_INVALID_ARGUMENT;
@@ -580,6 +686,7 @@ rcdStatus rcdConfig_LoadString(rcdConfig *c, const char *text, size_t length, co
     state.text = text ? text : "";
     state.length = length;
     state.skipped_section = skipped_section;
+    state.study = study;
     const int result = ini_parse_stream(read_line, &state, on_entry, &state);
     /* inih goes on after its own syntax errors; whichever error came first
      * wins. */
@@ -592,12 +699,13 @@ rcdStatus rcdConfig_LoadString(rcdConfig *c, const char *text, size_t length, co
     return RCD_OK;
 }
 
-rcdStatus rcdConfig_LoadFile(rcdConfig *c, const char *path, char *message, size_t capacity) {
-    return rcdConfig_LoadFileExcept(c, path, NULL, message, capacity);
+rcdStatus rcdConfig_LoadString(rcdConfig *c, const char *text, size_t length, const char *name,
+                               const char *skipped_section, char *message, size_t capacity) {
+    return load_string(c, text, length, name, skipped_section, false, message, capacity);
 }
 
-rcdStatus rcdConfig_LoadFileExcept(rcdConfig *c, const char *path, const char *skipped_section, char *message,
-                                   size_t capacity) {
+static rcdStatus load_file(rcdConfig *c, const char *path, const char *skipped_section, bool study, char *message,
+                           size_t capacity) {
     FILE *file = fopen(path, "r");
     if (!file) {
         rcdMessage_Say(message, capacity, "%s: cannot open: %s", path, strerror(errno));
@@ -626,9 +734,22 @@ rcdStatus rcdConfig_LoadFileExcept(rcdConfig *c, const char *path, const char *s
     else if (length > MAX_FILE_BYTES)
         rcdMessage_Say(message, capacity, "%s: larger than %d bytes: not a configuration file", path, MAX_FILE_BYTES);
     else
-        status = rcdConfig_LoadString(c, text, length, path, skipped_section, message, capacity);
+        status = load_string(c, text, length, path, skipped_section, study, message, capacity);
     free(text);
     return status;
+}
+
+rcdStatus rcdConfig_LoadFile(rcdConfig *c, const char *path, char *message, size_t capacity) {
+    return load_file(c, path, NULL, false, message, capacity);
+}
+
+rcdStatus rcdConfig_LoadFileExcept(rcdConfig *c, const char *path, const char *skipped_section, char *message,
+                                   size_t capacity) {
+    return load_file(c, path, skipped_section, false, message, capacity);
+}
+
+rcdStatus rcdConfig_LoadStudyFile(rcdConfig *c, const char *path, char *message, size_t capacity) {
+    return load_file(c, path, NULL, true, message, capacity);
 }
 
 rcdStatus rcdConfig_Set(rcdConfig *c, const char *assignment, char *message, size_t capacity) {
@@ -651,14 +772,15 @@ rcdStatus rcdConfig_Set(rcdConfig *c, const char *assignment, char *message, siz
     memcpy(name, dot + 1, name_length);
     name[name_length] = '\0';
     const KeySpec *key = find_key(section, name);
+    if (key && !visible(key, false)) key = NULL;
     const RetiredKey *retired = key ? NULL : find_retired(section, name);
     if (retired) {
         rcdMessage_Say(message, capacity, "--set: key '%s.%s' was retired: use %s", section, name, retired->replacement);
         return RCD_ERR_INVALID_ARGUMENT;
     }
     if (!key) {
-        const KeySpec *other = find_name(name);
-        if (!other) other = find_near(section, name);
+        const KeySpec *other = find_name(name, false);
+        if (!other) other = find_near(section, name, false);
         if (other)
             rcdMessage_Say(message, capacity, "--set: unknown key '%s.%s' (did you mean %s.%s?)", section, name,
                 other->section, other->name);
@@ -793,6 +915,83 @@ rcdStatus rcdConfig_Validate(const rcdConfig *c, char *message, size_t capacity)
     return RCD_OK;
 }
 
+static bool given(const rcdConfig *c, const KeySpec *key) { return c->origin_line[key - keys] != 0; }
+
+/* One axis of the study from its range or list keys, or the base
+ * coefficient alone. */
+static rcdStatus study_axis(const rcdConfig *c, const char *axis, double base, rcdStudyAxis *out, char *message,
+                            size_t capacity) {
+    char name[4][16];
+    static const char *const parts[4] = {"from", "to", "step", "list"};
+    const KeySpec *key[4];
+    for (int k = 0; k < 4; k++) {
+        snprintf(name[k], sizeof name[k], "%s_%s", axis, parts[k]);
+        key[k] = find_key("study", name[k]);
+    }
+    const bool ranged = given(c, key[0]) || given(c, key[1]) || given(c, key[2]);
+    if (ranged && given(c, key[3])) {
+        say_key(c, message, capacity, key[3], "give either %s or %s, %s and %s", name[3], name[0], name[1], name[2]);
+        return RCD_ERR_INVALID_ARGUMENT;
+    }
+    if (ranged) {
+        for (int k = 0; k < 3; k++) {
+            if (given(c, key[k])) continue;
+            const KeySpec *first = given(c, key[0]) ? key[0] : given(c, key[1]) ? key[1] : key[2];
+            say_key(c, message, capacity, first, "needs %s, %s and %s together (%s is missing)", name[0], name[1],
+                    name[2], name[k]);
+            return RCD_ERR_INVALID_ARGUMENT;
+        }
+        const double from = key_value(c, key[0]), to = key_value(c, key[1]), step = key_value(c, key[2]);
+        if (to < from) {
+            say_key(c, message, capacity, key[1], "%g is below %s = %g: the grid is empty", to, name[0], from);
+            return RCD_ERR_INVALID_ARGUMENT;
+        }
+        if ((to - from) / step > RCD_STUDY_VALUE_LIMIT) {
+            say_key(c, message, capacity, key[2], "%g makes more than %d values", step, RCD_STUDY_VALUE_LIMIT);
+            return RCD_ERR_INVALID_ARGUMENT;
+        }
+        return rcdStudyAxis_FromRange(from, to, step, out);
+    }
+    if (given(c, key[3])) {
+        const rcdStudyList *list = (const rcdStudyList *)(const void *)((const char *)c + key[3]->offset);
+        double repeated = 0.0;
+        const rcdStatus status = rcdStudyAxis_FromList(list->values, list->count, out, &repeated);
+        if (status == RCD_ERR_INVALID_ARGUMENT)
+            say_key(c, message, capacity, key[3], "%.15g is given twice", repeated);
+        return status;
+    }
+    return rcdStudyAxis_FromList(&base, 1, out, NULL);
+}
+
+rcdStatus rcdConfig_StudyAxes(const rcdConfig *c, rcdStudyAxis *mu_s, rcdStudyAxis *mu_r, char *message,
+                              size_t capacity) {
+    *mu_s = (rcdStudyAxis){0};
+    *mu_r = (rcdStudyAxis){0};
+    const KeySpec *replicas = find_key("study", "replicas"), *stride = find_key("study", "seed_stride");
+    rcdStatus status = study_axis(c, "mu_s", c->world.mu_s, mu_s, message, capacity);
+    if (status == RCD_OK) status = study_axis(c, "mu_r", c->world.mu_r, mu_r, message, capacity);
+    if (status == RCD_OK && (double)c->packing.seed + (double)(c->study.replicas - 1) * (double)c->study.seed_stride >
+                                1.8e19) {
+        say_key(c, message, capacity, given(c, stride) ? stride : replicas, "the replicas' seeds would pass %g", 1.8e19);
+        status = RCD_ERR_INVALID_ARGUMENT;
+    }
+    const double cases = status == RCD_OK ? (double)mu_s->count * mu_r->count * c->study.replicas : 0.0;
+    if (cases > RCD_STUDY_CASE_LIMIT) {
+        const KeySpec *step = find_key("study", "mu_r_step"), *list = find_key("study", "mu_r_list");
+        const KeySpec *key = given(c, replicas) ? replicas
+                             : given(c, step)   ? step
+                             : given(c, list)   ? list
+                                                : find_key("study", "mu_s_step");
+        say_key(c, message, capacity, key, "the study would have %.0f cases (at most %d)", cases, RCD_STUDY_CASE_LIMIT);
+        status = RCD_ERR_INVALID_ARGUMENT;
+    }
+    if (status != RCD_OK) {
+        rcdStudyAxis_Free(mu_s);
+        rcdStudyAxis_Free(mu_r);
+    }
+    return status;
+}
+
 /* The shortest of %.15g and %.17g that reads back to the same double. */
 static void print_double(double v, FILE *out) {
     char text[40];
@@ -820,6 +1019,15 @@ static void print_value(const rcdConfig *c, const KeySpec *key, FILE *out) {
         fputs(name ? name : "?", out);
         break;
     }
+    case KEY_NAME: fputs(field, out); break;
+    case KEY_LIST: {
+        const rcdStudyList *list = (const rcdStudyList *)(const void *)field;
+        for (int v = 0; v < list->count; v++) {
+            if (v) fputs(", ", out);
+            print_double(list->values[v], out);
+        }
+        break;
+    }
     }
 }
 
@@ -828,6 +1036,8 @@ rcdStatus rcdConfig_Print(const rcdConfig *c, FILE *out) {
     if (c->preset[0]) fprintf(out, "# preset applied first: %s\n", c->preset);
     const char *section = "";
     for (int k = 0; k < KEY_COUNT; k++) {
+        /* A run's configuration: a study's keys are its study file's. */
+        if (!visible(&keys[k], false)) continue;
         if (strcmp(section, keys[k].section) != 0) {
             section = keys[k].section;
             fprintf(out, "\n[%s]\n", section);
