@@ -113,7 +113,32 @@ bool rcdShearTest_Load(rcdShearTest *test, const rcdShearMeasurementDef *def, co
 
 /* The time series of a shear test (timeseries.csv): one row of these
  * columns per measurement. */
-enum { RCD_SERIES_COLUMN_COUNT = 23 };
+typedef enum rcdSeriesColumnId {
+    RCD_SERIES_STRAIN,
+    RCD_SERIES_WALL_RATIO,
+    RCD_SERIES_MU_STAR,
+    RCD_SERIES_VOLUME,
+    RCD_SERIES_Y_WALL,
+    RCD_SERIES_Z,
+    RCD_SERIES_SLIDING_FRACTION,
+    RCD_SERIES_ROLLING_FRACTION,
+    RCD_SERIES_SWEEPS,
+    RCD_SERIES_RESIDUAL,
+    RCD_SERIES_MAX_OVERLAP,
+    RCD_SERIES_SIGMA_YY,
+    RCD_SERIES_MU_S_NR,
+    RCD_SERIES_MU_NS_R,
+    RCD_SERIES_MU_S_R,
+    RCD_SERIES_MU_NS_NR,
+    RCD_SERIES_K,
+    RCD_SERIES_NU,
+    RCD_SERIES_NU_STAR,
+    RCD_SERIES_Z_LOAD,
+    RCD_SERIES_ANISOTROPY,
+    RCD_SERIES_SIGNED_ANISOTROPY,
+    RCD_SERIES_LOAD_CARRYING_FRACTION,
+    RCD_SERIES_COLUMN_COUNT
+} rcdSeriesColumnId;
 typedef struct rcdSeriesColumn {
     const char *name;   /* timeseries.csv's header */
     const char *unit;   /* timeseries_units.csv's: "1", "d", "<d>^2", "sigma" */
@@ -127,6 +152,16 @@ const rcdSeriesColumn *rcdShearSeries_Column(int column);
  * row, and <d>. */
 void rcdShearSeries_Row(const rcdShearProgress *progress, const rcdSnapshotMeasures *measures, double sweeps,
                         double mean_diameter, double row[RCD_SERIES_COLUMN_COUNT]);
+
+/* One measurement of a running test: the frame's measures observed into
+ * the measurement (rcdShearMeasurement_Observe) and the series row, with
+ * the mean sweeps a step since the last measurement (*steps_at_last and
+ * *sweeps_at_last: the world's counters then, updated here). On failure
+ * one line in message (may be NULL) and nothing updated. */
+rcdStatus rcdShearMeasurement_Sample(rcdShearMeasurement *m, const rcdWorld *world, const rcdFrame *frame,
+                                     const rcdShearProgress *progress, int64_t *steps_at_last,
+                                     int64_t *sweeps_at_last, double row[RCD_SERIES_COLUMN_COUNT],
+                                     char *message, size_t capacity);
 
 /* The largest overlap a rigid-contact run should keep in quasi-static
  * shear, in <d> (docs/MODEL.md, "Time stepping"): a run past it is flagged,

@@ -201,20 +201,10 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
         snprintf(run->message, sizeof run->message, "out of memory reading contacts");
         return 1;
     }
-    rcdSnapshotMeasures m;
-    const rcdStatus status = rcdShearMeasurement_Observe(&run->test.measurement, &frame, p->strain, p->wall_ratio, &m);
-    if (status != RCD_OK) {
-        snprintf(run->message, sizeof run->message, "measurement failed at strain %.4f: %s", p->strain,
-                 status == RCD_ERR_NUMERICAL ? "a measure is not finite" : rcdStatus_String(status));
-        return 1;
-    }
-    const rcdCounters counters = rcdWorld_GetCounters(world);
-    const int64_t steps = counters.steps - run->steps_at_last;
-    const double sweeps = steps > 0 ? (double)(counters.sweeps - run->sweeps_at_last) / (double)steps : 0.0;
-    run->steps_at_last = counters.steps;
-    run->sweeps_at_last = counters.sweeps;
     double row[RCD_SERIES_COLUMN_COUNT];
-    rcdShearSeries_Row(p, &m, sweeps, run->test.packing.mean_diameter, row);
+    if (rcdShearMeasurement_Sample(&run->test.measurement, world, &frame, p, &run->steps_at_last, &run->sweeps_at_last,
+                                   row, run->message, sizeof run->message) != RCD_OK)
+        return 1;
     for (int k = 0; k < RCD_SERIES_COLUMN_COUNT; k++) {
         if (k) fputc(',', run->series);
         fprintf(run->series, rcdShearSeries_Column(k)->format, row[k]);
@@ -238,7 +228,7 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
         if (rcdShearRun_WriteCheckpoint(run, world) != 0) return 1;
         while (run->next_checkpoint_strain <= p->strain) run->next_checkpoint_strain += run->config->checkpoint_strain;
     }
-    report_progress(run, p, m.mu_star, sweeps);
+    report_progress(run, p, row[RCD_SERIES_MU_STAR], row[RCD_SERIES_SWEEPS]);
     return 0;
 }
 

@@ -72,25 +72,14 @@ rcdStatus rcdShearLab_Create(const rcdShearLabDef *def, rcdShearLab **out) {
 static int observe(const rcdWorld *world, const rcdShearProgress *progress, void *user) {
     rcdShearLab *lab = user;
     rcdFrame frame;
-    rcdSnapshotMeasures measures;
     if (rcdFrame_FromWorld(world, &lab->frames, &frame) != RCD_OK) {
         snprintf(lab->message, sizeof lab->message, "out of memory reading contacts");
         return 1;
     }
-    const rcdStatus status = rcdShearMeasurement_Observe(&lab->test.measurement, &frame, progress->strain,
-                                                         progress->wall_ratio, &measures);
-    if (status != RCD_OK) {
-        snprintf(lab->message, sizeof lab->message, "measurement failed at strain %.4f: %s", progress->strain,
-                 status == RCD_ERR_NUMERICAL ? "a measure is not finite" : rcdStatus_String(status));
-        return 1;
-    }
-    const rcdCounters counters = rcdWorld_GetCounters(world);
-    const int64_t steps = counters.steps - lab->steps_at_last;
-    const double sweeps = steps > 0 ? (double)(counters.sweeps - lab->sweeps_at_last) / (double)steps : 0.0;
-    lab->steps_at_last = counters.steps;
-    lab->sweeps_at_last = counters.sweeps;
     double row[RCD_SERIES_COLUMN_COUNT];
-    rcdShearSeries_Row(progress, &measures, sweeps, lab->test.packing.mean_diameter, row);
+    if (rcdShearMeasurement_Sample(&lab->test.measurement, world, &frame, progress, &lab->steps_at_last,
+                                   &lab->sweeps_at_last, row, lab->message, sizeof lab->message) != RCD_OK)
+        return 1;
     if (lab->callback && lab->callback(world, row, lab->user) != 0) {
         snprintf(lab->message, sizeof lab->message, "stopped by the sample callback at strain %.4f", progress->strain);
         return 1;

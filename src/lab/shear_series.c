@@ -2,6 +2,7 @@
  * summary's values. One list of each, for the command's files
  * (timeseries.csv, summary.json) and the library's callers alike. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "rollcd/experiment.h"
@@ -64,6 +65,26 @@ void rcdShearSeries_Row(const rcdShearProgress *p, const rcdSnapshotMeasures *m,
         (double)m->network.load_carrying_count / (double)(m->network.disk_count > 0 ? m->network.disk_count : 1),
     };
     memcpy(row, values, sizeof values);
+}
+
+rcdStatus rcdShearMeasurement_Sample(rcdShearMeasurement *m, const rcdWorld *world, const rcdFrame *frame,
+                                     const rcdShearProgress *p, int64_t *steps_at_last, int64_t *sweeps_at_last,
+                                     double row[RCD_SERIES_COLUMN_COUNT], char *message, size_t capacity) {
+    rcdSnapshotMeasures measures;
+    const rcdStatus status = rcdShearMeasurement_Observe(m, frame, p->strain, p->wall_ratio, &measures);
+    if (status != RCD_OK) {
+        if (message)
+            snprintf(message, capacity, "measurement failed at strain %.4f: %s", p->strain,
+                     status == RCD_ERR_NUMERICAL ? "a measure is not finite" : rcdStatus_String(status));
+        return status;
+    }
+    const rcdCounters counters = rcdWorld_GetCounters(world);
+    const int64_t steps = counters.steps - *steps_at_last;
+    const double sweeps = steps > 0 ? (double)(counters.sweeps - *sweeps_at_last) / (double)steps : 0.0;
+    *steps_at_last = counters.steps;
+    *sweeps_at_last = counters.sweeps;
+    rcdShearSeries_Row(p, &measures, sweeps, m->def.mean_diameter, row);
+    return RCD_OK;
 }
 
 static const rcdMeasureKey MEASURE_KEYS[] = {
