@@ -18,6 +18,44 @@ static double now_seconds(void) {
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* rollcd demo's settings, and the table of its options over them. */
+typedef struct DemoOptions {
+    rcdPackingDef packing;
+    rcdWorldDef world;
+    int steps;
+} DemoOptions;
+
+static DemoOptions demo_defaults(void) {
+    DemoOptions d = {rcdDefaultPackingDef(), rcdDefaultWorldDef(), 200};
+    d.packing.disk_count = 500;
+    d.world.mu_s = 0.4;
+    d.world.mu_r = 0.1;
+    return d;
+}
+
+enum { DEMO_OPTION_COUNT = 8 };
+static void demo_options(DemoOptions *d, rcdCliOption options[DEMO_OPTION_COUNT]) {
+    const rcdCliOption table[DEMO_OPTION_COUNT] = {
+        {"--disks", "N", "number of disks (default 500)", RCD_OPTION_INT, &d->packing.disk_count, 1, 1e9, false,
+         NULL, 0},
+        {"--seed", "S", "random seed (default 1)", RCD_OPTION_SEED, &d->packing.seed, 0, 2147483647, false, NULL, 0},
+        {"--mu-s", "X", "sliding friction coefficient (default 0.4)", RCD_OPTION_NUMBER, &d->world.mu_s, 0, 0,
+         false, NULL, 0},
+        {"--mu-r", "X", "rolling friction coefficient (default 0.1)", RCD_OPTION_NUMBER, &d->world.mu_r, 0, 0,
+         false, NULL, 0},
+        {"--steps", "K", "steps run after settling (default 200)", RCD_OPTION_INT, &d->steps, 0, 1e9, false, NULL,
+         0},
+        {"--tolerance", "X", "NLGS tolerance (default 1e-4)", RCD_OPTION_NUMBER, &d->world.tolerance, 0, 0, true,
+         NULL, 0},
+        {"--variant", "NAME",
+         "NLGS variant: serial, coloured, accelerated or coloured-accelerated (default coloured-accelerated)",
+         RCD_OPTION_VARIANT, &d->world.solver_variant, 0, 0, false, NULL, 0},
+        {"--threads", "N", "threads of the coloured variants, 0 for OpenMP's default (default 1)", RCD_OPTION_INT,
+         &d->world.solver_threads, 0, RCD_SOLVER_MAX_THREADS, false, NULL, 0},
+    };
+    memcpy(options, table, sizeof table);
+}
+
 static void usage(FILE *out) {
     fprintf(out,
             "usage: rollcd COMMAND [options]\n"
@@ -38,66 +76,26 @@ static void usage(FILE *out) {
             "usage: rollcd demo [options]\n"
             "  A settled polydisperse packing under confining pressure: prints the\n"
             "  wall force balance and solver statistics.\n"
-            "options:\n"
-            "  --disks N        number of disks (default 500)\n"
-            "  --seed S         random seed (default 1)\n"
-            "  --mu-s X         sliding friction coefficient (default 0.4)\n"
-            "  --mu-r X         rolling friction coefficient (default 0.1)\n"
-            "  --steps K        steps run after settling (default 200)\n"
-            "  --tolerance X    NLGS tolerance (default 1e-4)\n"
-            "  --variant NAME   NLGS variant: serial, coloured, accelerated or coloured-accelerated\n"
-            "                   (default coloured-accelerated)\n"
-            "  --threads N      threads of the coloured variants, 0 for OpenMP's default (default 1)\n");
+            "options:\n");
+    DemoOptions demo = demo_defaults();
+    rcdCliOption options[DEMO_OPTION_COUNT];
+    demo_options(&demo, options);
+    rcdCli_PrintOptions(out, options, DEMO_OPTION_COUNT);
 }
 
 static int run_demo(int argc, char **argv) {
-    rcdPackingDef pdef = rcdDefaultPackingDef();
-    pdef.disk_count = 500;
-    rcdWorldDef wdef = rcdDefaultWorldDef();
-    wdef.mu_s = 0.4;
-    wdef.mu_r = 0.1;
-    int extra_steps = 200;
-    for (int a = 0; a < argc; a++) {
-        const char *opt = argv[a];
-        if (strcmp(opt, "-h") == 0 || strcmp(opt, "--help") == 0) {
-            usage(stdout);
-            return 0;
-        }
-        if (a + 1 >= argc) {
-            fprintf(stderr, "rollcd demo: unknown option or missing value: %s\n", opt);
-            return 2;
-        }
-        const char *val = argv[++a];
-        long n = 0;
-        bool ok = true;
-        if (strcmp(opt, "--disks") == 0) {
-            ok = rcdCli_OptionInt("demo", opt, val, 1, 1000000000, &n);
-            pdef.disk_count = (int)n;
-        } else if (strcmp(opt, "--seed") == 0) {
-            ok = rcdCli_OptionInt("demo", opt, val, 0, 2147483647, &n);
-            pdef.seed = (uint64_t)n;
-        } else if (strcmp(opt, "--steps") == 0) {
-            ok = rcdCli_OptionInt("demo", opt, val, 0, 1000000000, &n);
-            extra_steps = (int)n;
-        } else if (strcmp(opt, "--threads") == 0) {
-            ok = rcdCli_OptionInt("demo", opt, val, 0, RCD_SOLVER_MAX_THREADS, &n);
-            wdef.solver_threads = (int)n;
-        } else if (strcmp(opt, "--variant") == 0) {
-            ok = rcdCli_OptionVariant("demo", opt, val, &wdef.solver_variant);
-        } else if (strcmp(opt, "--mu-s") == 0) ok = rcdCli_OptionNumber("demo", opt, val, false, &wdef.mu_s);
-        else if (strcmp(opt, "--mu-r") == 0) ok = rcdCli_OptionNumber("demo", opt, val, false, &wdef.mu_r);
-        else if (strcmp(opt, "--tolerance") == 0) ok = rcdCli_OptionNumber("demo", opt, val, false, &wdef.tolerance);
-        else {
-            fprintf(stderr, "rollcd demo: unknown option: %s\n", opt);
-            return 2;
-        }
-        if (!ok) return 2;
+    DemoOptions demo = demo_defaults();
+    rcdCliOption options[DEMO_OPTION_COUNT];
+    demo_options(&demo, options);
+    const int parsed = rcdCli_ParseOptions("demo", options, DEMO_OPTION_COUNT, argc, argv, NULL, 0, NULL);
+    if (parsed == 1) {
+        usage(stdout);
+        return 0;
     }
-    if (wdef.mu_s < 0.0 || wdef.mu_r < 0.0 || !(wdef.tolerance > 0.0)) {
-        fprintf(stderr, "rollcd demo: coefficients must be >= 0 and the tolerance > 0\n");
-        return 2;
-    }
-
+    if (parsed != 0) return 2;
+    rcdPackingDef pdef = demo.packing;
+    rcdWorldDef wdef = demo.world;
+    const int extra_steps = demo.steps;
     const double t0 = now_seconds();
     rcdWorld *world = NULL;
     rcdPackingReport rep;

@@ -35,17 +35,6 @@ void rcdCommand_SolveUsage(FILE *out) {
             "                   (default: the engine's, coloured-accelerated on one thread)\n");
 }
 
-/* The index of value among names, -1 with a one-line message otherwise. */
-static int option_choice(const char *command, const char *option, const char *value, const char *const *names,
-                         int count) {
-    for (int k = 0; k < count; k++)
-        if (strcmp(value, names[k]) == 0) return k;
-    fprintf(stderr, "rollcd %s: option %s: '%s' is not one of", command, option, value);
-    for (int k = 0; k < count; k++) fprintf(stderr, " %s", names[k]);
-    fputc('\n', stderr);
-    return -1;
-}
-
 /* Indexed by the enums' values. */
 static const char *const stop_names[] = {"change", "natural-map", "siconos"};
 static const char *const order_names[] = {"forward", "symmetric", "shuffle"};
@@ -172,69 +161,44 @@ int rcdCommand_Solve(int argc, char **argv) {
      * times fewer sweeps on every stored problem that takes more than two
      * (docs/PROBLEMS.md); the library's default stays the plain NLGS. */
     o.momentum = true;
-    for (int a = 0; a < argc; a++) {
-        const char *opt = argv[a];
-        if (strcmp(opt, "-h") == 0 || strcmp(opt, "--help") == 0) {
-            printf("usage: rollcd\n");
-            rcdCommand_SolveUsage(stdout);
-            return 0;
-        }
-        if (strcmp(opt, "--json") == 0) {
-            json = true;
-            continue;
-        }
-        if (strcmp(opt, "--momentum") == 0 || strcmp(opt, "--no-momentum") == 0) {
-            o.momentum = strcmp(opt, "--momentum") == 0;
-            continue;
-        }
-        if (strcmp(opt, "--breakdown") == 0) {
-            breakdown = true;
-            continue;
-        }
-        if (opt[0] != '-') {
-            if (path) {
-                fprintf(stderr, "rollcd solve: one problem file only ('%s' and '%s')\n", path, opt);
-                return 2;
-            }
-            path = opt;
-            continue;
-        }
-        if (a + 1 >= argc) {
-            fprintf(stderr, "rollcd solve: unknown option or missing value: %s\n", opt);
-            return 2;
-        }
-        const char *val = argv[++a];
-        long n;
-        if (strcmp(opt, "--tolerance") == 0) {
-            if (!rcdCli_OptionNumber(command, opt, val, false, &o.tolerance)) return 2;
-            if (!(o.tolerance > 0.0)) {
-                fprintf(stderr, "rollcd solve: option --tolerance: '%s' is not > 0\n", val);
-                return 2;
-            }
-        } else if (strcmp(opt, "--max-sweeps") == 0) {
-            if (!rcdCli_OptionInt(command, opt, val, 1, 1000000000, &n)) return 2;
-            o.max_sweeps = (int)n;
-        } else if (strcmp(opt, "--check-interval") == 0) {
-            if (!rcdCli_OptionInt(command, opt, val, 0, 1000000000, &n)) return 2;
-            o.check_interval = (int)n;
-        } else if (strcmp(opt, "--seed") == 0) {
-            if (!rcdCli_OptionInt(command, opt, val, 0, 2147483647, &n)) return 2;
-            o.seed = (uint64_t)n;
-        } else if (strcmp(opt, "--stop") == 0) {
-            const int k = option_choice(command, opt, val, stop_names, 3);
-            if (k < 0) return 2;
-            o.stop = (rcdStopMeasure)k;
-        } else if (strcmp(opt, "--order") == 0) {
-            const int k = option_choice(command, opt, val, order_names, 3);
-            if (k < 0) return 2;
-            o.order = (rcdSweepOrder)k;
-        } else if (strcmp(opt, "--solution") == 0) {
-            solution_path = val;
-        } else {
-            fprintf(stderr, "rollcd solve: unknown option: %s\n", opt);
-            return 2;
-        }
+    int stop = (int)o.stop, order = (int)o.order;
+    const rcdCliOption options[] = {
+        {"--tolerance", "X", "the stopping tolerance", RCD_OPTION_NUMBER, &o.tolerance, 0, 0, true, NULL, 0},
+        {"--max-sweeps", "N", "the sweep limit", RCD_OPTION_INT, &o.max_sweeps, 1, 1e9, false, NULL, 0},
+        {"--stop", "NAME", "the stopping measure: change, natural-map or siconos", RCD_OPTION_CHOICE, &stop, 0, 0,
+         false, stop_names, 3},
+        {"--check-interval", "K", "sweeps between stopping tests", RCD_OPTION_INT, &o.check_interval, 0, 1e9, false,
+         NULL, 0},
+        {"--order", "NAME", "the sweep order: forward, symmetric or shuffle", RCD_OPTION_CHOICE, &order, 0, 0, false,
+         order_names, 3},
+        {"--seed", "S", "the shuffled order's seed", RCD_OPTION_SEED, &o.seed, 0, 2147483647, false, NULL, 0},
+        {"--momentum", NULL, "Nesterov momentum between sweeps (the default)", RCD_OPTION_FLAG, &o.momentum, 0, 0,
+         false, NULL, 0},
+        {"--no-momentum", NULL, "plain NLGS", RCD_OPTION_CLEAR, &o.momentum, 0, 0, false, NULL, 0},
+        {"--json", NULL, "the report as JSON", RCD_OPTION_FLAG, &json, 0, 0, false, NULL, 0},
+        {"--solution", "OUT", "write the impulses found", RCD_OPTION_TEXT, &solution_path, 0, 0, false, NULL, 0},
+        {"--breakdown", NULL, "Siconos's error split by contact state and component", RCD_OPTION_FLAG, &breakdown,
+         0, 0, false, NULL, 0},
+    };
+    const int option_count = (int)(sizeof options / sizeof options[0]);
+    const char *files[2];
+    int file_count = 0;
+    const int parsed = rcdCli_ParseOptions(command, options, option_count, argc, argv, files, 2, &file_count);
+    if (parsed == 1) {
+        printf("usage: rollcd\n");
+        rcdCommand_SolveUsage(stdout);
+        printf("options of solve:\n");
+        rcdCli_PrintOptions(stdout, options, option_count);
+        return 0;
     }
+    if (parsed != 0) return 2;
+    if (file_count > 1) {
+        fprintf(stderr, "rollcd solve: one problem file only ('%s' and '%s')\n", files[0], files[1]);
+        return 2;
+    }
+    path = file_count == 1 ? files[0] : NULL;
+    o.stop = (rcdStopMeasure)stop;
+    o.order = (rcdSweepOrder)order;
     if (!path) {
         fprintf(stderr, "rollcd solve: missing the problem file (rollcd solve FILE.dat)\n");
         return 2;
@@ -333,61 +297,43 @@ int rcdCommand_ExportProblem(int argc, char **argv) {
     wdef.mu_r = 0.1;
     rcdProblemExportDef edef = rcdDefaultProblemExportDef();
     rcdMatrixStorage storage = RCD_STORAGE_SPARSE_BLOCK;
-    long steps = 1;
+    int steps = 1;
     const char *out = NULL;
-    for (int a = 0; a < argc; a++) {
-        const char *opt = argv[a];
-        if (strcmp(opt, "-h") == 0 || strcmp(opt, "--help") == 0) {
-            printf("usage: rollcd\n");
-            rcdCommand_SolveUsage(stdout);
-            return 0;
-        }
-        if (a + 1 >= argc) {
-            fprintf(stderr, "rollcd export-problem: unknown option or missing value: %s\n", opt);
-            return 2;
-        }
-        const char *val = argv[++a];
-        long n;
-        double x;
-        if (strcmp(opt, "-o") == 0) {
-            out = val;
-        } else if (strcmp(opt, "--disks") == 0) {
-            if (!rcdCli_OptionInt(command, opt, val, 1, 10000000, &n)) return 2;
-            pdef.disk_count = (int)n;
-        } else if (strcmp(opt, "--seed") == 0) {
-            if (!rcdCli_OptionInt(command, opt, val, 0, 2147483647, &n)) return 2;
-            pdef.seed = (uint64_t)n;
-        } else if (strcmp(opt, "--steps") == 0) {
-            if (!rcdCli_OptionInt(command, opt, val, 1, 1000000, &steps)) return 2;
-        } else if (strcmp(opt, "--dimension") == 0) {
-            if (!rcdCli_OptionInt(command, opt, val, 2, 3, &n)) return 2;
-            edef.dimension = (int)n;
-        } else if (strcmp(opt, "--storage") == 0) {
-            const int k = option_choice(command, opt, val, storage_names, 3);
-            if (k < 0) return 2;
-            storage = (rcdMatrixStorage)k;
-        } else if (strcmp(opt, "--variant") == 0) {
-            if (!rcdCli_OptionVariant(command, opt, val, &wdef.solver_variant)) return 2;
-        } else if (strcmp(opt, "--mu-s") == 0 || strcmp(opt, "--mu-r") == 0 || strcmp(opt, "--wall-mu-s") == 0 ||
-                   strcmp(opt, "--wall-mu-r") == 0 || strcmp(opt, "--infinite-mu") == 0 ||
-                   strcmp(opt, "--infinite-mu-r") == 0) {
-            const bool wall = strncmp(opt, "--wall", 6) == 0;
-            if (!rcdCli_OptionNumber(command, opt, val, wall, &x)) return 2;
-            if (!(x >= 0.0)) {
-                fprintf(stderr, "rollcd export-problem: option %s: '%s' is not >= 0\n", opt, val);
-                return 2;
-            }
-            if (strcmp(opt, "--mu-s") == 0) wdef.mu_s = x;
-            else if (strcmp(opt, "--mu-r") == 0) wdef.mu_r = x;
-            else if (strcmp(opt, "--wall-mu-s") == 0) wdef.wall_mu_s = x;
-            else if (strcmp(opt, "--wall-mu-r") == 0) wdef.wall_mu_r = x;
-            else if (strcmp(opt, "--infinite-mu") == 0) edef.infinite_mu = x;
-            else edef.infinite_mu_r = x;
-        } else {
-            fprintf(stderr, "rollcd export-problem: unknown option: %s\n", opt);
-            return 2;
-        }
+    int storage_index = (int)storage;
+    const rcdCliOption options[] = {
+        {"-o", "FILE.dat", "the problem file to write", RCD_OPTION_TEXT, &out, 0, 0, false, NULL, 0},
+        {"--disks", "N", "number of disks (default 500)", RCD_OPTION_INT, &pdef.disk_count, 1, 1e7, false, NULL, 0},
+        {"--seed", "S", "random seed (default 1)", RCD_OPTION_SEED, &pdef.seed, 0, 2147483647, false, NULL, 0},
+        {"--mu-s", "X", "sliding friction (default 0.4)", RCD_OPTION_NUMBER, &wdef.mu_s, 0, 0, false, NULL, 0},
+        {"--mu-r", "X", "rolling friction (default 0.1)", RCD_OPTION_NUMBER, &wdef.mu_r, 0, 0, false, NULL, 0},
+        {"--wall-mu-s", "X", "the walls' sliding friction, inf: inhibited (default)", RCD_OPTION_COEFFICIENT,
+         &wdef.wall_mu_s, 0, 0, false, NULL, 0},
+        {"--wall-mu-r", "X", "the walls' rolling friction, inf: inhibited (default)", RCD_OPTION_COEFFICIENT,
+         &wdef.wall_mu_r, 0, 0, false, NULL, 0},
+        {"--steps", "K", "steps after settling, the last one's problem written (default 1)", RCD_OPTION_INT, &steps,
+         1, 1e6, false, NULL, 0},
+        {"--dimension", "2|3", "2: no rolling rows; 3: with them (default)", RCD_OPTION_INT, &edef.dimension, 2, 3,
+         false, NULL, 0},
+        {"--infinite-mu", "X", "the coefficient written for an inhibited wall's sliding", RCD_OPTION_NUMBER,
+         &edef.infinite_mu, 0, 0, false, NULL, 0},
+        {"--infinite-mu-r", "X", "the coefficient written for an inhibited wall's rolling", RCD_OPTION_NUMBER,
+         &edef.infinite_mu_r, 0, 0, false, NULL, 0},
+        {"--storage", "NAME", "the matrix: dense, sparse-block (default) or sparse", RCD_OPTION_CHOICE,
+         &storage_index, 0, 0, false, storage_names, 3},
+        {"--variant", "NAME", "the NLGS variant that settles and steps the packing", RCD_OPTION_VARIANT,
+         &wdef.solver_variant, 0, 0, false, NULL, 0},
+    };
+    const int option_count = (int)(sizeof options / sizeof options[0]);
+    const int parsed = rcdCli_ParseOptions(command, options, option_count, argc, argv, NULL, 0, NULL);
+    if (parsed == 1) {
+        printf("usage: rollcd\n");
+        rcdCommand_SolveUsage(stdout);
+        printf("options of export-problem:\n");
+        rcdCli_PrintOptions(stdout, options, option_count);
+        return 0;
     }
+    if (parsed != 0) return 2;
+    storage = (rcdMatrixStorage)storage_index;
     if (!out) {
         fprintf(stderr, "rollcd export-problem: missing -o FILE.dat\n");
         return 2;
