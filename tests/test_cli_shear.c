@@ -114,11 +114,12 @@ int main(void) {
     const int status = run_command(command, output, sizeof output);
     printf("%s", output);
     CHECK(status == 0);
-    /* analyze recomputes the averages from the snapshots alone: with one
-     * snapshot per measurement it must find the run's own numbers. */
+    /* analyze recomputes the averages from the snapshots alone: with the
+     * snapshots on the measurements' schedule (the step that crosses each
+     * multiple of 0.005) it must find the run's own numbers. */
     snprintf(command, sizeof command,
              "%s shear --set sample.n_particles=100 --set shear.strain=0.05 --set shear.inertial_number=1e-2 "
-             "--set output.sample_strain=0.005 --set output.snapshot_strain=1e-9 -o %s/every > /dev/null 2>&1 && "
+             "--set output.sample_strain=0.005 --set output.snapshot_strain=0.005 -o %s/every > /dev/null 2>&1 && "
              "%s analyze %s/every > /dev/null 2>&1 && '%s' %s/tests/cli/compare_analysis.py %s/every 2>&1",
              bin, work, bin, work, check_python(), source, work);
     const int analyze_status = run_command(command, output, sizeof output);

@@ -1,8 +1,9 @@
 /* The experiment's measurement accumulator (rollcd/experiment.h) on a
  * sheared 60-disk packing, observed every 50 steps:
  * - the series holds every observation, the averages only those from the
- *   steady start, and forces are pooled every pdf_strain of strain (every
- *   steady frame with 0);
+ *   steady start, and forces are pooled every pdf_strain of strain at the
+ *   observation that crosses each multiple (WantsFrame, PoolFrame), every
+ *   steady frame with 0;
  * - saved half-way and loaded into a fresh measurement, it ends with the
  *   uninterrupted one's averages, curves and PDF fits, bit for bit;
  * - a corrupted image is refused;
@@ -41,6 +42,8 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
     for (int k = 0; k < 2 && r->observations >= r->skip; k++) {
         if (!r->measurements[k]) continue;
         rcdSnapshotMeasures m;
+        if (rcdShearMeasurement_WantsFrame(r->measurements[k], p->strain))
+            r->failures += rcdShearMeasurement_PoolFrame(r->measurements[k], &frame, p->strain) != RCD_OK;
         r->failures += rcdShearMeasurement_Observe(r->measurements[k], &frame, p->strain, p->wall_ratio, &m) != RCD_OK;
     }
     r->observations++;
@@ -126,6 +129,16 @@ int main(void) {
     for (int k = 0; k < spaced.series_count; k++) steady += spaced.series_strain[k] >= spaced_def.steady_start;
     CHECK(spaced.averages.snapshot_count == steady && steady > 0 && steady < recorder.observations);
     CHECK(spaced.pooled_frames >= 1 && spaced.pooled_frames < steady);
+    /* On the schedule: the first at the steady start, then one for each
+     * multiple of pdf_strain crossed, however the observations fall. */
+    int crossings = 0;
+    double next = spaced_def.steady_start;
+    for (int k = 0; k < spaced.series_count; k++)
+        if (spaced.series_strain[k] >= next) {
+            crossings++;
+            next = rcdStrainSchedule_Next(spaced.series_strain[k], spaced_def.pdf_strain);
+        }
+    CHECK(spaced.pooled_frames == crossings);
 
     /* The same run again (it is deterministic), its second half fed to a
      * measurement loaded from the image saved half-way. */

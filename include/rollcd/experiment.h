@@ -61,11 +61,19 @@ void rcdShearMeasurement_Destroy(rcdShearMeasurement *m);
 /* One observation of the sample at that strain, the top wall's force ratio
  * wall_ratio (for the series): the frame's measures into *measures, the
  * series extended, and from def.steady_start on the averages, force levels
- * and orientations; every def.pdf_strain of strain the frame's forces are
- * pooled. A measure that is not finite is refused (RCD_ERR_NUMERICAL) and
- * nothing is added. */
+ * and orientations; with def.pdf_strain = 0 the frame's forces are pooled
+ * too (every steady observation). A measure that is not finite is refused
+ * (RCD_ERR_NUMERICAL) and nothing is added. */
 rcdStatus rcdShearMeasurement_Observe(rcdShearMeasurement *m, const rcdFrame *frame, double strain,
                                       double wall_ratio, rcdSnapshotMeasures *measures);
+
+/* With def.pdf_strain > 0 the PDFs pool frames of their own schedule: the
+ * first at the step where the strain reaches def.steady_start, then at the
+ * step that crosses each multiple of def.pdf_strain. WantsFrame says
+ * whether the step at this strain is one (read the frame then), PoolFrame
+ * pools it. */
+bool rcdShearMeasurement_WantsFrame(const rcdShearMeasurement *m, double strain);
+rcdStatus rcdShearMeasurement_PoolFrame(rcdShearMeasurement *m, const rcdFrame *frame, double strain);
 
 /* What the steady state gives besides the averages: the force-level curves
  * (levels with samples, xi increasing) and xi0, P(theta), and the PDFs of

@@ -174,6 +174,10 @@ typedef struct rcdShearDef {
     double max_speed;
     int max_nonconverged_streak; /* this many steps in a row ending at the sweep limit, default 10000 */
     int max_detached_steps;      /* this many steps in a row without a force on the top wall, default 1000 */
+    /* Call the observer after every step, not every observe_interval
+     * steps (default false): for an observer that keeps schedules of its
+     * own on the strain (rcdStrainSchedule_Next). */
+    bool observe_every_step;
 } rcdShearDef;
 
 typedef enum rcdShearFault {
@@ -196,7 +200,14 @@ typedef struct rcdShearProgress {
     double wall_ratio;       /* tau_wall / sigma_wall from the top wall's contact forces */
     double height;           /* y_top - y_bottom */
     rcdStepStats stats;      /* of the last step */
+    bool last;               /* the run's last step: the target strain is reached */
 } rcdShearProgress;
+
+/* A schedule every `step` of strain: the first multiple of step above
+ * strain (INFINITY for step <= 0). An observer called after every step
+ * acts at the step where the strain crosses each multiple, whatever the
+ * steps' size, and once. */
+double rcdStrainSchedule_Next(double strain, double step);
 
 /* Called every observe_interval steps and after the last step; a non-zero
  * return stops the run (reported as RCD_ERR_STATE). */

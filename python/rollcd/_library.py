@@ -120,7 +120,8 @@ class PackingDef(ctypes.Structure):
 class ShearDef(ctypes.Structure):
     _fields_ = [("inertial_number", c_double), ("strain", c_double), ("pressure", c_double),
                 ("mean_diameter", c_double), ("steady_fraction", c_double), ("observe_interval", c_int),
-                ("max_speed", c_double), ("max_nonconverged_streak", c_int), ("max_detached_steps", c_int)]
+                ("max_speed", c_double), ("max_nonconverged_streak", c_int), ("max_detached_steps", c_int),
+                ("observe_every_step", c_bool)]
 
 
 class ShearLabDef(ctypes.Structure):

@@ -194,25 +194,41 @@ static void report_settling(const rcdSettleProgress *p, void *user) {
     fflush(stderr);
 }
 
+/* Called after every step. Each schedule acts at the step where the
+ * strain crosses its next multiple: measurements every
+ * output.sample_strain (and at the last step), snapshots every
+ * output.snapshot_strain, PDF frames every output.pdf_strain in the steady
+ * state; a signal is answered at the next step with a checkpoint. */
 static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user) {
     ShearRun *run = user;
+    const bool measure = p->last || p->strain >= run->next_sample_strain;
+    const bool snapshot = p->strain >= run->next_snapshot_strain;
+    const bool pool = rcdShearMeasurement_WantsFrame(&run->test.measurement, p->strain);
+    if (!measure && !snapshot && !pool && !*run->stop_signal) return 0;
     rcdFrame frame;
     if (read_frame(run, world, &frame) != RCD_OK) {
         snprintf(run->message, sizeof run->message, "out of memory reading contacts");
         return 1;
     }
-    double row[RCD_SERIES_COLUMN_COUNT];
-    if (rcdShearMeasurement_Sample(&run->test.measurement, world, &frame, p, &run->steps_at_last, &run->sweeps_at_last,
-                                   row, run->message, sizeof run->message) != RCD_OK)
+    if (pool && rcdShearMeasurement_PoolFrame(&run->test.measurement, &frame, p->strain) != RCD_OK) {
+        snprintf(run->message, sizeof run->message, "out of memory pooling forces");
         return 1;
-    for (int k = 0; k < RCD_SERIES_COLUMN_COUNT; k++) {
-        if (k) fputc(',', run->series);
-        fprintf(run->series, rcdShearSeries_Column(k)->format, row[k]);
     }
-    fputc('\n', run->series);
-    if (p->strain >= run->next_snapshot_strain) {
+    double row[RCD_SERIES_COLUMN_COUNT];
+    if (measure) {
+        if (rcdShearMeasurement_Sample(&run->test.measurement, world, &frame, p, &run->steps_at_last,
+                                       &run->sweeps_at_last, row, run->message, sizeof run->message) != RCD_OK)
+            return 1;
+        for (int k = 0; k < RCD_SERIES_COLUMN_COUNT; k++) {
+            if (k) fputc(',', run->series);
+            fprintf(run->series, rcdShearSeries_Column(k)->format, row[k]);
+        }
+        fputc('\n', run->series);
+        run->next_sample_strain = rcdStrainSchedule_Next(p->strain, run->config->sample_strain);
+    }
+    if (snapshot) {
         if (write_snapshot(run, world, &frame, p->strain) != RCD_OK) return 1;
-        run->next_snapshot_strain += run->config->snapshot_strain;
+        run->next_snapshot_strain = rcdStrainSchedule_Next(p->strain, run->config->snapshot_strain);
     }
     if (*run->stop_signal) {
         /* Interrupted: the state is consistent here, between two steps. */
@@ -221,6 +237,7 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
                  (int)*run->stop_signal, p->strain);
         return 1;
     }
+    if (!measure) return 0;
     const bool by_strain = run->config->checkpoint_strain > 0.0 && p->strain >= run->next_checkpoint_strain;
     const bool by_clock = run->config->checkpoint_seconds > 0.0 &&
                           now_seconds() - run->last_checkpoint_clock >= run->config->checkpoint_seconds;
@@ -505,6 +522,7 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
             fprintf(stderr, "%s: cannot start the measurements\n", command);
             goto done;
         }
+        run.next_sample_strain = config.sample_strain;
         run.next_snapshot_strain = config.snapshot_strain > 0.0 ? config.snapshot_strain : INFINITY;
         run.next_checkpoint_strain = config.checkpoint_strain > 0.0 ? config.checkpoint_strain : INFINITY;
         const int n = rep->disk_count;
@@ -544,9 +562,7 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
     }
     const rcdPackingReport rep = run.test.packing;
     const int n = rep.disk_count;
-    const double strain_per_step = sdef.inertial_number * sqrt(sdef.pressure) / rep.mean_diameter *
-                                   config.world.time_step;
-    sdef.observe_interval = (int)fmax(1.0, nearbyint(config.sample_strain / strain_per_step));
+    sdef.observe_every_step = true;
     rcdShearSummary sum;
     run.shear_clock = now_seconds();
     status = rcdShear_Continue(world, &sdef, &run.test.state, observe, &run, &sum);

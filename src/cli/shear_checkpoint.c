@@ -24,8 +24,9 @@ static const char RUN_MAGIC[8] = {'R', 'C', 'D', 'S', 'H', 'E', 'A', 'R'};
  * summary.json reports. Version 6 held the measurements as their own image
  * (rcdShearMeasurement_Save); version 7 holds the whole shear test so
  * (rcdShearTest_Save: packing, protocol state, measurements), and after it
- * only the command's state. */
-enum { RUN_VERSION = 7 };
+ * only the command's state. Version 8 keeps the measurements' strain
+ * schedule (the next measurement's strain), as snapshots and PDF frames. */
+enum { RUN_VERSION = 8 };
 
 static double clock_seconds(void) {
     struct timespec ts;
@@ -61,8 +62,9 @@ static rcdStatus save_run(const ShearRun *run, int64_t series_bytes, uint8_t **i
     rcdBytes_Put(&w, test, test_size);
     free(test);
     const double elapsed = run->elapsed_before + (clock_seconds() - run->started_clock);
-    const double scalars[] = {run->next_snapshot_strain, run->next_checkpoint_strain, elapsed, run->settle_seconds};
-    rcdBytes_PutDoubles(&w, scalars, 4);
+    const double scalars[] = {run->next_snapshot_strain, run->next_checkpoint_strain, elapsed, run->settle_seconds,
+                              run->next_sample_strain};
+    rcdBytes_PutDoubles(&w, scalars, 5);
     rcdBytes_PutInt(&w, series_bytes);
     rcdBytes_PutInt(&w, run->sweeps_at_last);
     rcdBytes_PutInt(&w, run->steps_at_last);
@@ -128,14 +130,15 @@ static bool load_run(ShearRun *run, const uint8_t *image, size_t size, int disk_
               rcdShearTest_Load(&run->test, &mdef, r.data + r.offset, (size_t)test_size);
     if (!ok) return false;
     r.offset += (size_t)test_size;
-    double scalars[4];
-    rcdBytes_GetDoubles(&r, scalars, 4);
+    double scalars[5];
+    rcdBytes_GetDoubles(&r, scalars, 5);
     run->next_snapshot_strain = scalars[0]; /* +inf when snapshots are off */
     run->next_checkpoint_strain = scalars[1];
     run->elapsed_before = scalars[2];
     run->settle_seconds = scalars[3];
+    run->next_sample_strain = scalars[4];
     ok = ok && !isnan(scalars[0]) && !isnan(scalars[1]) && isfinite(scalars[2]) && isfinite(scalars[3]) &&
-         scalars[3] >= 0.0;
+         scalars[3] >= 0.0 && isfinite(scalars[4]);
     *series_bytes = rcdBytes_GetInt(&r);
     run->sweeps_at_last = rcdBytes_GetInt(&r);
     run->steps_at_last = rcdBytes_GetInt(&r);

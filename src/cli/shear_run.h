@@ -24,6 +24,7 @@ typedef struct ShearRun {
     rcdFrameBuffer frames; /* the world's frame at each measurement */
     double *previous_x, *displacement_x;
     int64_t sweeps_at_last, steps_at_last;
+    double next_sample_strain;  /* the next measurement's strain (rcdStrainSchedule_Next) */
     /* Stored snapshots: HDF5 and VTK, with the ParaView time index. */
     const char *dir;
     double next_snapshot_strain;

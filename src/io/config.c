@@ -127,11 +127,12 @@ static const KeySpec keys[] = {
      "threads of the coloured variants (same results for any count; 1 by default: two threads pay off only "
      "from about 10^4 disks, docs/PERFORMANCE.md); 0: OpenMP's default (OMP_NUM_THREADS, else every core)"},
     {"output", "sample_strain", KEY_DOUBLE, AT(sample_strain), 0, 1e6, true, "-",
-     "strain between measurements (time series and averages)"},
+     "strain between measurements (time series and averages), each at the step that crosses a multiple"},
     {"output", "snapshot_strain", KEY_DOUBLE, AT(snapshot_strain), 0, 1e6, false, "-",
-     "strain between stored snapshots; 0: the last one only"},
+     "strain between stored snapshots, each at the step that crosses a multiple; 0: the last one only"},
     {"output", "pdf_strain", KEY_DOUBLE, AT(pdf_strain), 0, 1e6, true, "-",
-     "strain between frames pooled into the force PDFs (steady state)"},
+     "strain between frames pooled into the force PDFs: at the steady state's start, then at the step "
+     "that crosses each multiple"},
     {"output", "checkpoint_strain", KEY_DOUBLE, AT(checkpoint_strain), 0, 1e6, false, "-",
      "strain between checkpoints (rollcd resume); 0: none by strain"},
     {"output", "progress_seconds", KEY_DOUBLE, AT(progress_seconds), 0, 1e9, false, "s",
@@ -830,7 +831,8 @@ static void say_key(const rcdConfig *c, char *message, size_t capacity, const Ke
         rcdMessage_Say(message, capacity, "key '%s.%s': %s", key->section, key->name, text);
 }
 
-/* shear.c stores the steps between measurements in an int. */
+/* Measurements further apart than this many steps are a mistake: a run
+ * that would go for days without a row of its series. */
 #define MAX_STEPS_PER_MEASUREMENT 1e9
 
 rcdStatus rcdConfig_Validate(const rcdConfig *c, char *message, size_t capacity) {

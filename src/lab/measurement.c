@@ -91,12 +91,20 @@ rcdStatus rcdShearMeasurement_Observe(rcdShearMeasurement *m, const rcdFrame *fr
     if (!(strain >= m->def.steady_start)) return RCD_OK;
     if (rcdMeasureAverages_Add(&m->averages, measures) != RCD_OK) return RCD_ERR_NUMERICAL;
     add_levels_and_orientations(m, frame, measures);
-    if (strain >= m->next_pdf_strain) {
-        status = rcdForcePool_AddFrame(&m->pool, frame);
-        if (status != RCD_OK) return status;
-        m->pooled_frames++;
-        m->next_pdf_strain = strain + m->def.pdf_strain;
-    }
+    /* Without a PDF schedule every steady observation is pooled. */
+    if (m->def.pdf_strain == 0.0) return rcdShearMeasurement_PoolFrame(m, frame, strain);
+    return RCD_OK;
+}
+
+bool rcdShearMeasurement_WantsFrame(const rcdShearMeasurement *m, double strain) {
+    return m->def.pdf_strain > 0.0 && strain >= m->def.steady_start && strain >= m->next_pdf_strain;
+}
+
+rcdStatus rcdShearMeasurement_PoolFrame(rcdShearMeasurement *m, const rcdFrame *frame, double strain) {
+    const rcdStatus status = rcdForcePool_AddFrame(&m->pool, frame);
+    if (status != RCD_OK) return status;
+    m->pooled_frames++;
+    if (m->def.pdf_strain > 0.0) m->next_pdf_strain = rcdStrainSchedule_Next(strain, m->def.pdf_strain);
     return RCD_OK;
 }
 

@@ -45,6 +45,15 @@ const char *rcdShearFault_String(rcdShearFault fault) {
     return "unknown fault";
 }
 
+double rcdStrainSchedule_Next(double strain, double step) {
+    if (!(step > 0.0)) return INFINITY;
+    double next = step * (floor(strain / step) + 1.0);
+    /* The quotient's rounding can land a whole number off either way. */
+    while (next <= strain) next += step;
+    while (next - step > strain) next -= step;
+    return next;
+}
+
 void rcdShearState_DescribeFault(const rcdShearState *state, char *message, size_t capacity) {
     if (state->fault == RCD_SHEAR_FAULT_NONE || state->fault == RCD_SHEAR_FAULT_NOT_FINITE)
         snprintf(message, capacity, "stopped at step %lld (strain %.4f): %s", (long long)state->steps, state->strain,
@@ -138,9 +147,9 @@ rcdStatus rcdShear_Continue(rcdWorld *world, const rcdShearDef *def, rcdShearSta
             state->height_sum += height;
             state->steady_steps++;
         }
-        const rcdShearProgress progress = {state->steps, state->strain, rate, ratio, height, stats};
         const bool last = state->strain >= def->strain;
-        if (observer && (last || state->steps % def->observe_interval == 0)) {
+        const rcdShearProgress progress = {state->steps, state->strain, rate, ratio, height, stats, last};
+        if (observer && (def->observe_every_step || last || state->steps % def->observe_interval == 0)) {
             if (observer(world, &progress, user) != 0) return RCD_ERR_STATE;
         }
     }

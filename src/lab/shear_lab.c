@@ -15,6 +15,7 @@ struct rcdShearLab {
     bool measurement_ready;
     rcdFrameBuffer frames;
     int64_t sweeps_at_last, steps_at_last;
+    double next_sample_strain; /* the measurements' schedule: every sample_strain */
     rcdShearSampleCallback callback;
     void *user;
     bool ran, finished;
@@ -69,17 +70,29 @@ rcdStatus rcdShearLab_Create(const rcdShearLabDef *def, rcdShearLab **out) {
     return RCD_OK;
 }
 
+/* Called after every step: a measurement at the step that crosses each
+ * multiple of sample_strain and at the last, a PDF frame on the
+ * measurement's own schedule. */
 static int observe(const rcdWorld *world, const rcdShearProgress *progress, void *user) {
     rcdShearLab *lab = user;
+    const bool measure = progress->last || progress->strain >= lab->next_sample_strain;
+    const bool pool = rcdShearMeasurement_WantsFrame(&lab->test.measurement, progress->strain);
+    if (!measure && !pool) return 0;
     rcdFrame frame;
     if (rcdFrame_FromWorld(world, &lab->frames, &frame) != RCD_OK) {
         snprintf(lab->message, sizeof lab->message, "out of memory reading contacts");
         return 1;
     }
+    if (pool && rcdShearMeasurement_PoolFrame(&lab->test.measurement, &frame, progress->strain) != RCD_OK) {
+        snprintf(lab->message, sizeof lab->message, "out of memory pooling forces");
+        return 1;
+    }
+    if (!measure) return 0;
     double row[RCD_SERIES_COLUMN_COUNT];
     if (rcdShearMeasurement_Sample(&lab->test.measurement, world, &frame, progress, &lab->steps_at_last,
                                    &lab->sweeps_at_last, row, lab->message, sizeof lab->message) != RCD_OK)
         return 1;
+    lab->next_sample_strain = rcdStrainSchedule_Next(progress->strain, lab->def.sample_strain);
     if (lab->callback && lab->callback(world, row, lab->user) != 0) {
         snprintf(lab->message, sizeof lab->message, "stopped by the sample callback at strain %.4f", progress->strain);
         return 1;
@@ -98,9 +111,8 @@ rcdStatus rcdShearLab_Run(rcdShearLab *lab, rcdShearSampleCallback callback, voi
     const rcdCounters start = rcdWorld_GetCounters(lab->world);
     lab->steps_at_last = start.steps;
     lab->sweeps_at_last = start.sweeps;
-    const double strain_per_step =
-        sdef.inertial_number * sqrt(sdef.pressure) / sdef.mean_diameter * rcdWorld_GetDef(lab->world)->time_step;
-    sdef.observe_interval = (int)fmax(1.0, nearbyint(lab->def.sample_strain / strain_per_step));
+    sdef.observe_every_step = true;
+    lab->next_sample_strain = lab->def.sample_strain;
     lab->callback = callback;
     lab->user = user;
     status = rcdShear_Continue(lab->world, &sdef, &lab->test.state, observe, lab, &lab->summary);
