@@ -12,7 +12,7 @@
 
 /* The files a run writes at the top of its folder, and its subfolders,
  * whose every file is the run's. */
-static const char *const RUN_FILES[] = {"config.ini",    "timeseries.csv", "timeseries.csv.partial", "timeseries_units.csv",
+static const char *const RUN_FILES[] = {"config.ini",    "timeseries.csv", "timeseries.csv.partial", "checkpoint_transient.h5", "timeseries_units.csv",
                                         "summary.json",  "checkpoint.h5",  "particles.pvd",          "contacts.pvd",
                                         "analysis.json", NULL};
 static const char *const RUN_FOLDERS[] = {"snapshots", "vtk", "figures", NULL};

@@ -205,8 +205,11 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
     const bool snapshot = p->strain >= run->next_snapshot_strain;
     const bool pool = rcdShearMeasurement_WantsFrame(&run->test.measurement, p->strain);
     if (!measure && !snapshot && !pool && !*run->stop_signal) return 0;
+    /* Only the schedules read the frame: each reading advances the
+     * displacements' unwrapping, which an interrupted run must do at the
+     * same steps as an uninterrupted one. */
     rcdFrame frame;
-    if (read_frame(run, world, &frame) != RCD_OK) {
+    if ((measure || snapshot || pool) && read_frame(run, world, &frame) != RCD_OK) {
         snprintf(run->message, sizeof run->message, "out of memory reading contacts");
         return 1;
     }
@@ -249,8 +252,18 @@ static int observe(const rcdWorld *world, const rcdShearProgress *p, void *user)
     return 0;
 }
 
-static int run_shear(const rcdConfig *config, const char *dir, bool resume, bool quiet, bool overwrite,
-                     const rcdPackingFile *packing, const char *packing_path);
+/* How run_shear starts: from the start (building the folder and the
+ * packing, a given one with packing) or from DIR/checkpoint.h5 (resume);
+ * extend_from_checksum, when not 0, accepts a checkpoint written with that
+ * config.ini (rollcd resume --strain, which rewrote it). */
+typedef struct ShearStart {
+    bool resume, quiet, overwrite;
+    const rcdPackingFile *packing;
+    const char *packing_path;
+    uint64_t extend_from_checksum;
+} ShearStart;
+
+static int run_shear(const rcdConfig *config, const char *dir, ShearStart start);
 
 /* The user's packing as a sample: at least RCD_SAMPLE_MIN_DISKS disks, a box
  * that holds RCD_SAMPLE_MIN_WIDTH_IN_D_MAX of the largest side by side, and
@@ -384,7 +397,7 @@ int rcdCommand_Shear(int argc, char **argv) {
         fprintf(stderr, "rollcd shear: %s\n", message);
         return 2;
     }
-    if (!packing_path) return run_shear(&config, dir, false, quiet, overwrite, NULL, NULL);
+    if (!packing_path) return run_shear(&config, dir, (ShearStart){.quiet = quiet, .overwrite = overwrite});
     /* Read and checked before the run folder exists: bad input leaves nothing. */
     rcdPackingFile packing = {0};
     if (rcdPackingFile_Read(packing_path, &packing, message, sizeof message) != RCD_OK) {
@@ -393,7 +406,10 @@ int rcdCommand_Shear(int argc, char **argv) {
     }
     int code = adopt_packing(&config, packing_path, &packing, message, sizeof message);
     if (code != 0) fprintf(stderr, "rollcd shear: --packing: %s\n", message);
-    else code = run_shear(&config, dir, false, quiet, overwrite, &packing, packing_path);
+    else
+        code = run_shear(&config, dir,
+                         (ShearStart){.quiet = quiet, .overwrite = overwrite, .packing = &packing,
+                                      .packing_path = packing_path});
     rcdPackingFile_Free(&packing);
     return code;
 }
@@ -433,8 +449,10 @@ static int make_run_folder(const rcdConfig *config, const char *dir) {
 /* A shear test from the start (resume false: builds the folder and the
  * packing) or from DIR/checkpoint.h5 (resume true), to the end: summary,
  * time series, snapshots and figures. */
-static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, bool quiet, bool overwrite,
-                     const rcdPackingFile *packing, const char *packing_path) {
+static int run_shear(const rcdConfig *config_in, const char *dir, ShearStart start) {
+    const bool resume = start.resume, quiet = start.quiet, overwrite = start.overwrite;
+    const rcdPackingFile *packing = start.packing;
+    const char *packing_path = start.packing_path;
     rcdConfig config = *config_in;
     const char *command = resume ? "rollcd resume" : "rollcd shear";
     if (!resume) {
@@ -457,6 +475,7 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
     run.quiet = quiet;
     run.dir = dir;
     run.config_checksum = rcdShearRun_FileChecksum(config_path);
+    run.extend_from_checksum = start.extend_from_checksum;
     run.stop_signal = &stop_signal;
     run.started_clock = now_seconds();
     run.last_checkpoint_clock = run.started_clock;
@@ -490,6 +509,17 @@ static int run_shear(const rcdConfig *config_in, const char *dir, bool resume, b
             goto done;
         }
         sdef.mean_diameter = run.test.packing.mean_diameter;
+        if (start.extend_from_checksum) {
+            /* From the transient checkpoint: nothing steady yet, and the
+             * PDFs' schedule starts at the new steady window. */
+            rcdShearMeasurement *m = &run.test.measurement;
+            if (run.test.state.steady_steps != 0 || m->averages.snapshot_count != 0 || m->pooled_frames != 0) {
+                fprintf(stderr, "%s: %s/checkpoint_transient.h5 is inside the steady window\n", command, dir);
+                exit_code = 2;
+                goto done;
+            }
+            m->next_pdf_strain = m->def.steady_start;
+        }
         run.resumed_strain = run.test.state.strain;
         printf("resuming %s at strain %.4f (step %lld of the shear)\n", dir, run.test.state.strain,
                (long long)run.test.state.steps);
@@ -780,26 +810,101 @@ done:
 
 static void resume_usage(FILE *out) {
     fprintf(out,
-            "usage: rollcd resume DIR\n"
+            "usage: rollcd resume DIR [--strain G]\n"
             "  Continues the shear test of run folder DIR (written by rollcd shear) from its last\n"
             "  checkpoint, DIR/checkpoint.h5, with DIR/config.ini; the results equal those of an\n"
-            "  uninterrupted run. Without a checkpoint the run starts again from the beginning.\n");
+            "  uninterrupted run. Without a checkpoint the run starts again from the beginning.\n"
+            "  --strain G: extends the run, finished or not, to the larger strain G: from its last\n"
+            "  checkpoint before the steady window (DIR/checkpoint_transient.h5), with config.ini's\n"
+            "  shear.strain set to G, ending as a run to G from the start would, bit for bit.\n");
+}
+
+/* rollcd resume DIR --strain G: config.ini rewritten with the new strain,
+ * the transient checkpoint made the one to resume, the run unfinished. */
+static int extend_run(const char *dir, rcdConfig *config, double strain, uint64_t *old_checksum) {
+    char path[4200], transient[4200];
+    snprintf(transient, sizeof transient, "%s/checkpoint_transient.h5", dir);
+    if (!(strain > config->shear.strain)) {
+        fprintf(stderr, "rollcd resume: --strain %g is not beyond the run's strain %g\n", strain, config->shear.strain);
+        return 2;
+    }
+    if (access(transient, F_OK) != 0) {
+        fprintf(stderr, "rollcd resume: %s has no checkpoint from before its steady window (checkpoint_transient.h5): "
+                "run it again with --set shear.strain=%g\n", dir, strain);
+        return 2;
+    }
+    rcdConfig extended = *config;
+    extended.shear.strain = strain;
+    char message[768] = "";
+    if (rcdConfig_Validate(&extended, message, sizeof message) != RCD_OK) {
+        fprintf(stderr, "rollcd resume: --strain: %s\n", message);
+        return 2;
+    }
+    snprintf(path, sizeof path, "%s/config.ini", dir);
+    *old_checksum = rcdShearRun_FileChecksum(path);
+    /* The transient checkpoint's bytes become checkpoint.h5. */
+    FILE *in = fopen(transient, "rb");
+    uint8_t *bytes = NULL;
+    long size = -1;
+    if (in && fseek(in, 0, SEEK_END) == 0 && (size = ftell(in)) > 0 && fseek(in, 0, SEEK_SET) == 0) {
+        bytes = malloc((size_t)size);
+        if (bytes && fread(bytes, 1, (size_t)size, in) != (size_t)size) size = -1;
+    }
+    if (in) fclose(in);
+    snprintf(path, sizeof path, "%s/checkpoint.h5", dir);
+    const int copied = bytes && size > 0 ? rcdFile_WriteAtomic(path, bytes, (size_t)size) : EIO;
+    free(bytes);
+    if (copied != 0) {
+        fprintf(stderr, "rollcd resume: cannot copy %s to %s: %s\n", transient, path, strerror(copied));
+        return 1;
+    }
+    /* Unfinished from here on: summary.json marks a finished run. */
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    if (remove(path) != 0 && errno != ENOENT) {
+        fprintf(stderr, "rollcd resume: cannot remove %s: %s\n", path, strerror(errno));
+        return 1;
+    }
+    rcdAtomicFile file;
+    FILE *resolved = open_atomic(&file, dir, "config.ini");
+    if (!resolved || commit_atomic(&file, rcdConfig_Print(&extended, resolved) == RCD_OK) != 0) {
+        fprintf(stderr, "rollcd resume: cannot write %s/config.ini: %s\n", dir, strerror(errno));
+        return 1;
+    }
+    *config = extended;
+    printf("rollcd resume: extending %s to strain %g from its checkpoint before the steady window\n", dir, strain);
+    return 0;
 }
 
 int rcdCommand_Resume(int argc, char **argv) {
-    if (argc == 1 && (strcmp(argv[0], "-h") == 0 || strcmp(argv[0], "--help") == 0)) {
-        resume_usage(stdout);
-        return 0;
+    double strain = NAN;
+    const char *dir = NULL;
+    for (int a = 0; a < argc; a++) {
+        if (strcmp(argv[a], "-h") == 0 || strcmp(argv[a], "--help") == 0) {
+            resume_usage(stdout);
+            return 0;
+        }
+        if (strcmp(argv[a], "--strain") == 0) {
+            if (a + 1 >= argc) {
+                fprintf(stderr, "rollcd resume: --strain needs a value\n");
+                return 2;
+            }
+            if (!rcdCli_OptionNumber("resume", "--strain", argv[++a], false, &strain)) return 2;
+        } else if (argv[a][0] == '-' || dir) {
+            resume_usage(stderr);
+            return 2;
+        } else {
+            dir = argv[a];
+        }
     }
-    if (argc != 1 || argv[0][0] == '-') {
+    if (!dir) {
         resume_usage(stderr);
         return 2;
     }
-    const char *dir = argv[0];
+    const bool extend = !isnan(strain);
     char path[4200];
     snprintf(path, sizeof path, "%s/summary.json", dir);
-    if (access(path, F_OK) == 0) {
-        printf("rollcd resume: %s is finished (summary.json exists); nothing to do\n", dir);
+    if (!extend && access(path, F_OK) == 0) {
+        printf("rollcd resume: %s is finished (summary.json exists); nothing to do (--strain G extends it)\n", dir);
         return 0;
     }
     snprintf(path, sizeof path, "%s/config.ini", dir);
@@ -813,6 +918,12 @@ int rcdCommand_Resume(int argc, char **argv) {
         fprintf(stderr, "rollcd resume: %s\n", message);
         return 2;
     }
+    if (extend) {
+        uint64_t old_checksum = 0;
+        const int code = extend_run(dir, &config, strain, &old_checksum);
+        if (code != 0) return code;
+        return run_shear(&config, dir, (ShearStart){.resume = true, .extend_from_checksum = old_checksum});
+    }
     snprintf(path, sizeof path, "%s/checkpoint.h5", dir);
     if (access(path, F_OK) != 0) {
         printf("rollcd resume: %s has no checkpoint yet; starting the run again\n", dir);
@@ -824,7 +935,7 @@ int rcdCommand_Resume(int argc, char **argv) {
             fprintf(stderr, "rollcd resume: %s\n", refusal);
             return prepared;
         }
-        return run_shear(&config, dir, false, false, false, NULL, NULL);
+        return run_shear(&config, dir, (ShearStart){0});
     }
-    return run_shear(&config, dir, true, false, false, NULL, NULL);
+    return run_shear(&config, dir, (ShearStart){.resume = true});
 }

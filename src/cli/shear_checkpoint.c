@@ -102,6 +102,16 @@ int rcdShearRun_WriteCheckpoint(ShearRun *run, const rcdWorld *world) {
         snprintf(path, sizeof path, "%s/checkpoint.h5", run->dir);
         status = rcdCheckpoint_Write(path, parts, 2, run->test.state.strain, run->test.state.steps,
                                      run->message, sizeof run->message);
+        /* Before the steady window nothing depends on the target strain:
+         * a run to a larger one goes on from here with the same bits. */
+        const bool transient = run->test.state.steady_steps == 0 &&
+                               run->test.measurement.averages.snapshot_count == 0 &&
+                               run->test.measurement.pooled_frames == 0;
+        if (status == RCD_OK && transient) {
+            snprintf(path, sizeof path, "%s/checkpoint_transient.h5", run->dir);
+            status = rcdCheckpoint_Write(path, parts, 2, run->test.state.strain, run->test.state.steps,
+                                         run->message, sizeof run->message);
+        }
     }
     free(parts[0].data);
     free(parts[1].data);
@@ -118,7 +128,7 @@ static bool load_run(ShearRun *run, const uint8_t *image, size_t size, int disk_
     if (r.failed || memcmp(magic, RUN_MAGIC, sizeof magic) != 0 || rcdBytes_GetInt(&r) != RUN_VERSION) return false;
     uint64_t checksum;
     rcdBytes_Get(&r, &checksum, sizeof checksum);
-    if (checksum != run->config_checksum) {
+    if (checksum != run->config_checksum && (run->extend_from_checksum == 0 || checksum != run->extend_from_checksum)) {
         snprintf(run->message, sizeof run->message,
                  "%s/checkpoint.h5 was written with another config.ini than the one in the folder", run->dir);
         return false;

@@ -34,6 +34,7 @@ typedef struct ShearRun {
     int snapshot_capacity;
     /* Checkpoints (DIR/checkpoint.h5). */
     uint64_t config_checksum;   /* of DIR/config.ini: a resume must use the same */
+    uint64_t extend_from_checksum; /* not 0: a checkpoint of this config.ini is accepted too (resume --strain) */
     double next_checkpoint_strain;
     double last_checkpoint_clock;
     double elapsed_before;      /* wall seconds spent before this process resumed the run */
@@ -61,7 +62,9 @@ static inline rcdShearMeasurementDef rcdShearRun_MeasurementDef(const rcdConfig 
     };
 }
 
-/* Makes the series file durable, then writes DIR/checkpoint.h5 atomically.
+/* Makes the series file durable, then writes DIR/checkpoint.h5 atomically,
+ * and as DIR/checkpoint_transient.h5 too while nothing steady has been
+ * accumulated (the start `rollcd resume --strain` extends a run from).
  * Non-zero (with run->message set) on failure. */
 int rcdShearRun_WriteCheckpoint(ShearRun *run, const rcdWorld *world);
 /* Restores a run from DIR/checkpoint.h5: the world, the protocol state and
