@@ -124,7 +124,9 @@ int rcdCli_ParseOptions(const char *command, const rcdCliOption *options, int co
         }
         const char *value = NULL;
         if (takes_value(o->kind)) {
-            if (a + 1 >= argc) {
+            /* A text value is a path or a name: "-o --collect" lacks one. */
+            const bool text = o->kind == RCD_OPTION_TEXT || o->kind == RCD_OPTION_CHOICE || o->kind == RCD_OPTION_VARIANT;
+            if (a + 1 >= argc || argv[a + 1][0] == '\0' || (text && argv[a + 1][0] == '-')) {
                 fprintf(stderr, "rollcd %s: %s needs a value\n", command, arg);
                 return 2;
             }

@@ -155,40 +155,30 @@ static void usage(FILE *out) {
 int rcdCommand_Sweep(int argc, char **argv) {
     const char *study_path = NULL, *out_dir = NULL, *case_name = NULL;
     bool emit = false, collect = false;
-    long jobs = sysconf(_SC_NPROCESSORS_ONLN);
-    if (jobs < 1) jobs = 1;
-    for (int a = 0; a < argc; a++) {
-        const char *arg = argv[a];
-        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
-            usage(stdout);
-            return 0;
-        } else if (strcmp(arg, "-o") == 0 || strcmp(arg, "-j") == 0 || strcmp(arg, "--case") == 0) {
-            if (a + 1 >= argc || argv[a + 1][0] == '\0' || (argv[a + 1][0] == '-' && strcmp(arg, "--case") != 0)) {
-                fprintf(stderr, "rollcd sweep: %s needs a value\n", arg);
-                return 2;
-            }
-            const char *value = argv[++a];
-            if (strcmp(arg, "-o") == 0) {
-                out_dir = value;
-            } else if (strcmp(arg, "--case") == 0) {
-                case_name = value;
-            } else if (!rcdCli_OptionInt("sweep", "-j", value, 1, 4096, &jobs)) {
-                return 2;
-            }
-        } else if (strcmp(arg, "--emit-slurm") == 0) {
-            emit = true;
-        } else if (strcmp(arg, "--collect") == 0) {
-            collect = true;
-        } else if (arg[0] == '-') {
-            fprintf(stderr, "rollcd sweep: unknown option '%s'\n", arg);
-            return 2;
-        } else if (study_path) {
-            fprintf(stderr, "rollcd sweep: more than one study file ('%s', '%s')\n", study_path, arg);
-            return 2;
-        } else {
-            study_path = arg;
-        }
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    int jobs = cores >= 1 && cores <= 4096 ? (int)cores : 1;
+    const rcdCliOption options[] = {
+        {"-o", "DIR", "the study's folder", RCD_OPTION_TEXT, &out_dir, 0, 0, false, NULL, 0},
+        {"-j", "N", "cases at a time in the local pool", RCD_OPTION_INT, &jobs, 1, 4096, false, NULL, 0},
+        {"--case", "NAME", "one case, in its folder", RCD_OPTION_TEXT, &case_name, 0, 0, false, NULL, 0},
+        {"--emit-slurm", NULL, "DIR/sweep.slurm, a Slurm job array", RCD_OPTION_FLAG, &emit, 0, 0, false, NULL, 0},
+        {"--collect", NULL, "the table and figures from the case folders", RCD_OPTION_FLAG, &collect, 0, 0, false,
+         NULL, 0},
+    };
+    const char *files[2];
+    int file_count = 0;
+    const int parsed = rcdCli_ParseOptions("sweep", options, (int)(sizeof options / sizeof options[0]), argc, argv,
+                                           files, 2, &file_count);
+    if (parsed == 1) {
+        usage(stdout);
+        return 0;
     }
+    if (parsed != 0) return 2;
+    if (file_count > 1) {
+        fprintf(stderr, "rollcd sweep: more than one study file ('%s', '%s')\n", files[0], files[1]);
+        return 2;
+    }
+    study_path = file_count == 1 ? files[0] : NULL;
     if (!study_path) {
         usage(stderr);
         return 2;
