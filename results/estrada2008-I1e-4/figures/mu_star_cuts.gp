@@ -32,7 +32,8 @@ set xlabel 'μ_s'
 plot datafile index 0 using 1:2:3 with yerrorlines lt 1 title 'μ_r = 0'
 set label 1 '(b)' at graph 0, graph 1 offset character -2, character 1 front
 set xlabel 'μ_r'
-plot datafile index 1 using 1:2:3 with yerrorlines lt 1 title 'μ_s = 0'
+plot datafile index 1 using 1:2:3 with yerrorlines lt 1 title 'μ_s = 0', \
+     datafile index 2 using 1:2:3 with yerrorlines lt 2 title 'μ_s = 0.8'
 unset multiplot
 set output
 }

@@ -1,4 +1,4 @@
-# mu_star_map.gp: map of mu_star over (mu_s, mu_r) (Estrada et al. 2008, study figures)
+# mu_star_map.gp: map of mu_star over (mu_s, mu_r) with its phase boundary (Estrada et al. 2008, study figures)
 # Written by rollcd sweep. Draws mu_star_map.dat (beside this script) into mu_star_map.png and mu_star_map.svg;
 # edit and redraw with 'gnuplot mu_star_map.gp' in this folder.
 set encoding utf8
