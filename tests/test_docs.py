@@ -19,19 +19,14 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, failures  # noqa: E402
+
 source = os.path.abspath(os.environ.get("ROLLCD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..")))
 binary = os.environ.get("ROLLCD_BIN")
 if not binary:
     print("skipped: no ROLLCD_BIN")
     sys.exit(77)
-failures = []
-
-
-def check(condition, what):
-    if not condition:
-        failures.append(what)
-        print("FAIL:", what)
-
 
 pages = [os.path.join(source, "README.md")] + sorted(glob.glob(os.path.join(source, "docs", "*.md")))
 

@@ -13,6 +13,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, failures  # noqa: E402
+
 build = os.environ.get("ROLLCD_BUILD_DIR")
 source = os.path.abspath(os.environ.get("ROLLCD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..")))
 if not build or not os.path.exists(os.path.join(build, "librollcd.so")):
@@ -22,14 +25,6 @@ for tool in ("cmake", "pkg-config", "cc"):
     if not shutil.which(tool):
         print(f"skipped: no {tool}")
         sys.exit(77)
-
-failures = []
-
-
-def check(condition, what):
-    if not condition:
-        failures.append(what)
-        print("FAIL:", what)
 
 
 def run(command, **kwargs):
@@ -85,6 +80,7 @@ if configured.returncode == 0:
 
 # The Python package, installed beside the library it records.
 import glob  # noqa: E402
+
 packages = glob.glob(os.path.join(prefix, "lib", "python3*", "*-packages", "rollcd", "__init__.py"))
 check(len(packages) == 1, "the Python package is installed under the prefix")
 if packages:

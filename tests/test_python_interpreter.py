@@ -9,18 +9,13 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, failures  # noqa: E402
+
 source = os.path.abspath(os.environ.get("ROLLCD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..")))
 if not shutil.which("cmake"):
     print("skipped: no cmake")
     sys.exit(77)
-failures = []
-
-
-def check(condition, what):
-    if not condition:
-        failures.append(what)
-        print("FAIL:", what)
-
 
 work = tempfile.mkdtemp(prefix="rollcd_interpreter_")
 # The same Python without its site folders: no numpy, no h5py.

@@ -30,13 +30,8 @@ import numpy  # noqa: E402
 import rollcd  # noqa: E402
 from rollcd import _library  # noqa: E402
 
-failures = []
-
-
-def check(condition, what):
-    if not condition:
-        failures.append(what)
-        print("FAIL:", what)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, failures  # noqa: E402
 
 
 work = tempfile.mkdtemp(prefix="rollcd_python_")
