@@ -181,9 +181,22 @@ static void residual(void) {
 }
 
 static void lever(void) {
-    CHECK(rcdLaw_lever(0.5, 0.75) == 1.25);
-    CHECK(rcdContactLaw_RollingLever(0.5, 0.0) == 0.5);
-    CHECK(rcdContactLaw_RollingLever(0.3, 0.4) == rcdLaw_lever(0.3, 0.4));
+    CHECK(rcdLaw_lever(RCD_LEVER_SUM, 0.5, 0.75) == 1.25);
+    /* Each kind's formula between two disks; against a wall (radius 0)
+     * every kind is the disk's radius. */
+    CHECK(rcdContactLaw_RollingLever(RCD_LEVER_SUM, 0.3, 0.4) == 0.3 + 0.4);
+    CHECK(rcdContactLaw_RollingLever(RCD_LEVER_MEAN, 0.3, 0.4) == 0.5 * (0.3 + 0.4));
+    CHECK(rcdContactLaw_RollingLever(RCD_LEVER_HARMONIC_MEAN, 0.3, 0.4) == 2.0 * 0.3 * 0.4 / (0.3 + 0.4));
+    CHECK(rcdContactLaw_RollingLever(RCD_LEVER_HARMONIC_MEAN, 0.5, 0.5) == 0.5);
+    for (int kind = RCD_LEVER_SUM; kind <= RCD_LEVER_HARMONIC_MEAN; kind++) {
+        CHECK(rcdContactLaw_RollingLever((rcdRollingLever)kind, 0.5, 0.0) == 0.5);
+        CHECK(rcdContactLaw_RollingLever((rcdRollingLever)kind, 0.0, 0.7) == 0.7);
+        CHECK(rcdContactLaw_RollingLever((rcdRollingLever)kind, 0.3, 0.4) == rcdLaw_lever((rcdRollingLever)kind, 0.3, 0.4));
+    }
+    CHECK(strcmp(rcdRollingLever_String(RCD_LEVER_SUM), "sum") == 0);
+    CHECK(strcmp(rcdRollingLever_String(RCD_LEVER_MEAN), "mean") == 0);
+    CHECK(strcmp(rcdRollingLever_String(RCD_LEVER_HARMONIC_MEAN), "harmonic_mean") == 0);
+    CHECK(rcdRollingLever_String((rcdRollingLever)3) == NULL);
 }
 
 int main(void) {

@@ -113,14 +113,57 @@ static void test_resume_is_exact(void) {
         uint8_t *older = malloc(saver.size);
         if (older) {
             memcpy(older, saver.image, saver.size);
-            const int64_t version = RCD_WORLD_STATE_VERSION - 1;
+            const int64_t version = RCD_WORLD_STATE_OLDEST_VERSION - 1;
             memcpy(older + 8, &version, sizeof version);
-            CHECK(rcdWorld_GetStateVersion(older, saver.size) == RCD_WORLD_STATE_VERSION - 1);
+            CHECK(rcdWorld_GetStateVersion(older, saver.size) == RCD_WORLD_STATE_OLDEST_VERSION - 1);
             rcdWorld *w = NULL;
             CHECK(rcdWorld_CreateFromState(older, saver.size, &w) == RCD_ERR_INVALID_ARGUMENT && w == NULL);
             older[0] ^= 1;
             CHECK(rcdWorld_GetStateVersion(older, saver.size) == -1);
             free(older);
+        }
+    }
+
+    /* A version 3 image (no lever: the 8 bytes after the header, 16
+     * doubles and 7 integers; re-sealed with its checksum) is read with the
+     * lever R_i + R_j, and saved again as this version's image; a lever out
+     * of range is refused. */
+    {
+        enum { LEVER_OFFSET = 8 + 8 + 16 * 8 + 7 * 8 };
+        uint8_t *v3 = malloc(saver.size);
+        if (v3) {
+            memcpy(v3, saver.image, LEVER_OFFSET);
+            memcpy(v3 + LEVER_OFFSET, saver.image + LEVER_OFFSET + 8, saver.size - LEVER_OFFSET - 8);
+            const int64_t version = 3;
+            memcpy(v3 + 8, &version, sizeof version);
+            const uint64_t sum = rcdBytes_Checksum(v3, saver.size - 16);
+            memcpy(v3 + saver.size - 16, &sum, 8);
+            rcdWorld *w = NULL;
+            CHECK_OK(rcdWorld_CreateFromState(v3, saver.size - 8, &w));
+            if (w) {
+                CHECK(rcdWorld_GetDef(w)->rolling_lever == RCD_LEVER_SUM);
+                uint8_t *image = NULL;
+                size_t size = 0;
+                CHECK_OK(rcdWorld_SaveState(w, &image, &size));
+                CHECK(size == saver.size && image && memcmp(image, saver.image, size) == 0);
+                free(image);
+            }
+            rcdWorld_Destroy(w);
+            free(v3);
+        }
+        uint8_t *bad = malloc(saver.size);
+        if (bad) {
+            memcpy(bad, saver.image, saver.size);
+            int64_t lever;
+            memcpy(&lever, bad + LEVER_OFFSET, sizeof lever);
+            CHECK(lever == RCD_LEVER_SUM);
+            lever = 3;
+            memcpy(bad + LEVER_OFFSET, &lever, sizeof lever);
+            const uint64_t sum = rcdBytes_Checksum(bad, saver.size - 8);
+            memcpy(bad + saver.size - 8, &sum, 8);
+            rcdWorld *w = NULL;
+            CHECK(rcdWorld_CreateFromState(bad, saver.size, &w) == RCD_ERR_INVALID_ARGUMENT && w == NULL);
+            free(bad);
         }
     }
 
@@ -145,7 +188,7 @@ static void test_resume_is_exact(void) {
         /* Tampered but re-sealed: a negative radius of the first disk (its
          * fourth value, after the header, definition, time, counters, walls,
          * flags and disk count) is caught by the content checks. */
-        const size_t radius_offset = 8 + 8 + 23 * 8 + 8 + 5 * 8 + 10 * 8 + 2 * 8 + 8 + 3 * 8;
+        const size_t radius_offset = 8 + 8 + 24 * 8 + 8 + 5 * 8 + 10 * 8 + 2 * 8 + 8 + 3 * 8;
         memcpy(copy, saver.image, saver.size);
         double radius;
         memcpy(&radius, copy + radius_offset, sizeof radius);

@@ -84,12 +84,14 @@ typedef struct rcdAnalysisDef {
      * exactly, so mobilised contacts sit on it to round-off. With mu = 0
      * every force-carrying contact is sliding (rolling): 0 >= 0. */
     double mobilization_tolerance;
+    rcdRollingLever rolling_lever; /* the disk-disk lever l the run used */
 } rcdAnalysisDef;
 
-/* mu_s = mu_r = 0, wall coefficients INFINITY, tolerance 1e-6. */
+/* mu_s = mu_r = 0, wall coefficients INFINITY, tolerance 1e-6, the lever
+ * R_i + R_j. */
 rcdAnalysisDef rcdDefaultAnalysisDef(void);
 
-/* The coefficients of a world definition, default tolerance. */
+/* The coefficients and lever of a world definition, default tolerance. */
 rcdAnalysisDef rcdAnalysisDef_FromWorldDef(const rcdWorldDef *world_def);
 
 /* ------------------------------------------------------- contact classes */

@@ -62,6 +62,19 @@ typedef enum rcdContactRule {
 
 /* "speculative", "plain"; NULL for a value out of range. */
 const char *rcdContactRule_String(rcdContactRule rule);
+
+/* The lever l of a disk-disk contact's rolling law |M| <= mu_r l f_n
+ * (a disk-wall contact's lever is the disk's radius R whatever this is).
+ * The article's, and the default, is R_i + R_j; the others are there to
+ * test how the map's symmetry about mu_s = mu_r depends on it (issue 41). */
+typedef enum rcdRollingLever {
+    RCD_LEVER_SUM,          /* R_i + R_j ("sum") */
+    RCD_LEVER_MEAN,         /* (R_i + R_j) / 2 ("mean") */
+    RCD_LEVER_HARMONIC_MEAN /* 2 R_i R_j / (R_i + R_j) ("harmonic_mean") */
+} rcdRollingLever;
+
+/* "sum", "mean", "harmonic_mean"; NULL for a value out of range. */
+const char *rcdRollingLever_String(rcdRollingLever lever);
 /* How NLGS sweeps the contacts of one step. */
 typedef enum rcdSolverVariant {
     /* One thread, contacts in row order (bottom wall, disk pairs, top wall):
@@ -123,6 +136,7 @@ typedef struct rcdWorldDef {
                                   * (default 1) */
     int closing_rounds;          /* speculative rule: solves redone per step with the contacts the step
                                   * closed (default 8; 0: the first solve stands) */
+    rcdRollingLever rolling_lever; /* disk-disk lever of the rolling law (default R_i + R_j) */
 } rcdWorldDef;
 
 /* Defaults: L = 10, walls at 0 and 10, top wall mass 1, no gravity,
@@ -131,10 +145,11 @@ typedef struct rcdWorldDef {
  * solver on one thread,
  * speculative contacts. */
 /* The lever l of the rolling law |M| <= mu_r l f_n for a contact between
- * radii radius_i and radius_j (a wall counts as radius 0): the article's
- * R_i + R_j. One definition for the engine and the analysis that classifies
- * contacts from stored forces. */
-double rcdContactLaw_RollingLever(double radius_i, double radius_j);
+ * radii radius_i and radius_j, a wall counting as radius 0: the kind's
+ * formula for two disks, the disk's radius against a wall. One definition
+ * for the engine and the analysis that classifies contacts from stored
+ * forces. */
+double rcdContactLaw_RollingLever(rcdRollingLever lever, double radius_i, double radius_j);
 
 rcdWorldDef rcdDefaultWorldDef(void);
 
@@ -271,9 +286,10 @@ rcdStatus rcdWorld_SaveState(const rcdWorld *world, uint8_t **image, size_t *siz
  * or inconsistent image, or one of another format version, gives
  * RCD_ERR_INVALID_ARGUMENT and *out = NULL. */
 rcdStatus rcdWorld_CreateFromState(const uint8_t *image, size_t size, rcdWorld **out);
-/* The format this library writes and reads; it changes whenever the image
- * layout does. */
-enum { RCD_WORLD_STATE_VERSION = 3 };
+/* The format this library writes; it changes whenever the image layout
+ * does. It reads that one and RCD_WORLD_STATE_OLDEST_VERSION to it: 4 added
+ * the rolling lever, which every version 3 image had as R_i + R_j. */
+enum { RCD_WORLD_STATE_VERSION = 4, RCD_WORLD_STATE_OLDEST_VERSION = 3 };
 /* The format version an image declares, read from its header alone: -1
  * when it is not a world image. Tells an image of another rollcd from a
  * corrupt one. */

@@ -14,6 +14,7 @@ rcdAnalysisDef rcdDefaultAnalysisDef(void) {
         .wall_mu_s = INFINITY,
         .wall_mu_r = INFINITY,
         .mobilization_tolerance = 1e-6,
+        .rolling_lever = RCD_LEVER_SUM,
     };
 }
 
@@ -24,6 +25,7 @@ rcdAnalysisDef rcdAnalysisDef_FromWorldDef(const rcdWorldDef *world_def) {
     def.mu_r = world_def->mu_r;
     def.wall_mu_s = world_def->wall_mu_s;
     def.wall_mu_r = world_def->wall_mu_r;
+    def.rolling_lever = world_def->rolling_lever;
     return def;
 }
 
@@ -67,8 +69,8 @@ rcdStatus rcdFrame_Validate(const rcdFrame *frame) {
 static double body_radius(const rcdFrame *frame, int body) { return body >= 0 ? frame->disks[body].radius : 0.0; }
 
 /* The rolling law's lever (the engine's definition). */
-static double rolling_lever(const rcdFrame *frame, const rcdContactData *c) {
-    return rcdContactLaw_RollingLever(body_radius(frame, c->body_i), body_radius(frame, c->body_j));
+static double rolling_lever(const rcdFrame *frame, const rcdAnalysisDef *def, const rcdContactData *c) {
+    return rcdContactLaw_RollingLever(def->rolling_lever, body_radius(frame, c->body_i), body_radius(frame, c->body_j));
 }
 
 /* The centre-to-centre distance R_i + R_j + g (centre to wall: R + g). */
@@ -83,7 +85,7 @@ rcdStatus rcdAnalysis_ClassifyContacts(const rcdFrame *frame, const rcdAnalysisD
     if (status != RCD_OK) return status;
     const double eps = def->mobilization_tolerance;
     if (!(eps >= 0.0 && eps < 1.0) || !(def->mu_s >= 0.0) || !(def->mu_r >= 0.0) ||
-        !(def->wall_mu_s >= 0.0) || !(def->wall_mu_r >= 0.0))
+        !(def->wall_mu_s >= 0.0) || !(def->wall_mu_r >= 0.0) || !rcdRollingLever_String(def->rolling_lever))
         return RCD_ERR_INVALID_ARGUMENT;
     for (int k = 0; k < frame->contact_count; k++) {
         const rcdContactData *c = &frame->contacts[k];
@@ -98,7 +100,7 @@ rcdStatus rcdAnalysis_ClassifyContacts(const rcdFrame *frame, const rcdAnalysisD
         /* With mu = INFINITY the bound is INFINITY and a finite force never
          * reaches it; fn > 0 keeps INFINITY * fn from being NaN. */
         const bool sliding = fabs(c->tangential_force) >= (1.0 - eps) * mu_s * fn;
-        const bool rolling = fabs(c->rolling_torque) >= (1.0 - eps) * mu_r * rolling_lever(frame, c) * fn;
+        const bool rolling = fabs(c->rolling_torque) >= (1.0 - eps) * mu_r * rolling_lever(frame, def, c) * fn;
         classes[k] = sliding ? (rolling ? RCD_CLASS_S_R : RCD_CLASS_S_NR)
                              : (rolling ? RCD_CLASS_NS_R : RCD_CLASS_NS_NR);
     }

@@ -183,13 +183,15 @@ int rcdShearRun_ReadCheckpoint(ShearRun *run, rcdWorld **world) {
     const int world_version = rcdWorld_GetStateVersion(parts[0].data, parts[0].size);
     const int64_t run_version = rcdBytes_PeekVersion(parts[1].data, parts[1].size, RUN_MAGIC);
     /* Another rollcd's checkpoint is not corrupt: say which one can read it. */
-    if ((world_version >= 0 && world_version != RCD_WORLD_STATE_VERSION) ||
+    if ((world_version >= 0 &&
+         (world_version < RCD_WORLD_STATE_OLDEST_VERSION || world_version > RCD_WORLD_STATE_VERSION)) ||
         (run_version >= 0 && run_version != RUN_VERSION)) {
         snprintf(run->message, sizeof run->message,
                  "%s was written by another rollcd (world state format %d, run state format %lld; this "
-                 "rollcd, %s, reads %d and %d): resume it with the rollcd that wrote it (a study case's "
+                 "rollcd, %s, reads world state formats %d to %d and run state format %d): resume it with the "
+                 "rollcd that wrote it (a study case's "
                  "log.txt names it), or remove it to start again",
-                 path, world_version, (long long)run_version, rcdCli_Version(), RCD_WORLD_STATE_VERSION,
+                 path, world_version, (long long)run_version, rcdCli_Version(), RCD_WORLD_STATE_OLDEST_VERSION, RCD_WORLD_STATE_VERSION,
                  RUN_VERSION);
         goto done;
     }

@@ -2,4 +2,6 @@
 
 #include "rollcd/rollcd.h"
 
-double rcdContactLaw_RollingLever(double radius_i, double radius_j) { return rcdLaw_lever(radius_i, radius_j); }
+double rcdContactLaw_RollingLever(rcdRollingLever lever, double radius_i, double radius_j) {
+    return rcdLaw_lever(lever, radius_i, radius_j);
+}

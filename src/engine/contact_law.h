@@ -20,6 +20,8 @@
 #include <math.h>
 #include <stdbool.h>
 
+#include "rollcd/rollcd.h"
+
 typedef struct rcdBoxBlock {
     double w_tt, w_tm, w_mm;    /* SPD 2x2 block */
     double free_t, free_m;      /* local velocities at zero impulse */
@@ -73,7 +75,13 @@ typedef struct rcdLocalSolution {
 
 /* The rolling law's lever, the article's l = R_i + R_j (Eq. 5); a wall has
  * radius 0, so at a wall it is the disk's R. */
-static inline double rcdLaw_lever(double radius_i, double radius_j) { return radius_i + radius_j; }
+static inline double rcdLaw_lever(rcdRollingLever kind, double radius_i, double radius_j) {
+    /* Against a wall (radius 0) every kind is the disk's radius; the
+     * harmonic mean would be 0 there. */
+    if (radius_i == 0.0 || radius_j == 0.0 || kind == RCD_LEVER_SUM) return radius_i + radius_j;
+    if (kind == RCD_LEVER_MEAN) return 0.5 * (radius_i + radius_j);
+    return 2.0 * radius_i * radius_j / (radius_i + radius_j);
+}
 
 /* The exact solution of the 2x2 box problem, by its active sets. */
 static inline rcdBoxSolution rcdLocal_SolveBox(const rcdBoxBlock *block) {

@@ -69,10 +69,10 @@ static double speculative_margin(const rcdWorld *w) {
 /* The closing speed a contact may keep: g'/dt for an open speculative
  * contact, 0 otherwise (closed within the activation tolerance, as for the
  * enforcement itself). normal_velocity is u_n at the start of the step. */
-static double normal_bias(const rcdWorld *w, double gap, double normal_velocity, double lever) {
+static double normal_bias(const rcdWorld *w, double gap, double normal_velocity, double size) {
     if (w->def.contact_rule != RCD_CONTACT_RULE_SPECULATIVE) return 0.0;
     const double anticipated = anticipated_gap(w, gap, normal_velocity);
-    return anticipated > ACTIVATION_TOLERANCE * lever ? anticipated / w->def.time_step : 0.0;
+    return anticipated > ACTIVATION_TOLERANCE * size ? anticipated / w->def.time_step : 0.0;
 }
 
 rcdStatus rcdContacts_Detect(rcdWorld *w, bool *rebuilt) {
@@ -165,11 +165,13 @@ static void fill_row(const rcdWorld *w, rcdContactRow *row, int i, int j, double
     row->w_mm = Ii + Ij;
     row->mu_s = mu_s;
     row->mu_r = mu_r;
-    row->lever = rcdLaw_lever(ri, rj);
+    row->lever = rcdLaw_lever(w->def.rolling_lever, ri, rj);
     /* Build runs before the external impulses: the velocities are those at
      * the start of the step, as in the detection that enforced the row. */
     const rcdVelocity vi = w->velocity[i], vj = w->velocity[j];
-    row->normal_bias = normal_bias(w, gap, (vj.vx - vi.vx) * nx + (vj.vy - vi.vy) * ny, row->lever);
+    /* The activation tolerance scales with the contact's size, not with
+     * the rolling lever. */
+    row->normal_bias = normal_bias(w, gap, (vj.vx - vi.vx) * nx + (vj.vy - vi.vy) * ny, ri + rj);
     row->impulse = warm;
 }
 

@@ -24,6 +24,15 @@ const char *rcdContactRule_String(rcdContactRule rule) {
     return NULL;
 }
 
+const char *rcdRollingLever_String(rcdRollingLever lever) {
+    switch (lever) {
+    case RCD_LEVER_SUM: return "sum";
+    case RCD_LEVER_MEAN: return "mean";
+    case RCD_LEVER_HARMONIC_MEAN: return "harmonic_mean";
+    }
+    return NULL;
+}
+
 rcdWorldDef rcdDefaultWorldDef(void) {
     rcdWorldDef def = {
         .box_width = 10.0,
@@ -83,6 +92,7 @@ static rcdStatus validate_def(const rcdWorldDef *d) {
     if (!(isfinite(d->tolerance) && d->tolerance > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (d->max_sweeps < 1 || d->closing_rounds < 0) return RCD_ERR_INVALID_ARGUMENT;
     if (!rcdContactRule_String(d->contact_rule)) return RCD_ERR_INVALID_ARGUMENT;
+    if (!rcdRollingLever_String(d->rolling_lever)) return RCD_ERR_INVALID_ARGUMENT;
     if (!rcdSolverSettings_Valid(d->solver_variant, d->solver_threads)) return RCD_ERR_INVALID_ARGUMENT;
     return RCD_OK;
 }

@@ -16,7 +16,8 @@ static const char STATE_MAGIC[8] = {'R', 'C', 'D', 'W', 'O', 'R', 'L', 'D'};
 /* RCD_WORLD_STATE_VERSION: 2 put the contact rule, the solver variant and
  * the thread count in the definition (version 1 images, which lack them,
  * are refused rather than read with guessed settings); 3 put
- * solver.closing_rounds there. */
+ * solver.closing_rounds there; 4 the rolling lever (a version 3 image is
+ * read with R_i + R_j, the only lever then). */
 enum { STATE_VERSION = RCD_WORLD_STATE_VERSION };
 
 static void put_def(rcdByteWriter *w, const rcdWorldDef *d) {
@@ -34,9 +35,10 @@ static void put_def(rcdByteWriter *w, const rcdWorldDef *d) {
     rcdBytes_PutInt(w, d->solver_variant);
     rcdBytes_PutInt(w, d->solver_threads);
     rcdBytes_PutInt(w, d->closing_rounds);
+    rcdBytes_PutInt(w, d->rolling_lever);
 }
 
-static rcdWorldDef get_def(rcdByteReader *r) {
+static rcdWorldDef get_def(rcdByteReader *r, int64_t version) {
     double v[16];
     rcdBytes_GetDoubles(r, v, 16);
     rcdWorldDef d = {
@@ -64,6 +66,12 @@ static rcdWorldDef get_def(rcdByteReader *r) {
     const int64_t rounds = rcdBytes_GetInt(r);
     if (rounds < 0 || rounds > INT32_MAX) r->failed = true;
     else d.closing_rounds = (int)rounds;
+    d.rolling_lever = RCD_LEVER_SUM;
+    if (version >= 4) {
+        const int64_t lever = rcdBytes_GetInt(r);
+        if (lever < 0 || lever > RCD_LEVER_HARMONIC_MEAN) r->failed = true;
+        else d.rolling_lever = (rcdRollingLever)lever;
+    }
     return d;
 }
 
@@ -216,8 +224,9 @@ static rcdStatus load(rcdWorld **out, rcdByteReader *r) {
     char magic[sizeof STATE_MAGIC];
     rcdBytes_Get(r, magic, sizeof magic);
     if (r->failed || memcmp(magic, STATE_MAGIC, sizeof magic) != 0) return RCD_ERR_INVALID_ARGUMENT;
-    if (rcdBytes_GetInt(r) != STATE_VERSION) return RCD_ERR_INVALID_ARGUMENT;
-    const rcdWorldDef def = get_def(r);
+    const int64_t version = rcdBytes_GetInt(r);
+    if (version < RCD_WORLD_STATE_OLDEST_VERSION || version > STATE_VERSION) return RCD_ERR_INVALID_ARGUMENT;
+    const rcdWorldDef def = get_def(r, version);
     if (r->failed) return RCD_ERR_INVALID_ARGUMENT;
     rcdStatus status = rcdWorld_Create(&def, out);
     if (status != RCD_OK) return status;

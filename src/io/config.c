@@ -16,7 +16,7 @@
 #include "rollcd/config.h"
 #include "util/nearest.h"
 
-/* KEY_SOLVER_VARIANT, KEY_CONTACT_RULE: enums of the engine, written as one
+/* KEY_SOLVER_VARIANT, KEY_CONTACT_RULE, KEY_ROLLING_LEVER: enums of the engine, written as one
  * of their names (choice_name). KEY_SETTLE_VARIANT: a variant, or "solver"
  * (stored as -1) for solver.variant's. */
 typedef enum KeyType {
@@ -26,6 +26,7 @@ typedef enum KeyType {
     KEY_SEED,
     KEY_SOLVER_VARIANT,
     KEY_CONTACT_RULE,
+    KEY_ROLLING_LEVER,
     KEY_SETTLE_VARIANT,
     KEY_NAME, /* text of up to 63 characters, no quotes, backslashes or control characters */
     KEY_LIST  /* rcdStudyList: numbers in [min, max], separated by commas or blanks */
@@ -44,12 +45,14 @@ typedef struct KeySpec {
  * values the type unsigned int, which an int lvalue may access. */
 _Static_assert(sizeof(rcdSolverVariant) == sizeof(int), "enum keys are stored as int");
 _Static_assert(sizeof(rcdContactRule) == sizeof(int), "enum keys are stored as int");
+_Static_assert(sizeof(rcdRollingLever) == sizeof(int), "enum keys are stored as int");
 
 /* The name of an enum key's choice, from 0 up, NULL past the last: the
  * engine's own names are the only spelling. */
 static const char *choice_name(KeyType type, int value) {
     if (type == KEY_SOLVER_VARIANT && value >= 0) return rcdSolverVariant_String((rcdSolverVariant)value);
     if (type == KEY_CONTACT_RULE && value >= 0) return rcdContactRule_String((rcdContactRule)value);
+    if (type == KEY_ROLLING_LEVER && value >= 0) return rcdRollingLever_String((rcdRollingLever)value);
     if (type == KEY_SETTLE_VARIANT && value == 0) return "solver";
     if (type == KEY_SETTLE_VARIANT && value > 0) return rcdSolverVariant_String((rcdSolverVariant)(value - 1));
     return NULL;
@@ -87,7 +90,10 @@ static const KeySpec keys[] = {
      "speed limit while settling (impact overlaps are below dt times the speed)"},
     {"material", "mu_s", KEY_DOUBLE, AT(world.mu_s), 0, 1e6, false, "-", "sliding friction coefficient"},
     {"material", "mu_r", KEY_DOUBLE, AT(world.mu_r), 0, 1e6, false, "-",
-     "rolling friction coefficient (threshold mu_r (R_i + R_j) f_n)"},
+     "rolling friction coefficient (threshold mu_r l f_n, l the material.rolling_lever)"},
+    {"material", "rolling_lever", KEY_ROLLING_LEVER, AT(world.rolling_lever), 0, 0, false, "-",
+     "lever l of the disk-disk rolling law: sum (R_i + R_j, the article's), mean ((R_i + R_j) / 2) or "
+     "harmonic_mean (2 R_i R_j / (R_i + R_j)); a wall contact's lever is R; docs/MODEL.md"},
     {"material", "wall_mu_s", KEY_COEFFICIENT, AT(world.wall_mu_s), 0, INFINITY, false, "-",
      "sliding friction at the walls; inf: sliding inhibited (docs/MODEL.md, rough walls)"},
     {"material", "wall_mu_r", KEY_COEFFICIENT, AT(world.wall_mu_r), 0, INFINITY, false, "-",
@@ -272,6 +278,7 @@ static size_t value_size(KeyType type) {
     case KEY_INT:
     case KEY_SOLVER_VARIANT:
     case KEY_CONTACT_RULE:
+    case KEY_ROLLING_LEVER:
     case KEY_SETTLE_VARIANT: return sizeof(int);
     case KEY_SEED: return sizeof(uint64_t);
     case KEY_NAME: return sizeof ((rcdStudyConfig *)0)->name;
@@ -288,6 +295,7 @@ static double key_value(const rcdConfig *c, const KeySpec *key) {
     case KEY_INT:
     case KEY_SOLVER_VARIANT:
     case KEY_CONTACT_RULE:
+    case KEY_ROLLING_LEVER:
     case KEY_SETTLE_VARIANT: return *(const int *)field;
     case KEY_SEED: return (double)*(const uint64_t *)field;
     case KEY_NAME:
@@ -409,7 +417,8 @@ static rcdStatus set_list(rcdConfig *c, const KeySpec *key, const char *text, co
 
 static rcdStatus set_value(rcdConfig *c, const KeySpec *key, const char *text, const char *where, int origin,
                            char *message, size_t capacity) {
-    if (key->type == KEY_SOLVER_VARIANT || key->type == KEY_CONTACT_RULE || key->type == KEY_SETTLE_VARIANT)
+    if (key->type == KEY_SOLVER_VARIANT || key->type == KEY_CONTACT_RULE || key->type == KEY_ROLLING_LEVER ||
+        key->type == KEY_SETTLE_VARIANT)
         return set_choice(c, key, text, where, origin, message, capacity);
     if (key->type == KEY_NAME) return set_name(c, key, text, where, origin, message, capacity);
     if (key->type == KEY_LIST) return set_list(c, key, text, where, origin, message, capacity);
@@ -485,6 +494,7 @@ static rcdStatus set_value(rcdConfig *c, const KeySpec *key, const char *text, c
     case KEY_SEED: *(uint64_t *)field = (uint64_t)value; break;
     case KEY_SOLVER_VARIANT:
     case KEY_CONTACT_RULE:
+    case KEY_ROLLING_LEVER:
     case KEY_SETTLE_VARIANT: /* set_choice */
     case KEY_NAME:           /* set_name */
     case KEY_LIST: break;    /* set_list */
@@ -1016,6 +1026,7 @@ static void print_value(const rcdConfig *c, const KeySpec *key, FILE *out) {
     case KEY_SEED: fprintf(out, "%llu", (unsigned long long)*(const uint64_t *)field); break;
     case KEY_SOLVER_VARIANT:
     case KEY_CONTACT_RULE:
+    case KEY_ROLLING_LEVER:
     case KEY_SETTLE_VARIANT: {
         const char *name = choice_name(key->type, *(const int *)field - first_choice_value(key->type));
         fputs(name ? name : "?", out);
