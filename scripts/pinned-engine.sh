@@ -3,6 +3,10 @@
 # build its rollcd in $build_root/build and set $rollcd and $source_dir, so
 # that every piece of a long run, across sessions and machines, comes from one
 # engine whatever main has become.
+if [ ! -f "$engine_file" ]; then
+  echo "$(basename "$0"): $engine_file: no such file (it names the engine commit the run is pinned to)" >&2
+  exit 2
+fi
 engine=$(tr -d ' \n' < "$engine_file")
 source_dir=$build_root/src
 if [ ! -d "$source_dir" ]; then

@@ -9,6 +9,9 @@
 #                     the pinned tree unless absolute; defaults
 #                     examples/study_article.ini, results/estrada2008-reduced,
 #                     out/article)
+#   [--build-root DIR]  where the pinned engine is checked out and built
+#                     (default build-study/): a study pinned at another
+#                     commit than one already built there needs its own
 #
 # - The engine is pinned: results/estrada2008-reduced/ENGINE names one
 #   commit, checked out (git worktree) and built in build-study/, so that
@@ -39,6 +42,7 @@ save_only=false
 study_file=examples/study_article.ini
 results=results/estrada2008-reduced
 out=out/article
+build_root=build-study
 while [ $# -gt 0 ]; do
   case $1 in
     --hours) hours=$2; shift 2 ;;
@@ -47,12 +51,12 @@ while [ $# -gt 0 ]; do
     --study) study_file=$2; shift 2 ;;
     --results) results=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
+    --build-root) build_root=$2; shift 2 ;;
     *) echo "study-article.sh: unknown option '$1' (usage: --hours H, -j N, --save, --study FILE," \
-         "--results DIR, --out DIR)" >&2; exit 2 ;;
+         "--results DIR, --out DIR, --build-root DIR)" >&2; exit 2 ;;
   esac
 done
 engine_file=$results/ENGINE
-build_root=build-study
 . scripts/pinned-engine.sh
 case $study_file in
   /*) study=$study_file ;;

@@ -84,9 +84,47 @@ static void test_refusals(void) {
     CHECK(rcdStudyPlan_Build(&plan, mu_s, mu_r, 1, 1, 1, NULL) == RCD_ERR_INVALID_ARGUMENT); /* 10^8 cases */
 }
 
+/* A plan of chosen points: mirrored pairs and two others, three replicas. */
+static void test_pairs(void) {
+    const double pairs[] = {0.1, 0.15, 0.15, 0.1, 0.4, 0.0, 0.7, 0.5};
+    rcdStudyPlan plan;
+    int repeated = 99;
+    CHECK_OK(rcdStudyPlan_BuildPairs(&plan, pairs, 4, 3, 1, 10, NULL, &repeated));
+    CHECK(repeated == -1);
+    CHECK(plan.case_count == 12);
+    CHECK(plan.mu_s.count == 4 && plan.mu_s.values[0] == 0.1 && plan.mu_s.values[3] == 0.7);
+    CHECK(plan.mu_r.count == 4 && plan.mu_r.values[0] == 0.0 && plan.mu_r.values[3] == 0.5);
+    /* Grid order: mu_s major, then mu_r, then replica. */
+    CHECK(strcmp(plan.cases[0].name, "mus0.10_mur0.15_r0") == 0 && plan.cases[0].mu_r_index == 2);
+    CHECK(strcmp(plan.cases[5].name, "mus0.15_mur0.10_r2") == 0 && plan.cases[5].seed == 21);
+    CHECK(strcmp(plan.cases[11].name, "mus0.70_mur0.50_r2") == 0);
+    for (int k = 0; k < plan.case_count; k++) CHECK(plan.cases[k].index == k);
+    /* Run order: the pairs as given, replica 0 of each first. */
+    static const char *const first_four[] = {"mus0.10_mur0.15_r0", "mus0.15_mur0.10_r0", "mus0.40_mur0.00_r0",
+                                             "mus0.70_mur0.50_r0"};
+    for (int k = 0; k < 4; k++) CHECK(strcmp(plan.cases[plan.run_order[k]].name, first_four[k]) == 0);
+    CHECK(strcmp(plan.cases[plan.run_order[4]].name, "mus0.10_mur0.15_r1") == 0);
+    CHECK(strcmp(plan.cases[plan.run_order[11]].name, "mus0.70_mur0.50_r2") == 0);
+    int seen[12] = {0};
+    for (int k = 0; k < 12; k++) seen[plan.run_order[k]]++;
+    for (int k = 0; k < 12; k++) CHECK(seen[k] == 1);
+    rcdStudyPlan_Free(&plan);
+
+    /* A pair twice (0.4 0 and 0.40 0.00 are the same point) is named by
+     * its second place; no pairs, or no replica, are refused. */
+    const double twice[] = {0.4, 0.0, 0.1, 0.2, 0.40, 0.00};
+    CHECK(rcdStudyPlan_BuildPairs(&plan, twice, 3, 1, 1, 1, NULL, &repeated) == RCD_ERR_INVALID_ARGUMENT);
+    CHECK(repeated == 2);
+    CHECK(rcdStudyPlan_BuildPairs(&plan, pairs, 0, 1, 1, 1, NULL, NULL) == RCD_ERR_INVALID_ARGUMENT);
+    CHECK(rcdStudyPlan_BuildPairs(&plan, pairs, 4, 0, 1, 1, NULL, NULL) == RCD_ERR_INVALID_ARGUMENT);
+    const double bad[] = {0.1, NAN};
+    CHECK(rcdStudyPlan_BuildPairs(&plan, bad, 1, 1, 1, 1, NULL, NULL) == RCD_ERR_INVALID_ARGUMENT);
+}
+
 int main(void) {
     test_axes();
     test_plan();
+    test_pairs();
     test_refusals();
     return check_report("test_study_plan");
 }

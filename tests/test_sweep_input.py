@@ -37,6 +37,12 @@ BAD = [
     ("[study]\nmu_s_list = 0.1\nmu_s_from = 0\n", "bad.ini:2: key 'study.mu_s_list': give either"),
     ("[study]\nmu_r_from = 0\nmu_r_to = 0.3\n", "bad.ini:2: key 'study.mu_r_from': needs mu_r_from, mu_r_to and mu_r_step"),
     ("[study]\nreplicas = 0\n", "bad.ini:2: key 'study.replicas': 0 is out of range"),
+    ("[study]\npairs = 0.1 0.15, 0.15\n",
+     "bad.ini:2: key 'study.pairs': 3 values are no list of pairs (mu_s mu_r, mu_s mu_r, ...)"),
+    ("[study]\nmu_s_list = 0.2\npairs = 0.1 0.15\n",
+     "bad.ini:3: key 'study.pairs': give either study.pairs or the mu_s and mu_r axes (study.mu_s_list is given too)"),
+    ("[study]\npairs = 0.1 0.15, 0.4 0, 0.1 0.15\n", "bad.ini: key 'study.pairs': the pair 0.1 0.15 is given twice"),
+    ("[study]\npairs = 0.1 -0.15\n", "bad.ini:2: key 'study.pairs': -0.15 is out of range"),
     ("[study]\nreplicas = 1.5\n", "bad.ini:2: key 'study.replicas': '1.5' is not an integer"),
     ("[study]\nmu_s_from = 0\nmu_s_to = 1000\nmu_s_step = 0.001\n", "key 'study.mu_s_step'"),
     ("[study]\nmu_s_list = 0.1\nmu_s_list = 0.2\n", "bad.ini:3: key 'study.mu_s_list': set again (first at line 2)"),
@@ -93,6 +99,30 @@ def main():
         text = open(os.path.join(work, "article", "sweep.slurm")).read()
         check("#SBATCH --array=0-220\n" in text, "the article's grid is 221 cases")
         check("  mus0.35_mur0.15_r0\n" in text and "  mus0.80_mur0.60_r0\n" in text, "article case names")
+        # The shipped studies of pairs: the mirrored one has 20 points of 3
+        # seeds, S1 and S2 2 of 3; the lever studies the 20 mirrored cases
+        # with their lever.
+        mirrored = os.path.join(SOURCE, "examples", "study_mirrored_1e-4.ini")
+        result = run(["sweep", mirrored, "-o", os.path.join(work, "mirrored"), "--emit-slurm"], work)
+        check(result.returncode == 0, f"mirrored --emit-slurm: {result.stderr}")
+        text = open(os.path.join(work, "mirrored", "sweep.slurm")).read()
+        check("#SBATCH --array=0-59\n" in text, "the mirrored study is 60 cases")
+        check(all(f"  {name}\n" in text for name in ("mus0.10_mur0.15_r0", "mus0.15_mur0.10_r2", "mus0.60_mur0.55_r1")),
+              "mirrored case names")
+        check("  mus0.40_mur0.40_r0\n" not in text, "mirror adds no diagonal twin")
+        s1_s2 = os.path.join(SOURCE, "examples", "study_s1_s2_1e-4.ini")
+        result = run(["sweep", s1_s2, "-o", os.path.join(work, "s1_s2"), "--emit-slurm"], work)
+        text = open(os.path.join(work, "s1_s2", "sweep.slurm")).read() if result.returncode == 0 else ""
+        check("#SBATCH --array=0-5\n" in text and "  mus0.40_mur0.00_r2\n" in text and "  mus0.70_mur0.50_r0\n" in text,
+              f"S1 and S2: 6 cases: {result.stderr}")
+        for lever in ("mean", "harmonic"):
+            path = os.path.join(SOURCE, "examples", f"study_lever_{lever}_1e-4.ini")
+            result = run(["sweep", path, "-o", os.path.join(work, lever), "--emit-slurm"], work)
+            check(result.returncode == 0, f"lever {lever} --emit-slurm: {result.stderr}")
+            text = open(os.path.join(work, lever, "sweep.slurm")).read()
+            case_ini = open(os.path.join(work, lever, "cases", "mus0.55_mur0.60_r0", "case.ini")).read()
+            check("#SBATCH --array=0-19\n" in text and f"rolling_lever = {'mean' if lever == 'mean' else 'harmonic_mean'}"
+                  in case_ini, f"lever {lever}: 20 cases with the lever")
         # --case with a name or an index that is not in the study.
         result = run(["sweep", study, "-o", out, "--case", "mus9_mur9_r0"], work)
         check(result.returncode == 2 and "no case 'mus9_mur9_r0'" in result.stderr, "--case: unknown name")

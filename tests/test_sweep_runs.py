@@ -277,21 +277,47 @@ def test_slurm(work, reference):
     check(os.path.exists(os.path.join(out, "figures", "mu_star_map.png")), "slurm: --collect draws the figures")
 
 
-def test_run_order(work):
-    # The tiny study's base on a 3 x 3 grid, shorter: only the order counts.
+def sweep_rewritten(work, name, replacements):
+    """The tiny study with its text replaced (each replacement must apply),
+    swept on one process into work/name; (result, out)."""
     with open(STUDY) as f:
         text = f.read()
-    text = text.replace("mu_s_list = 0.2, 0.4", "mu_s_list = 0.2, 0.3, 0.4")
-    text = text.replace("mu_r_list = 0.05, 0.1", "mu_r_list = 0, 0.05, 0.1")
-    text = text.replace("strain = 0.05", "strain = 0.01")
-    check("0.3, 0.4" in text and "0, 0.05" in text and "strain = 0.01" in text, "order: study file rewritten")
-    study = os.path.join(work, "order.ini")
+    for old, new in replacements:
+        check(old in text, f"{name}: study file rewritten ({old!r})")
+        text = text.replace(old, new)
+    study = os.path.join(work, f"{name}.ini")
     with open(study, "w") as f:
         f.write(text)
-    out = os.path.join(work, "order")
+    out = os.path.join(work, name)
     result = subprocess.run([BIN, "sweep", study, "-o", out, "-j", "1"], capture_output=True, text=True,
                             timeout=300)
-    check(result.returncode == 0, f"order: exit 0, got {result.returncode}: {result.stderr}")
+    check(result.returncode == 0, f"{name}: exit 0, got {result.returncode}: {result.stderr}")
+    return result, out
+
+
+def test_pairs(work, reference):
+    # Two of the tiny grid's points as study.pairs: only they run, in the
+    # order given, with the grid study's results, and the map is drawn.
+    result, out = sweep_rewritten(work, "pairs", [("mu_s_list = 0.2, 0.4\nmu_r_list = 0.05, 0.1",
+                                                   "pairs = 0.4 0.1, 0.2 0.05")])
+    rows = table(out)
+    check([r["case"] for r in rows] == ["mus0.20_mur0.05_r0", "mus0.40_mur0.10_r0"],
+          f"pairs: study.csv holds the two pairs in grid order: {[r['case'] for r in rows]}")
+    finished = [line.split()[1] for line in result.stdout.splitlines() if line.startswith("[") and " done in " in line]
+    check(finished == ["mus0.40_mur0.10_r0", "mus0.20_mur0.05_r0"], f"pairs: run in the order given: {finished}")
+    by_case = {r["case"]: r for r in reference}
+    for row in rows:
+        theirs = by_case.get(row["case"], {})
+        check(bool(row.get("mu_star")) and all(row.get(key) == theirs.get(key) for key in ("mu_star", "steps", "z", "nu")),
+              f"pairs: {row['case']} has the grid study's readings")
+    check(os.path.exists(os.path.join(out, "figures", "mu_star_map.png")), "pairs: the map is drawn")
+
+
+def test_run_order(work):
+    # The tiny study's base on a 3 x 3 grid, shorter: only the order counts.
+    result, out = sweep_rewritten(work, "order", [("mu_s_list = 0.2, 0.4", "mu_s_list = 0.2, 0.3, 0.4"),
+                                                  ("mu_r_list = 0.05, 0.1", "mu_r_list = 0, 0.05, 0.1"),
+                                                  ("strain = 0.05", "strain = 0.01")])
     grid = [r["case"] for r in table(out)]  # index order: mu_s outer, mu_r inner
     finished = [line.split()[1] for line in result.stdout.splitlines() if line.startswith("[") and " done in " in line]
     # Level of a grid index: times 2 divides it (0: always); a case takes
@@ -310,6 +336,7 @@ def main():
         test_failures(work, reference)
         test_slurm(work, reference)
         test_run_order(work)
+        test_pairs(work, reference)
     finally:
         if failures:
             print(f"(work folder kept: {work})", file=sys.stderr)

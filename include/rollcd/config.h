@@ -36,6 +36,8 @@ typedef struct rcdStudyConfig {
     char name[64]; /* the study's title; "" for the file's base name */
     double mu_s_from, mu_s_to, mu_s_step, mu_r_from, mu_r_to, mu_r_step;
     rcdStudyList mu_s_list, mu_r_list;
+    rcdStudyList pairs;   /* mu_s, mu_r, mu_s, mu_r, ...: chosen points instead of the axes */
+    int mirror;           /* 1: each pair (a, b), a != b, also as (b, a) */
     int replicas;         /* runs of each (mu_s, mu_r), seeds seed + k seed_stride (default 1) */
     uint64_t seed_stride; /* default 1 */
     double figure_mu_s, figure_mu_r; /* the partial-coefficient figure's cuts (default 0.4, 0.1) */
@@ -86,6 +88,14 @@ rcdStatus rcdConfig_Set(rcdConfig *config, const char *assignment, char *message
  * change, after its origin: "FILE:LINE: key ...", "--set: key ..." or, for a
  * default or preset value, "key ..." alone. */
 rcdStatus rcdConfig_Validate(const rcdConfig *config, char *message, size_t capacity);
+/* study.pairs, when given, into pairs: the (mu_s, mu_r) values in order,
+ * with study.mirror each pair's mirror right after it (none for a pair on
+ * the diagonal or one whose mirror is given too), 2 *pair_count values;
+ * *pair_count 0 when not given. Refused with a message naming the key:
+ * pairs and axis keys together, or an odd count of values. */
+enum { RCD_STUDY_PAIR_CAPACITY = 2 * RCD_STUDY_LIST_CAPACITY };
+rcdStatus rcdConfig_StudyPairs(const rcdConfig *config, double pairs[RCD_STUDY_PAIR_CAPACITY], int *pair_count,
+                               char *message, size_t capacity);
 /* The [study] keys' cross-checks (an axis as a range or a list, the range's
  * three keys together and not empty, no value twice, at most
  * RCD_STUDY_CASE_LIMIT cases, the replicas' seeds in range), with messages

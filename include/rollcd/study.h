@@ -44,7 +44,7 @@ typedef struct rcdStudyPlan {
     rcdStudyAxis mu_s, mu_r;
     int replicas;
     uint64_t first_seed, seed_stride;
-    rcdStudyCase *cases; /* mu_s major, then mu_r, then replica */
+    rcdStudyCase *cases; /* mu_s major, then mu_r, then replica; a plan of pairs only has the pairs' */
     int case_count;
     /* The order in which runners start the cases: coarsest grid level
      * first (every 2^L-th value on both axes), then replica 0 of every pair
@@ -66,6 +66,14 @@ typedef struct rcdStudyClash {
  * axis that would share a case name, then in *clash (may be NULL). */
 rcdStatus rcdStudyPlan_Build(rcdStudyPlan *grid, rcdStudyAxis mu_s, rcdStudyAxis mu_r, int replicas,
                              uint64_t first_seed, uint64_t seed_stride, rcdStudyClash *clash);
+/* A plan of chosen points instead of the whole grid: pairs[2k], pairs[2k + 1]
+ * the k-th (mu_s, mu_r). The axes are each coefficient's distinct values,
+ * the cases those of the pairs (in grid order, replicas as above), and the
+ * run order the pairs' own, replica 0 of every pair first. A pair given
+ * twice is RCD_ERR_INVALID_ARGUMENT, with its second place in *repeated
+ * (may be NULL; -1 otherwise); the other refusals are rcdStudyPlan_Build's. */
+rcdStatus rcdStudyPlan_BuildPairs(rcdStudyPlan *plan, const double *pairs, int pair_count, int replicas,
+                                  uint64_t first_seed, uint64_t seed_stride, rcdStudyClash *clash, int *repeated);
 void rcdStudyPlan_Free(rcdStudyPlan *grid);
 
 #ifdef __cplusplus

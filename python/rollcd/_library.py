@@ -141,7 +141,8 @@ class StudyList(ctypes.Structure):
 class StudyConfig(ctypes.Structure):
     _fields_ = [("present", c_bool), ("name", ctypes.c_char * 64)] + [
         (name, c_double) for name in ("mu_s_from", "mu_s_to", "mu_s_step", "mu_r_from", "mu_r_to", "mu_r_step")] + [
-        ("mu_s_list", StudyList), ("mu_r_list", StudyList), ("replicas", c_int), ("seed_stride", c_uint64),
+        ("mu_s_list", StudyList), ("mu_r_list", StudyList), ("pairs", StudyList), ("mirror", c_int),
+        ("replicas", c_int), ("seed_stride", c_uint64),
         ("figure_mu_s", c_double), ("figure_mu_r", c_double)]
 
 

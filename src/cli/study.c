@@ -72,17 +72,33 @@ rcdStatus rcdStudy_Load(rcdStudy *study, const char *path, const char *out_dir, 
             status = RCD_ERR_INVALID_ARGUMENT;
         }
     }
+    double *pairs = malloc(RCD_STUDY_PAIR_CAPACITY * sizeof *pairs);
+    int pair_count = 0;
+    if (status == RCD_OK && !pairs) status = RCD_ERR_OUT_OF_MEMORY;
+    if (status == RCD_OK) status = rcdConfig_StudyPairs(&study->base, pairs, &pair_count, message, capacity);
     if (status == RCD_OK) {
         rcdStudyClash clash;
-        status = rcdStudyPlan_Build(&study->plan, mu_s, mu_r, study->base.study.replicas, study->base.packing.seed,
-                                    study->base.study.seed_stride, &clash);
-        if (status == RCD_ERR_INVALID_ARGUMENT && clash.axis)
+        int repeated = -1;
+        if (pair_count > 0) {
+            rcdStudyAxis_Free(&mu_s);
+            rcdStudyAxis_Free(&mu_r);
+            status = rcdStudyPlan_BuildPairs(&study->plan, pairs, pair_count, study->base.study.replicas,
+                                             study->base.packing.seed, study->base.study.seed_stride, &clash, &repeated);
+        } else {
+            status = rcdStudyPlan_Build(&study->plan, mu_s, mu_r, study->base.study.replicas, study->base.packing.seed,
+                                        study->base.study.seed_stride, &clash);
+        }
+        if (status == RCD_ERR_INVALID_ARGUMENT && repeated >= 0)
+            rcdSweep_Say(message, capacity, "%s: key 'study.pairs': the pair %.15g %.15g is given twice", path,
+                         pairs[2 * repeated], pairs[2 * repeated + 1]);
+        else if (status == RCD_ERR_INVALID_ARGUMENT && clash.axis)
             rcdSweep_Say(message, capacity, "%s: %s values %.15g and %.15g are too close to name apart", path,
                          clash.axis, clash.first, clash.second);
     } else {
         rcdStudyAxis_Free(&mu_s);
         rcdStudyAxis_Free(&mu_r);
     }
+    free(pairs);
     /* Each case is a complete configuration of its own: check them all now
      * rather than have cases fail one by one later. */
     for (int k = 0; k < study->plan.case_count && status == RCD_OK; k++) {

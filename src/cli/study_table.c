@@ -218,26 +218,31 @@ typedef struct FigureField {
     double *value, *error;
 } FigureField;
 
-/* Replicas averaged at each point: with two or more, the error is the
- * standard error across them; with one, the case's own error. */
-static void average(const rcdStudy *study, const CaseResult *results, FigureField *field) {
+/* Replicas averaged at each grid point (mu_s major): with two or more, the
+ * error is the standard error across them; with one, the case's own error.
+ * A point without a finished case (one a study of pairs leaves out, or not
+ * run yet) is NaN. sums holds 3 doubles and a count a point. */
+static void average(const rcdStudy *study, const CaseResult *results, FigureField *field, double *sums) {
     const int points = study->plan.mu_s.count * study->plan.mu_r.count;
     char error_key[96];
     snprintf(error_key, sizeof error_key, "%s_error", field->key);
+    for (int p = 0; p < 4 * points; p++) sums[p] = p % 4 == 2 ? NAN : 0.0;
+    for (int k = 0; k < study->plan.case_count; k++) {
+        const CaseResult *r = &results[k];
+        if (r->state != RCD_CASE_DONE) continue;
+        const SummaryValue *v = summary_find(&r->summary, field->key);
+        if (!v || !isfinite(v->value)) continue;
+        const SummaryValue *e = summary_find(&r->summary, error_key);
+        const rcdStudyCase *c = &study->plan.cases[k];
+        double *s = &sums[4 * (c->mu_s_index * study->plan.mu_r.count + c->mu_r_index)];
+        s[0] += v->value;
+        s[1] += v->value * v->value;
+        s[2] = e ? e->value : NAN;
+        s[3] += 1.0;
+    }
     for (int p = 0; p < points; p++) {
-        double sum = 0.0, squares = 0.0, own_error = NAN;
-        int n = 0;
-        for (int rep = 0; rep < study->plan.replicas; rep++) {
-            const CaseResult *r = &results[p * study->plan.replicas + rep];
-            if (r->state != RCD_CASE_DONE) continue;
-            const SummaryValue *v = summary_find(&r->summary, field->key);
-            if (!v || !isfinite(v->value)) continue;
-            const SummaryValue *e = summary_find(&r->summary, error_key);
-            own_error = e ? e->value : NAN;
-            sum += v->value;
-            squares += v->value * v->value;
-            n++;
-        }
+        const double sum = sums[4 * p], squares = sums[4 * p + 1], own_error = sums[4 * p + 2];
+        const int n = (int)sums[4 * p + 3];
         field->value[p] = n > 0 ? sum / n : NAN;
         if (n >= 2) {
             const double mean = sum / n, variance = fmax(0.0, (squares - n * mean * mean) / (n - 1));
@@ -264,13 +269,15 @@ rcdStatus rcdStudy_WriteFigures(const rcdStudy *study, int *figure_count, char *
     enum { FIELD_COUNT = sizeof fields / sizeof fields[0], PARTS = 5 };
     const int points = study->plan.mu_s.count * study->plan.mu_r.count;
     CaseResult *results = read_results(study);
-    bool ok = results != NULL;
+    double *sums = malloc(4 * (size_t)points * sizeof *sums);
+    bool ok = results != NULL && sums != NULL;
     for (int k = 0; k < FIELD_COUNT && ok; k++) {
         fields[k].value = malloc((size_t)points * sizeof(double));
         fields[k].error = malloc((size_t)points * sizeof(double));
         ok = fields[k].value && fields[k].error;
-        if (ok) average(study, results, &fields[k]);
+        if (ok) average(study, results, &fields[k], sums);
     }
+    free(sums);
     rcdStatus status = RCD_ERR_OUT_OF_MEMORY;
     if (!ok) {
         rcdSweep_Say(message, capacity, "out of memory");

@@ -162,6 +162,11 @@ static const KeySpec keys[] = {
     {"study", "mu_r_step", KEY_DOUBLE, AT(study.mu_r_step), 0, 1e6, true, "-", "rollcd sweep: the range's step"},
     {"study", "mu_r_list", KEY_LIST, AT(study.mu_r_list), 0, 1e6, false, "-",
      "rollcd sweep: the values of mu_r (instead of a range)"},
+    {"study", "pairs", KEY_LIST, AT(study.pairs), 0, 1e6, false, "-",
+     "rollcd sweep: chosen points instead of the mu_s and mu_r axes, as mu_s mu_r pairs (\"0.1 0.15, 0.15 0.1\"), "
+     "run in the order given"},
+    {"study", "mirror", KEY_INT, AT(study.mirror), 0, 1, false, "-",
+     "rollcd sweep: 1: each of study.pairs' (a, b) with a != b also as (b, a), right after it"},
     {"study", "replicas", KEY_INT, AT(study.replicas), 1, 10000, false, "-",
      "rollcd sweep: runs of each (mu_s, mu_r), with seeds sample.seed + k seed_stride"},
     {"study", "seed_stride", KEY_SEED, AT(study.seed_stride), 1, 1e12, false, "-",
@@ -973,6 +978,46 @@ static rcdStatus study_axis(const rcdConfig *c, const char *axis, double base, r
         return status;
     }
     return rcdStudyAxis_FromList(&base, 1, out, NULL);
+}
+
+rcdStatus rcdConfig_StudyPairs(const rcdConfig *c, double pairs[RCD_STUDY_PAIR_CAPACITY], int *pair_count,
+                               char *message, size_t capacity) {
+    *pair_count = 0;
+    const KeySpec *key = find_key("study", "pairs");
+    if (!given(c, key)) return RCD_OK;
+    static const char *const axis_keys[] = {"mu_s_from", "mu_s_to", "mu_s_step", "mu_s_list",
+                                            "mu_r_from", "mu_r_to", "mu_r_step", "mu_r_list"};
+    for (size_t k = 0; k < sizeof axis_keys / sizeof *axis_keys; k++) {
+        if (!given(c, find_key("study", axis_keys[k]))) continue;
+        say_key(c, message, capacity, key, "give either study.pairs or the mu_s and mu_r axes (study.%s is given too)",
+                axis_keys[k]);
+        return RCD_ERR_INVALID_ARGUMENT;
+    }
+    if (c->study.pairs.count % 2 != 0) {
+        say_key(c, message, capacity, key, "%d values are no list of pairs (mu_s mu_r, mu_s mu_r, ...)",
+                c->study.pairs.count);
+        return RCD_ERR_INVALID_ARGUMENT;
+    }
+    /* Each pair, then its mirror unless it is on the diagonal or given. */
+    const double *given_pairs = c->study.pairs.values;
+    const int given_count = c->study.pairs.count / 2;
+    int count = 0;
+    for (int k = 0; k < given_count; k++) {
+        const double a = given_pairs[2 * k], b = given_pairs[2 * k + 1];
+        pairs[2 * count] = a;
+        pairs[2 * count + 1] = b;
+        count++;
+        bool mirrored = c->study.mirror && a != b;
+        for (int j = 0; j < given_count && mirrored; j++)
+            mirrored = !(given_pairs[2 * j] == b && given_pairs[2 * j + 1] == a);
+        if (mirrored) {
+            pairs[2 * count] = b;
+            pairs[2 * count + 1] = a;
+            count++;
+        }
+    }
+    *pair_count = count;
+    return RCD_OK;
 }
 
 rcdStatus rcdConfig_StudyAxes(const rcdConfig *c, rcdStudyAxis *mu_s, rcdStudyAxis *mu_r, char *message,

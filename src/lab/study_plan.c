@@ -125,8 +125,18 @@ void rcdStudyPlan_Free(rcdStudyPlan *grid) {
     *grid = (rcdStudyPlan){0};
 }
 
-rcdStatus rcdStudyPlan_Build(rcdStudyPlan *grid, rcdStudyAxis mu_s, rcdStudyAxis mu_r, int replicas,
-                             uint64_t first_seed, uint64_t seed_stride, rcdStudyClash *clash) {
+/* The index of value on the axis (which holds it). */
+static int axis_index(const rcdStudyAxis *axis, double value) {
+    int k = 0;
+    while (k < axis->count - 1 && axis->values[k] != value) k++;
+    return k;
+}
+
+/* The cases of the whole grid or, with pairs (each of them on the axes),
+ * of those points alone, in grid order; run_order from the grid's levels,
+ * or the pairs' order replica by replica. */
+static rcdStatus build(rcdStudyPlan *grid, rcdStudyAxis mu_s, rcdStudyAxis mu_r, int replicas, uint64_t first_seed,
+                       uint64_t seed_stride, rcdStudyClash *clash, const double *pairs, int pair_count) {
     if (clash) *clash = (rcdStudyClash){NULL, 0.0, 0.0};
     if (!grid) {
         rcdStudyAxis_Free(&mu_s);
@@ -135,8 +145,9 @@ rcdStatus rcdStudyPlan_Build(rcdStudyPlan *grid, rcdStudyAxis mu_s, rcdStudyAxis
     }
     *grid = (rcdStudyPlan){.mu_s = mu_s, .mu_r = mu_r, .replicas = replicas, .first_seed = first_seed,
                            .seed_stride = seed_stride};
-    const double cases = (double)mu_s.count * mu_r.count * replicas;
-    if (replicas < 1 || mu_s.count < 1 || mu_r.count < 1 || cases > RCD_STUDY_CASE_LIMIT) {
+    const double points = pairs ? (double)pair_count : (double)mu_s.count * mu_r.count;
+    const double cases = points * replicas;
+    if (replicas < 1 || mu_s.count < 1 || mu_r.count < 1 || points < 1 || cases > RCD_STUDY_CASE_LIMIT) {
         rcdStudyPlan_Free(grid);
         return RCD_ERR_INVALID_ARGUMENT;
     }
@@ -147,13 +158,23 @@ rcdStatus rcdStudyPlan_Build(rcdStudyPlan *grid, rcdStudyAxis mu_s, rcdStudyAxis
     grid->case_count = (int)cases;
     grid->cases = calloc((size_t)grid->case_count, sizeof *grid->cases);
     grid->run_order = calloc((size_t)grid->case_count, sizeof *grid->run_order);
-    if (!grid->cases || !grid->run_order) {
+    /* With pairs: each grid point's place in the pairs' list, or -1. */
+    int *pair_of = pairs ? malloc((size_t)mu_s.count * (size_t)mu_r.count * sizeof *pair_of) : NULL;
+    if (!grid->cases || !grid->run_order || (pairs && !pair_of)) {
+        free(pair_of);
         rcdStudyPlan_Free(grid);
         return RCD_ERR_OUT_OF_MEMORY;
     }
+    if (pairs) {
+        for (int p = 0; p < mu_s.count * mu_r.count; p++) pair_of[p] = -1;
+        for (int k = 0; k < pair_count; k++)
+            pair_of[axis_index(&mu_s, snap_decimal(pairs[2 * k])) * mu_r.count +
+                    axis_index(&mu_r, snap_decimal(pairs[2 * k + 1]))] = k;
+    }
     int index = 0;
     for (int s = 0; s < mu_s.count; s++)
-        for (int r = 0; r < mu_r.count; r++)
+        for (int r = 0; r < mu_r.count; r++) {
+            if (pairs && pair_of[s * mu_r.count + r] < 0) continue;
             for (int rep = 0; rep < replicas; rep++) {
                 rcdStudyCase *c = &grid->cases[index];
                 c->index = index++;
@@ -165,7 +186,55 @@ rcdStatus rcdStudyPlan_Build(rcdStudyPlan *grid, rcdStudyAxis mu_s, rcdStudyAxis
                 c->seed = first_seed + (uint64_t)rep * seed_stride;
                 snprintf(c->name, sizeof c->name, "mus%.*f_mur%.*f_r%d", mu_s.decimals, c->mu_s, mu_r.decimals, c->mu_r,
                          rep);
+                if (pairs) grid->run_order[rep * pair_count + pair_of[s * mu_r.count + r]] = c->index;
             }
-    build_run_order(grid);
+        }
+    free(pair_of);
+    if (!pairs) build_run_order(grid);
     return RCD_OK;
+}
+
+rcdStatus rcdStudyPlan_Build(rcdStudyPlan *grid, rcdStudyAxis mu_s, rcdStudyAxis mu_r, int replicas,
+                             uint64_t first_seed, uint64_t seed_stride, rcdStudyClash *clash) {
+    return build(grid, mu_s, mu_r, replicas, first_seed, seed_stride, clash, NULL, 0);
+}
+
+rcdStatus rcdStudyPlan_BuildPairs(rcdStudyPlan *plan, const double *pairs, int pair_count, int replicas,
+                                  uint64_t first_seed, uint64_t seed_stride, rcdStudyClash *clash, int *repeated) {
+    if (repeated) *repeated = -1;
+    if (clash) *clash = (rcdStudyClash){NULL, 0.0, 0.0};
+    if (!plan) return RCD_ERR_INVALID_ARGUMENT;
+    *plan = (rcdStudyPlan){0};
+    if (!pairs || pair_count < 1 || pair_count > RCD_STUDY_VALUE_LIMIT) return RCD_ERR_INVALID_ARGUMENT;
+    for (int k = 0; k < 2 * pair_count; k++)
+        if (!isfinite(pairs[k])) return RCD_ERR_INVALID_ARGUMENT;
+    for (int k = 1; k < pair_count; k++)
+        for (int j = 0; j < k; j++)
+            if (snap_decimal(pairs[2 * j]) == snap_decimal(pairs[2 * k]) &&
+                snap_decimal(pairs[2 * j + 1]) == snap_decimal(pairs[2 * k + 1])) {
+                if (repeated) *repeated = k;
+                return RCD_ERR_INVALID_ARGUMENT;
+            }
+    /* The axes: each coefficient's distinct values. */
+    double *values[2] = {malloc((size_t)pair_count * sizeof(double)), malloc((size_t)pair_count * sizeof(double))};
+    int counts[2] = {0, 0};
+    rcdStudyAxis axes[2] = {{0}, {0}};
+    rcdStatus status = values[0] && values[1] ? RCD_OK : RCD_ERR_OUT_OF_MEMORY;
+    for (int a = 0; a < 2 && status == RCD_OK; a++) {
+        for (int k = 0; k < pair_count; k++) {
+            const double v = snap_decimal(pairs[2 * k + a]);
+            int j = 0;
+            while (j < counts[a] && values[a][j] != v) j++;
+            if (j == counts[a]) values[a][counts[a]++] = v;
+        }
+        status = rcdStudyAxis_FromList(values[a], counts[a], &axes[a], NULL);
+    }
+    free(values[0]);
+    free(values[1]);
+    if (status != RCD_OK) {
+        rcdStudyAxis_Free(&axes[0]);
+        rcdStudyAxis_Free(&axes[1]);
+        return status;
+    }
+    return build(plan, axes[0], axes[1], replicas, first_seed, seed_stride, clash, pairs, pair_count);
 }
