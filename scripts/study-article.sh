@@ -65,6 +65,10 @@ esac
 echo "study-article.sh: $($rollcd --version), $study -> $out, -j $jobs${hours:+, at most $hours h}"
 
 save() {
+  if [ ! -d "$out/cases" ]; then
+    echo "study-article.sh: nothing to save: no $out/cases yet"
+    return 0
+  fi
   for dir in "$out"/cases/*/; do
     [ -d "$dir" ] || continue
     name=$(basename "$dir")
