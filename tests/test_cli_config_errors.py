@@ -91,7 +91,6 @@ CASES = [
     ("[solver]\nvariant =\n", [], "t.ini:2: key 'solver.variant': empty value (expected one of: serial, coloured, accelerated, coloured-accelerated)"),
     ("[solver]\ncontacts = gap\n", [], "t.ini:2: key 'solver.contacts': 'gap' is not one of: speculative, plain"),
     ("[solver]\ncontacts =\n", [], "t.ini:2: key 'solver.contacts': empty value (expected one of: speculative, plain)"),
-    ("[solver]\nstop = natural\n", [], "t.ini:2: key 'solver.stop': 'natural' is not one of: change, residual"),
     ("[material]\nrolling_lever = half\n", [],
      "t.ini:2: key 'material.rolling_lever': 'half' is not one of: sum, mean, harmonic_mean"),
     ("[solver]\nthreads = -1\n", [], "t.ini:2: key 'solver.threads': -1 is out of range (must be >= 0, at most 1024)"),

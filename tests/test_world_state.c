@@ -48,17 +48,13 @@ static bool same_summary(const rcdShearSummary *a, const rcdShearSummary *b) {
            a->max_overlap == b->max_overlap && a->max_residual == b->max_residual;
 }
 
-/* Under each stop rule: the residual rule's learnt ratio is part of the
- * state, so a restored world stops where the original would. The images of
- * older versions are checked under the change rule, theirs. */
-static void test_resume_is_exact(rcdStopRule rule) {
+static void test_resume_is_exact(void) {
     rcdPackingDef pdef = rcdDefaultPackingDef();
     pdef.disk_count = 80;
     pdef.seed = 3;
     rcdWorldDef wdef = rcdDefaultWorldDef();
     wdef.mu_s = 0.4;
     wdef.mu_r = 0.1;
-    wdef.stop_rule = rule;
     rcdWorld *world = NULL;
     rcdPackingReport rep;
     CHECK_OK(rcdPacking_Create(&pdef, wdef, &world, &rep));
@@ -128,44 +124,33 @@ static void test_resume_is_exact(rcdStopRule rule) {
         }
     }
 
-    /* Images of versions 3 (no lever, no stop rule, no ratio) and 4 (no
-     * stop rule, no ratio), cut out of this one and re-sealed with their
-     * checksums, are read with the lever R_i + R_j, the change rule and the
-     * ratio 1, and saved again as this version's image; a lever or a stop
-     * rule out of range is refused. This image's definition ends with the
-     * lever and the stop rule (after the header, 16 doubles and 7
-     * integers); the ratio follows the time. */
-    enum { LEVER_OFFSET = 8 + 8 + 16 * 8 + 7 * 8, RATIO_OFFSET = LEVER_OFFSET + 16 + 8 };
-    CHECK(rcdWorld_GetDef(world)->stop_rule == rule);
-    for (int64_t version = 3; version <= 4 && rule == RCD_STOP_RULE_CHANGE; version++) {
-        const size_t kept_ints = version == 4 ? 8 : 0, cut = 16 - kept_ints + 8;
-        uint8_t *older = malloc(saver.size);
-        if (!older) continue;
-        size_t at = 0;
-        memcpy(older, saver.image, LEVER_OFFSET + kept_ints);
-        at = LEVER_OFFSET + kept_ints;
-        memcpy(older + at, saver.image + LEVER_OFFSET + 16, 8); /* the time */
-        at += 8;
-        memcpy(older + at, saver.image + RATIO_OFFSET + 8, saver.size - RATIO_OFFSET - 8);
-        const size_t size_older = saver.size - cut;
-        memcpy(older + 8, &version, sizeof version);
-        const uint64_t sum = rcdBytes_Checksum(older, size_older - 8);
-        memcpy(older + size_older - 8, &sum, 8);
-        rcdWorld *w = NULL;
-        CHECK_OK(rcdWorld_CreateFromState(older, size_older, &w));
-        if (w) {
-            CHECK(rcdWorld_GetDef(w)->rolling_lever == RCD_LEVER_SUM);
-            CHECK(rcdWorld_GetDef(w)->stop_rule == RCD_STOP_RULE_CHANGE);
-            uint8_t *image = NULL;
-            size_t size = 0;
-            CHECK_OK(rcdWorld_SaveState(w, &image, &size));
-            CHECK(size == saver.size && image && memcmp(image, saver.image, size) == 0);
-            free(image);
-        }
-        rcdWorld_Destroy(w);
-        free(older);
-    }
+    /* A version 3 image (no lever: the 8 bytes after the header, 16
+     * doubles and 7 integers; re-sealed with its checksum) is read with the
+     * lever R_i + R_j, and saved again as this version's image; a lever out
+     * of range is refused. */
     {
+        enum { LEVER_OFFSET = 8 + 8 + 16 * 8 + 7 * 8 };
+        uint8_t *v3 = malloc(saver.size);
+        if (v3) {
+            memcpy(v3, saver.image, LEVER_OFFSET);
+            memcpy(v3 + LEVER_OFFSET, saver.image + LEVER_OFFSET + 8, saver.size - LEVER_OFFSET - 8);
+            const int64_t version = 3;
+            memcpy(v3 + 8, &version, sizeof version);
+            const uint64_t sum = rcdBytes_Checksum(v3, saver.size - 16);
+            memcpy(v3 + saver.size - 16, &sum, 8);
+            rcdWorld *w = NULL;
+            CHECK_OK(rcdWorld_CreateFromState(v3, saver.size - 8, &w));
+            if (w) {
+                CHECK(rcdWorld_GetDef(w)->rolling_lever == RCD_LEVER_SUM);
+                uint8_t *image = NULL;
+                size_t size = 0;
+                CHECK_OK(rcdWorld_SaveState(w, &image, &size));
+                CHECK(size == saver.size && image && memcmp(image, saver.image, size) == 0);
+                free(image);
+            }
+            rcdWorld_Destroy(w);
+            free(v3);
+        }
         uint8_t *bad = malloc(saver.size);
         if (bad) {
             memcpy(bad, saver.image, saver.size);
@@ -174,18 +159,9 @@ static void test_resume_is_exact(rcdStopRule rule) {
             CHECK(lever == RCD_LEVER_SUM);
             lever = 3;
             memcpy(bad + LEVER_OFFSET, &lever, sizeof lever);
-            uint64_t sum = rcdBytes_Checksum(bad, saver.size - 8);
+            const uint64_t sum = rcdBytes_Checksum(bad, saver.size - 8);
             memcpy(bad + saver.size - 8, &sum, 8);
             rcdWorld *w = NULL;
-            CHECK(rcdWorld_CreateFromState(bad, saver.size, &w) == RCD_ERR_INVALID_ARGUMENT && w == NULL);
-            memcpy(bad, saver.image, saver.size);
-            int64_t stored_rule;
-            memcpy(&stored_rule, bad + LEVER_OFFSET + 8, sizeof stored_rule);
-            CHECK(stored_rule == (int64_t)rule);
-            stored_rule = 2;
-            memcpy(bad + LEVER_OFFSET + 8, &stored_rule, sizeof stored_rule);
-            sum = rcdBytes_Checksum(bad, saver.size - 8);
-            memcpy(bad + saver.size - 8, &sum, 8);
             CHECK(rcdWorld_CreateFromState(bad, saver.size, &w) == RCD_ERR_INVALID_ARGUMENT && w == NULL);
             free(bad);
         }
@@ -212,7 +188,7 @@ static void test_resume_is_exact(rcdStopRule rule) {
         /* Tampered but re-sealed: a negative radius of the first disk (its
          * fourth value, after the header, definition, time, counters, walls,
          * flags and disk count) is caught by the content checks. */
-        const size_t radius_offset = 8 + 8 + 25 * 8 + 8 + 8 + 5 * 8 + 10 * 8 + 2 * 8 + 8 + 3 * 8;
+        const size_t radius_offset = 8 + 8 + 24 * 8 + 8 + 5 * 8 + 10 * 8 + 2 * 8 + 8 + 3 * 8;
         memcpy(copy, saver.image, saver.size);
         double radius;
         memcpy(&radius, copy + radius_offset, sizeof radius);
@@ -274,8 +250,7 @@ static void test_narrowest_box_restores(void) {
 }
 
 int main(void) {
-    test_resume_is_exact(RCD_STOP_RULE_CHANGE);
-    test_resume_is_exact(RCD_STOP_RULE_RESIDUAL);
+    test_resume_is_exact();
     test_narrowest_box_restores();
     return check_report("test_world_state");
 }

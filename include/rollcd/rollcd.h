@@ -75,23 +75,6 @@ typedef enum rcdRollingLever {
 
 /* "sum", "mean", "harmonic_mean"; NULL for a value out of range. */
 const char *rcdRollingLever_String(rcdRollingLever lever);
-
-/* When the accelerated variants (accelerated, coloured-accelerated) stop a
- * step's sweeps; the plain ones always stop on the change alone. */
-typedef enum rcdStopRule {
-    /* The relative change of impulses over a sweep at most the tolerance,
-     * and then the natural-map residual too ("change", the default). */
-    RCD_STOP_RULE_CHANGE,
-    /* The natural-map residual at most the tolerance ("residual"). It is
-     * computed after a sweep whose change is at most a ratio times the
-     * tolerance, the ratio learnt from the last check (the change at which
-     * the residual would reach the tolerance), and never above 1 at the
-     * start of a step: so it never stops later than the change rule. */
-    RCD_STOP_RULE_RESIDUAL
-} rcdStopRule;
-
-/* "change", "residual"; NULL for a value out of range. */
-const char *rcdStopRule_String(rcdStopRule rule);
 /* How NLGS sweeps the contacts of one step. */
 typedef enum rcdSolverVariant {
     /* One thread, contacts in row order (bottom wall, disk pairs, top wall):
@@ -154,7 +137,6 @@ typedef struct rcdWorldDef {
     int closing_rounds;          /* speculative rule: solves redone per step with the contacts the step
                                   * closed (default 8; 0: the first solve stands) */
     rcdRollingLever rolling_lever; /* disk-disk lever of the rolling law (default R_i + R_j) */
-    rcdStopRule stop_rule;         /* accelerated variants' stop (default RCD_STOP_RULE_CHANGE) */
 } rcdWorldDef;
 
 /* Defaults: L = 10, walls at 0 and 10, top wall mass 1, no gravity,
@@ -252,9 +234,6 @@ rcdStatus rcdWorld_SetTimeStep(rcdWorld *world, double time_step);
 /* Changes the NLGS variant and its thread count (as in rcdWorldDef), e.g. to
  * compare variants on one packing. */
 rcdStatus rcdWorld_SetSolverVariant(rcdWorld *world, rcdSolverVariant variant, int threads);
-/* Another stop rule for the steps to come (benchmarks compare them on one
- * state). */
-rcdStatus rcdWorld_SetStopRule(rcdWorld *world, rcdStopRule rule);
 
 /* Multiplies every disk velocity and the top wall's vertical velocity by
  * factor in [0, 1] (the imposed horizontal wall velocity stays). With 0 it is
@@ -309,10 +288,8 @@ rcdStatus rcdWorld_SaveState(const rcdWorld *world, uint8_t **image, size_t *siz
 rcdStatus rcdWorld_CreateFromState(const uint8_t *image, size_t size, rcdWorld **out);
 /* The format this library writes; it changes whenever the image layout
  * does. It reads that one and RCD_WORLD_STATE_OLDEST_VERSION to it: 4 added
- * the rolling lever, which every version 3 image had as R_i + R_j; 5 the
- * stop rule and its learnt ratio, which earlier images had as the change
- * rule (the ratio then unused, read as 1). */
-enum { RCD_WORLD_STATE_VERSION = 5, RCD_WORLD_STATE_OLDEST_VERSION = 3 };
+ * the rolling lever, which every version 3 image had as R_i + R_j. */
+enum { RCD_WORLD_STATE_VERSION = 4, RCD_WORLD_STATE_OLDEST_VERSION = 3 };
 /* The format version an image declares, read from its header alone: -1
  * when it is not a world image. Tells an image of another rollcd from a
  * corrupt one. */

@@ -165,8 +165,7 @@ void rcdContacts_SolveAccelerated(rcdWorld *w, rcdStepStats *stats) {
         sweep_rows(w, rcdMomentum_Relaxation(sweep, w->def.max_sweeps, true), &sum_change, &sum_impulse);
         sweep++;
         change = sweep_relative_change(sum_change, sum_impulse);
-        converged = rcdStop_ChecksResidual(w, change, sum_change <= tol2 * sum_impulse) &&
-                    rcdStop_AfterResidual(w, change);
+        converged = sum_change <= tol2 * sum_impulse && rcdContacts_ResidualStops(w, w->def.tolerance);
         if (converged || sweep >= w->def.max_sweeps) break;
 
         double beta;

@@ -302,12 +302,9 @@ static void run_sweeps(rcdWorld *w, SolveState *shared, bool momentum) {
             shared->sweep++;
             shared->converged = sum_change <= tol2 * sum_impulse;
             shared->change = sweep_relative_change(sum_change, sum_impulse);
-            if (momentum) {
-                shared->converged = rcdStop_ChecksResidual(w, shared->change, shared->converged);
-                if (shared->converged) {
-                    copy_impulses_back(w);
-                    shared->converged = rcdStop_AfterResidual(w, shared->change);
-                }
+            if (momentum && shared->converged) {
+                copy_impulses_back(w);
+                shared->converged = rcdContacts_ResidualStops(w, w->def.tolerance);
             }
             done = shared->converged || shared->sweep >= w->def.max_sweeps;
             extrapolate = false;

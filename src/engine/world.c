@@ -33,14 +33,6 @@ const char *rcdRollingLever_String(rcdRollingLever lever) {
     return NULL;
 }
 
-const char *rcdStopRule_String(rcdStopRule rule) {
-    switch (rule) {
-    case RCD_STOP_RULE_CHANGE: return "change";
-    case RCD_STOP_RULE_RESIDUAL: return "residual";
-    }
-    return NULL;
-}
-
 rcdWorldDef rcdDefaultWorldDef(void) {
     rcdWorldDef def = {
         .box_width = 10.0,
@@ -101,7 +93,6 @@ static rcdStatus validate_def(const rcdWorldDef *d) {
     if (d->max_sweeps < 1 || d->closing_rounds < 0) return RCD_ERR_INVALID_ARGUMENT;
     if (!rcdContactRule_String(d->contact_rule)) return RCD_ERR_INVALID_ARGUMENT;
     if (!rcdRollingLever_String(d->rolling_lever)) return RCD_ERR_INVALID_ARGUMENT;
-    if (!rcdStopRule_String(d->stop_rule)) return RCD_ERR_INVALID_ARGUMENT;
     if (!rcdSolverSettings_Valid(d->solver_variant, d->solver_threads)) return RCD_ERR_INVALID_ARGUMENT;
     return RCD_OK;
 }
@@ -133,7 +124,6 @@ rcdStatus rcdWorld_Create(const rcdWorldDef *def, rcdWorld **out) {
     rcdWorld *w = calloc(1, sizeof *w);
     if (!w) return RCD_ERR_OUT_OF_MEMORY;
     w->def = *def;
-    w->residual_check_ratio = 1.0;
     status = rcdBodies_Grow(w, 64);
     if (status != RCD_OK) {
         rcdWorld_Destroy(w);
@@ -277,12 +267,6 @@ rcdStatus rcdWorld_SetSolverVariant(rcdWorld *w, rcdSolverVariant variant, int t
     if (variant != w->def.solver_variant) rcdSolverWorkspace_Free(w);
     w->def.solver_variant = variant;
     w->def.solver_threads = threads;
-    return RCD_OK;
-}
-
-rcdStatus rcdWorld_SetStopRule(rcdWorld *w, rcdStopRule rule) {
-    if (!w || !rcdStopRule_String(rule)) return RCD_ERR_INVALID_ARGUMENT;
-    w->def.stop_rule = rule;
     return RCD_OK;
 }
 

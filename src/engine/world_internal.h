@@ -129,9 +129,6 @@ struct rcdWorld {
      * another pass over the rows (reset before every solve). */
     bool solve_residual_valid;
     double solve_residual;
-    /* The residual stop rule's ratio: the residual is computed after a
-     * sweep whose change is at most this times the tolerance (rcdStop_*). */
-    double residual_check_ratio;
 
     rcdContactRow *rows;
     rcdContactInfo *infos;
@@ -173,30 +170,6 @@ static inline bool rcdContacts_ResidualStops(rcdWorld *world, double tolerance) 
     const bool stops = residual <= tolerance;
     world->solve_residual_valid = stops;
     world->solve_residual = residual;
-    return stops;
-}
-
-/* The accelerated variants' stop (rcdStopRule), after a sweep of relative
- * change `change` that passed the change test or not (change_passed, the
- * sums compared squared as the plain variants do): whether to compute the
- * residual now, the rows holding the sweep's impulses by then. */
-static inline bool rcdStop_ChecksResidual(const rcdWorld *world, double change, bool change_passed) {
-    if (world->def.stop_rule == RCD_STOP_RULE_RESIDUAL)
-        return change_passed || change <= world->residual_check_ratio * world->def.tolerance;
-    return change_passed;
-}
-
-/* After that check, whether the sweeps stop. The residual rule learns the
- * ratio change / residual: the change at which the residual, taken as
- * proportional to it, reaches the tolerance, in tolerances. After a miss it
- * falls below the ratio just used (residual above the tolerance), so the
- * next check waits for a smaller change; after a stop it is kept for the
- * next step, but never below 1, where the change rule would check. */
-static inline bool rcdStop_AfterResidual(rcdWorld *world, double change) {
-    const bool stops = rcdContacts_ResidualStops(world, world->def.tolerance);
-    if (world->def.stop_rule != RCD_STOP_RULE_RESIDUAL || !(world->solve_residual > 0.0)) return stops;
-    const double ratio = change / world->solve_residual;
-    world->residual_check_ratio = stops ? fmax(1.0, ratio) : ratio;
     return stops;
 }
 

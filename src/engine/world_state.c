@@ -17,9 +17,7 @@ static const char STATE_MAGIC[8] = {'R', 'C', 'D', 'W', 'O', 'R', 'L', 'D'};
  * the thread count in the definition (version 1 images, which lack them,
  * are refused rather than read with guessed settings); 3 put
  * solver.closing_rounds there; 4 the rolling lever (a version 3 image is
- * read with R_i + R_j, the only lever then); 5 the stop rule, after the
- * lever, and the residual rule's ratio, after the time (earlier images are
- * read with the change rule, the only one then, and the ratio 1). */
+ * read with R_i + R_j, the only lever then). */
 enum { STATE_VERSION = RCD_WORLD_STATE_VERSION };
 
 static void put_def(rcdByteWriter *w, const rcdWorldDef *d) {
@@ -38,7 +36,6 @@ static void put_def(rcdByteWriter *w, const rcdWorldDef *d) {
     rcdBytes_PutInt(w, d->solver_threads);
     rcdBytes_PutInt(w, d->closing_rounds);
     rcdBytes_PutInt(w, d->rolling_lever);
-    rcdBytes_PutInt(w, d->stop_rule);
 }
 
 static rcdWorldDef get_def(rcdByteReader *r, int64_t version) {
@@ -75,12 +72,6 @@ static rcdWorldDef get_def(rcdByteReader *r, int64_t version) {
         if (lever < 0 || lever > RCD_LEVER_HARMONIC_MEAN) r->failed = true;
         else d.rolling_lever = (rcdRollingLever)lever;
     }
-    d.stop_rule = RCD_STOP_RULE_CHANGE;
-    if (version >= 5) {
-        const int64_t rule = rcdBytes_GetInt(r);
-        if (rule < 0 || rule > RCD_STOP_RULE_RESIDUAL) r->failed = true;
-        else d.stop_rule = (rcdStopRule)rule;
-    }
     return d;
 }
 
@@ -105,7 +96,6 @@ rcdStatus rcdWorld_SaveState(const rcdWorld *world, uint8_t **image, size_t *siz
     rcdBytes_PutInt(&w, STATE_VERSION);
     put_def(&w, &world->def);
     rcdBytes_PutDouble(&w, world->time);
-    rcdBytes_PutDouble(&w, world->residual_check_ratio);
     const rcdCounters c = world->counters;
     const int64_t counters[] = {c.steps, c.nonconverged_steps, c.sweeps, c.broad_phase_rebuilds, c.contact_updates};
     for (int k = 0; k < 5; k++) rcdBytes_PutInt(&w, counters[k]);
@@ -242,9 +232,8 @@ static rcdStatus load(rcdWorld **out, rcdByteReader *r) {
     if (status != RCD_OK) return status;
     rcdWorld *world = *out;
     world->time = rcdBytes_GetDouble(r);
-    world->residual_check_ratio = version >= 5 ? rcdBytes_GetDouble(r) : 1.0;
     int64_t counters[5];
-    bool ok = isfinite(world->time) && world->residual_check_ratio > 0.0 && isfinite(world->residual_check_ratio);
+    bool ok = isfinite(world->time);
     for (int k = 0; k < 5; k++) {
         counters[k] = rcdBytes_GetInt(r);
         ok = ok && counters[k] >= 0;

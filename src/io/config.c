@@ -16,7 +16,7 @@
 #include "rollcd/config.h"
 #include "util/nearest.h"
 
-/* KEY_SOLVER_VARIANT, KEY_CONTACT_RULE, KEY_ROLLING_LEVER, KEY_STOP_RULE: enums of the engine, written as one
+/* KEY_SOLVER_VARIANT, KEY_CONTACT_RULE, KEY_ROLLING_LEVER: enums of the engine, written as one
  * of their names (choice_name). KEY_SETTLE_VARIANT: a variant, or "solver"
  * (stored as -1) for solver.variant's. */
 typedef enum KeyType {
@@ -27,7 +27,6 @@ typedef enum KeyType {
     KEY_SOLVER_VARIANT,
     KEY_CONTACT_RULE,
     KEY_ROLLING_LEVER,
-    KEY_STOP_RULE,
     KEY_SETTLE_VARIANT,
     KEY_NAME, /* text of up to 63 characters, no quotes, backslashes or control characters */
     KEY_LIST  /* rcdStudyList: numbers in [min, max], separated by commas or blanks */
@@ -47,7 +46,6 @@ typedef struct KeySpec {
 _Static_assert(sizeof(rcdSolverVariant) == sizeof(int), "enum keys are stored as int");
 _Static_assert(sizeof(rcdContactRule) == sizeof(int), "enum keys are stored as int");
 _Static_assert(sizeof(rcdRollingLever) == sizeof(int), "enum keys are stored as int");
-_Static_assert(sizeof(rcdStopRule) == sizeof(int), "enum keys are stored as int");
 
 /* The name of an enum key's choice, from 0 up, NULL past the last: the
  * engine's own names are the only spelling. */
@@ -55,7 +53,6 @@ static const char *choice_name(KeyType type, int value) {
     if (type == KEY_SOLVER_VARIANT && value >= 0) return rcdSolverVariant_String((rcdSolverVariant)value);
     if (type == KEY_CONTACT_RULE && value >= 0) return rcdContactRule_String((rcdContactRule)value);
     if (type == KEY_ROLLING_LEVER && value >= 0) return rcdRollingLever_String((rcdRollingLever)value);
-    if (type == KEY_STOP_RULE && value >= 0) return rcdStopRule_String((rcdStopRule)value);
     if (type == KEY_SETTLE_VARIANT && value == 0) return "solver";
     if (type == KEY_SETTLE_VARIANT && value > 0) return rcdSolverVariant_String((rcdSolverVariant)(value - 1));
     return NULL;
@@ -116,11 +113,7 @@ static const KeySpec keys[] = {
     {"solver", "time_step", KEY_DOUBLE, AT(world.time_step), 0, 1e3, true, "d sqrt(rho/sigma)", "time step dt"},
     {"solver", "theta", KEY_DOUBLE, AT(world.theta), 0, 1, true, "-", "Moreau-Jean theta"},
     {"solver", "tolerance", KEY_DOUBLE, AT(world.tolerance), 0, 1, true, "-",
-     "NLGS stop: relative change of impulses over a sweep (and natural-map residual; see solver.stop)"},
-    {"solver", "stop", KEY_STOP_RULE, AT(world.stop_rule), 0, 0, false, "-",
-     "the accelerated variants' stop: change (the relative change over a sweep at most solver.tolerance, then "
-     "the natural-map residual too) or residual (the residual alone, checked once the change nears the "
-     "tolerance); docs/MODEL.md"},
+     "NLGS stop: relative change of impulses over a sweep"},
     {"solver", "max_sweeps", KEY_INT, AT(world.max_sweeps), 1, 1e9, false, "-", "NLGS sweep limit per step"},
     {"solver", "alert_distance", KEY_DOUBLE, AT(world.alert_distance), 0, 1e6, true, "d",
      "broad-phase margin on the gap"},
@@ -291,7 +284,6 @@ static size_t value_size(KeyType type) {
     case KEY_SOLVER_VARIANT:
     case KEY_CONTACT_RULE:
     case KEY_ROLLING_LEVER:
-    case KEY_STOP_RULE:
     case KEY_SETTLE_VARIANT: return sizeof(int);
     case KEY_SEED: return sizeof(uint64_t);
     case KEY_NAME: return sizeof ((rcdStudyConfig *)0)->name;
@@ -309,7 +301,6 @@ static double key_value(const rcdConfig *c, const KeySpec *key) {
     case KEY_SOLVER_VARIANT:
     case KEY_CONTACT_RULE:
     case KEY_ROLLING_LEVER:
-    case KEY_STOP_RULE:
     case KEY_SETTLE_VARIANT: return *(const int *)field;
     case KEY_SEED: return (double)*(const uint64_t *)field;
     case KEY_NAME:
@@ -432,7 +423,7 @@ static rcdStatus set_list(rcdConfig *c, const KeySpec *key, const char *text, co
 static rcdStatus set_value(rcdConfig *c, const KeySpec *key, const char *text, const char *where, int origin,
                            char *message, size_t capacity) {
     if (key->type == KEY_SOLVER_VARIANT || key->type == KEY_CONTACT_RULE || key->type == KEY_ROLLING_LEVER ||
-        key->type == KEY_STOP_RULE || key->type == KEY_SETTLE_VARIANT)
+        key->type == KEY_SETTLE_VARIANT)
         return set_choice(c, key, text, where, origin, message, capacity);
     if (key->type == KEY_NAME) return set_name(c, key, text, where, origin, message, capacity);
     if (key->type == KEY_LIST) return set_list(c, key, text, where, origin, message, capacity);
@@ -509,7 +500,6 @@ static rcdStatus set_value(rcdConfig *c, const KeySpec *key, const char *text, c
     case KEY_SOLVER_VARIANT:
     case KEY_CONTACT_RULE:
     case KEY_ROLLING_LEVER:
-    case KEY_STOP_RULE:
     case KEY_SETTLE_VARIANT: /* set_choice */
     case KEY_NAME:           /* set_name */
     case KEY_LIST: break;    /* set_list */
@@ -1082,7 +1072,6 @@ static void print_value(const rcdConfig *c, const KeySpec *key, FILE *out) {
     case KEY_SOLVER_VARIANT:
     case KEY_CONTACT_RULE:
     case KEY_ROLLING_LEVER:
-    case KEY_STOP_RULE:
     case KEY_SETTLE_VARIANT: {
         const char *name = choice_name(key->type, *(const int *)field - first_choice_value(key->type));
         fputs(name ? name : "?", out);
