@@ -38,10 +38,15 @@ BAD = [
     ("[study]\nmu_r_from = 0\nmu_r_to = 0.3\n", "bad.ini:2: key 'study.mu_r_from': needs mu_r_from, mu_r_to and mu_r_step"),
     ("[study]\nreplicas = 0\n", "bad.ini:2: key 'study.replicas': 0 is out of range"),
     ("[study]\npairs = 0.1 0.15, 0.15\n",
-     "bad.ini:2: key 'study.pairs': 3 values are no list of pairs (mu_s mu_r, mu_s mu_r, ...)"),
+     "bad.ini:2: key 'study.pairs': pair 2 has 1 values (each pair is mu_s mu_r, pairs separated by commas)"),
+    ("[study]\npairs = 0.1 0.15 0.2, 0.3\n", "bad.ini:2: key 'study.pairs': pair 1 has 3 values"),
+    ("[study]\nmirror = 1\nmu_s_list = 0.1\n", "bad.ini:2: key 'study.mirror': needs study.pairs"),
+    ("[study]\npairs = " + ", ".join(f"0.{k:02d} 0.1" for k in range(11)) + "\nreplicas = 10000\n",
+     "bad.ini:3: key 'study.replicas': the study would have 110000 cases (at most 100000)"),
     ("[study]\nmu_s_list = 0.2\npairs = 0.1 0.15\n",
      "bad.ini:3: key 'study.pairs': give either study.pairs or the mu_s and mu_r axes (study.mu_s_list is given too)"),
-    ("[study]\npairs = 0.1 0.15, 0.4 0, 0.1 0.15\n", "bad.ini: key 'study.pairs': the pair 0.1 0.15 is given twice"),
+    ("[study]\npairs = 0.1 0.15, 0.4 0, 0.10 0.150\n", "bad.ini:2: key 'study.pairs': the pair 0.1 0.15 is given twice"),
+    ("[study]\npairs = 0.1 0.2\nmirror = 1\npairs = 0.3 0.4\n", "bad.ini:4: key 'study.pairs': set again"),
     ("[study]\npairs = 0.1 -0.15\n", "bad.ini:2: key 'study.pairs': -0.15 is out of range"),
     ("[study]\nreplicas = 1.5\n", "bad.ini:2: key 'study.replicas': '1.5' is not an integer"),
     ("[study]\nmu_s_from = 0\nmu_s_to = 1000\nmu_s_step = 0.001\n", "key 'study.mu_s_step'"),
@@ -110,6 +115,16 @@ def main():
         check(all(f"  {name}\n" in text for name in ("mus0.10_mur0.15_r0", "mus0.15_mur0.10_r2", "mus0.60_mur0.55_r1")),
               "mirrored case names")
         check("  mus0.40_mur0.40_r0\n" not in text, "mirror adds no diagonal twin")
+        # The mirror: none for a pair on the diagonal or one whose mirror is
+        # given too, each right after its pair (the Slurm list is in grid
+        # order, the run order is checked by test_sweep_runs.py).
+        with open(os.path.join(work, "mirror.ini"), "w") as f:
+            f.write("[study]\npairs = 0.3 0.3, 0.1 0.2, 0.2 0.1, 0.4 0\nmirror = 1\n")
+        result = run(["sweep", "mirror.ini", "-o", os.path.join(work, "mirror"), "--emit-slurm"], work)
+        text = open(os.path.join(work, "mirror", "sweep.slurm")).read() if result.returncode == 0 else ""
+        names = re.findall(r"^  (mus\S+)$", text, re.M)
+        check(names == ["mus0.00_mur0.40_r0", "mus0.10_mur0.20_r0", "mus0.20_mur0.10_r0", "mus0.30_mur0.30_r0",
+                        "mus0.40_mur0.00_r0"], f"mirror: five cases, no twin of the diagonal or of a given mirror: {names} {result.stderr}")
         s1_s2 = os.path.join(SOURCE, "examples", "study_s1_s2_1e-4.ini")
         result = run(["sweep", s1_s2, "-o", os.path.join(work, "s1_s2"), "--emit-slurm"], work)
         text = open(os.path.join(work, "s1_s2", "sweep.slurm")).read() if result.returncode == 0 else ""

@@ -10,9 +10,9 @@ extern "C" {
 #endif
 
 #define ROLLCD_VERSION_MAJOR 0
-#define ROLLCD_VERSION_MINOR 1
+#define ROLLCD_VERSION_MINOR 2
 #define ROLLCD_VERSION_PATCH 0
-#define ROLLCD_VERSION_STRING "0.1.0"
+#define ROLLCD_VERSION_STRING "0.2.0"
 /* One number that grows with each release, for #if comparisons. */
 #define ROLLCD_VERSION_NUMBER (ROLLCD_VERSION_MAJOR * 10000 + ROLLCD_VERSION_MINOR * 100 + ROLLCD_VERSION_PATCH)
 

@@ -37,6 +37,7 @@ static bool named_here(const char *detail, const char *path) {
 
 rcdStatus rcdStudy_Load(rcdStudy *study, const char *path, const char *out_dir, char *message, size_t capacity) {
     memset(study, 0, sizeof *study);
+    if (capacity > 0) message[0] = '\0';
     study->base = rcdDefaultConfig();
     /* The [study] keys are read, typed and ranged by the configuration's
      * one key table (src/io/config.c), with the other sections. */
@@ -88,12 +89,15 @@ rcdStatus rcdStudy_Load(rcdStudy *study, const char *path, const char *out_dir, 
             status = rcdStudyPlan_Build(&study->plan, mu_s, mu_r, study->base.study.replicas, study->base.packing.seed,
                                         study->base.study.seed_stride, &clash);
         }
-        if (status == RCD_ERR_INVALID_ARGUMENT && repeated >= 0)
-            rcdSweep_Say(message, capacity, "%s: key 'study.pairs': the pair %.15g %.15g is given twice", path,
-                         pairs[2 * repeated], pairs[2 * repeated + 1]);
-        else if (status == RCD_ERR_INVALID_ARGUMENT && clash.axis)
+        /* rcdConfig_StudyPairs has refused repeated pairs and too many
+         * cases, each with its line. */
+        if (status == RCD_ERR_INVALID_ARGUMENT && clash.axis)
             rcdSweep_Say(message, capacity, "%s: %s values %.15g and %.15g are too close to name apart", path,
                          clash.axis, clash.first, clash.second);
+        else if (status == RCD_ERR_INVALID_ARGUMENT)
+            rcdSweep_Say(message, capacity, "%s: the study's plan is refused (repeated pair %d)", path, repeated);
+        else if (status == RCD_ERR_OUT_OF_MEMORY)
+            rcdSweep_Say(message, capacity, "%s: out of memory for the study's plan", path);
     } else {
         rcdStudyAxis_Free(&mu_s);
         rcdStudyAxis_Free(&mu_r);

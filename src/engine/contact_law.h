@@ -73,11 +73,11 @@ typedef struct rcdLocalSolution {
 #define LAW_CONSTANT(x) (x)
 #include "engine/contact_law_formulas.h"
 
-/* The rolling law's lever, the article's l = R_i + R_j (Eq. 5); a wall has
- * radius 0, so at a wall it is the disk's R. */
+/* The rolling law's lever: the article's l = R_i + R_j (Eq. 5) by default,
+ * or the mean or harmonic mean of the radii (rcdRollingLever). A wall has
+ * radius 0: against it every kind is the disk's radius R (R_i + R_j gives
+ * it as it is; the harmonic mean would give 0). */
 static inline double rcdLaw_lever(rcdRollingLever kind, double radius_i, double radius_j) {
-    /* Against a wall (radius 0) every kind is the disk's radius; the
-     * harmonic mean would be 0 there. */
     if (radius_i == 0.0 || radius_j == 0.0 || kind == RCD_LEVER_SUM) return radius_i + radius_j;
     if (kind == RCD_LEVER_MEAN) return 0.5 * (radius_i + radius_j);
     return 2.0 * radius_i * radius_j / (radius_i + radius_j);

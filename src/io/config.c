@@ -378,13 +378,32 @@ static rcdStatus set_name(rcdConfig *c, const KeySpec *key, const char *text, co
     return RCD_OK;
 }
 
+/* study.pairs is a list of pairs: two numbers between commas, each group
+ * "mu_s mu_r". */
+static bool is_pairs_key(const KeySpec *key) { return strcmp(key->section, "study") == 0 && strcmp(key->name, "pairs") == 0; }
+
 static rcdStatus set_list(rcdConfig *c, const KeySpec *key, const char *text, const char *where, int origin,
                           char *message, size_t capacity) {
     rcdStudyList list = {0};
     const char *p = text;
+    int in_group = 0, group = 1;
     for (;;) {
-        while (*p == ',' || *p == ' ' || *p == '\t') p++;
-        if (!*p) break;
+        while (*p == ' ' || *p == '\t') p++;
+        if (*p == ',' || !*p) {
+            if (is_pairs_key(key) && (in_group != 0 || *p == ',') && in_group != 2) {
+                rcdMessage_Say(message, capacity,
+                               "%s: key '%s.%s': pair %d has %d values (each pair is mu_s mu_r, pairs separated "
+                               "by commas)",
+                               where, key->section, key->name, group, in_group);
+                return RCD_ERR_INVALID_ARGUMENT;
+            }
+            if (!*p) break;
+            p++;
+            in_group = 0;
+            group++;
+            continue;
+        }
+        in_group++;
         size_t length = strcspn(p, ", \t");
         char item[64], quoted[SHOWN_CHARACTERS + 8];
         snprintf(item, sizeof item, "%.*s", (int)(length < sizeof item ? length : sizeof item - 1), p);
@@ -983,8 +1002,12 @@ static rcdStatus study_axis(const rcdConfig *c, const char *axis, double base, r
 rcdStatus rcdConfig_StudyPairs(const rcdConfig *c, double pairs[RCD_STUDY_PAIR_CAPACITY], int *pair_count,
                                char *message, size_t capacity) {
     *pair_count = 0;
-    const KeySpec *key = find_key("study", "pairs");
-    if (!given(c, key)) return RCD_OK;
+    const KeySpec *key = find_key("study", "pairs"), *mirror = find_key("study", "mirror");
+    if (!given(c, key)) {
+        if (!given(c, mirror)) return RCD_OK;
+        say_key(c, message, capacity, mirror, "needs study.pairs (it mirrors the pairs given there)");
+        return RCD_ERR_INVALID_ARGUMENT;
+    }
     static const char *const axis_keys[] = {"mu_s_from", "mu_s_to", "mu_s_step", "mu_s_list",
                                             "mu_r_from", "mu_r_to", "mu_r_step", "mu_r_list"};
     for (size_t k = 0; k < sizeof axis_keys / sizeof *axis_keys; k++) {
@@ -1015,6 +1038,23 @@ rcdStatus rcdConfig_StudyPairs(const rcdConfig *c, double pairs[RCD_STUDY_PAIR_C
             pairs[2 * count + 1] = a;
             count++;
         }
+    }
+    /* A point twice (0.4 0 and 0.40 0.00 alike: compared as the plan
+     * rounds them, to 12 decimals) would share a case folder. */
+    for (int k = 1; k < count; k++)
+        for (int j = 0; j < k; j++) {
+            if (nearbyint(pairs[2 * j] * 1e12) != nearbyint(pairs[2 * k] * 1e12) ||
+                nearbyint(pairs[2 * j + 1] * 1e12) != nearbyint(pairs[2 * k + 1] * 1e12))
+                continue;
+            say_key(c, message, capacity, key, "the pair %.15g %.15g is given twice", pairs[2 * k], pairs[2 * k + 1]);
+            return RCD_ERR_INVALID_ARGUMENT;
+        }
+    const double cases = (double)count * c->study.replicas;
+    if (cases > RCD_STUDY_CASE_LIMIT) {
+        const KeySpec *replicas = find_key("study", "replicas");
+        say_key(c, message, capacity, given(c, replicas) ? replicas : key,
+                "the study would have %.0f cases (at most %d)", cases, RCD_STUDY_CASE_LIMIT);
+        return RCD_ERR_INVALID_ARGUMENT;
     }
     *pair_count = count;
     return RCD_OK;

@@ -1,4 +1,5 @@
 /* The study's plan: axes, cases, names and the order they run in. */
+#include <assert.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -125,10 +126,12 @@ void rcdStudyPlan_Free(rcdStudyPlan *grid) {
     *grid = (rcdStudyPlan){0};
 }
 
-/* The index of value on the axis (which holds it). */
+/* The index of value on the axis, which holds it: the axes are built from
+ * the very values looked up. */
 static int axis_index(const rcdStudyAxis *axis, double value) {
     int k = 0;
     while (k < axis->count - 1 && axis->values[k] != value) k++;
+    assert(axis->values[k] == value);
     return k;
 }
 
