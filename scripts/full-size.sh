@@ -94,8 +94,8 @@ status=0
 # The log is appended to, so that a resumed run's log holds every piece.
 # The pinned engine (04d3455) answers SIGTERM only at its next measurement,
 # every output.sample_strain: up to about 7 minutes of a 7,500-disk run on
-# the 2-core VM. A KILL sooner (300 s, as here until 2026-12-25) leaves the
-# last periodic checkpoint instead of a fresh one, so the grace is 30 min.
+# the 2-core VM. A KILL sooner leaves the last periodic checkpoint instead
+# of a fresh one, so the grace is 30 min.
 if [ -n "$hours" ]; then
   timeout --signal=TERM --kill-after=1800 "${hours}h" "${command[@]}" >> "$run/log.txt" 2>&1 || status=$?
 else
