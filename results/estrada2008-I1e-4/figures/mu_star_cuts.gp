@@ -29,11 +29,12 @@ set offsets graph 0.04, graph 0.04, 0, 0
 set ylabel 'μ^*'
 set label 1 '(a)' at graph 0, graph 1 offset character -2, character 1 front
 set xlabel 'μ_s'
-plot datafile index 0 using 1:2:3 with yerrorlines lt 1 title 'μ_r = 0'
+plot datafile index 0 using 1:2:3 with yerrorlines lt 1 title 'μ_r = 0', \
+     datafile index 1 using 1:2:3 with yerrorlines lt 2 title 'μ_r = 0.4'
 set label 1 '(b)' at graph 0, graph 1 offset character -2, character 1 front
 set xlabel 'μ_r'
-plot datafile index 1 using 1:2:3 with yerrorlines lt 1 title 'μ_s = 0', \
-     datafile index 2 using 1:2:3 with yerrorlines lt 2 title 'μ_s = 0.8'
+plot datafile index 2 using 1:2:3 with yerrorlines lt 1 title 'μ_s = 0', \
+     datafile index 3 using 1:2:3 with yerrorlines lt 2 title 'μ_s = 0.8'
 unset multiplot
 set output
 }
