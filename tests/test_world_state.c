@@ -48,6 +48,16 @@ static bool same_summary(const rcdShearSummary *a, const rcdShearSummary *b) {
            a->max_overlap == b->max_overlap && a->max_residual == b->max_residual;
 }
 
+/* A world (if any) saves as exactly that image. */
+static void check_saves_as(const rcdWorld *world, const uint8_t *expected, size_t expected_size) {
+    if (!world) return;
+    uint8_t *image = NULL;
+    size_t size = 0;
+    CHECK_OK(rcdWorld_SaveState(world, &image, &size));
+    CHECK(size == expected_size && image && memcmp(image, expected, size) == 0);
+    free(image);
+}
+
 static void test_resume_is_exact(void) {
     rcdPackingDef pdef = rcdDefaultPackingDef();
     pdef.disk_count = 80;
@@ -95,14 +105,8 @@ static void test_resume_is_exact(void) {
     /* The image of a restored world is the image it came from. */
     rcdWorld *again = NULL;
     CHECK_OK(rcdWorld_CreateFromState(saver.image, saver.size, &again));
-    if (again) {
-        uint8_t *image = NULL;
-        size_t size = 0;
-        CHECK_OK(rcdWorld_SaveState(again, &image, &size));
-        CHECK(size == saver.size && image && memcmp(image, saver.image, size) == 0);
-        free(image);
-        rcdWorld_Destroy(again);
-    }
+    check_saves_as(again, saver.image, saver.size);
+    rcdWorld_Destroy(again);
 
     /* The header names the format; an image of another format is refused
      * but still named, and what is no image has none. */
@@ -140,14 +144,8 @@ static void test_resume_is_exact(void) {
             memcpy(v3 + saver.size - 16, &sum, 8);
             rcdWorld *w = NULL;
             CHECK_OK(rcdWorld_CreateFromState(v3, saver.size - 8, &w));
-            if (w) {
-                CHECK(rcdWorld_GetDef(w)->rolling_lever == RCD_LEVER_SUM);
-                uint8_t *image = NULL;
-                size_t size = 0;
-                CHECK_OK(rcdWorld_SaveState(w, &image, &size));
-                CHECK(size == saver.size && image && memcmp(image, saver.image, size) == 0);
-                free(image);
-            }
+            if (w) CHECK(rcdWorld_GetDef(w)->rolling_lever == RCD_LEVER_SUM);
+            check_saves_as(w, saver.image, saver.size);
             rcdWorld_Destroy(w);
             free(v3);
         }
