@@ -91,6 +91,7 @@ static rcdStatus validate_def(const rcdWorldDef *d) {
     if (!(isfinite(d->alert_distance) && d->alert_distance > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (!(isfinite(d->tolerance) && d->tolerance > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (d->max_sweeps < 1 || d->closing_rounds < 0) return RCD_ERR_INVALID_ARGUMENT;
+    if (!(d->overlap_correction >= 0.0 && d->overlap_correction < 1.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (!rcdContactRule_String(d->contact_rule)) return RCD_ERR_INVALID_ARGUMENT;
     if (!rcdRollingLever_String(d->rolling_lever)) return RCD_ERR_INVALID_ARGUMENT;
     if (!rcdSolverSettings_Valid(d->solver_variant, d->solver_threads)) return RCD_ERR_INVALID_ARGUMENT;
