@@ -5,7 +5,7 @@
  * wall), the excess taken from the two bodies in proportion to their inverse
  * masses, and the velocities, angles and impulses bit for bit those of the
  * step without it. Off, it changes nothing; out of range, a world is
- * refused; a saved world keeps the setting. */
+ * refused; a saved world keeps the setting, and the setter checks it. */
 #include <math.h>
 #include <stdlib.h>
 
@@ -143,6 +143,13 @@ static void refuses_and_keeps(void) {
     if (s.world) CHECK_OK(rcdWorld_SaveState(s.world, &image, &size));
     if (image) CHECK_OK(rcdWorld_CreateFromState(image, size, &copy));
     if (copy) CHECK(rcdWorld_GetDef(copy)->overlap_correction == ALLOWED);
+    if (copy) {
+        CHECK(rcdWorld_SetOverlapCorrection(copy, -1.0) == RCD_ERR_INVALID_ARGUMENT);
+        CHECK(rcdWorld_SetOverlapCorrection(copy, NAN) == RCD_ERR_INVALID_ARGUMENT);
+        CHECK(rcdWorld_GetDef(copy)->overlap_correction == ALLOWED);
+        CHECK_OK(rcdWorld_SetOverlapCorrection(copy, 0.0));
+        CHECK(rcdWorld_GetDef(copy)->overlap_correction == 0.0);
+    }
     free(image);
     rcdWorld_Destroy(copy);
     rcdWorld_Destroy(s.world);

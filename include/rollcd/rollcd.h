@@ -237,6 +237,9 @@ rcdStatus rcdWorld_SetTimeStep(rcdWorld *world, double time_step);
 /* Changes the NLGS variant and its thread count (as in rcdWorldDef), e.g. to
  * compare variants on one packing. */
 rcdStatus rcdWorld_SetSolverVariant(rcdWorld *world, rcdSolverVariant variant, int threads);
+/* Another overlap correction (as in rcdWorldDef) for the steps to come,
+ * e.g. to compare settings on one prepared state. */
+rcdStatus rcdWorld_SetOverlapCorrection(rcdWorld *world, double overlap_correction);
 
 /* Multiplies every disk velocity and the top wall's vertical velocity by
  * factor in [0, 1] (the imposed horizontal wall velocity stays). With 0 it is

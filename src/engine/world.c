@@ -271,6 +271,15 @@ rcdStatus rcdWorld_SetSolverVariant(rcdWorld *w, rcdSolverVariant variant, int t
     return RCD_OK;
 }
 
+rcdStatus rcdWorld_SetOverlapCorrection(rcdWorld *w, double overlap_correction) {
+    if (!w) return RCD_ERR_INVALID_ARGUMENT;
+    rcdWorldDef def = w->def;
+    def.overlap_correction = overlap_correction;
+    if (validate_def(&def) != RCD_OK) return RCD_ERR_INVALID_ARGUMENT;
+    w->def.overlap_correction = overlap_correction;
+    return RCD_OK;
+}
+
 rcdStatus rcdWorld_ScaleVelocities(rcdWorld *w, double factor) {
     if (!w || !(factor >= 0.0 && factor <= 1.0)) return RCD_ERR_INVALID_ARGUMENT;
     for (int b = BODY_FIRST_DISK; b < w->body_count; b++) {
