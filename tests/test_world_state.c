@@ -128,32 +128,26 @@ static void test_resume_is_exact(void) {
         }
     }
 
-    /* A version 3 image (no lever and no overlap correction: the 16 bytes
-     * after the header, 16 doubles and 7 integers) is read with the lever
-     * R_i + R_j, a version 4 image (no correction: the 8 bytes after the
-     * lever) with the correction off; both are saved again as this
-     * version's image (re-sealed with their checksums). A lever out of
-     * range is refused. */
+    /* A version 3 image (no lever: the 8 bytes after the header, 16
+     * doubles and 7 integers; re-sealed with its checksum) is read with the
+     * lever R_i + R_j, and saved again as this version's image; a lever out
+     * of range is refused. */
     {
         enum { LEVER_OFFSET = 8 + 8 + 16 * 8 + 7 * 8 };
-        for (int64_t version = 3; version <= 4; version++) {
-            const size_t start = version == 3 ? LEVER_OFFSET : LEVER_OFFSET + 8;
-            const size_t missing = version == 3 ? 16 : 8;
-            uint8_t *old = malloc(saver.size);
-            if (!old) continue;
-            memcpy(old, saver.image, start);
-            memcpy(old + start, saver.image + start + missing, saver.size - start - missing);
-            memcpy(old + 8, &version, sizeof version);
-            const size_t size = saver.size - missing;
-            const uint64_t sum = rcdBytes_Checksum(old, size - 8);
-            memcpy(old + size - 8, &sum, 8);
+        uint8_t *v3 = malloc(saver.size);
+        if (v3) {
+            memcpy(v3, saver.image, LEVER_OFFSET);
+            memcpy(v3 + LEVER_OFFSET, saver.image + LEVER_OFFSET + 8, saver.size - LEVER_OFFSET - 8);
+            const int64_t version = 3;
+            memcpy(v3 + 8, &version, sizeof version);
+            const uint64_t sum = rcdBytes_Checksum(v3, saver.size - 16);
+            memcpy(v3 + saver.size - 16, &sum, 8);
             rcdWorld *w = NULL;
-            CHECK_OK(rcdWorld_CreateFromState(old, size, &w));
+            CHECK_OK(rcdWorld_CreateFromState(v3, saver.size - 8, &w));
             if (w) CHECK(rcdWorld_GetDef(w)->rolling_lever == RCD_LEVER_SUM);
-            if (w) CHECK(rcdWorld_GetDef(w)->overlap_correction == 0.0);
             check_saves_as(w, saver.image, saver.size);
             rcdWorld_Destroy(w);
-            free(old);
+            free(v3);
         }
         uint8_t *bad = malloc(saver.size);
         if (bad) {
@@ -192,7 +186,7 @@ static void test_resume_is_exact(void) {
         /* Tampered but re-sealed: a negative radius of the first disk (its
          * fourth value, after the header, definition, time, counters, walls,
          * flags and disk count) is caught by the content checks. */
-        const size_t radius_offset = 8 + 8 + 25 * 8 + 8 + 5 * 8 + 10 * 8 + 2 * 8 + 8 + 3 * 8;
+        const size_t radius_offset = 8 + 8 + 24 * 8 + 8 + 5 * 8 + 10 * 8 + 2 * 8 + 8 + 3 * 8;
         memcpy(copy, saver.image, saver.size);
         double radius;
         memcpy(&radius, copy + radius_offset, sizeof radius);

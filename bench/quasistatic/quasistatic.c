@@ -10,15 +10,14 @@
  *       rate), and writes the world's state image to STATE and what the
  *       preparation measured to STATE.txt.
  *   rollcd_bench_quasistatic measure --state STATE [--steps K] [--windows W]
- *       [--threads T] [--variant NAME] [--overlap-correction EPS] [--label TEXT] [--csv FILE]
+ *       [--threads T] [--variant NAME] [--label TEXT] [--csv FILE]
  *       shears the prepared state at I = 1e-4 for W windows (default 1) of
  *       K steps (default 2000), one after the other, and prints for each
  *       window, per step: sweeps, the wall time by stage (rcdStepStats), the
  *       measurements the shear command takes at its default interval
  *       (output.sample_strain = 0.01, amortised over the steps between two),
  *       the memory, and the projected cost of one article case: settling
- *       plus 5e6 steps (gamma = 5 at dt = 0.01). --variant and
- *       --overlap-correction replace the state's settings.
+ *       plus 5e6 steps (gamma = 5 at dt = 0.01).
  *
  * The sample is the article's: sizes 0.6-2.4 d uniform by volume fraction,
  * box width 100 <d> sqrt(N / 7500), mu_s = 0.4, mu_r = 0.3 (the LAMMPS
@@ -48,7 +47,7 @@ static double now_seconds(void) {
 static int usage(void) {
     fprintf(stderr, "usage: rollcd_bench_quasistatic prepare --disks N [--seed S] -o STATE\n"
                     "       rollcd_bench_quasistatic measure --state STATE [--steps K] [--windows W] "
-                    "[--threads T] [--variant NAME] [--overlap-correction EPS] [--label TEXT] [--csv FILE]\n");
+                    "[--threads T] [--variant NAME] [--label TEXT] [--csv FILE]\n");
     return 2;
 }
 
@@ -193,7 +192,7 @@ static rcdWorld *load_world(const char *state) {
 
 /* The windows of one run from a loaded world (the caller destroys it). */
 static int measure_world(rcdWorld *world, const char *state, int steps, int windows, int threads,
-                         const char *variant_name, const char *correction, const char *label, const char *csv_path) {
+                         const char *variant_name, const char *label, const char *csv_path) {
     rcdSolverVariant variant = rcdWorld_GetDef(world)->solver_variant;
     if (variant_name && !rcdSolverVariant_FromString(variant_name, &variant)) {
         fprintf(stderr, "measure: unknown variant '%s'\n", variant_name);
@@ -202,14 +201,6 @@ static int measure_world(rcdWorld *world, const char *state, int steps, int wind
     if (rcdWorld_SetSolverVariant(world, variant, threads) != RCD_OK) {
         fprintf(stderr, "measure: variant or threads refused\n");
         return 2;
-    }
-    if (correction) {
-        char *end = NULL;
-        const double eps = strtod(correction, &end);
-        if (end == correction || *end || rcdWorld_SetOverlapCorrection(world, eps) != RCD_OK) {
-            fprintf(stderr, "measure: --overlap-correction '%s' is not a fraction in [0, 1)\n", correction);
-            return 2;
-        }
     }
     const double diameter = mean_diameter(world);
     const double settle_seconds = info_value(state, "settle_seconds");
@@ -225,8 +216,7 @@ static int measure_world(rcdWorld *world, const char *state, int steps, int wind
      * of the preparing run's: the flow goes on at I = 1e-4. */
     const char *header = "label,window,disks,variant,threads,steps,contacts,sweeps_per_step,closing_rounds_per_step,"
                          "nonconverged_fraction,step_ms,detect_ms,build_ms,solve_ms,closing_ms,residual_ms,"
-                         "integrate_ms,other_ms,measure_ms,memory_bytes,max_overlap_d,settle_s,article_case_h,"
-                         "overlap_correction";
+                         "integrate_ms,other_ms,measure_ms,memory_bytes,max_overlap_d,settle_s,article_case_h";
     FILE *csv = NULL;
     if (csv_path) {
         csv = fopen(csv_path, "a");
@@ -276,13 +266,12 @@ static int measure_world(rcdWorld *world, const char *state, int steps, int wind
         char row[1024];
         snprintf(row, sizeof row,
                  "%s,%d,%d,%s,%d,%d,%.1f,%.2f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%zu,%.3e,"
-                 "%.1f,%.2f,%g",
+                 "%.1f,%.2f",
                  label, window, rcdWorld_GetDiskCount(world), rcdSolverVariant_String(variant), threads, steps,
                  contacts / steps, sweeps, (double)rounds / steps, nonconverged, 1e3 * step_seconds,
                  1e3 * t.detect / steps, 1e3 * t.build / steps, 1e3 * t.solve / steps, 1e3 * t.closing / steps,
                  1e3 * t.residual / steps, 1e3 * t.integrate / steps, 1e3 * other / steps, 1e3 * measure_per_step,
-                 rcdWorld_GetMemoryBytes(world), max_overlap / diameter, settle_seconds, hours,
-                 rcdWorld_GetDef(world)->overlap_correction);
+                 rcdWorld_GetMemoryBytes(world), max_overlap / diameter, settle_seconds, hours);
         printf("%s\n", row);
         fflush(stdout);
         if (csv) {
@@ -297,11 +286,11 @@ static int measure_world(rcdWorld *world, const char *state, int steps, int wind
     return 0;
 }
 
-static int measure(const char *state, int steps, int windows, int threads, const char *variant_name,
-                   const char *correction, const char *label, const char *csv_path) {
+static int measure(const char *state, int steps, int windows, int threads, const char *variant_name, const char *label,
+                   const char *csv_path) {
     rcdWorld *world = load_world(state);
     if (!world) return 2;
-    const int status = measure_world(world, state, steps, windows, threads, variant_name, correction, label, csv_path);
+    const int status = measure_world(world, state, steps, windows, threads, variant_name, label, csv_path);
     rcdWorld_Destroy(world);
     return status;
 }
@@ -309,8 +298,7 @@ static int measure(const char *state, int steps, int windows, int threads, const
 int main(int argc, char **argv) {
     if (argc < 2) return usage();
     setvbuf(stdout, NULL, _IOLBF, 0); /* progress of a long prepare, also into a file */
-    const char *mode = argv[1], *out = NULL, *state = NULL, *variant = NULL, *correction = NULL, *label = "run",
-               *csv = NULL;
+    const char *mode = argv[1], *out = NULL, *state = NULL, *variant = NULL, *label = "run", *csv = NULL;
     int disks = 0, steps = 2000, windows = 1, threads = 1;
     uint64_t seed = 1;
     for (int a = 2; a < argc; a++) {
@@ -324,7 +312,6 @@ int main(int argc, char **argv) {
         else if (strcmp(opt, "--windows") == 0) windows = atoi(val);
         else if (strcmp(opt, "--threads") == 0) threads = atoi(val);
         else if (strcmp(opt, "--variant") == 0) variant = val;
-        else if (strcmp(opt, "--overlap-correction") == 0) correction = val;
         else if (strcmp(opt, "--label") == 0) label = val;
         else if (strcmp(opt, "--csv") == 0) csv = val;
         else return usage();
@@ -332,7 +319,7 @@ int main(int argc, char **argv) {
     if (strcmp(mode, "prepare") == 0) return disks > 0 && out ? prepare(disks, seed, out) : usage();
     if (strcmp(mode, "measure") == 0)
         return state && steps > 0 && windows > 0 && threads >= 0
-                   ? measure(state, steps, windows, threads, variant, correction, label, csv)
+                   ? measure(state, steps, windows, threads, variant, label, csv)
                    : usage();
     return usage();
 }

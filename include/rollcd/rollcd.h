@@ -137,9 +137,6 @@ typedef struct rcdWorldDef {
     int closing_rounds;          /* speculative rule: solves redone per step with the contacts the step
                                   * closed (default 8; 0: the first solve stands) */
     rcdRollingLever rolling_lever; /* disk-disk lever of the rolling law (default R_i + R_j) */
-    double overlap_correction;   /* after each step, overlaps of enforced contacts above this times
-                                  * their size R_i + R_j (R at a wall) are pushed back to it, moving
-                                  * positions only; 0: off (default) */
 } rcdWorldDef;
 
 /* Defaults: L = 10, walls at 0 and 10, top wall mass 1, no gravity,
@@ -237,9 +234,6 @@ rcdStatus rcdWorld_SetTimeStep(rcdWorld *world, double time_step);
 /* Changes the NLGS variant and its thread count (as in rcdWorldDef), e.g. to
  * compare variants on one packing. */
 rcdStatus rcdWorld_SetSolverVariant(rcdWorld *world, rcdSolverVariant variant, int threads);
-/* Another overlap correction (as in rcdWorldDef) for the steps to come,
- * e.g. to compare settings on one prepared state. */
-rcdStatus rcdWorld_SetOverlapCorrection(rcdWorld *world, double overlap_correction);
 
 /* Multiplies every disk velocity and the top wall's vertical velocity by
  * factor in [0, 1] (the imposed horizontal wall velocity stays). With 0 it is
@@ -294,9 +288,8 @@ rcdStatus rcdWorld_SaveState(const rcdWorld *world, uint8_t **image, size_t *siz
 rcdStatus rcdWorld_CreateFromState(const uint8_t *image, size_t size, rcdWorld **out);
 /* The format this library writes; it changes whenever the image layout
  * does. It reads that one and RCD_WORLD_STATE_OLDEST_VERSION to it: 4 added
- * the rolling lever, which every version 3 image had as R_i + R_j; 5 the
- * overlap correction, off in every earlier image. */
-enum { RCD_WORLD_STATE_VERSION = 5, RCD_WORLD_STATE_OLDEST_VERSION = 3 };
+ * the rolling lever, which every version 3 image had as R_i + R_j. */
+enum { RCD_WORLD_STATE_VERSION = 4, RCD_WORLD_STATE_OLDEST_VERSION = 3 };
 /* The format version an image declares, read from its header alone: -1
  * when it is not a world image. Tells an image of another rollcd from a
  * corrupt one. */

@@ -97,8 +97,7 @@ rcdStatus rcdWorld_Step(rcdWorld *w, rcdStepStats *stats_out) {
     rcdContacts_StoreImpulses(w);
     const double t2 = now_seconds();
 
-    bool finite = integrate_positions(w);
-    if (finite) rcdContacts_CorrectOverlaps(w);
+    const bool finite = integrate_positions(w);
     w->detection_valid = false;
     w->time += w->def.time_step;
     w->counters.steps++;

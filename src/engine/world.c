@@ -91,7 +91,6 @@ static rcdStatus validate_def(const rcdWorldDef *d) {
     if (!(isfinite(d->alert_distance) && d->alert_distance > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (!(isfinite(d->tolerance) && d->tolerance > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (d->max_sweeps < 1 || d->closing_rounds < 0) return RCD_ERR_INVALID_ARGUMENT;
-    if (!(d->overlap_correction >= 0.0 && d->overlap_correction < 1.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (!rcdContactRule_String(d->contact_rule)) return RCD_ERR_INVALID_ARGUMENT;
     if (!rcdRollingLever_String(d->rolling_lever)) return RCD_ERR_INVALID_ARGUMENT;
     if (!rcdSolverSettings_Valid(d->solver_variant, d->solver_threads)) return RCD_ERR_INVALID_ARGUMENT;
@@ -268,15 +267,6 @@ rcdStatus rcdWorld_SetSolverVariant(rcdWorld *w, rcdSolverVariant variant, int t
     if (variant != w->def.solver_variant) rcdSolverWorkspace_Free(w);
     w->def.solver_variant = variant;
     w->def.solver_threads = threads;
-    return RCD_OK;
-}
-
-rcdStatus rcdWorld_SetOverlapCorrection(rcdWorld *w, double overlap_correction) {
-    if (!w) return RCD_ERR_INVALID_ARGUMENT;
-    rcdWorldDef def = w->def;
-    def.overlap_correction = overlap_correction;
-    if (validate_def(&def) != RCD_OK) return RCD_ERR_INVALID_ARGUMENT;
-    w->def.overlap_correction = overlap_correction;
     return RCD_OK;
 }
 

@@ -173,11 +173,6 @@ static inline bool rcdContacts_ResidualStops(rcdWorld *world, double tolerance) 
     return stops;
 }
 
-/* overlap_correction.c: pushes the bodies of enforced contacts apart until
- * no overlap exceeds def.overlap_correction times the contact's size;
- * returns the largest overlap it removed (0 when off). */
-double rcdContacts_CorrectOverlaps(rcdWorld *world);
-
 /* solver_variants.c: the table of solver variants. */
 /* Sweeps with the world's solver variant. */
 void rcdContacts_Solve(rcdWorld *world, rcdStepStats *stats);

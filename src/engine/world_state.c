@@ -17,8 +17,7 @@ static const char STATE_MAGIC[8] = {'R', 'C', 'D', 'W', 'O', 'R', 'L', 'D'};
  * the thread count in the definition (version 1 images, which lack them,
  * are refused rather than read with guessed settings); 3 put
  * solver.closing_rounds there; 4 the rolling lever (a version 3 image is
- * read with R_i + R_j, the only lever then); 5 the overlap correction
- * (earlier images are read with it off, as they ran). */
+ * read with R_i + R_j, the only lever then). */
 enum { STATE_VERSION = RCD_WORLD_STATE_VERSION };
 
 static void put_def(rcdByteWriter *w, const rcdWorldDef *d) {
@@ -37,7 +36,6 @@ static void put_def(rcdByteWriter *w, const rcdWorldDef *d) {
     rcdBytes_PutInt(w, d->solver_threads);
     rcdBytes_PutInt(w, d->closing_rounds);
     rcdBytes_PutInt(w, d->rolling_lever);
-    rcdBytes_PutDouble(w, d->overlap_correction);
 }
 
 static rcdWorldDef get_def(rcdByteReader *r, int64_t version) {
@@ -74,7 +72,6 @@ static rcdWorldDef get_def(rcdByteReader *r, int64_t version) {
         if (lever < 0 || lever > RCD_LEVER_HARMONIC_MEAN) r->failed = true;
         else d.rolling_lever = (rcdRollingLever)lever;
     }
-    d.overlap_correction = version >= 5 ? rcdBytes_GetDouble(r) : 0.0;
     return d;
 }
 

@@ -129,9 +129,6 @@ static const KeySpec keys[] = {
     {"solver", "closing_rounds", KEY_INT, AT(world.closing_rounds), 0, 1000, false, "-",
      "speculative rule: times a step is solved again with the contacts it closed without enforcing them "
      "(0: never, the step as first solved); docs/MODEL.md"},
-    {"solver", "overlap_correction", KEY_DOUBLE, AT(world.overlap_correction), 0, 0.1, false, "-",
-     "after each step, overlaps of enforced contacts above this times their size R_i + R_j (R at a wall) "
-     "are pushed back to it by moving the disks, velocities untouched; 0: off; docs/MODEL.md"},
     {"solver", "threads", KEY_INT, AT(world.solver_threads), 0, RCD_SOLVER_MAX_THREADS, false, "-",
      "threads of the coloured variants (same results for any count; 1 by default: two threads pay off only "
      "from about 10^4 disks, docs/PERFORMANCE.md); 0: OpenMP's default (OMP_NUM_THREADS, else every core)"},
