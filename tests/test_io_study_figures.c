@@ -164,10 +164,36 @@ int main(void) {
     }
     CHECK(rcdStudyFigure_Partial(&def, "none", &grid, open_pq, 4, &open_q, 0.4, 0.1, message, sizeof message) ==
           RCD_ERR_INVALID_ARGUMENT);
-    CHECK(strstr(message, "no value on the cuts") != NULL);
+    CHECK(strstr(message, "fewer than two cases") != NULL);
     const rcdStudyFigureSet open_set = {grid, &open_q, &kq, &q, &q, &kq, open_pq, 4, 0.4, 0.1};
     def.render = false;
     CHECK_OK(rcdStudyFigure_RenderAll(&def, &open_set, &drawn, message, sizeof message));
+    CHECK(drawn == 6);
+
+    /* A study of chosen pairs: one case on the cut at mu_r = 0.1 and none
+     * on the one at mu_s = 0.4. A panel of one point has no abscissa range
+     * (gnuplot refused it: "x range is invalid"): refused alone, skipped in
+     * the set, which draws the rest. */
+    double pair_value[NS * NR], pair_parts[4][NS * NR];
+    for (int n = 0; n < NS * NR; n++) {
+        pair_value[n] = NAN;
+        for (int p = 0; p < 4; p++) pair_parts[p][n] = NAN;
+    }
+    for (int n = 0; n < 2; n++) { /* (0.2, 0.1) and its mirror-like neighbour (0.6, 0.05) */
+        const int i = n == 0 ? 1 : 3, j = n == 0 ? 2 : 1;
+        pair_value[i * NR + j] = plane(mu_s[i], mu_r[j]);
+        for (int p = 0; p < 4; p++) pair_parts[p][i * NR + j] = parts[p][i * NR + j];
+    }
+    const rcdStudyQuantity pair_q = {"mu_star", "μ^*", pair_value, error};
+    rcdStudyQuantity pair_pq[4];
+    for (int p = 0; p < 4; p++) pair_pq[p] = (rcdStudyQuantity){"part", "part", pair_parts[p], NULL};
+    def.render = true;
+    CHECK(rcdStudyFigure_Partial(&def, "pairs_partial", &grid, pair_pq, 4, &pair_q, 0.4, 0.1, message,
+                                 sizeof message) == RCD_ERR_INVALID_ARGUMENT);
+    CHECK(strstr(message, "fewer than two cases") != NULL);
+    CHECK(!exists(folder, "pairs_partial", ".gp"));
+    const rcdStudyFigureSet pair_set = {grid, &pair_q, &kq, &pair_q, &pair_q, &kq, pair_pq, 4, 0.4, 0.1};
+    CHECK_OK(rcdStudyFigure_RenderAll(&def, &pair_set, &drawn, message, sizeof message));
     CHECK(drawn == 6);
 
     /* Refusals. */

@@ -47,14 +47,19 @@ static double error_at(const rcdStudyQuantity *q, const rcdStudyGrid *g, int i, 
     return q && q->error ? q->error[i * g->mu_r_count + j] : NAN;
 }
 
-/* Whether a cut has a value: along mu_s at the mu_r of index `fixed`, or
- * along mu_r at the mu_s of index `fixed`. gnuplot refuses a plot whose
- * curves are all undefined, which a study still running has on its cuts. */
-static bool cut_filled(const rcdStudyQuantity *q, const rcdStudyGrid *g, bool along_mu_s, int fixed) {
+/* The cases with a value on a cut: along mu_s at the mu_r of index
+ * `fixed`, or along mu_r at the mu_s of index `fixed`. */
+static int cut_points(const rcdStudyQuantity *q, const rcdStudyGrid *g, bool along_mu_s, int fixed) {
     const int count = along_mu_s ? g->mu_s_count : g->mu_r_count;
-    for (int k = 0; k < count; k++)
-        if (isfinite(along_mu_s ? at(q, g, k, fixed) : at(q, g, fixed, k))) return true;
-    return false;
+    int points = 0;
+    for (int k = 0; k < count; k++) points += isfinite(along_mu_s ? at(q, g, k, fixed) : at(q, g, fixed, k));
+    return points;
+}
+
+/* Whether a cut has a value. gnuplot refuses a plot whose curves are all
+ * undefined, which a study still running has on its cuts. */
+static bool cut_filled(const rcdStudyQuantity *q, const rcdStudyGrid *g, bool along_mu_s, int fixed) {
+    return cut_points(q, g, along_mu_s, fixed) > 0;
 }
 
 /* Cell edges: halfway to the neighbours, half a spacing past the ends. */
@@ -347,16 +352,18 @@ static int nearest(const double *values, int count, double wanted) {
     return best;
 }
 
-/* Which panels have a case: (a) along mu_r at mu_s[fixed_s], (b) along mu_s
- * at mu_r[fixed_r]. A panel without one is left out; its block stays in the
- * data, empty. */
+/* Which panels can be drawn: (a) along mu_r at mu_s[fixed_s], (b) along
+ * mu_s at mu_r[fixed_r], each once some quantity has two cases on it. A
+ * panel of one case has no abscissa range (gnuplot refuses it) and shows
+ * no trend: a study of chosen pairs has at most one case on most cuts. A
+ * panel left out keeps its block in the data. */
 static void partial_panels(const rcdStudyGrid *grid, const rcdStudyQuantity *parts, int part_count,
                            const rcdStudyQuantity *total, int fixed_s, int fixed_r, bool *panel_a, bool *panel_b) {
     *panel_a = *panel_b = false;
     for (int p = -1; p < part_count; p++) {
         const rcdStudyQuantity *q = p < 0 ? total : &parts[p];
-        *panel_a = *panel_a || (grid->mu_r_count >= 2 && cut_filled(q, grid, false, fixed_s));
-        *panel_b = *panel_b || (grid->mu_s_count >= 2 && cut_filled(q, grid, true, fixed_r));
+        *panel_a = *panel_a || cut_points(q, grid, false, fixed_s) >= 2;
+        *panel_b = *panel_b || cut_points(q, grid, true, fixed_r) >= 2;
     }
 }
 
@@ -383,7 +390,7 @@ rcdStatus rcdStudyFigure_Partial(const rcdFigureDef *def, const char *name, cons
     partial_panels(grid, parts, part_count, total, fixed_s, fixed_r, &panel_a, &panel_b);
     if (!panel_a && !panel_b)
         return rcdPlot_Fail(&report, RCD_ERR_INVALID_ARGUMENT,
-                    "figure '%s': no value on the cuts at mu_s = %.4g and at mu_r = %.4g", name,
+                    "figure '%s': fewer than two cases on the cut at mu_s = %.4g and on the one at mu_r = %.4g", name,
                     grid->mu_s[fixed_s], grid->mu_r[fixed_r]);
     rcdPlotText dat, gp;
     rcdPlotText_Init(&dat);
