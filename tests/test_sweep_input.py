@@ -116,15 +116,16 @@ def main():
               "mirrored case names")
         check("  mus0.40_mur0.40_r0\n" not in text, "mirror adds no diagonal twin")
         # The mirror: none for a pair on the diagonal or one whose mirror is
-        # given too, each right after its pair (the Slurm list is in grid
-        # order, the run order is checked by test_sweep_runs.py).
+        # given too, each right after its pair: the Slurm list is in the
+        # runners' order, the pairs' own (test_sweep_runs.py checks the local
+        # runner's).
         with open(os.path.join(work, "mirror.ini"), "w") as f:
             f.write("[study]\npairs = 0.3 0.3, 0.1 0.2, 0.2 0.1, 0.4 0\nmirror = 1\n")
         result = run(["sweep", "mirror.ini", "-o", os.path.join(work, "mirror"), "--emit-slurm"], work)
         text = open(os.path.join(work, "mirror", "sweep.slurm")).read() if result.returncode == 0 else ""
         names = re.findall(r"^  (mus\S+)$", text, re.M)
-        check(names == ["mus0.00_mur0.40_r0", "mus0.10_mur0.20_r0", "mus0.20_mur0.10_r0", "mus0.30_mur0.30_r0",
-                        "mus0.40_mur0.00_r0"], f"mirror: five cases, no twin of the diagonal or of a given mirror: {names} {result.stderr}")
+        check(names == ["mus0.30_mur0.30_r0", "mus0.10_mur0.20_r0", "mus0.20_mur0.10_r0", "mus0.40_mur0.00_r0",
+                        "mus0.00_mur0.40_r0"], f"mirror: five cases, no twin of the diagonal or of a given mirror: {names} {result.stderr}")
         s1_s2 = os.path.join(SOURCE, "examples", "study_s1_s2_1e-4.ini")
         result = run(["sweep", s1_s2, "-o", os.path.join(work, "s1_s2"), "--emit-slurm"], work)
         text = open(os.path.join(work, "s1_s2", "sweep.slurm")).read() if result.returncode == 0 else ""

@@ -110,8 +110,13 @@ static int emit_slurm(const rcdStudy *study, const char *self) {
     shell_word(f, study_path);
     fprintf(f, "\nout=");
     shell_word(f, out_path);
-    fprintf(f, "\n# Case folders under $out/cases, by array index.\ncases=(\n");
-    for (int k = 0; k < study->plan.case_count; k++) fprintf(f, "  %s\n", study->plan.cases[k].name);
+    /* In the runners' order (rcdStudyPlan.run_order): Slurm starts an
+     * array's tasks by index, so a cluster fills a map coarse level first,
+     * and a study of pairs in the order given, as a local run does. */
+    fprintf(f, "\n# Case folders under $out/cases, by array index (the order the local runners start them).\n"
+               "cases=(\n");
+    for (int k = 0; k < study->plan.case_count; k++)
+        fprintf(f, "  %s\n", study->plan.cases[study->plan.run_order[k]].name);
     fprintf(f, ")\n");
     fprintf(f, ": \"${SLURM_ARRAY_TASK_ID:?submit this script with sbatch: it is a job array}\"\n");
     fprintf(f, "exec \"$rollcd\" sweep \"$study\" -o \"$out\" --case \"${cases[$SLURM_ARRAY_TASK_ID]}\"\n");
