@@ -23,7 +23,8 @@ RESULTS = os.path.join(SOURCE, "results", "estrada2008-reduced", "cases")
 # Keys the finished cases' binary did not have, with the values that keep
 # its behaviour (docs/LAB.md: 0 and 'solver' mean the solver's own).
 ADDED_SINCE = {"sample.settle_max_sweeps": "0", "sample.settle_time_step": "0", "sample.settle_variant": "solver",
-               "output.progress_seconds": "60", "material.rolling_lever": "sum"}
+               "output.progress_seconds": "60", "material.rolling_lever": "sum",
+               "solver.overlap_relaxation": "0", "solver.overlap_slop": "0.0002"}
 NOT_READ = {"solver.threads"}
 # Keys retired since, at the old default the finished cases hold, and their
 # replacements at the default that the config reader gives them for it

@@ -65,6 +65,7 @@ static void test_resume_is_exact(void) {
     rcdWorldDef wdef = rcdDefaultWorldDef();
     wdef.mu_s = 0.4;
     wdef.mu_r = 0.1;
+    wdef.overlap_relaxation = 0.01; /* saved and restored with the rest of the definition */
     rcdWorld *world = NULL;
     rcdPackingReport rep;
     CHECK_OK(rcdPacking_Create(&pdef, wdef, &world, &rep));
@@ -128,27 +129,46 @@ static void test_resume_is_exact(void) {
         }
     }
 
-    /* A version 3 image (no lever: the 8 bytes after the header, 16
-     * doubles and 7 integers; re-sealed with its checksum) is read with the
-     * lever R_i + R_j, and saved again as this version's image; a lever out
-     * of range is refused. */
+    /* Older images: version 3 lacks the lever and the overlap relaxation
+     * with its slop (the 8, 16 and 24 bytes after the header, 16 doubles and
+     * 7 integers), version 4 the relaxation and slop. Each, re-sealed with
+     * its checksum, is read as it ran (lever R_i + R_j, relaxation off) and
+     * saved again as this version's image with those values; a lever out of
+     * range is refused. */
     {
-        enum { LEVER_OFFSET = 8 + 8 + 16 * 8 + 7 * 8 };
-        uint8_t *v3 = malloc(saver.size);
-        if (v3) {
-            memcpy(v3, saver.image, LEVER_OFFSET);
-            memcpy(v3 + LEVER_OFFSET, saver.image + LEVER_OFFSET + 8, saver.size - LEVER_OFFSET - 8);
-            const int64_t version = 3;
-            memcpy(v3 + 8, &version, sizeof version);
-            const uint64_t sum = rcdBytes_Checksum(v3, saver.size - 16);
-            memcpy(v3 + saver.size - 16, &sum, 8);
-            rcdWorld *w = NULL;
-            CHECK_OK(rcdWorld_CreateFromState(v3, saver.size - 8, &w));
-            if (w) CHECK(rcdWorld_GetDef(w)->rolling_lever == RCD_LEVER_SUM);
-            check_saves_as(w, saver.image, saver.size);
-            rcdWorld_Destroy(w);
-            free(v3);
+        enum { LEVER_OFFSET = 8 + 8 + 16 * 8 + 7 * 8, RELAXATION_OFFSET = LEVER_OFFSET + 8 };
+        uint8_t *expected = malloc(saver.size);
+        if (expected) {
+            memcpy(expected, saver.image, saver.size);
+            const int64_t lever = RCD_LEVER_SUM;
+            const double relaxation = 0.0, slop = rcdDefaultWorldDef().overlap_slop;
+            memcpy(expected + LEVER_OFFSET, &lever, 8);
+            memcpy(expected + RELAXATION_OFFSET, &relaxation, 8);
+            memcpy(expected + RELAXATION_OFFSET + 8, &slop, 8);
+            const uint64_t sum = rcdBytes_Checksum(expected, saver.size - 8);
+            memcpy(expected + saver.size - 8, &sum, 8);
         }
+        for (int64_t version = 3; version <= 4 && expected; version++) {
+            const size_t missing = version == 3 ? 24 : 16, kept = version == 3 ? LEVER_OFFSET : RELAXATION_OFFSET;
+            uint8_t *old = malloc(saver.size);
+            if (!old) continue;
+            memcpy(old, saver.image, kept);
+            memcpy(old + kept, saver.image + kept + missing, saver.size - kept - missing);
+            memcpy(old + 8, &version, sizeof version);
+            const size_t size = saver.size - missing;
+            const uint64_t sum = rcdBytes_Checksum(old, size - 8);
+            memcpy(old + size - 8, &sum, 8);
+            rcdWorld *w = NULL;
+            CHECK_OK(rcdWorld_CreateFromState(old, size, &w));
+            if (w) {
+                CHECK(rcdWorld_GetDef(w)->rolling_lever == RCD_LEVER_SUM);
+                CHECK(rcdWorld_GetDef(w)->overlap_relaxation == 0.0);
+            }
+            check_saves_as(w, expected, saver.size);
+            rcdWorld_Destroy(w);
+            free(old);
+        }
+        free(expected);
         uint8_t *bad = malloc(saver.size);
         if (bad) {
             memcpy(bad, saver.image, saver.size);
@@ -186,7 +206,7 @@ static void test_resume_is_exact(void) {
         /* Tampered but re-sealed: a negative radius of the first disk (its
          * fourth value, after the header, definition, time, counters, walls,
          * flags and disk count) is caught by the content checks. */
-        const size_t radius_offset = 8 + 8 + 24 * 8 + 8 + 5 * 8 + 10 * 8 + 2 * 8 + 8 + 3 * 8;
+        const size_t radius_offset = 8 + 8 + 26 * 8 + 8 + 5 * 8 + 10 * 8 + 2 * 8 + 8 + 3 * 8;
         memcpy(copy, saver.image, saver.size);
         double radius;
         memcpy(&radius, copy + radius_offset, sizeof radius);

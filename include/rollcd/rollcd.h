@@ -137,6 +137,12 @@ typedef struct rcdWorldDef {
     int closing_rounds;          /* speculative rule: solves redone per step with the contacts the step
                                   * closed (default 8; 0: the first solve stands) */
     rcdRollingLever rolling_lever; /* disk-disk lever of the rolling law (default R_i + R_j) */
+    double overlap_relaxation;   /* speculative rule: an enforced contact overlapping by more than
+                                  * overlap_slop times its size R_i + R_j (R at a wall) must open at
+                                  * this fraction of the excess a step, u_n >= beta (delta - slop)/dt;
+                                  * 0: off (default) */
+    double overlap_slop;         /* the overlap, in units of the contact's size, left alone by
+                                  * overlap_relaxation (default 2e-4) */
 } rcdWorldDef;
 
 /* Defaults: L = 10, walls at 0 and 10, top wall mass 1, no gravity,
@@ -288,8 +294,9 @@ rcdStatus rcdWorld_SaveState(const rcdWorld *world, uint8_t **image, size_t *siz
 rcdStatus rcdWorld_CreateFromState(const uint8_t *image, size_t size, rcdWorld **out);
 /* The format this library writes; it changes whenever the image layout
  * does. It reads that one and RCD_WORLD_STATE_OLDEST_VERSION to it: 4 added
- * the rolling lever, which every version 3 image had as R_i + R_j. */
-enum { RCD_WORLD_STATE_VERSION = 4, RCD_WORLD_STATE_OLDEST_VERSION = 3 };
+ * the rolling lever, which every version 3 image had as R_i + R_j; 5 the
+ * overlap relaxation, off in every earlier image. */
+enum { RCD_WORLD_STATE_VERSION = 5, RCD_WORLD_STATE_OLDEST_VERSION = 3 };
 /* The format version an image declares, read from its header alone: -1
  * when it is not a world image. Tells an image of another rollcd from a
  * corrupt one. */

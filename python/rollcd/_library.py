@@ -106,7 +106,7 @@ class WorldDef(ctypes.Structure):
                 ("wall_mu_s", c_double), ("wall_mu_r", c_double), ("alert_distance", c_double),
                 ("tolerance", c_double), ("max_sweeps", c_int), ("warm_start", c_bool), ("contact_rule", c_int),
                 ("solver_variant", c_int), ("solver_threads", c_int), ("closing_rounds", c_int),
-                ("rolling_lever", c_int)]
+                ("rolling_lever", c_int), ("overlap_relaxation", c_double), ("overlap_slop", c_double)]
 
 
 class PackingDef(ctypes.Structure):

@@ -68,11 +68,19 @@ static double speculative_margin(const rcdWorld *w) {
 
 /* The closing speed a contact may keep: g'/dt for an open speculative
  * contact, 0 otherwise (closed within the activation tolerance, as for the
- * enforcement itself). normal_velocity is u_n at the start of the step. */
+ * enforcement itself). normal_velocity is u_n at the start of the step.
+ * An overlap beyond the slop must open instead, at overlap_relaxation times
+ * its excess a step: the law itself removes no overlap, and a solve
+ * stopped at its tolerance lets long-lived contacts creep shut (docs/MODEL.md,
+ * "Overlap creep"). A small fraction only balances that creep; a whole
+ * one (the gap rule, "Tried and not kept") throws disks apart. */
 static double normal_bias(const rcdWorld *w, double gap, double normal_velocity, double size) {
     if (w->def.contact_rule != RCD_CONTACT_RULE_SPECULATIVE) return 0.0;
     const double anticipated = anticipated_gap(w, gap, normal_velocity);
-    return anticipated > ACTIVATION_TOLERANCE * size ? anticipated / w->def.time_step : 0.0;
+    if (anticipated > ACTIVATION_TOLERANCE * size) return anticipated / w->def.time_step;
+    const double excess = anticipated + w->def.overlap_slop * size;
+    if (w->def.overlap_relaxation > 0.0 && excess < 0.0) return w->def.overlap_relaxation * excess / w->def.time_step;
+    return 0.0;
 }
 
 rcdStatus rcdContacts_Detect(rcdWorld *w, bool *rebuilt) {

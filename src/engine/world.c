@@ -58,6 +58,8 @@ rcdWorldDef rcdDefaultWorldDef(void) {
         .solver_variant = RCD_SOLVER_COLOURED_ACCELERATED,
         .solver_threads = 1,
         .closing_rounds = 8,
+        .overlap_relaxation = 0.0,
+        .overlap_slop = 2e-4,
     };
     return def;
 }
@@ -91,6 +93,8 @@ static rcdStatus validate_def(const rcdWorldDef *d) {
     if (!(isfinite(d->alert_distance) && d->alert_distance > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (!(isfinite(d->tolerance) && d->tolerance > 0.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (d->max_sweeps < 1 || d->closing_rounds < 0) return RCD_ERR_INVALID_ARGUMENT;
+    if (!(d->overlap_relaxation >= 0.0 && d->overlap_relaxation <= 1.0)) return RCD_ERR_INVALID_ARGUMENT;
+    if (!(d->overlap_slop >= 0.0 && d->overlap_slop < 1.0)) return RCD_ERR_INVALID_ARGUMENT;
     if (!rcdContactRule_String(d->contact_rule)) return RCD_ERR_INVALID_ARGUMENT;
     if (!rcdRollingLever_String(d->rolling_lever)) return RCD_ERR_INVALID_ARGUMENT;
     if (!rcdSolverSettings_Valid(d->solver_variant, d->solver_threads)) return RCD_ERR_INVALID_ARGUMENT;

@@ -17,7 +17,8 @@ static const char STATE_MAGIC[8] = {'R', 'C', 'D', 'W', 'O', 'R', 'L', 'D'};
  * the thread count in the definition (version 1 images, which lack them,
  * are refused rather than read with guessed settings); 3 put
  * solver.closing_rounds there; 4 the rolling lever (a version 3 image is
- * read with R_i + R_j, the only lever then). */
+ * read with R_i + R_j, the only lever then); 5 the overlap relaxation and
+ * its slop (earlier images are read with it off, as they ran). */
 enum { STATE_VERSION = RCD_WORLD_STATE_VERSION };
 
 static void put_def(rcdByteWriter *w, const rcdWorldDef *d) {
@@ -36,6 +37,8 @@ static void put_def(rcdByteWriter *w, const rcdWorldDef *d) {
     rcdBytes_PutInt(w, d->solver_threads);
     rcdBytes_PutInt(w, d->closing_rounds);
     rcdBytes_PutInt(w, d->rolling_lever);
+    rcdBytes_PutDouble(w, d->overlap_relaxation);
+    rcdBytes_PutDouble(w, d->overlap_slop);
 }
 
 static rcdWorldDef get_def(rcdByteReader *r, int64_t version) {
@@ -72,6 +75,9 @@ static rcdWorldDef get_def(rcdByteReader *r, int64_t version) {
         if (lever < 0 || lever > RCD_LEVER_HARMONIC_MEAN) r->failed = true;
         else d.rolling_lever = (rcdRollingLever)lever;
     }
+    const rcdWorldDef defaults = rcdDefaultWorldDef();
+    d.overlap_relaxation = version >= 5 ? rcdBytes_GetDouble(r) : 0.0;
+    d.overlap_slop = version >= 5 ? rcdBytes_GetDouble(r) : defaults.overlap_slop;
     return d;
 }
 

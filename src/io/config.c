@@ -129,6 +129,12 @@ static const KeySpec keys[] = {
     {"solver", "closing_rounds", KEY_INT, AT(world.closing_rounds), 0, 1000, false, "-",
      "speculative rule: times a step is solved again with the contacts it closed without enforcing them "
      "(0: never, the step as first solved); docs/MODEL.md"},
+    {"solver", "overlap_relaxation", KEY_DOUBLE, AT(world.overlap_relaxation), 0, 1, false, "-",
+     "speculative rule: an enforced contact overlapping by more than solver.overlap_slop times its size "
+     "R_i + R_j (R at a wall) must open at this fraction of the excess a step, against the overlap creep of "
+     "long-lived contacts; 0: off; docs/MODEL.md"},
+    {"solver", "overlap_slop", KEY_DOUBLE, AT(world.overlap_slop), 0, 0.1, false, "-",
+     "the overlap, in units of the contact's size, that solver.overlap_relaxation leaves alone"},
     {"solver", "threads", KEY_INT, AT(world.solver_threads), 0, RCD_SOLVER_MAX_THREADS, false, "-",
      "threads of the coloured variants (same results for any count; 1 by default: two threads pay off only "
      "from about 10^4 disks, docs/PERFORMANCE.md); 0: OpenMP's default (OMP_NUM_THREADS, else every core)"},
