@@ -139,8 +139,8 @@ typedef struct rcdWorldDef {
     rcdRollingLever rolling_lever; /* disk-disk lever of the rolling law (default R_i + R_j) */
     double overlap_relaxation;   /* speculative rule: an enforced contact overlapping by more than
                                   * overlap_slop times its size R_i + R_j (R at a wall) must open at
-                                  * this fraction of the excess a step, u_n >= beta (delta - slop)/dt;
-                                  * 0: off (default) */
+                                  * this fraction of the excess a step, u_n >= beta (delta - slop)/dt
+                                  * (default 1e-3; 0: off) */
     double overlap_slop;         /* the overlap, in units of the contact's size, left alone by
                                   * overlap_relaxation (default 2e-4) */
 } rcdWorldDef;

@@ -58,7 +58,7 @@ rcdWorldDef rcdDefaultWorldDef(void) {
         .solver_variant = RCD_SOLVER_COLOURED_ACCELERATED,
         .solver_threads = 1,
         .closing_rounds = 8,
-        .overlap_relaxation = 0.0,
+        .overlap_relaxation = 1e-3,
         .overlap_slop = 2e-4,
     };
     return def;
