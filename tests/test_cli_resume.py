@@ -139,14 +139,18 @@ def main():
         for k, at_rows in enumerate([0] + sorted(rng.randint(1, total_rows - 2) for _ in range(2))):
             folder = os.path.join(work, f"kill{k}")
             stop_at(["shear"] + SETTINGS + ["-o", folder], folder, at_rows, folder + ".kill.log")
-            print(f"kill {k} at row {at_rows} of {total_rows}: checkpoint "
-                  f"{'present' if os.path.exists(os.path.join(folder, 'checkpoint.h5')) else 'absent'}")
+            # The sample line is printed before the checkpoint after
+            # settling is written: a kill between the two leaves the line
+            # but no checkpoint, and the resume settles again on its own
+            # clock. Only a resumed checkpoint carries the first settling.
+            had_checkpoint = os.path.exists(os.path.join(folder, "checkpoint.h5"))
+            print(f"kill {k} at row {at_rows} of {total_rows}: checkpoint {'present' if had_checkpoint else 'absent'}")
             if k == 2:
                 # Killed again while resuming, a few rows later.
                 stop_at(["resume", folder], folder, min(at_rows + 3, total_rows - 1), folder + ".kill2.log")
             code = run(["resume", folder], folder + ".resume.log")
             check(code == 0, f"kill {k}: resume exits 0 (got {code})")
-            compare(reference, folder, f"kill {k}", folder + ".kill.log")
+            compare(reference, folder, f"kill {k}", folder + ".kill.log" if had_checkpoint else None)
 
         # Killed after the last step, between renaming the series to
         # timeseries.csv and writing summary.json: the folder has a
