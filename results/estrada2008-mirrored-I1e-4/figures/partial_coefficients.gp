@@ -26,12 +26,12 @@ set grid
 set key top left
 set offsets graph 0.04, graph 0.04, 0, 0
 set ylabel 'μ^* and its parts'
-set xlabel 'μ_s'
-set title 'μ_r = 0.1'
-plot datafile index 1 using 1:2:3 with yerrorlines lt 2 title 'sliding, not rolling', \
-     datafile index 1 using 1:4:5 with yerrorlines lt 3 title 'rolling, not sliding', \
-     datafile index 1 using 1:6:7 with yerrorlines lt 4 title 'sliding and rolling', \
-     datafile index 1 using 1:8:9 with yerrorlines lt 5 title 'neither', \
-     datafile index 1 using 1:10:11 with yerrorlines lt 1 lw 2.5 title 'μ^*'
+set xlabel 'μ_r'
+set title 'μ_s = 0.4'
+plot datafile index 0 using 1:2:3 with yerrorlines lt 2 title 'sliding, not rolling', \
+     datafile index 0 using 1:4:5 with yerrorlines lt 3 title 'rolling, not sliding', \
+     datafile index 0 using 1:6:7 with yerrorlines lt 4 title 'sliding and rolling', \
+     datafile index 0 using 1:8:9 with yerrorlines lt 5 title 'neither', \
+     datafile index 0 using 1:10:11 with yerrorlines lt 1 lw 2.5 title 'μ^*'
 set output
 }
