@@ -26,6 +26,16 @@ STRIPE_K = 0.5
 LEVEL = 5e-4
 
 
+# The fits the article quotes for its two packings (Sec. V A, Eqs. 14-16);
+# the torque is defined only where mu_r > 0.
+PDF_KEYS = ("alpha_n", "beta_n", "alpha_t", "beta_t", "alpha_m", "beta_m")
+PDF_NAMES = {"alpha_n": "αn", "beta_n": "βn", "alpha_t": "αt", "beta_t": "βt", "alpha_m": "αM", "beta_m": "βM"}
+ARTICLE_PDF = {
+    "S1": {"alpha_n": -0.17, "beta_n": 1.8, "alpha_t": 0.17, "beta_t": 1.1},
+    "S2": {"alpha_n": 0.37, "beta_n": 0.81, "alpha_t": 0.52, "beta_t": 0.57, "alpha_m": 0.66, "beta_m": 0.49},
+}
+
+
 def number(text):
     try:
         value = float(text)
@@ -250,6 +260,34 @@ def report(path):
             say(f"- μr = {r:g}: ξ0 = 0 at μs = {', '.join(f'{s:g}' for s in at)}")
     say("")
     say(map_table(grid, "xi0", 2))
+
+    say("\n### Force and torque PDFs (article: Eqs. 14–16, Figs. 14–16)\n")
+    say("α: the power law below the mean, P ∝ x^−α; β: the exponential above it, P ∝ exp(β(1 − x)); x is the"
+        " force (or torque) over its mean, pooled over the steady frames (docs/ANALYSIS.md).\n")
+    say("| packing | | αn | βn | αt | βt | αM | βM |")
+    say("|---|---|---|---|---|---|---|---|")
+    for name, (s, r) in (("S1", (0.4, 0.0)), ("S2", (0.7, 0.5))):
+        article = ARTICLE_PDF[name]
+        say(f"| {name} ({s:g}, {r:g}) | article | " + " | ".join(fmt(article.get(k, math.nan), 2) for k in PDF_KEYS)
+            + " |")
+        here = [value(grid, s, r, k) for k in PDF_KEYS]
+        say(f"| | this table | " + (" | ".join(fmt(x, 2) for x in here) if (round(s, 9), round(r, 9)) in grid
+                                      else "not in this table | | | | |") + " |")
+    say("")
+    for key in PDF_KEYS:
+        plain = [value(grid, s, r, key) for (s, r) in grid if r == 0]
+        rolling = [value(grid, s, r, key) for (s, r) in grid if r > 0]
+        plain = [x for x in plain if not math.isnan(x)]
+        rolling = [x for x in rolling if not math.isnan(x)]
+        parts = [f"{label}: {min(xs):.2f}–{max(xs):.2f}, mean {sum(xs) / len(xs):.2f} ({len(xs)} points)"
+                 for label, xs in (("μr = 0", plain), ("μr > 0", rolling)) if xs]
+        if parts:
+            say(f"- {PDF_NAMES[key]}: " + "; ".join(parts))
+    if any(not math.isnan(value(grid, s, r, "beta_n")) for (s, r) in grid):
+        say("\nβn (the article: 1.8 at S1, 0.81 at S2, so broader with rolling resistance):\n")
+        say(map_table(grid, "beta_n", 2))
+        say("\nαn (the article: −0.17 at S1, 0.37 at S2):\n")
+        say(map_table(grid, "alpha_n", 2))
 
     say("\n### Solver\n")
     overlaps = [(value(grid, s, r, "max_overlap"), s, r) for (s, r) in grid]

@@ -74,7 +74,10 @@ save() {
     name=$(basename "$dir")
     keep="$results/cases/$name"
     if [ -f "$dir/summary.json" ]; then
-      files="case.ini config.ini summary.json timeseries.csv log.txt"
+      # The pooled PDFs behind a case's alpha and beta (docs/ANALYSIS.md), so
+      # that their fits can be checked without rerunning it.
+      files="case.ini config.ini summary.json timeseries.csv log.txt figures/pdf_normal.dat"
+      files="$files figures/pdf_tangential.dat figures/pdf_torque.dat"
       rm -f "$keep/checkpoint.h5" "$keep/timeseries.csv.partial"
     elif [ -f "$dir/checkpoint.h5" ]; then
       files="case.ini config.ini log.txt checkpoint.h5 timeseries.csv.partial"
@@ -83,7 +86,7 @@ save() {
     fi
     mkdir -p "$keep"
     for file in $files; do
-      [ -f "$dir/$file" ] && cp "$dir/$file" "$keep/$file"
+      if [ -f "$dir/$file" ]; then cp "$dir/$file" "$keep/$(basename "$file")"; fi
     done
   done
   "$rollcd" sweep "$study" -o "$out" --collect > /dev/null || true

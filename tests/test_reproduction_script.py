@@ -21,7 +21,7 @@ SCRIPT = os.path.join(SOURCE, "scripts", "reproduction.py")
 
 def write_table(path):
     columns = ["case", "mu_s", "mu_r", "replica", "seed", "status", "mu_star", "mu_star_error", "k", "nu_star",
-               "xi0", "max_overlap", "wall_time_s", "rollcd_version", "error"]
+               "xi0", "max_overlap", "wall_time_s", "rollcd_version", "beta_n", "error"]
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(columns)
@@ -33,7 +33,8 @@ def write_table(path):
                 k = max(-1.0, min(1.0, 4.0 * (r - s)))
                 xi0 = 0.0 if s >= 0.6 - 1e-9 and r >= 0.25 - 1e-9 else 0.5
                 row = [f"mus{s:.2f}_mur{r:.2f}_r0", s, r, 0, 1, "pending" if pending else "done"]
-                row += [""] * 8 if pending else [mu, 0.01, k, 0.8 - 0.5 * s - 0.4 * r, xi0, 1e-4 * (1 + i), 600, "0.1.0 (abc)"]
+                row += [""] * 9 if pending else [mu, 0.01, k, 0.8 - 0.5 * s - 0.4 * r, xi0, 1e-4 * (1 + i), 600, "0.1.0 (abc)",
+                                                 1.8 - s - r]
                 w.writerow(row + [""])
 
 
@@ -71,8 +72,17 @@ def main():
         # columns the table lacks are dashes.
         "| 0.4 | 0.1 | 0.400 ± 0.010 | — | -1.00 | — | 0.560 | 0.50 | 9.0e-04 | — | — | 600 |",
     ]
+    # beta_n = 1.8 - mu_s - mu_r; the other exponents are not in the table.
+    expected += [
+        "| S1 (0.4, 0) | article | -0.17 | 1.80 | 0.17 | 1.10 | — | — |",
+        "| | this table | — | 1.40 | — | — | — | — |",
+        "| | this table | — | 0.60 | — | — | — | — |",
+        # mu_r = 0: 1.8 - mu_s over the 17 mu_s; mu_r > 0: down to 1.8 - 0.8 - 0.55 (0.8, 0.6 pending).
+        "- βn: μr = 0: 1.00–1.80, mean 1.40 (17 points); μr > 0: 0.45–1.75, mean",
+    ]
     for line in expected:
         check(line in text, f"report has {line!r}")
+    check("- αn:" not in text, "no range line for an exponent the table lacks")
     # Symmetry: mu*(a, b) - mu*(b, a) is known for every mirrored pair.
     check("mean signed (larger μs minus larger μr)" in text, "symmetry section filled")
     # 0.05 apart: mu*(s + 0.05, s) - mu*(s, s + 0.05) = 0.5 [min(s + 0.05, 0.3) - min(s, 0.3)]

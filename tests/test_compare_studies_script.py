@@ -1,0 +1,80 @@
+#!/usr/bin/python3
+"""scripts/compare_studies.py on two synthetic study tables whose paired
+differences are known. Run by ctest; standard library only."""
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+
+from checks import check, failures
+
+SOURCE = os.environ.get("ROLLCD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), ".."))
+SCRIPT = os.path.join(SOURCE, "scripts", "compare_studies.py")
+COLUMNS = ["case", "mu_s", "mu_r", "replica", "seed", "status", "mu_star", "xi0", "beta_n", "rollcd_version"]
+
+
+def write(path, rows):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(COLUMNS)
+        for row in rows:
+            w.writerow(row)
+
+
+def main():
+    work = tempfile.mkdtemp(prefix="rollcd-compare-")
+    a, b = os.path.join(work, "a.csv"), os.path.join(work, "b.csv")
+    # A: (0.1, 0.2) twice (mu* 0.40 and 0.44, so 0.42), (0.3, 0.1) once, (0.5, 0.5) pending,
+    # (0.7, 0) only in A. xi0 is missing at (0.3, 0.1).
+    write(a, [
+        ["p1r0", 0.1, 0.2, 0, 1, "done", 0.40, 0.3, 1.0, "v-a"],
+        ["p1r1", 0.1, 0.2, 1, 2, "done", 0.44, 0.5, 1.2, "v-a"],
+        ["p2r0", 0.3, 0.1, 0, 1, "done", 0.50, "", 0.8, "v-a"],
+        ["p3r0", 0.5, 0.5, 0, 1, "pending", "", "", "", ""],
+        ["p4r0", 0.7, 0.0, 0, 1, "done", 0.30, 0.0, 1.5, "v-a"],
+    ])
+    # B: (0.1, 0.2) 0.40, (0.3, 0.1) 0.56, (0.5, 0.5) 0.60 (pending in A, so not shared).
+    write(b, [
+        ["p1r0", 0.1, 0.2, 0, 1, "done", 0.40, 0.2, 0.6, "v-b"],
+        ["p2r0", 0.3, 0.1, 0, 1, "done", 0.56, 0.1, 0.4, "v-b"],
+        ["p3r0", 0.5, 0.5, 0, 1, "done", 0.60, 0.0, 0.5, "v-b"],
+    ])
+    result = subprocess.run([sys.executable, SCRIPT, a, b, "--labels", "slow", "fast", "--keys",
+                             "mu_star,xi0,beta_n"], capture_output=True, text=True)
+    check(result.returncode == 0, f"exit 0, got {result.returncode}: {result.stderr}")
+    text = result.stdout
+    expected = [
+        "- slow: `%s`, 4 of 5 cases finished, 3 points; engine `v-a`" % a,
+        "- fast: `%s`, 3 of 3 cases finished, 3 points; engine `v-b`" % b,
+        "2 points finished in both",
+        # mu*: A 0.42 and 0.50 (mean 0.46), B 0.40 and 0.56 (0.48); differences +0.02 and -0.06:
+        # mean -0.02, sd sqrt(2 * 0.04^2) = 0.0566; A higher in 1 of 2.
+        "| μ* | 0.460 | 0.480 | -0.020 | 0.057 | 1 | 2 |",
+        # xi0 only where both have it: (0.1, 0.2), 0.4 against 0.2.
+        "| ξ0 | 0.400 | 0.200 | +0.200 | — | 1 | 1 |",
+        # beta_n: 1.1 - 0.6 and 0.8 - 0.4: +0.5, +0.4.
+        "| βn | 0.950 | 0.500 | +0.450 | 0.071 | 2 | 2 |",
+        "| 0.1 | 0.2 | 2 / 1 | 0.420 / 0.400 | 0.400 / 0.200 | 1.100 / 0.600 |",
+        "| 0.3 | 0.1 | 1 / 1 | 0.500 / 0.560 | — / 0.100 | 0.800 / 0.400 |",
+    ]
+    for line in expected:
+        check(line in text, f"report has {line!r}")
+    check("| 0.5 | 0.5 |" not in text and "| 0.7 | 0 |" not in text, "points not finished in both are left out")
+    bad = subprocess.run([sys.executable, SCRIPT, a, os.path.join(work, "missing.csv")], capture_output=True,
+                         text=True)
+    check(bad.returncode == 2 and "missing.csv" in bad.stderr and bad.stderr.count("\n") == 1,
+          f"a missing table: one line, exit 2, got {bad.returncode}: {bad.stderr!r}")
+    if failures:
+        print(text)
+        print(f"{len(failures)} checks failed (work folder kept: {work})", file=sys.stderr)
+        return 1
+    for name in os.listdir(work):
+        os.remove(os.path.join(work, name))
+    os.rmdir(work)
+    print("test_compare_studies_script: all checks passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
