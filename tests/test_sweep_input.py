@@ -105,7 +105,7 @@ def main():
         check("#SBATCH --array=0-220\n" in text, "the article's grid is 221 cases")
         check("  mus0.35_mur0.15_r0\n" in text and "  mus0.80_mur0.60_r0\n" in text, "article case names")
         # The shipped studies of pairs: the mirrored one has 20 points of 3
-        # seeds, S1 and S2 2 of 3; the lever studies the 20 mirrored cases
+        # seeds, S1, S2 and (0.3, 0.3) 3 of 3 at each rate; the lever studies the 20 mirrored cases
         # with their lever.
         mirrored = os.path.join(SOURCE, "examples", "study_mirrored_1e-4.ini")
         result = run(["sweep", mirrored, "-o", os.path.join(work, "mirrored"), "--emit-slurm"], work)
@@ -126,11 +126,15 @@ def main():
         names = re.findall(r"^  (mus\S+)$", text, re.M)
         check(names == ["mus0.30_mur0.30_r0", "mus0.10_mur0.20_r0", "mus0.20_mur0.10_r0", "mus0.40_mur0.00_r0",
                         "mus0.00_mur0.40_r0"], f"mirror: five cases, no twin of the diagonal or of a given mirror: {names} {result.stderr}")
-        s1_s2 = os.path.join(SOURCE, "examples", "study_s1_s2_1e-4.ini")
-        result = run(["sweep", s1_s2, "-o", os.path.join(work, "s1_s2"), "--emit-slurm"], work)
-        text = open(os.path.join(work, "s1_s2", "sweep.slurm")).read() if result.returncode == 0 else ""
-        check("#SBATCH --array=0-5\n" in text and "  mus0.40_mur0.00_r2\n" in text and "  mus0.70_mur0.50_r0\n" in text,
-              f"S1 and S2: 6 cases: {result.stderr}")
+        for rate in ("1e-4", "1e-3"):
+            path = os.path.join(SOURCE, "examples", f"study_three_points_{rate}.ini")
+            result = run(["sweep", path, "-o", os.path.join(work, rate), "--emit-slurm"], work)
+            text = open(os.path.join(work, rate, "sweep.slurm")).read() if result.returncode == 0 else ""
+            case_ini = (open(os.path.join(work, rate, "cases", "mus0.30_mur0.30_r2", "case.ini")).read()
+                        if result.returncode == 0 else "")
+            check("#SBATCH --array=0-8\n" in text and "  mus0.40_mur0.00_r2\n" in text and
+                  "  mus0.70_mur0.50_r0\n" in text and f"inertial_number = {float(rate):g}\n" in case_ini,
+                  f"S1, S2 and (0.3, 0.3) at I = {rate}: 9 cases: {result.stderr}")
         for lever in ("mean", "harmonic"):
             path = os.path.join(SOURCE, "examples", f"study_lever_{lever}_1e-4.ini")
             result = run(["sweep", path, "-o", os.path.join(work, lever), "--emit-slurm"], work)
