@@ -115,6 +115,11 @@ def main():
         check(all(f"  {name}\n" in text for name in ("mus0.10_mur0.15_r0", "mus0.15_mur0.10_r2", "mus0.60_mur0.55_r1")),
               "mirrored case names")
         check("  mus0.40_mur0.40_r0\n" not in text, "mirror adds no diagonal twin")
+        relaxed = os.path.join(SOURCE, "examples", "study_mirrored_relaxed_1e-4.ini")
+        result = run(["sweep", relaxed, "-o", os.path.join(work, "relaxed"), "--emit-slurm"], work)
+        text = open(os.path.join(work, "relaxed", "sweep.slurm")).read() if result.returncode == 0 else ""
+        check("#SBATCH --array=0-59\n" in text and "  mus0.60_mur0.55_r2\n" in text,
+              f"the relaxed mirrored study is the same 60 cases: {result.stderr}")
         # The mirror: none for a pair on the diagonal or one whose mirror is
         # given too, each right after its pair: the Slurm list is in the
         # runners' order, the pairs' own (test_sweep_runs.py checks the local
