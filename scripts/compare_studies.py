@@ -23,7 +23,10 @@ import reproduction  # noqa: E402
 DEFAULT_KEYS = ("mu_star", "nu", "nu_star", "z", "k", "xi0", "alpha_n", "beta_n", "alpha_t", "beta_t", "alpha_m",
                 "beta_m", "max_overlap", "sweeps_mean")
 NAMES = {"mu_star": "μ*", "nu": "ν", "nu_star": "ν*", "z": "z", "k": "k", "xi0": "ξ0", "max_overlap":
-         "largest overlap/⟨d⟩", "sweeps_mean": "sweeps a step", **reproduction.PDF_NAMES}
+         "largest overlap/⟨d⟩", "sweeps_mean": "sweeps a step", "z_load": "z*", "anisotropy": "a",
+         "sliding_fraction": "sliding fraction", "rolling_fraction": "rolling fraction", "mu_s_nr": "μ*_s-nr",
+         "mu_ns_r": "μ*_ns-r", "mu_s_r": "μ*_s-r", "mu_ns_nr": "μ*_ns-nr", "mu_star_wall": "μ*_wall",
+         **reproduction.PDF_NAMES}
 
 
 def digits(key):
