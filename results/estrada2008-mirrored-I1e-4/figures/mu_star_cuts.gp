@@ -43,9 +43,9 @@ plot datafile index 7 using 1:2:3 with yerrorlines lt 1 title 'μ_s = 0.1', \
      datafile index 8 using 1:2:3 with yerrorlines lt 2 title 'μ_s = 0.2', \
      datafile index 9 using 1:2:3 with yerrorlines lt 3 title 'μ_s = 0.25', \
      datafile index 10 using 1:2:3 with yerrorlines lt 4 title 'μ_s = 0.35', \
-     datafile index 11 using 1:2:3 with yerrorlines lt 5 title 'μ_s = 0.4', \
+     datafile index 11 using 1:2:3 with yerrorlines lt 5 title 'μ_s = 0.45', \
      datafile index 12 using 1:2:3 with yerrorlines lt 6 title 'μ_s = 0.5', \
-     datafile index 13 using 1:2:3 with yerrorlines lt 7 title 'μ_s = 0.55'
+     datafile index 13 using 1:2:3 with yerrorlines lt 7 title 'μ_s = 0.6'
 unset multiplot
 set output
 }
