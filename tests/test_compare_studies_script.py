@@ -7,7 +7,7 @@ import subprocess
 import sys
 import tempfile
 
-from checks import check, failures
+from checks import check, check_refused, finish
 
 SOURCE = os.environ.get("ROLLCD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), ".."))
 SCRIPT = os.path.join(SOURCE, "scripts", "compare_studies.py")
@@ -63,17 +63,8 @@ def main():
     check("| 0.5 | 0.5 |" not in text and "| 0.7 | 0 |" not in text, "points not finished in both are left out")
     bad = subprocess.run([sys.executable, SCRIPT, a, os.path.join(work, "missing.csv")], capture_output=True,
                          text=True)
-    check(bad.returncode == 2 and "missing.csv" in bad.stderr and bad.stderr.count("\n") == 1,
-          f"a missing table: one line, exit 2, got {bad.returncode}: {bad.stderr!r}")
-    if failures:
-        print(text)
-        print(f"{len(failures)} checks failed (work folder kept: {work})", file=sys.stderr)
-        return 1
-    for name in os.listdir(work):
-        os.remove(os.path.join(work, name))
-    os.rmdir(work)
-    print("test_compare_studies_script: all checks passed")
-    return 0
+    check_refused(bad, "missing.csv", "a missing table")
+    return finish("test_compare_studies_script", work, text)
 
 
 if __name__ == "__main__":

@@ -16,7 +16,7 @@ import tempfile
 import h5py
 import numpy as np
 
-from checks import check, failures
+from checks import check, check_refused, finish
 
 SOURCE = os.environ.get("ROLLCD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), ".."))
 SCRIPT = os.path.join(SOURCE, "bench", "pdf_fits", "contacts.py")
@@ -64,20 +64,8 @@ def main():
         # Two frames at scales 1 and 2 over their pooled mean 1.5 are a broader mixture.
         check(float(rows["disk-disk"][6]) < 0.95 * BETA, f"pooled mean of mixed scales broadens: {rows['disk-disk']}")
     bad = subprocess.run([sys.executable, SCRIPT, work], capture_output=True, text=True)
-    check(bad.returncode == 2 and "no snapshots" in bad.stderr and bad.stderr.count("\n") == 1,
-          f"a folder without snapshots: one line, exit 2, got {bad.returncode}: {bad.stderr!r}")
-    if failures:
-        print(result.stdout)
-        print(f"{len(failures)} checks failed (work folder kept: {work})", file=sys.stderr)
-        return 1
-    for root, dirs, files in os.walk(work, topdown=False):
-        for name in files:
-            os.remove(os.path.join(root, name))
-        for name in dirs:
-            os.rmdir(os.path.join(root, name))
-    os.rmdir(work)
-    print("test_pdf_contacts_script: all checks passed")
-    return 0
+    check_refused(bad, "no snapshots", "a folder without snapshots")
+    return finish("test_pdf_contacts_script", work, result.stdout)
 
 
 if __name__ == "__main__":

@@ -12,7 +12,7 @@ import subprocess
 import sys
 import tempfile
 
-from checks import check, failures
+from checks import check, check_refused, finish
 
 SOURCE = os.environ.get("ROLLCD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), ".."))
 SCRIPT = os.path.join(SOURCE, "bench", "pdf_fits", "refit.py")
@@ -63,20 +63,8 @@ def main():
     # The header's fit matches the exact histogram's, not the bent one's (whose header says 1.8).
     check("differ from the files' own fits by at most" in text, "header comparison printed")
     bad = subprocess.run([sys.executable, SCRIPT, work], capture_output=True, text=True)
-    check(bad.returncode == 2 and "no pdf_normal.dat" in bad.stderr and bad.stderr.count("\n") == 1,
-          f"a folder without PDFs: one line, exit 2, got {bad.returncode}: {bad.stderr!r}")
-    if failures:
-        print(text)
-        print(f"{len(failures)} checks failed (work folder kept: {work})", file=sys.stderr)
-        return 1
-    for root, dirs, files in os.walk(work, topdown=False):
-        for name in files:
-            os.remove(os.path.join(root, name))
-        for name in dirs:
-            os.rmdir(os.path.join(root, name))
-    os.rmdir(work)
-    print("test_pdf_refit_script: all checks passed")
-    return 0
+    check_refused(bad, "no pdf_normal.dat", "a folder without PDFs")
+    return finish("test_pdf_refit_script", work, text)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,7 @@ import subprocess
 import sys
 import tempfile
 
-from checks import check, failures
+from checks import check, check_refused, finish
 
 SOURCE = os.environ.get("ROLLCD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), ".."))
 SCRIPT = os.path.join(SOURCE, "scripts", "reproduction.py")
@@ -108,17 +108,8 @@ def main():
           "one case row per finished point at mu_s = 0.8")
     bad = subprocess.run([sys.executable, SCRIPT, os.path.join(work, "missing.csv")], capture_output=True,
                          text=True)
-    check(bad.returncode == 2 and "missing.csv" in bad.stderr and bad.stderr.count("\n") == 1,
-          f"a missing table: one line, exit 2, got {bad.returncode}: {bad.stderr!r}")
-    if failures:
-        print(text)
-        print(f"{len(failures)} checks failed (work folder kept: {work})", file=sys.stderr)
-        return 1
-    for name in os.listdir(work):
-        os.remove(os.path.join(work, name))
-    os.rmdir(work)
-    print("test_reproduction_script: all checks passed")
-    return 0
+    check_refused(bad, "missing.csv", "a missing table")
+    return finish("test_reproduction_script", work, text)
 
 
 if __name__ == "__main__":
