@@ -72,6 +72,10 @@ def report(path_a, path_b, labels, keys):
                                                       (labels[1], path_b, done_b, total_b, b, versions_b)):
         say(f"- {label}: `{path}`, {done} of {total} cases finished, {len(grid)} points; engine"
             f"{'s' if len(versions) != 1 else ''} " + (", ".join(f"`{v}`" for v in versions) or "not recorded"))
+    known = {key for grid in (a, b) for entry in grid.values() for key in entry}
+    unknown = [k for k in keys if k not in known]
+    if unknown and known:
+        raise ValueError(f"--keys: no reading {unknown[0]!r} in either table")
     points = sorted(set(a) & set(b))
     say(f"\n{len(points)} points finished in both (replicas averaged in each).\n")
     if not points:
@@ -122,7 +126,7 @@ def main():
     keys = [k for k in args.keys.split(",") if k]
     try:
         sys.stdout.write(report(args.a, args.b, args.labels, keys))
-    except (OSError, KeyError) as error:
+    except (OSError, KeyError, ValueError) as error:
         print(f"compare_studies.py: {error}", file=sys.stderr)
         return 2
     return 0

@@ -23,7 +23,8 @@
 # - After H hours (default: no limit) the sweep is stopped with SIGTERM,
 #   and the running cases write their checkpoints.
 # - Every finished case's small files (case.ini, config.ini, summary.json,
-#   timeseries.csv, log.txt: about 45 kB) are copied back into
+#   timeseries.csv, log.txt, and the pooled PDFs pdf_normal.dat,
+#   pdf_tangential.dat, pdf_torque.dat: about 60 kB) are copied back into
 #   results/estrada2008-reduced/cases/, and an interrupted case's resume
 #   files (case.ini, config.ini, log.txt, checkpoint.h5,
 #   timeseries.csv.partial: about 340 kB), so that the next piece resumes

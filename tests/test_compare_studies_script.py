@@ -61,6 +61,9 @@ def main():
     for line in expected:
         check(line in text, f"report has {line!r}")
     check("| 0.5 | 0.5 |" not in text and "| 0.7 | 0 |" not in text, "points not finished in both are left out")
+    misspelt = subprocess.run([sys.executable, SCRIPT, a, b, "--keys", "mu_star,mu_stra"], capture_output=True,
+                              text=True)
+    check_refused(misspelt, "mu_stra", "a reading neither table has")
     bad = subprocess.run([sys.executable, SCRIPT, a, os.path.join(work, "missing.csv")], capture_output=True,
                          text=True)
     check_refused(bad, "missing.csv", "a missing table")

@@ -54,10 +54,12 @@ def main():
         if len(cells) == 7 and cells[0] == "run":
             rows[cells[4]] = cells
     check(set(rows) == {"disk-disk", "with walls", "frame means"}, f"three rows: {sorted(rows)}")
+    # The zero-force contact is left out; the walls' 100 join the second set only.
+    for label, counts in (("disk-disk", ("2", "200000", "0")), ("with walls", ("2", "200100", "100")),
+                          ("frame means", ("2", "200000", "0"))):
+        check(label in rows and tuple(rows[label][1:4]) == counts, f"{label}: counts {rows.get(label)}")
     if "frame means" in rows:
-        frames, contacts, walls, _, a, b = rows["frame means"][1:]
-        # The zero-force contact is left out; the walls' 100 are counted apart.
-        check((frames, contacts, walls) == ("2", "200100", "100"), f"counts: {frames} {contacts} {walls}")
+        a, b = rows["frame means"][5:]
         check(abs(float(a) - ALPHA) < 0.03 and abs(float(b) - BETA) / BETA < 0.03,
               f"frame means give the density back: {a} {b} against {ALPHA} {BETA:.3f}")
     if "disk-disk" in rows:

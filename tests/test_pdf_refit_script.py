@@ -24,7 +24,8 @@ def write(path, alpha, beta, tail=None, x_max=8.0):
     exponential changes to the gentler beta."""
     edges = [0.0] + [1e-3 * 1000 ** (k / 15) for k in range(15)] + [1 + (x_max - 1) * k / 25 for k in range(25)]
     edges.append(x_max)
-    lines = ["# pdf_normal.dat: test", f"# fit below the mean: P = 1 x^{-alpha}",
+    # The header as src/plot/figures.c writes it: x^-ALPHA, so x^--0.2 for a negative alpha.
+    lines = ["# pdf_normal.dat: test", f"# fit below the mean: P = 1 x^-{alpha}",
              f"# fit above the mean: P = 1 exp({beta} (1 - x))"]
     for b in range(len(edges) - 1):
         lower, upper = edges[b], edges[b + 1]
@@ -41,6 +42,14 @@ def write(path, alpha, beta, tail=None, x_max=8.0):
         lines.append(f"{lower} {upper} {x} {density}")
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
+
+
+def header_gap(text):
+    """The largest difference refit.py reports between its fits and the headers' (inf if unreadable)."""
+    try:
+        return float(text.rsplit("by at most ", 1)[1].strip().rstrip("."))
+    except (IndexError, ValueError):
+        return float("inf")
 
 
 def main():
@@ -60,10 +69,19 @@ def main():
     rows = {line.split(" | ")[1]: line for line in text.splitlines() if line.startswith("| bent |")}
     full = float(rows.get("rollcd", "| | | 0 | 9 |").split(" | ")[3])
     check(full < 1.5, f"bent tail over the whole range is gentler than 1.8: {full}")
-    # The header's fit matches the exact histogram's, not the bent one's (whose header says 1.8).
+    # The bent histogram's header says 1.8 over the whole range, which its fit does not give back.
     check("differ from the files' own fits by at most" in text, "header comparison printed")
+    alone = subprocess.run([sys.executable, SCRIPT, exact], capture_output=True, text=True).stdout
+    check(header_gap(alone) < 1e-9, f"the exact histogram's header fits come back: {alone[-80:]!r}")
+    negative = os.path.join(work, "negative")
+    os.makedirs(negative)
+    write(os.path.join(negative, "pdf_normal.dat"), -0.17, 1.8)
+    result = subprocess.run([sys.executable, SCRIPT, negative], capture_output=True, text=True)
+    check(result.returncode == 0 and "| negative | rollcd | -0.17 | 1.80 |" in result.stdout
+          and header_gap(result.stdout) < 1e-9,
+          f"a negative alpha is read from its header (x^--0.17): {result.returncode} {result.stderr!r}")
     bad = subprocess.run([sys.executable, SCRIPT, work], capture_output=True, text=True)
-    check_refused(bad, "no pdf_normal.dat", "a folder without PDFs")
+    check_refused(bad, "no pdf_*.dat", "a folder without PDFs")
     return finish("test_pdf_refit_script", work, text)
 
 

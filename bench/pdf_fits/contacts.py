@@ -37,14 +37,15 @@ def frames(folder):
             j = np.asarray(f["contacts/body_j"][:])
         wall = (i < 0) | (j < 0)
         carrying = fn > 0
-        out.append((fn[carrying & ~wall], fn[carrying & wall]))
+        if np.any(carrying & ~wall):  # a frame with no disk-disk force has no mean of its own
+            out.append((fn[carrying & ~wall], fn[carrying & wall]))
     return out
 
 
 def fit(x):
     """(alpha, beta) of normalised values x, binned as rcdForcePool_Pdf bins them."""
     x_min, low, high = 1e-3, 15, 25
-    x_max = max(float(x.max()), 2.0) if x.max() > 1.0 else 2.0
+    x_max = float(x.max()) if x.max() > 1.0 else 2.0
     edges = np.concatenate(([0.0], x_min * np.exp(-math.log(x_min) * np.arange(low) / low),
                             1.0 + (x_max - 1.0) * np.arange(high) / high, [x_max]))
     counts, _ = np.histogram(x, bins=edges)
@@ -73,7 +74,7 @@ def main():
     if len(sys.argv) < 2:
         print("usage: contacts.py DIR...", file=sys.stderr)
         return 2
-    print("| case | frames | contacts | of them at the walls | set | αn | βn |")
+    print("| case | frames | contacts in the set | of them at the walls | set | αn | βn |")
     print("|---|---|---|---|---|---|---|")
     for folder in sys.argv[1:]:
         data = frames(folder)
@@ -85,10 +86,10 @@ def main():
         both = np.concatenate((disks, walls))
         per_frame = np.concatenate([d / d.mean() for d, _ in data])
         name = os.path.basename(os.path.normpath(folder))
-        for label, x in (("disk-disk", disks / disks.mean()), ("with walls", both / both.mean()),
-                         ("frame means", per_frame)):
+        for label, x, at_walls in (("disk-disk", disks / disks.mean(), 0), ("with walls", both / both.mean(), len(walls)),
+                                   ("frame means", per_frame, 0)):
             a, b = fit(x)
-            print(f"| {name} | {len(data)} | {len(both)} | {len(walls)} | {label} | {show(a)} | {show(b)} |")
+            print(f"| {name} | {len(data)} | {len(x)} | {at_walls} | {label} | {show(a)} | {show(b)} |")
     return 0
 
 

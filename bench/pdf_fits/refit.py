@@ -47,7 +47,9 @@ def read(path):
     block = text.split("\n\n\n")[0]
     for line in block.splitlines():
         if line.startswith("# fit below the mean:"):
-            alpha = -float(line.split("x^")[1])
+            # Written as x^-ALPHA, so a negative alpha reads x^--0.17.
+            exponent = line.split("x^", 1)[1].strip()
+            alpha = float(exponent[1:]) if exponent.startswith("-") else -float(exponent)
         elif line.startswith("# fit above the mean:"):
             beta = float(line.split("exp(")[1].split()[0])
         elif line and not line.startswith("#"):
@@ -104,13 +106,12 @@ def main():
         print("usage: refit.py DIR...", file=sys.stderr)
         return 2
     columns = [f"{g}{q}" for _, q in QUANTITIES for g in ("α", "β")]
-    print("| case | fit | " + " | ".join(columns) + " |")
-    print("|---" * (2 + len(columns)) + "|")
+    lines = ["| case | fit | " + " | ".join(columns) + " |", "|---" * (2 + len(columns)) + "|"]
     worst = 0.0
     for folder in folders:
         files = list(folder_files(folder))
         if not files:
-            print(f"refit.py: {folder}: no pdf_normal.dat there or in figures/", file=sys.stderr)
+            print(f"refit.py: {folder}: no pdf_*.dat there or in figures/", file=sys.stderr)
             return 2
         try:
             data = {label: read(path) for label, path in files}
@@ -130,7 +131,8 @@ def main():
                         if mine is not None and theirs is not None:
                             worst = max(worst, abs(mine - theirs))
                 cells += [show(a), show(b)]
-            print(f"| {os.path.basename(os.path.normpath(folder))} | {name} | " + " | ".join(cells) + " |")
+            lines.append(f"| {os.path.basename(os.path.normpath(folder))} | {name} | " + " | ".join(cells) + " |")
+    print("\n".join(lines))
     # The header's numbers are printed to 6 significant digits.
     print(f"\nThe `rollcd` rows differ from the files' own fits by at most {worst:.1e}.")
     return 0
