@@ -114,6 +114,8 @@ QUICK = {
     'results/estrada2008-reduced/study.csv --labels "I = 10⁻⁴" "5·10⁻³" --keys mu_star,nu,nu_star,z,z_load,'
     'anisotropy,k,sliding_fraction,rolling_fraction,mu_s_nr,mu_ns_r,mu_s_r,mu_ns_nr,xi0,alpha_n,beta_n,alpha_t,'
     'beta_t,alpha_m,beta_m,max_overlap': "source",
+    "/usr/bin/python3 scripts/compare_studies.py results/estrada2008-mirrored-relaxed-I1e-4/study.csv "
+    "results/estrada2008-mirrored-I1e-4/study.csv --labels relaxed unrelaxed": "source",
 }
 listed = {}
 with open(os.path.join(source, "tests", "docs", "commands.txt")) as file:
