@@ -93,26 +93,13 @@ def report(path_a, path_b, labels, keys):
             + f" | {'—' if math.isnan(sd) else (f'{sd:.1e}' if digits(key) is None else f'{sd:.{digits(key)}f}')}"
             f" | {higher} | {n} |")
     say(f"\nEach point: {labels[0]} / {labels[1]}; replicas are the finished cases averaged.\n")
-    shown = [k for k in keys if paired(a, b, points, k) or any(k in a[p] or k in b[p] for p in points)]
+    shown = [k for k in keys if any(k in a[p] or k in b[p] for p in points)]
     say("| μs | μr | replicas | " + " | ".join(NAMES.get(k, k) for k in shown) + " |")
     say("|---" * (3 + len(shown)) + "|")
-    counts_a, counts_b = replicas(path_a), replicas(path_b)
     for p in points:
         cells = [f"{show(a[p].get(k, math.nan), k)} / {show(b[p].get(k, math.nan), k)}" for k in shown]
-        say(f"| {p[0]:g} | {p[1]:g} | {counts_a.get(p, 0)} / {counts_b.get(p, 0)} | " + " | ".join(cells) + " |")
+        say(f"| {p[0]:g} | {p[1]:g} | {a[p]['cases']} / {b[p]['cases']} | " + " | ".join(cells) + " |")
     return "\n".join(out) + "\n"
-
-
-def replicas(path):
-    """{(mu_s, mu_r): number of finished cases} of a study table."""
-    import csv
-    counts = {}
-    with open(path, newline="") as f:
-        for row in csv.DictReader(f):
-            if row.get("status") == "done":
-                p = (round(reproduction.number(row["mu_s"]), 9), round(reproduction.number(row["mu_r"]), 9))
-                counts[p] = counts.get(p, 0) + 1
-    return counts
 
 
 def main():

@@ -45,7 +45,7 @@ def number(text):
 
 
 def load(path):
-    """{(mu_s, mu_r): {key: mean over the finished replicas}}, and counts."""
+    """{(mu_s, mu_r): {key: mean over the finished replicas, "cases": their number}}, and counts."""
     sums, counts, versions = {}, {}, set()
     total = done = 0
     with open(path, newline="") as f:
@@ -64,6 +64,8 @@ def load(path):
                     continue
                 entry.setdefault(key, []).append(value)
     grid = {point: {key: sum(v) / len(v) for key, v in entry.items()} for point, entry in sums.items()}
+    for point, count in counts.items():
+        grid[point]["cases"] = count
     return grid, total, done, sorted(v for v in versions if v)
 
 
