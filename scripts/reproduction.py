@@ -273,7 +273,7 @@ def report(path):
         say(f"| {name} ({s:g}, {r:g}) | article | " + " | ".join(fmt(article.get(k, math.nan), 2) for k in PDF_KEYS)
             + " |")
         here = [value(grid, s, r, k) for k in PDF_KEYS]
-        say(f"| | this table | " + (" | ".join(fmt(x, 2) for x in here) if (round(s, 9), round(r, 9)) in grid
+        say("| | this table | " + (" | ".join(fmt(x, 2) for x in here) if (round(s, 9), round(r, 9)) in grid
                                       else "not in this table | | | | |") + " |")
     say("")
     for key in PDF_KEYS:

@@ -7,7 +7,6 @@ issue 37: snapshot_strain = 0.01 to gamma = 0.05 gives snapshots at 0.01,
 
 Run by ctest (ROLLCD_BIN set); the snapshots' strains are read with h5dump."""
 import json
-import math
 import os
 import shutil
 import subprocess

@@ -51,10 +51,10 @@ for c_name, structure in structures.items():
     lines.append(f'    printf("{c_name} %zu\\n", sizeof({c_name}));')
     for field, _ in structure._fields_:
         lines.append(f'    printf("{c_name}.{field} %zu\\n", offsetof({c_name}, {field}));')
-lines += [f'    printf("RCD_SERIES_COLUMN_COUNT %d\\n", RCD_SERIES_COLUMN_COUNT);',
-          f'    printf("RCD_SUMMARY_VALUE_CAPACITY %d\\n", RCD_SUMMARY_VALUE_CAPACITY);',
-          f'    printf("RCD_CONFIG_KEY_CAPACITY %d\\n", RCD_CONFIG_KEY_CAPACITY);',
-          f'    printf("RCD_STUDY_LIST_CAPACITY %d\\n", RCD_STUDY_LIST_CAPACITY);', "    return 0;", "}"]
+lines += ['    printf("RCD_SERIES_COLUMN_COUNT %d\\n", RCD_SERIES_COLUMN_COUNT);',
+          '    printf("RCD_SUMMARY_VALUE_CAPACITY %d\\n", RCD_SUMMARY_VALUE_CAPACITY);',
+          '    printf("RCD_CONFIG_KEY_CAPACITY %d\\n", RCD_CONFIG_KEY_CAPACITY);',
+          '    printf("RCD_STUDY_LIST_CAPACITY %d\\n", RCD_STUDY_LIST_CAPACITY);', "    return 0;", "}"]
 with open(os.path.join(work, "layout.c"), "w") as file:
     file.write("\n".join(lines) + "\n")
 compiled = subprocess.run(["cc", "-std=c17", "-I", os.path.join(source, "include"), os.path.join(work, "layout.c"),

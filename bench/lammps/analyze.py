@@ -104,7 +104,7 @@ def main():
     # Time series: per-interval averages.
     ts = np.loadtxt(os.path.join(d, "timeseries.dat"), ndmin=2)
     dt, nchunk = log["dt"], log["nchunk"]
-    rate, ratio, h = ts[:, 1], ts[:, 2], ts[:, 3]
+    rate, ratio = ts[:, 1], ts[:, 2]
     strain_end = np.cumsum(rate * nchunk * dt)
     strain_start = strain_end - rate * nchunk * dt
     sel = strain_start >= steady_start - 1e-9
@@ -119,7 +119,6 @@ def main():
     strain_at_step = {0: 0.0}
     for k in range(len(ts)):
         strain_at_step[int(ts[k, 0])] = float(strain_end[k])
-    atoms = {}
     rows = []
     check = []
     thr_ratio_all = []

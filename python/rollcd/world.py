@@ -4,7 +4,7 @@ import ctypes
 
 import numpy
 
-from rollcd._library import (Closing, ContactData, DiskDef, DiskState, PackingReport, StepStats, lib, check)
+from rollcd._library import (Closing, ContactData, DiskState, PackingReport, StepStats, lib, check)
 
 __all__ = ["World", "build_packing", "DISK_DTYPE", "CONTACT_DTYPE", "BOTTOM_WALL", "TOP_WALL"]
 
