@@ -92,10 +92,9 @@ fi
 echo "full-size.sh: $($rollcd --version): ${command[*]}${hours:+, at most $hours h}"
 status=0
 # The log is appended to, so that a resumed run's log holds every piece.
-# The pinned engine (04d3455) answers SIGTERM only at its next measurement,
-# every output.sample_strain: up to about 7 minutes of a 7,500-disk run on
-# the 2-core VM. A KILL sooner leaves the last periodic checkpoint instead
-# of a fresh one, so the grace is 30 min.
+# The engine answers SIGTERM at its next step with a checkpoint; the grace
+# of 30 min is for a busy machine (a KILL leaves the last periodic
+# checkpoint instead of a fresh one).
 if [ -n "$hours" ]; then
   timeout --signal=TERM --kill-after=1800 "${hours}h" "${command[@]}" >> "$run/log.txt" 2>&1 || status=$?
 else

@@ -1,0 +1,123 @@
+#!/usr/bin/python3
+"""scripts/share_cases.py on synthetic results folders and a throwaway git
+repository whose commits differ in the engine source or only beside it.
+Run by ctest; standard library and git only."""
+import os
+import subprocess
+import sys
+import tempfile
+
+from checks import check, check_refused, finish
+
+SOURCE = os.environ.get("ROLLCD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), ".."))
+SCRIPT = os.path.join(SOURCE, "scripts", "share_cases.py")
+
+
+def write(path, text):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        f.write(text)
+
+
+def git(repo, *args):
+    return subprocess.run(["git", "-C", repo, "-c", "user.name=t", "-c", "user.email=t@t", *args],
+                          check=True, capture_output=True, text=True).stdout.strip()
+
+
+def commit(repo, path, text):
+    write(os.path.join(repo, path), text)
+    git(repo, "add", "-A")
+    git(repo, "commit", "-q", "-m", path)
+    return git(repo, "rev-parse", "HEAD")
+
+
+def case_ini(study, mu_s, lever="sum"):
+    return (f"# rollcd sweep: a case of the study {study}\n# rollcd resolved configuration\n\n"
+            f"[material]\nmu_s = {mu_s}\nrolling_lever = {lever}\n")
+
+
+def case(results, name, ini, finished=True):
+    write(os.path.join(results, "cases", name, "case.ini"), ini)
+    if finished:
+        write(os.path.join(results, "cases", name, "summary.json"), '{"from": "%s"}\n' % results)
+    else:
+        write(os.path.join(results, "cases", name, "checkpoint.h5"), "partial\n")
+
+
+def read(path):
+    with open(path) as f:
+        return f.read()
+
+
+def main():
+    work = tempfile.mkdtemp(prefix="rollcd-share-")
+    repo = os.path.join(work, "repo")
+    os.makedirs(repo)
+    git(repo, "init", "-q")
+    engine = commit(repo, "src/law.c", "one\n")
+    beside = commit(repo, "docs/STUDY.md", "only the docs move\n")
+    other = commit(repo, "src/law.c", "two\n")
+
+    # The target study's cases as its engine would write them.
+    emitted = os.path.join(work, "emitted")
+    for name, mu_s in (("a", 0.1), ("b", 0.2), ("c", 0.3), ("d", 0.4), ("e", 0.5)):
+        write(os.path.join(emitted, "cases", name, "case.ini"), case_ini("map", mu_s))
+    target = os.path.join(work, "target")
+    write(os.path.join(target, "ENGINE"), engine + "\n")
+    case(target, "a", case_ini("map", 0.1), finished=False)  # a checkpoint: gives way to a finished copy
+    case(target, "e", case_ini("map", 0.5))  # finished here: left alone
+
+    same = os.path.join(work, "same")  # another study on an engine with the same source
+    write(os.path.join(same, "ENGINE"), beside + "\n")
+    case(same, "a", case_ini("mirrored", 0.1))
+    case(same, "b", case_ini("mirrored", 0.2, lever="mean"))  # another configuration
+    case(same, "c", case_ini("mirrored", 0.3), finished=False)  # not finished
+    case(same, "e", case_ini("mirrored", 0.5))
+    case(same, "z", case_ini("mirrored", 0.9))  # not a case of the target
+    changed = os.path.join(work, "changed")  # a study on another engine source
+    write(os.path.join(changed, "ENGINE"), other + "\n")
+    case(changed, "d", case_ini("three", 0.4))
+
+    run = [sys.executable, SCRIPT, "--emitted", emitted, "--engine", engine, "--results", target, "--repo", repo]
+    result = subprocess.run(run + [same, changed], capture_output=True, text=True)
+    check(result.returncode == 0, f"exit 0, got {result.returncode}: {result.stderr}")
+    check(f"{same}: 1 cases shared, 1 of the same name with another configuration left" in result.stdout,
+          f"the same-source study's account: {result.stdout!r}")
+    check(f"{changed}: skipped: its engine {other[:7]} differs from {engine[:7]}" in result.stdout,
+          f"the other engine skipped: {result.stdout!r}")
+    check("share_cases.py: 1 cases copied" in result.stdout, f"the total: {result.stdout!r}")
+    cases = os.path.join(target, "cases")
+    check(os.path.isfile(os.path.join(cases, "a", "summary.json"))
+          and read(os.path.join(cases, "a", "summary.json")) == '{"from": "%s"}\n' % same,
+          "a: the finished copy in place of the checkpoint")
+    check(not os.path.exists(os.path.join(cases, "a", "checkpoint.h5")), "a: the checkpoint gone")
+    shared_from = read(os.path.join(cases, "a", "shared_from")) if os.path.isfile(
+        os.path.join(cases, "a", "shared_from")) else ""
+    check(os.path.join(same, "cases", "a") in shared_from and beside in shared_from and engine in shared_from,
+          f"a: shared_from names the origin and both engines: {shared_from!r}")
+    check(read(os.path.join(cases, "a", "case.ini")) == case_ini("mirrored", 0.1), "a: the origin's case.ini kept")
+    for name, why in (("b", "another configuration"), ("c", "not finished there"), ("d", "another engine source"),
+                      ("z", "not a case of the target")):
+        check(not os.path.exists(os.path.join(cases, name)), f"{name}: not shared ({why})")
+    check(read(os.path.join(cases, "e", "summary.json")) == '{"from": "%s"}\n' % target
+          and not os.path.exists(os.path.join(cases, "e", "shared_from")), "e: the target's own finished case kept")
+    check(not [n for n in os.listdir(cases) if n.startswith(".")], "no staging folder left")
+
+    again = subprocess.run(run + [same], capture_output=True, text=True)
+    check(again.returncode == 0 and "share_cases.py: 0 cases copied" in again.stdout,
+          f"a second run copies nothing: {again.returncode} {again.stdout!r}")
+
+    missing = os.path.join(work, "no-engine")
+    os.makedirs(os.path.join(missing, "cases"))
+    check_refused(subprocess.run(run + [missing], capture_output=True, text=True),
+                  os.path.join(missing, "ENGINE"), "a study folder without ENGINE")
+    check_refused(subprocess.run(run + [target], capture_output=True, text=True), "the study's own results folder",
+                  "the target as its own source")
+    check_refused(subprocess.run([sys.executable, SCRIPT, "--emitted", os.path.join(work, "none"), "--engine", engine,
+                                  "--results", target, "--repo", repo, same], capture_output=True, text=True),
+                  os.path.join(work, "none", "cases"), "an emitted folder without cases")
+    return finish("test_share_cases_script", work)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
