@@ -12,6 +12,7 @@ result; the definitions are in the docstrings below. Standard library only.
 """
 import csv
 import math
+import os
 import sys
 
 # A saturated cut stays within this of its plateau (the mean of its values
@@ -140,6 +141,14 @@ def report(path):
     say(f"From `{path}`: {done} of {total} cases finished, {len(grid)} grid points"
         f" (replicas averaged); engine{'s' if len(versions) != 1 else ''}: "
         + (", ".join(f"`{v}`" for v in versions) or "not recorded") + ".")
+    # Cases copied from other studies (scripts/share_cases.py) keep the
+    # engine that ran them, so a table may name an engine beside its own pin.
+    cases = os.path.join(os.path.dirname(path), "cases")
+    shared = sum(os.path.isfile(os.path.join(cases, name, "shared_from"))
+                 for name in (os.listdir(cases) if os.path.isdir(cases) else []))
+    if shared:
+        say(f"{shared} of the finished cases were run by other studies on an engine of the same source"
+            " and copied in (`cases/*/shared_from`, scripts/share_cases.py).")
     if not grid:
         return "\n".join(out) + "\n"
     mu_s, mu_r = axes(grid)

@@ -35,6 +35,14 @@ if [ -z "$study_file" ] || [ -z "$results" ] || [ -z "$out" ] || [ -z "$build_ro
   echo "share-cases.sh: needs --study FILE --results DIR --out DIR --build-root DIR and at least one FROM" >&2
   exit 2
 fi
+# A sweep of this study that is running holds its cases' locks: its run
+# folder is not to be changed under it.
+for lock in "$out"/cases/*/.lock; do
+  if [ -f "$lock" ] && ! flock -n "$lock" true; then
+    echo "share-cases.sh: $(dirname "$lock"): a running sweep holds this case; run again once it has stopped" >&2
+    exit 2
+  fi
+done
 engine_file=$results/ENGINE
 . scripts/pinned-engine.sh
 case $study_file in

@@ -7,6 +7,8 @@ engine pinned in ENGINE aside). The only differences allowed are keys added
 since with the value that leaves the run as it was, and solver.threads,
 which the accelerated variant does not read. A default changed without the
 preset naming the old value (as solver.variant on 2026-12-24) fails here.
+The same holds, exactly, for the finished cases of the I = 1e-4 map
+(examples/study_article_1e-4.ini, results/estrada2008-I1e-4/).
 
 Run by ctest (ROLLCD_BIN, ROLLCD_SOURCE_DIR set); Python standard library only.
 """
@@ -84,6 +86,27 @@ with tempfile.TemporaryDirectory() as work:
     check(differing == 0, f"{differing} of {len(emitted)} cases resolve differently from the finished map")
     # The parser reads the finished cases at all: every one names its variant.
     check(finished_variants == {"accelerated"}, f"the finished map's variants read as {finished_variants}")
+
+# The I = 1e-4 map holds cases other studies ran (scripts/share_cases.py):
+# each must resolve today exactly as examples/study_article_1e-4.ini gives
+# it, so that a default changed since fails here rather than mixing a
+# shared case with the map's own runs.
+MAP_1E4 = os.path.join(SOURCE, "results", "estrada2008-I1e-4", "cases")
+with tempfile.TemporaryDirectory() as work:
+    r = subprocess.run([BIN, "sweep", os.path.join(SOURCE, "examples", "study_article_1e-4.ini"), "--emit-slurm",
+                        "-o", os.path.join(work, "study")], capture_output=True, text=True, timeout=120)
+    check(r.returncode == 0, f"--emit-slurm of the I = 1e-4 map: status {r.returncode}, {r.stderr}")
+    finished = sorted(glob.glob(os.path.join(MAP_1E4, "*", "case.ini")))
+    check(len(finished) > 0, f"no finished case under {MAP_1E4}")
+    for path in finished:
+        name = os.path.basename(os.path.dirname(path))
+        emitted = os.path.join(work, "study", "cases", name, "case.ini")
+        if not check(os.path.exists(emitted), f"I = 1e-4 map: {name} is not a case of the study file"):
+            continue
+        now, then = resolved(emitted), resolved(path)
+        differ = sorted(k for k in set(now) | set(then) if now.get(k) != then.get(k))
+        check(not differ, f"I = 1e-4 map: case {name} resolves differently now: "
+              + "; ".join(f"{k}: {then.get(k, '(absent)')} then, {now.get(k, '(absent)')} now" for k in differ[:3]))
 
 print("test_study_article_preset:", "FAIL" if failures else "ok")
 raise SystemExit(1 if failures else 0)
