@@ -52,6 +52,17 @@ def main():
     write(lever, header + ["rolling_lever"], [["a", "0.4", "0", "done", "0.3", "-1", "mean"]])
     check_refused(subprocess.run([sys.executable, SCRIPT, lever], capture_output=True, text=True), "lever column",
                   "a table that names its lever")
+    text_mu_r = os.path.join(work, "text.csv")
+    write(text_mu_r, header, [["a", "0.4", "high", "done", "0.3", "-1"]])
+    check_refused(subprocess.run([sys.executable, SCRIPT, text_mu_r], capture_output=True, text=True),
+                  "not a number", "a mu_r that is no number")
+    converted = os.path.join(work, "converted.csv")
+    with open(converted, "w") as f:
+        f.write(result.stdout)
+    check_refused(subprocess.run([sys.executable, SCRIPT, converted], capture_output=True, text=True),
+                  "already the mean lever's", "the script's own output")
+    check_refused(subprocess.run([sys.executable, SCRIPT, table, "--max-mu-r", "-1"], capture_output=True, text=True),
+                  "--max-mu-r", "a negative --max-mu-r")
     study = os.path.join(work, "mean-study")
     os.makedirs(os.path.join(study, "cases", "a"))
     write(os.path.join(study, "study.csv"), header, [["a", "0.4", "0", "done", "0.3", "-1"]])

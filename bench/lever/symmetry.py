@@ -12,6 +12,7 @@ one and in how many pairs the larger-μs side is higher. Standard library
 only.
 """
 import argparse
+import csv
 import math
 import os
 import sys
@@ -35,7 +36,17 @@ def main():
         if not os.path.isfile(table):
             print(f"symmetry.py: {table}: no such file", file=sys.stderr)
             return 2
-        grids.append(reproduction.load(table)[0])
+        with open(table, newline="") as f:
+            header = next(csv.reader(f), [])
+        missing = [key for key in ("mu_s", "mu_r", "status", "mu_star") if key not in header]
+        if missing:
+            print(f"symmetry.py: {table}: no column '{missing[0]}' (a rollcd sweep study.csv has it)", file=sys.stderr)
+            return 2
+        try:
+            grids.append(reproduction.load(table)[0])
+        except (ValueError, KeyError) as error:
+            print(f"symmetry.py: {table}: not a study table ({error})", file=sys.stderr)
+            return 2
 
     def mu(grid, s, r):
         return grid.get((round(s, 9), round(r, 9)), {}).get("mu_star", math.nan)
