@@ -10,7 +10,7 @@
  * Laws: Signorini on n; Coulomb |r_t| <= mu r_n, r_t opposing u_t when at the
  * bound, u_t = 0 inside; rolling |m| <= mu_r r_n likewise with u_m. Note that
  * mu_r here multiplies r_n directly (Siconos's convention): for a rollcd
- * contact it is the engine's mu_r times the lever l = R_i + R_j.
+ * contact it is the engine's mu_r times the run's lever l (R_i + R_j by default).
  *
  * Files: Siconos's .dat text format (docs/PROBLEMS.md), read and written by
  * src/io/fc2d_file.c. A file of dimension 3 is read as the rolling 2D problem

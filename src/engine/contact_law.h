@@ -37,7 +37,7 @@ typedef struct rcdBoxSolution {
 typedef struct rcdLocalProblem {
     double w_nn, w_tt, w_tm, w_mm;          /* Delassus block (w_nt = w_nm = 0) */
     double free_n, free_t, free_m;          /* local velocities at zero impulse */
-    double mu_s, mu_r, lever;               /* coefficients (INFINITY allowed), l = R_i + R_j */
+    double mu_s, mu_r, lever;               /* coefficients (INFINITY allowed), the run's lever l */
 } rcdLocalProblem;
 
 /* sliding / rolling: r_n > 0 and the impulse at its (finite) threshold; an
@@ -155,7 +155,7 @@ static inline rcdLocalSolution rcdLocal_Solve(const rcdLocalProblem *p) {
  * scaling: the squared error and the squared impulse. It is zero exactly at
  * a solution whatever stopped the solver. The torque row enters over
  * torque_length, so that all three terms are impulses: the engine's lever
- * l = R_i + R_j; a stored problem has no lever and gives sqrt(W_tt / W_mm)
+ * l (R_i + R_j by default); a stored problem has no lever and gives sqrt(W_tt / W_mm)
  * (for a disk about R), its m threshold mu_r r_n with lever 1. An opening
  * contact (r_n <= 0) has zero thresholds whatever mu is: with mu = inf,
  * inf * 0 would leave its sliding velocity as an error no solver can
