@@ -116,6 +116,9 @@ QUICK = {
     'beta_t,alpha_m,beta_m,max_overlap': "source",
     "/usr/bin/python3 scripts/compare_studies.py results/estrada2008-mirrored-relaxed-I1e-4/study.csv "
     "results/estrada2008-mirrored-I1e-4/study.csv --labels relaxed unrelaxed": "source",
+    '/usr/bin/python3 bench/lever/symmetry.py --labels "relaxed 1e-4,unrelaxed 1e-4,reduced 5e-3" '
+    "results/estrada2008-mirrored-relaxed-I1e-4/study.csv results/estrada2008-mirrored-I1e-4/study.csv "
+    "results/estrada2008-reduced/study.csv": "source",
 }
 listed = {}
 with open(os.path.join(source, "tests", "docs", "commands.txt")) as file:
