@@ -119,6 +119,11 @@ QUICK = {
     '/usr/bin/python3 bench/lever/symmetry.py --labels "relaxed 1e-4,unrelaxed 1e-4,reduced 5e-3" '
     "results/estrada2008-mirrored-relaxed-I1e-4/study.csv results/estrada2008-mirrored-I1e-4/study.csv "
     "results/estrada2008-reduced/study.csv": "source",
+    "/usr/bin/python3 bench/study_status.py results/estrada2008-full results/estrada2008-I1e-4 "
+    "results/estrada2008-I1e-4-unrelaxed results/estrada2008-mirrored-I1e-4 "
+    "results/estrada2008-mirrored-relaxed-I1e-4 results/estrada2008-lever-mean-I1e-4 "
+    "results/estrada2008-lever-harmonic-I1e-4 results/estrada2008-three-points-I1e-3 "
+    "results/estrada2008-three-points-I1e-4": "source",
 }
 listed = {}
 with open(os.path.join(source, "tests", "docs", "commands.txt")) as file:

@@ -1,0 +1,116 @@
+#!/usr/bin/python3
+"""Where long runs stand: one Markdown row per results folder.
+
+    /usr/bin/python3 bench/study_status.py results/DIR...
+
+For a study's folder (ENGINE, study.csv, cases/): its pinned engine, whether
+its cases run with the overlap relaxation (solver.overlap_relaxation in a
+case's config.ini; absent, as in engines before it, is off), the cases
+finished of the table's, those interrupted (a checkpoint.h5), those copied
+from other studies (shared_from, scripts/share_cases.py), and the wall time
+of the cases it ran itself: range a case and total in core-hours (one case
+a core). The wall times are those of the machine and its load when each
+case ran, so they are upper bounds on a quiet one. A folder of single runs
+(results/estrada2008-full: ENGINE and one folder per run) gets a row per
+run: finished or how far its checkpoint's log got; a folder with its ENGINE
+alone, not started. Standard library only.
+"""
+import csv
+import glob
+import json
+import os
+import re
+import sys
+
+
+def relaxation(config_paths):
+    for path in config_paths:
+        section = None
+        with open(path) as f:
+            for line in f:
+                line = line.strip()
+                if line.startswith("["):
+                    section = line.strip("[]")
+                elif section == "solver" and line.startswith("overlap_relaxation"):
+                    return "on" if float(line.split("=", 1)[1]) > 0 else "off"
+        return "off"
+    return "—"
+
+
+def engine_of(folder):
+    path = os.path.join(folder, "ENGINE")
+    with open(path) as f:
+        return f.read().strip()[:7]
+
+
+def study_row(folder):
+    cases = os.path.join(folder, "cases")
+    with open(os.path.join(folder, "study.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    done = [r for r in rows if r.get("status") == "done"]
+    interrupted = len(glob.glob(os.path.join(cases, "*", "checkpoint.h5")))
+    shared = {os.path.basename(os.path.dirname(p)) for p in glob.glob(os.path.join(cases, "*", "shared_from"))}
+    own = []
+    for path in glob.glob(os.path.join(cases, "*", "summary.json")):
+        if os.path.basename(os.path.dirname(path)) in shared:
+            continue
+        with open(path) as f:
+            wall = json.load(f).get("wall_time_s")
+        if isinstance(wall, (int, float)):
+            own.append(wall)
+    cost = (f"{min(own):,.0f}–{max(own):,.0f} s a case, {sum(own) / 3600:.1f} core-hours" if own else "—")
+    return (f"| `{folder}` | {engine_of(folder)} | {relaxation(sorted(glob.glob(os.path.join(cases, '*', 'config.ini'))))}"
+            f" | {len(done)} of {len(rows)} | {interrupted} | {len(shared)} | {cost} |")
+
+
+def run_rows(folder):
+    rows = []
+    for run in sorted(d for d in glob.glob(os.path.join(folder, "*")) if os.path.isdir(d)):
+        config = os.path.join(run, "config.ini")
+        summary = os.path.join(run, "summary.json")
+        if os.path.isfile(summary):
+            with open(summary) as f:
+                wall = json.load(f).get("wall_time_s")
+            state, cost = "finished", (f"{wall / 3600:.1f} h" if isinstance(wall, (int, float)) else "—")
+        elif os.path.isfile(os.path.join(run, "checkpoint.h5")):
+            progress = []
+            log = os.path.join(run, "log.txt")
+            if os.path.isfile(log):
+                with open(log, errors="replace") as f:
+                    progress = re.findall(r"^progress: strain ([0-9.]+) / ([0-9.]+).* ([0-9]+) s used", f.read(), re.M)
+            state = f"checkpoint, γ = {progress[-1][0]} of {progress[-1][1]}" if progress else "checkpoint"
+            cost = f"{int(progress[-1][2]) / 3600:.1f} h so far" if progress else "—"
+        else:
+            state, cost = "not started", "—"
+        rows.append(f"| `{run}` | {engine_of(folder)} | {relaxation([config] if os.path.isfile(config) else [])}"
+                    f" | {state} | — | — | {cost} |")
+    return rows
+
+
+def main():
+    folders = sys.argv[1:]
+    if not folders:
+        print("usage: study_status.py results/DIR...", file=sys.stderr)
+        return 2
+    out = ["| results | engine | relaxation | finished | interrupted | shared | cost of its own cases |",
+           "|---|---|---|---|---|---|---|"]
+    for folder in folders:
+        if not os.path.isfile(os.path.join(folder, "ENGINE")):
+            print(f"study_status.py: {os.path.join(folder, 'ENGINE')}: no such file (a pinned results folder has it)",
+                  file=sys.stderr)
+            return 2
+        try:
+            if os.path.isfile(os.path.join(folder, "study.csv")):
+                out.append(study_row(folder))
+            else:
+                out.extend(run_rows(folder) or
+                           [f"| `{folder}` | {engine_of(folder)} | — | not started | — | — | — |"])
+        except (OSError, ValueError, KeyError) as error:
+            print(f"study_status.py: {folder}: {error}", file=sys.stderr)
+            return 2
+    print("\n".join(out))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
