@@ -22,19 +22,16 @@ import os
 import re
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from study_cost import ini_values  # noqa: E402
+
 
 def relaxation(config_paths):
-    for path in config_paths:
-        section = None
-        with open(path) as f:
-            for line in f:
-                line = line.strip()
-                if line.startswith("["):
-                    section = line.strip("[]")
-                elif section == "solver" and line.startswith("overlap_relaxation"):
-                    return "on" if float(line.split("=", 1)[1]) > 0 else "off"
-        return "off"
-    return "—"
+    """From the first run's config.ini: "on", "off" (no key: an engine before it), or "—" (no run yet)."""
+    if not config_paths:
+        return "—"
+    value = ini_values(config_paths[0], "solver").get("overlap_relaxation", "0")
+    return "on" if float(value) > 0 else "off"
 
 
 def engine_of(folder):
