@@ -32,3 +32,11 @@ def finish(name, work, report=""):
     shutil.rmtree(work, ignore_errors=True)
     print(f"{name}: all checks passed")
     return 0
+
+
+def write_file(path, text):
+    """A test's input file, its folders made as needed."""
+    import os
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        f.write(text)

@@ -7,16 +7,10 @@ import subprocess
 import sys
 import tempfile
 
-from checks import check, check_refused, finish
+from checks import check, check_refused, finish, write_file as write
 
 SOURCE = os.environ.get("ROLLCD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), ".."))
 SCRIPT = os.path.join(SOURCE, "scripts", "share_cases.py")
-
-
-def write(path, text):
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    with open(path, "w") as f:
-        f.write(text)
 
 
 def git(repo, *args):
